@@ -1,0 +1,89 @@
+cmake_minimum_required(VERSION 3.25)
+project(bvkit VERSION 0.1.0 LANGUAGES CXX)
+
+# bvkit: bounding volumes of 3D point sets (see README.md).
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(BVKIT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(BVKIT_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(BVKIT_BUILD_PYTHON "Build the nanobind extension (scikit-build-core sets this)" OFF)
+
+find_package(hwy REQUIRED)
+find_package(TBB REQUIRED)
+
+# Bit-identical results across targets need the same float operations
+# everywhere: no contraction of a*b+c into FMA behind our back.
+set(BVKIT_FP_FLAGS -ffp-contract=off -fno-fast-math)
+
+# The scalar references are the paper's "Seq": never auto-vectorised.
+add_library(bvkit_reference OBJECT
+  src/reference/aabb_reference.cc
+  src/reference/kdop_reference.cc
+  src/reference/ritter_reference.cc
+  src/reference/epos_reference.cc
+  src/reference/min_sphere_reference.cc)
+target_compile_options(bvkit_reference PRIVATE ${BVKIT_FP_FLAGS} -fno-tree-vectorize -fno-tree-slp-vectorize)
+target_include_directories(bvkit_reference PRIVATE include src)
+
+add_library(bvkit
+  src/core/normal_set.cc
+  src/core/kdop_finish.cc
+  src/core/kdop.cc
+  src/core/sphere.cc
+  src/core/min_sphere_solver.cc
+  src/core/validate.cc
+  src/core/compute.cc
+  src/core/targets.cc
+  src/core/target_select.cc
+  src/core/polytope.cc
+  src/kernels/kdop_kernels.cc
+  $<TARGET_OBJECTS:bvkit_reference>)
+add_library(bvkit::bvkit ALIAS bvkit)
+target_compile_options(bvkit PRIVATE ${BVKIT_FP_FLAGS})
+# One kernel source for every width: SSE4, AVX2, AVX-512 on x86, NEON on Arm.
+# (SSSE3 adds nothing over SSE4 here; SVE/RVV need sizeless-type care not yet taken.)
+target_compile_definitions(bvkit PRIVATE
+  "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128|HWY_RVV)")
+target_include_directories(bvkit
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE src)
+target_link_libraries(bvkit PRIVATE hwy::hwy TBB::tbb)
+set_target_properties(bvkit PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+
+# Installable package: find_package(bvkit CONFIG) gives bvkit::bvkit.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS bvkit EXPORT bvkitTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/bvkit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT bvkitTargets NAMESPACE bvkit:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bvkit)
+configure_package_config_file(cmake/bvkitConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/bvkitConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bvkit)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/bvkitConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bvkitConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/bvkitConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bvkit)
+
+if(BVKIT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()
+if(BVKIT_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()
+if(BVKIT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -1,0 +1,5 @@
+#pragma once
+#define BVKIT_VERSION_MAJOR 0
+#define BVKIT_VERSION_MINOR 1
+#define BVKIT_VERSION_PATCH 0
+#define BVKIT_VERSION_STRING "0.1.0"

@@ -1,0 +1,30 @@
+# The nanobind extension bvkit._core (added by the top level when
+# BVKIT_BUILD_PYTHON is ON; scikit-build-core sets that, see pyproject.toml).
+# It links the static bvkit library (position-independent) and exposes thin,
+# zero-copy wrappers; the public Python API lives in python/bvkit/.
+
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+
+# nanobind ships its CMake package inside the Python package.
+execute_process(
+  COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+  OUTPUT_STRIP_TRAILING_WHITESPACE
+  OUTPUT_VARIABLE nanobind_ROOT
+  RESULT_VARIABLE bvkit_nanobind_result)
+if(NOT bvkit_nanobind_result EQUAL 0)
+  message(FATAL_ERROR "nanobind not found for ${Python_EXECUTABLE}: pip install nanobind")
+endif()
+find_package(nanobind CONFIG REQUIRED)
+
+nanobind_add_module(_core NB_STATIC
+  bindings/module.cc
+  bindings/points.cc
+  bindings/aabb.cc
+  bindings/kdop.cc
+  bindings/sphere.cc
+  bindings/targets.cc)
+target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bindings)
+target_link_libraries(_core PRIVATE bvkit)
+target_compile_definitions(_core PRIVATE BVKIT_PYTHON_VERSION="${PROJECT_VERSION}")
+
+install(TARGETS _core LIBRARY DESTINATION bvkit)

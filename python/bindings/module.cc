@@ -1,0 +1,30 @@
+// bvkit._core: the nanobind extension module. Each family registers itself
+// (points.cc, targets.cc, aabb.cc, kdop.cc, sphere.cc); this file ties them
+// together and maps bvkit::InputError to ValueError.
+#include <exception>
+
+#include "bindings.h"
+
+namespace nb = nanobind;
+
+NB_MODULE(_core, m) {
+  m.doc() =
+      "bvkit._core: the C++ implementation behind the bvkit package (private; use bvkit.*).";
+  m.attr("__version__") = BVKIT_VERSION_STRING;
+
+  // Bad input (empty, NaN rows, unknown target or method, bad normals) is a
+  // ValueError carrying the library's message, which names the problem.
+  nb::register_exception_translator([](const std::exception_ptr& error, void*) {
+    try {
+      std::rethrow_exception(error);
+    } catch (const bvkit::InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  bvkit::python::RegisterPoints(m);
+  bvkit::python::RegisterTargets(m);
+  bvkit::python::RegisterAabb(m);
+  bvkit::python::RegisterKdop(m);
+  bvkit::python::RegisterSphere(m);
+}

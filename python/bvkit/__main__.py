@@ -1,0 +1,7 @@
+"""``python -m bvkit``: the command line (see bvkit.cli)."""
+
+import sys
+
+from bvkit.cli import main
+
+sys.exit(main())

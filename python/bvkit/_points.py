@@ -1,0 +1,102 @@
+"""Input normalisation: whatever the caller passes -> an (n, 3) float array.
+
+The rules, in one place (the public functions document them too):
+
+* float32 and float64 arrays are used as they are: no copy, whatever the
+  strides (a slice ``v[:, :3]`` of an interleaved ``(n, 8)`` vertex buffer, a
+  reversed or Fortran-ordered array). Only a misaligned or byte-swapped array
+  is copied, because the C++ kernels read native, aligned values.
+* float16 is widened to float32 (exact).
+* Integer arrays (signed or unsigned) are converted to float64. The conversion
+  is exact for magnitudes up to 2**53; larger int64 values round.
+* bool, complex, object, string, datetime and structured dtypes raise
+  TypeError, as does extended precision (float128): rounding it to float64
+  would void the containment guarantee, so convert explicitly if you accept it.
+* Lists and tuples go through ``np.asarray`` and then the rules above (a list
+  of Python numbers becomes float64).
+* A ``trimesh.Trimesh`` or ``trimesh.PointCloud`` (anything that is not an
+  array and has a ``.vertices`` array) stands for its vertices. trimesh is not
+  imported for this.
+
+NaN and infinite coordinates are not looked for here: the C++ library
+validates every point in its single pass and names the first bad row.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["as_points", "as_normals", "as_float64_points"]
+
+
+def _unwrap_geometry(points):
+    """A trimesh geometry (duck-typed: a non-array with .vertices) -> its vertices."""
+    if isinstance(points, np.ndarray):
+        return points
+    vertices = getattr(points, "vertices", None)
+    if vertices is not None:
+        return vertices
+    return points
+
+
+def _as_numeric_array(values, name: str) -> np.ndarray:
+    """np.asarray(values) with the dtype rules of the module docstring applied."""
+    try:
+        array = np.asarray(values)
+    except (ValueError, TypeError) as error:  # ragged nested lists, odd objects
+        raise ValueError(f"{name} must have shape (n, 3): cannot make an array of it ({error})") from None
+    kind, size = array.dtype.kind, array.dtype.itemsize
+    if kind == "f":
+        if size == 2:
+            return array.astype(np.float32)
+        if size > 8:
+            raise TypeError(
+                f"{name} has dtype {array.dtype}: extended precision is not supported "
+                "(converting it to float64 rounds; do that explicitly if you accept it)"
+            )
+        return array
+    if kind in "iu":
+        return array.astype(np.float64)
+    raise TypeError(f"{name} must be a numeric (float or integer) array, got dtype {array.dtype}")
+
+
+def _check_shape(array: np.ndarray, name: str, rows: str) -> None:
+    if array.size == 0 and (array.ndim == 1 or (array.ndim == 2 and array.shape[1] == 3)):
+        raise ValueError(f"{name} is empty")
+    if array.ndim != 2 or array.shape[1] != 3:
+        hint = " (one point needs shape (1, 3))" if array.shape == (3,) else ""
+        raise ValueError(f"{name} must have shape ({rows}, 3), got {array.shape}{hint}")
+
+
+def as_points(points, name: str = "points") -> np.ndarray:
+    """The (n, 3) float32 or float64 array the C++ library reads, copying only if needed.
+
+    Raises TypeError for non-numeric input and ValueError for an empty array or
+    a wrong shape. Cost: O(1) for float32/float64 arrays, one conversion pass
+    otherwise.
+    """
+    array = _as_numeric_array(_unwrap_geometry(points), name)
+    _check_shape(array, name, "n")
+    if not array.dtype.isnative:
+        array = array.astype(array.dtype.newbyteorder("="))
+    if array.dtype not in (np.float32, np.float64):  # a longdouble that is 64-bit
+        array = array.astype(np.float64)
+    if not array.flags.aligned:
+        array = np.ascontiguousarray(array)
+    return array
+
+
+def as_float64_points(points, name: str = "points") -> np.ndarray:
+    """As as_points, widened to float64 (exact) for evaluation in numpy."""
+    return as_points(points, name).astype(np.float64, copy=False)
+
+
+def as_normals(normals) -> np.ndarray:
+    """Caller-given k-DOP directions as a C-contiguous (m, 3) float64 array.
+
+    Finiteness and non-zero length are checked by the C++ library (which
+    normalises each direction); its message names the bad row.
+    """
+    array = _as_numeric_array(normals, "normals")
+    _check_shape(array, "normals", "m")
+    return np.ascontiguousarray(array, dtype=np.float64)

@@ -1,0 +1,231 @@
+"""The result types: Aabb, Kdop and Sphere.
+
+They are small immutable wrappers around read-only float64 numpy arrays, built
+from what the C++ library returns. Every volume contains every input point
+exactly, as real numbers computed from the stored values: the library rounds
+bounds outward by a proven error bound. The ``contains`` methods here evaluate
+the test in float64 numpy and are therefore approximate within rounding for
+points on or within a few ulps of the boundary (Aabb.contains is the exception:
+it only compares, so it is exact).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._points import as_float64_points
+
+__all__ = ["Aabb", "Kdop", "Sphere"]
+
+# Rows projected at once by Kdop.contains (bounds the temporary memory).
+_CONTAINS_CHUNK = 1 << 16
+
+
+def _frozen(values, name: str, shape: tuple) -> np.ndarray:
+    """A private, read-only float64 copy of `values`; -1 in `shape` matches any size."""
+    array = np.array(values, dtype=np.float64)
+    if array.ndim != len(shape) or any(want not in (-1, got) for want, got in zip(shape, array.shape)):
+        expected = "(" + ", ".join("m" if want == -1 else str(want) for want in shape) + (",)" if len(shape) == 1 else ")")
+        raise ValueError(f"{name} must have shape {expected}, got {array.shape}")
+    array.setflags(write=False)
+    return array
+
+
+def _short(values: np.ndarray) -> str:
+    return "[" + ", ".join(f"{float(v):.6g}" for v in values) + "]"
+
+
+class Aabb:
+    """An axis-aligned box: every point p has lo <= p <= hi componentwise.
+
+    Attributes:
+      lo, hi: read-only float64 arrays of shape (3,). For float32 input they are
+        input values, widened exactly; the box is the exact min and max.
+    """
+
+    __slots__ = ("_lo", "_hi")
+
+    def __init__(self, lo, hi):
+        self._lo = _frozen(lo, "lo", (3,))
+        self._hi = _frozen(hi, "hi", (3,))
+
+    @property
+    def lo(self) -> np.ndarray:
+        return self._lo
+
+    @property
+    def hi(self) -> np.ndarray:
+        return self._hi
+
+    @property
+    def extent(self) -> np.ndarray:
+        """hi - lo, evaluated in float64 (rounded to nearest)."""
+        return self._hi - self._lo
+
+    @property
+    def center(self) -> np.ndarray:
+        """(lo + hi) / 2, evaluated in float64 (rounded to nearest)."""
+        return (self._lo + self._hi) * 0.5
+
+    def contains(self, points) -> np.ndarray:
+        """Bool array (n,): which points lie in the closed box. Exact (comparisons only). O(n)."""
+        p = as_float64_points(points)
+        return np.all((p >= self._lo) & (p <= self._hi), axis=1)
+
+    def to_dict(self) -> dict:
+        """JSON-ready: {"kind": "aabb", "lo": [x, y, z], "hi": [x, y, z]}."""
+        return {"kind": "aabb", "lo": self._lo.tolist(), "hi": self._hi.tolist()}
+
+    def __repr__(self) -> str:
+        return f"Aabb(lo={_short(self._lo)}, hi={_short(self._hi)})"
+
+
+class Kdop:
+    """A discrete oriented polytope: lo[i] <= dot(normals[i], p) <= hi[i] for every slab i.
+
+    Attributes:
+      normals: read-only (m, 3) float64 unit normals, one per slab (k = 2m planes).
+      lo, hi: read-only (m,) float64 signed distances along each normal, rounded
+        outward so that the containment holds exactly with these stored normals.
+      k: the number of planes, 2m.
+    """
+
+    __slots__ = ("_normals", "_lo", "_hi")
+
+    def __init__(self, normals, lo, hi):
+        self._normals = _frozen(normals, "normals", (-1, 3))
+        m = self._normals.shape[0]
+        if m == 0:
+            raise ValueError("normals is empty")
+        self._lo = _frozen(lo, "lo", (m,))
+        self._hi = _frozen(hi, "hi", (m,))
+
+    @property
+    def normals(self) -> np.ndarray:
+        return self._normals
+
+    @property
+    def lo(self) -> np.ndarray:
+        return self._lo
+
+    @property
+    def hi(self) -> np.ndarray:
+        return self._hi
+
+    @property
+    def k(self) -> int:
+        return 2 * int(self._normals.shape[0])
+
+    @property
+    def widths(self) -> np.ndarray:
+        """hi - lo per slab, evaluated in float64."""
+        return self._hi - self._lo
+
+    def contains(self, points) -> np.ndarray:
+        """Bool array (n,): which points satisfy every slab, evaluated in float64.
+
+        The dot products are taken left to right (x, then y, then z), as the C++
+        Kdop::Contains does; points within rounding of a plane may be misjudged.
+        Cost O(n m), in chunks of 65536 points.
+        """
+        p = as_float64_points(points)
+        n = self._normals
+        inside = np.empty(p.shape[0], dtype=bool)
+        for start in range(0, p.shape[0], _CONTAINS_CHUNK):
+            q = p[start : start + _CONTAINS_CHUNK]
+            projection = q[:, 0:1] * n[:, 0] + q[:, 1:2] * n[:, 1] + q[:, 2:3] * n[:, 2]
+            inside[start : start + q.shape[0]] = np.all(
+                (projection >= self._lo) & (projection <= self._hi), axis=1
+            )
+        return inside
+
+    def polytope(self):
+        """(vertices (V, 3) float64, triangles (F, 3) int64): the intersection of the slabs.
+
+        Triangles are counter-clockwise seen from outside. Cost O(m^4) (a few
+        milliseconds for the 98-DOP); meant for display and export. A flat or
+        point-like k-DOP gives its vertices and no or degenerate triangles.
+        """
+        from . import _core
+
+        return _core.kdop_polytope(self._normals, self._lo, self._hi)
+
+    def to_dict(self) -> dict:
+        """JSON-ready: {"kind": "kdop", "k": k, "normals": [[x, y, z], ...], "lo": [...], "hi": [...]}."""
+        return {
+            "kind": "kdop",
+            "k": self.k,
+            "normals": self._normals.tolist(),
+            "lo": self._lo.tolist(),
+            "hi": self._hi.tolist(),
+        }
+
+    def __repr__(self) -> str:
+        widths = self.widths
+        return f"Kdop(k={self.k}, widths {float(widths.min()):.6g} .. {float(widths.max()):.6g})"
+
+
+class Sphere:
+    """A closed ball: |p - center| <= radius for every point p.
+
+    Attributes:
+      center: read-only float64 array of shape (3,).
+      radius: float, rounded outward so that containment holds exactly.
+      method: the method that built it ("ritter", "epos6", ..., "exact").
+      support: for method "exact", int64 indices (1 to 4) of the points on the
+        sphere that determine it; None for the other methods.
+    """
+
+    __slots__ = ("_center", "_radius", "_method", "_support")
+
+    def __init__(self, center, radius, method: str, support=None):
+        self._center = _frozen(center, "center", (3,))
+        self._radius = float(radius)
+        self._method = str(method)
+        if support is None:
+            self._support = None
+        else:
+            self._support = np.array(support, dtype=np.int64)
+            self._support.setflags(write=False)
+
+    @property
+    def center(self) -> np.ndarray:
+        return self._center
+
+    @property
+    def radius(self) -> float:
+        return self._radius
+
+    @property
+    def method(self) -> str:
+        return self._method
+
+    @property
+    def support(self):
+        return self._support
+
+    def contains(self, points) -> np.ndarray:
+        """Bool array (n,): which points satisfy |p - c|^2 <= r^2, evaluated in float64.
+
+        Points within a few ulps of the surface may be misjudged. O(n).
+        """
+        p = as_float64_points(points)
+        d = p - self._center
+        return (d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2]) <= self._radius * self._radius
+
+    def to_dict(self) -> dict:
+        """JSON-ready: {"kind": "sphere", "method": m, "center": [...], "radius": r, "support": [...] or None}."""
+        return {
+            "kind": "sphere",
+            "method": self._method,
+            "center": self._center.tolist(),
+            "radius": self._radius,
+            "support": None if self._support is None else self._support.tolist(),
+        }
+
+    def __repr__(self) -> str:
+        support = "" if self._support is None else f", support={self._support.tolist()}"
+        return (
+            f"Sphere(method={self._method!r}, center={_short(self._center)}, "
+            f"radius={self._radius:.6g}{support})"
+        )

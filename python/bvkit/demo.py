@@ -1,0 +1,130 @@
+"""A tour of bvkit: every bounding volume of every shared mesh, with timings.
+
+Run ``python -m bvkit.demo`` (or ``bvkit demo``). It reads the meshes in
+$BVKIT_MESHES (default ../shared/meshes); without that folder it uses
+procedural shapes made in numpy with a fixed seed. Sphere radii are printed in
+units of the AABB's longest side, the normalisation of the paper's Table 4,
+and as a ratio to the exact (minimum) radius. Times are the best of a few runs
+(time.perf_counter), in milliseconds, on the default (best) target.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+import numpy as np
+
+import bvkit
+from bvkit import io
+
+#: Procedural shapes (name, points) when no mesh folder is found.
+_SEED = 2010
+
+
+def procedural_shapes() -> list:
+    """A sphere, a torus, a noisy blob and a box (coplanar faces), 20-50k float32 points each."""
+    rng = np.random.default_rng(_SEED)
+
+    sphere = rng.normal(size=(30_000, 3))
+    sphere /= np.linalg.norm(sphere, axis=1, keepdims=True)
+
+    u, v = rng.uniform(0.0, 2.0 * np.pi, size=(2, 40_000))
+    major, minor = 1.0, 0.3
+    torus = np.stack(
+        [(major + minor * np.cos(v)) * np.cos(u), (major + minor * np.cos(v)) * np.sin(u), minor * np.sin(v)],
+        axis=1,
+    )
+
+    blob = rng.normal(size=(25_000, 3)) * (1.0, 0.6, 0.35)
+    blob *= 1.0 + 0.15 * rng.standard_normal((25_000, 1))
+
+    size = np.array([2.0, 1.0, 0.5])
+    box = rng.uniform(0.0, 1.0, size=(20_000, 3)) * size
+    face_axis = rng.integers(0, 3, size=20_000)
+    face_side = rng.integers(0, 2, size=20_000)
+    box[np.arange(20_000), face_axis] = face_side * size[face_axis]  # every point on a face
+
+    return [
+        (name, points.astype(np.float32))
+        for name, points in (("sphere", sphere), ("torus", torus), ("blob", blob), ("box", box))
+    ]
+
+
+def _best_ms(function, repeats: int):
+    """(result, best time in ms) of `repeats` calls."""
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = function()
+        best = min(best, time.perf_counter() - start)
+    return result, best * 1e3
+
+
+def _shapes(folder):
+    files = io.mesh_files(folder)
+    if files:
+        return [(path.stem, io.load_points(path)) for path in files], f"{len(files)} meshes from {folder or io.meshes_dir()}"
+    where = folder or io.meshes_dir()
+    return procedural_shapes(), f"no meshes in {where}: procedural shapes (seed {_SEED})"
+
+
+def _table(header: list, rows: list) -> str:
+    widths = [max(len(str(row[i])) for row in [header] + rows) for i in range(len(header))]
+    lines = ["  ".join(str(cell).rjust(w) if i else str(cell).ljust(w) for i, (cell, w) in enumerate(zip(row, widths))) for row in [header] + rows]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    return "\n".join(lines)
+
+
+def run(folder=None, repeats: int = 5, out=sys.stdout) -> None:
+    """Computes every volume of every shape and prints the two tables to `out`."""
+    shapes, source = _shapes(folder)
+    print(f"bvkit {bvkit.__version__} demo: {source}; target {bvkit.targets()[-1]}, best of {repeats} runs", file=out)
+
+    box_rows, sphere_rows = [], []
+    methods = [m for m in bvkit.SPHERE_METHODS if m != "exact"]
+    for name, points in shapes:
+        box, aabb_ms = _best_ms(lambda: bvkit.aabb(points), repeats)
+        dop, kdop_ms = _best_ms(lambda: bvkit.kdop(points, 26), repeats)
+        extent = box.extent
+        scale = float(extent.max())
+        widths = dop.widths
+        box_rows.append([
+            name,
+            len(points),
+            " x ".join(f"{e:.4g}" for e in extent),
+            f"{aabb_ms:.3f}",
+            f"{widths.min():.4g} .. {widths.max():.4g}",
+            f"{kdop_ms:.3f}",
+        ])
+
+        exact, exact_ms = _best_ms(lambda: bvkit.sphere(points, "exact"), repeats)
+        row = [name, f"{exact.radius / scale:.5f}", f"{exact_ms:.3f}"]
+        for method in methods:
+            ball, ms = _best_ms(lambda: bvkit.sphere(points, method), repeats)
+            row.append(f"{ball.radius / scale:.5f} x{ball.radius / exact.radius:.4f} {ms:.3f}")
+        sphere_rows.append(row)
+
+    print("\nBoxes (AABB extent in the file's units; 26-DOP slab widths hi - lo; times in ms)", file=out)
+    print(_table(["mesh", "n", "AABB extent", "AABB ms", "26-DOP widths", "26-DOP ms"], box_rows), file=out)
+    print(
+        "\nSpheres (radius / AABB longest side; each method: radius, ratio to exact, ms)",
+        file=out,
+    )
+    print(_table(["mesh", "exact", "exact ms"] + methods, sphere_rows), file=out)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="bvkit demo", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--meshes", help="folder of mesh files (default: $BVKIT_MESHES or ../shared/meshes)")
+    parser.add_argument("--repeats", type=int, default=5, help="runs per timing, best kept (default 5)")
+    args = parser.parse_args(argv)
+    if args.repeats < 1:
+        parser.error("--repeats must be at least 1")
+    run(args.meshes, args.repeats)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

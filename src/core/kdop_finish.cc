@@ -1,0 +1,58 @@
+// From raw projections to a Kdop that contains every point exactly.
+//
+// For a non-axis direction with stored unit normal u, evaluation vector e
+// (as used in the input precision T, unit roundoff uT) and length s:
+//   Dot(u, p) = Dot(u, o) + Dot(e, p - o) / s + Dot(u - e / s, p - o).
+// The kernel's value f of Dot(e, p - o) errs by at most gamma_4(uT) |e|_1 A,
+// with A = max |p_c - o_c| (the subtraction p - o and two additions round),
+// and |Dot(u - e/s, p - o)| <= |u - e/s|_1 A. Each bound below is padded once
+// more for the double arithmetic that evaluates it.
+#include <algorithm>
+#include <cmath>
+
+#include "core/kdop_raw.h"
+#include "core/rounding.h"
+
+namespace bvkit::internal {
+
+Kdop FinishKdop(const KdopRaw& raw, const NormalSet& normals, ScalarType type) {
+  const double u_t = type == ScalarType::kFloat32 ? kFloatUnitRoundoff : kUnitRoundoff;
+  const double gamma4 = 4.5 * u_t;  // > 4u / (1 - 4u)
+  double reach = 0.0;               // A, rounded up
+  for (int c = 0; c < 3; ++c) {
+    reach = std::max(reach, PadUp(std::fabs(raw.box.hi[c] - raw.origin[c])));
+    reach = std::max(reach, PadUp(std::fabs(raw.box.lo[c] - raw.origin[c])));
+  }
+  Kdop kdop;
+  kdop.normals = normals.unit();
+  const size_t m = normals.size();
+  kdop.lo.resize(m);
+  kdop.hi.resize(m);
+  for (size_t d = 0; d < m; ++d) {
+    const Vec3& u = normals.unit()[d];
+    const Vec3 e = EvalInPrecision(normals.eval()[d], type);
+    if (IsAxis(e)) {  // exact: the projection is a coordinate or its negation
+      kdop.lo[d] = raw.min[d] + 0.0;  // + 0.0 turns -0 into +0: one canonical result
+      kdop.hi[d] = raw.max[d] + 0.0;
+      continue;
+    }
+    const double s = normals.eval_length()[d];
+    const double e_l1 = std::fabs(e.x) + std::fabs(e.y) + std::fabs(e.z);
+    const double drift = std::fabs(u.x - e.x / s) + std::fabs(u.y - e.y / s) + std::fabs(u.z - e.z / s);
+    const double u_dot_o = Dot(u, raw.origin);
+    const double u_dot_o_err = 4 * kUnitRoundoff *
+        (std::fabs(u.x * raw.origin.x) + std::fabs(u.y * raw.origin.y) + std::fabs(u.z * raw.origin.z));
+    const double slack = PadUp(PadUp(gamma4 * e_l1 * reach) / s) + PadUp((drift + 8 * kUnitRoundoff) * reach) +
+                         PadUp(u_dot_o_err);
+    const double lo = u_dot_o + raw.min[d] / s;
+    const double hi = u_dot_o + raw.max[d] / s;
+    // The two sums above round once each, relative to their terms' size.
+    const double lo_pad = 2 * kUnitRoundoff * (std::fabs(u_dot_o) + std::fabs(raw.min[d] / s));
+    const double hi_pad = 2 * kUnitRoundoff * (std::fabs(u_dot_o) + std::fabs(raw.max[d] / s));
+    kdop.lo[d] = PadDown(lo - PadUp(slack + lo_pad)) + 0.0;
+    kdop.hi[d] = PadUp(hi + PadUp(slack + hi_pad)) + 0.0;
+  }
+  return kdop;
+}
+
+}  // namespace bvkit::internal

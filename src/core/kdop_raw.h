@@ -1,0 +1,57 @@
+// KdopRaw: what a k-DOP pass computes before scaling and outward rounding.
+//
+// Every implementation (the scalar reference and each SIMD target) produces
+// exactly this, bit for bit; FinishKdop then turns it into a Kdop the same
+// way for all of them, which is why every target returns identical volumes.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "bvkit/aabb.h"
+#include "bvkit/kdop.h"
+#include "bvkit/points.h"
+#include "bvkit/sphere.h"
+
+namespace bvkit::internal {
+
+/// Whether direction `n` is an axis (+-1 in one component, 0 elsewhere):
+/// such projections are exact and are taken on raw coordinates.
+inline bool IsAxis(const Vec3& n) {
+  int zeros = (n.x == 0.0) + (n.y == 0.0) + (n.z == 0.0);
+  double s = n.x + n.y + n.z;
+  return zeros == 2 && (s == 1.0 || s == -1.0);
+}
+
+/// The evaluation vector as the kernels use it: rounded to float for float32
+/// input (exact for the integer normals of the fixed sets).
+inline Vec3 EvalInPrecision(const Vec3& e, ScalarType type) {
+  if (type == ScalarType::kFloat64) return e;
+  return {static_cast<double>(static_cast<float>(e.x)), static_cast<double>(static_cast<float>(e.y)),
+          static_cast<double>(static_cast<float>(e.z))};
+}
+
+struct KdopRaw {
+  /// Per direction: min and max of Dot(eval, q) computed in the input
+  /// precision, where q = p for axis directions and q = p - origin (rounded in
+  /// the input precision) otherwise; widened exactly to double.
+  std::vector<double> min, max;
+  /// Sequence positions (0..size) of the first point attaining min / max.
+  /// Empty unless extremes were requested.
+  std::vector<size_t> argmin, argmax;
+  /// The exact box of the points (needed for the error bound).
+  Aabb box;
+  /// The local origin: the view's first point.
+  Vec3 origin;
+};
+
+/// Scales raw extents to the unit normals and rounds them outward by the
+/// proven error bound, so the Kdop contains every point exactly.
+Kdop FinishKdop(const KdopRaw& raw, const NormalSet& normals, ScalarType type);
+
+/// Ritter's sphere from the 6-DOP extremes (in reference/ritter_reference.cc).
+Sphere RitterFromExtremes(const PointsView& points, const KdopRaw& raw);
+/// EPOS's initial sphere: the exact sphere of the extremal points.
+Sphere EposInitialSphere(const PointsView& points, const KdopRaw& raw);
+
+}  // namespace bvkit::internal

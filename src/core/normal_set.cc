@@ -1,0 +1,50 @@
+// NormalSet construction: the fixed integer tables, or a caller's directions.
+#include <cmath>
+#include <string>
+
+#include "bvkit/errors.h"
+#include "bvkit/kdop.h"
+
+namespace bvkit {
+
+NormalSet NormalSet::Fixed(int k) {
+  const FixedNormalSet fixed = FixedSetForK(k);
+  if (fixed.table == nullptr) {
+    throw InputError("k must be one of 6, 14, 18, 26, 98 (got " + std::to_string(k) + ")");
+  }
+  NormalSet set;
+  set.fixed_k_ = k;
+  for (size_t i = 0; i < fixed.count; ++i) {
+    const IntNormal& n = fixed.table[i];
+    const Vec3 e(n.x, n.y, n.z);
+    const double len = Length(e);  // sqrt of 1..9: correctly rounded
+    set.eval_.push_back(e);
+    set.eval_length_.push_back(len);
+    set.unit_.push_back(e * (1.0 / len));
+  }
+  return set;
+}
+
+NormalSet NormalSet::Custom(const Vec3* directions, size_t count) {
+  if (count == 0) throw InputError("normals is empty: give at least one direction");
+  NormalSet set;
+  for (size_t i = 0; i < count; ++i) {
+    const Vec3& d = directions[i];
+    if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.z)) {
+      throw InputError("normals[" + std::to_string(i) + "] is not finite");
+    }
+    // Scale by a power of two first so that the length cannot overflow or underflow.
+    const double m = std::fmax(std::fabs(d.x), std::fmax(std::fabs(d.y), std::fabs(d.z)));
+    if (m == 0.0) throw InputError("normals[" + std::to_string(i) + "] is the zero vector");
+    int e;
+    std::frexp(m, &e);
+    const Vec3 scaled = d * std::ldexp(1.0, -e);
+    const Vec3 unit = scaled * (1.0 / Length(scaled));
+    set.unit_.push_back(unit);
+    set.eval_.push_back(unit);
+    set.eval_length_.push_back(1.0);
+  }
+  return set;
+}
+
+}  // namespace bvkit

@@ -1,0 +1,55 @@
+// Outward rounding helpers: the arithmetic behind the containment guarantee.
+//
+// Round-to-nearest double arithmetic with unit roundoff u = 2^-53. Each helper
+// returns a bound that holds for the exact real value, by a margin that is a
+// small multiple of the proven error (see docs/guarantees.md).
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include "bvkit/vec3.h"
+
+namespace bvkit::internal {
+
+inline constexpr double kUnitRoundoff = 0x1p-53;
+inline constexpr double kFloatUnitRoundoff = 0x1p-24;
+/// The absolute error floor of double arithmetic near zero (gradual underflow).
+inline constexpr double kTiny = std::numeric_limits<double>::denorm_min();
+
+/// A value >= x rounded up by a relative margin of 2^-50 (> 8u) plus the
+/// subnormal floor: covers any bound derived with a few rounded operations.
+inline double PadUp(double x) { return x + std::fabs(x) * 0x1p-50 + 4 * kTiny; }
+inline double PadDown(double x) { return x - std::fabs(x) * 0x1p-50 - 4 * kTiny; }
+
+/// An upper bound of the exact Euclidean distance |p - c|. Scales by a power
+/// of two when the squares would overflow or underflow, so it is valid for all
+/// finite doubles.
+inline double UpperDistance(const Vec3& p, const Vec3& c) {
+  double dx = p.x - c.x, dy = p.y - c.y, dz = p.z - c.z;
+  double m = std::fmax(std::fabs(dx), std::fmax(std::fabs(dy), std::fabs(dz)));
+  if (m == 0.0) {
+    // Each difference rounded to zero only if it is exactly zero (Sterbenz or
+    // exact cancellation); a difference never underflows to zero in double.
+    return 0.0;
+  }
+  if (!std::isfinite(m)) return std::numeric_limits<double>::infinity();
+  double scale = 1.0;
+  if (m > 0x1p500 || m < 0x1p-500) {
+    int e;
+    std::frexp(m, &e);
+    scale = std::ldexp(1.0, e);
+    dx /= scale, dy /= scale, dz /= scale;  // exact: power of two
+  }
+  // |true diff| <= |d|(1+u); squares, two additions and sqrt add < 6u.
+  double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+  return PadUp(d * (1.0 + 0x1p-50)) * scale;
+}
+
+/// Whether |p - c| <= r holds exactly, decided conservatively: true means
+/// certainly inside; false means outside or too close to call.
+inline bool CertainlyInside(const Vec3& p, const Vec3& c, double r) {
+  return UpperDistance(p, c) <= r;
+}
+
+}  // namespace bvkit::internal

@@ -1,0 +1,63 @@
+#include "core/validate.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "bvkit/errors.h"
+#include "reference/visit.h"
+
+namespace bvkit::internal {
+namespace {
+
+std::string FormatPoint(double x, double y, double z) {
+  char buf[128];
+  std::snprintf(buf, sizeof(buf), "(%.17g, %.17g, %.17g)", x, y, z);
+  return buf;
+}
+
+void CheckIndices(const PointsView& v) {
+  for (size_t k = 0; k < v.index_count; ++k) {
+    bool ok;
+    if (v.index_type == IndexType::kInt64) {
+      const int64_t i = static_cast<const int64_t*>(v.indices)[k];
+      ok = i >= 0 && static_cast<uint64_t>(i) < v.count;
+    } else {
+      ok = static_cast<const uint32_t*>(v.indices)[k] < v.count;
+    }
+    if (!ok) {
+      throw InputError("indices[" + std::to_string(k) + "] = " + std::to_string(v.BufferIndex(k)) +
+                       " is out of range for " + std::to_string(v.count) + " points");
+    }
+  }
+}
+
+}  // namespace
+
+void ValidateStructure(const PointsView& points, const Options& options) {
+  if (options.threads < 0) throw InputError("threads must be >= 0 (0 = automatic)");
+  if (points.count == 0 || points.size() == 0) throw InputError("points is empty");
+  if (points.base[0] == nullptr || points.base[1] == nullptr || points.base[2] == nullptr) {
+    throw InputError("points has a null coordinate pointer");
+  }
+  if (points.indexed()) {
+    if (points.indices == nullptr) throw InputError("indices is null");
+    CheckIndices(points);
+  }
+}
+
+void ValidateFinite(const PointsView& points) {
+  // Finite check over the points the algorithms see; the first bad one is named.
+  reference::Visit(points, [&](const auto& p) {
+    for (size_t k = 0; k < p.size; ++k) {
+      const auto x = p.Get(k, 0), y = p.Get(k, 1), z = p.Get(k, 2);
+      if (!std::isfinite((x - x) + (y - y) + (z - z))) {  // NaN iff one is NaN or inf
+        const size_t row = p.BufferIndex(k);
+        throw InputError("points[" + std::to_string(row) + "] is not finite: " + FormatPoint(x, y, z));
+      }
+    }
+    return 0;
+  });
+}
+
+}  // namespace bvkit::internal

@@ -1,0 +1,17 @@
+// Input validation shared by every entry point.
+#pragma once
+
+#include "bvkit/compute.h"
+
+namespace bvkit::internal {
+
+/// Throws InputError for: no points, a null pointer, an index out of range,
+/// negative threads. Cost O(number of indices).
+void ValidateStructure(const PointsView& points, const Options& options);
+
+/// Throws InputError naming the first row with a NaN or infinite coordinate.
+/// Cost: one pass. SIMD kernels detect such rows on the fly and call this only
+/// when they saw one, to name it.
+void ValidateFinite(const PointsView& points);
+
+}  // namespace bvkit::internal

@@ -1,0 +1,379 @@
+// Per-target k-DOP and AABB passes; included once per target by
+// kdop_kernels.cc (foreach_target.h). See kdop_kernels.h for the contract.
+//
+// Plain passes keep one min and one max vector per direction in registers.
+// Passes with extremes track, per lane, the block (kBlockVectors vectors)
+// where the running minimum last strictly improved; afterwards one block per
+// bound is rescanned in scalar to find the earliest point attaining it. This
+// costs a compare and two blends per block instead of per vector, and gives
+// exactly the reference's lowest-index tie rule.
+#if defined(BVKIT_KDOP_KERNELS_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef BVKIT_KDOP_KERNELS_INL_H_
+#undef BVKIT_KDOP_KERNELS_INL_H_
+#else
+#define BVKIT_KDOP_KERNELS_INL_H_
+#endif
+
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "core/kdop_raw.h"
+#include "hwy/aligned_allocator.h"
+#include "hwy/highway.h"
+#include "kernels/stream-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace bvkit {
+namespace kernels {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+inline constexpr size_t kBlockVectors = 8;
+
+template <int A, class V>
+HWY_INLINE V Scaled(V q) {
+  if constexpr (A == 1) return q;
+  if constexpr (A == -1) return hn::Neg(q);
+  if constexpr (A == 2) return hn::Add(q, q);
+  if constexpr (A == -2) return hn::Neg(hn::Add(q, q));
+}
+
+/// The reference's ProjectInt: zero terms skipped, summed x, y, z.
+template <int A, int B, int C, class V>
+HWY_INLINE V ProjectInt(V x, V y, V z) {
+  if constexpr (A != 0 && B != 0 && C != 0) return hn::Add(hn::Add(Scaled<A>(x), Scaled<B>(y)), Scaled<C>(z));
+  if constexpr (A != 0 && B != 0 && C == 0) return hn::Add(Scaled<A>(x), Scaled<B>(y));
+  if constexpr (A != 0 && B == 0 && C != 0) return hn::Add(Scaled<A>(x), Scaled<C>(z));
+  if constexpr (A == 0 && B != 0 && C != 0) return hn::Add(Scaled<B>(y), Scaled<C>(z));
+  if constexpr (A != 0 && B == 0 && C == 0) return Scaled<A>(x);
+  if constexpr (A == 0 && B != 0 && C == 0) return Scaled<B>(y);
+  if constexpr (A == 0 && B == 0 && C != 0) return Scaled<C>(z);
+}
+
+/// Running per-lane bounds and the block of their last strict improvement,
+/// kept in memory (touched once per block).
+template <typename T>
+struct ExtremeTrack {
+  using I = hwy::MakeSigned<T>;
+  // Aligned: the vector code uses aligned loads and stores on these.
+  hwy::AlignedFreeUniquePtr<T[]> run_min, run_max;
+  hwy::AlignedFreeUniquePtr<I[]> blk_min, blk_max;
+  ExtremeTrack(size_t m, size_t lanes)
+      : run_min(hwy::AllocateAligned<T>(m * lanes + 1)), run_max(hwy::AllocateAligned<T>(m * lanes + 1)),
+        blk_min(hwy::AllocateAligned<I>(m * lanes + 1)), blk_max(hwy::AllocateAligned<I>(m * lanes + 1)) {
+    for (size_t i = 0; i < m * lanes; ++i) {
+      run_min[i] = std::numeric_limits<T>::infinity(), run_max[i] = -std::numeric_limits<T>::infinity();
+      blk_min[i] = blk_max[i] = 0;
+    }
+  }
+
+  template <class D>
+  HWY_INLINE void Merge(D d, size_t dir, hn::Vec<D> bmin, hn::Vec<D> bmax, size_t block) {
+    const hn::RebindToSigned<D> di;
+    const size_t N = hn::Lanes(d);
+    T* rmin = run_min.get() + dir * N;
+    T* rmax = run_max.get() + dir * N;
+    I* kmin = blk_min.get() + dir * N;
+    I* kmax = blk_max.get() + dir * N;
+    const auto vb = hn::Set(di, static_cast<I>(block));
+    const auto rn = hn::Load(d, rmin);
+    const auto lt = hn::Lt(bmin, rn);
+    hn::Store(hn::IfThenElse(lt, bmin, rn), d, rmin);
+    hn::Store(hn::IfThenElse(hn::RebindMask(di, lt), vb, hn::Load(di, kmin)), di, kmin);
+    const auto rx = hn::Load(d, rmax);
+    const auto gt = hn::Gt(bmax, rx);
+    hn::Store(hn::IfThenElse(gt, bmax, rx), d, rmax);
+    hn::Store(hn::IfThenElse(hn::RebindMask(di, gt), vb, hn::Load(di, kmax)), di, kmax);
+  }
+
+  /// The bound over lanes and the earliest block holding a point attaining it.
+  static void Reduce(const T* run, const I* blk, size_t lanes, bool is_min, T* value, size_t* block) {
+    T best = run[0];
+    for (size_t l = 1; l < lanes; ++l) best = is_min ? std::min(best, run[l]) : std::max(best, run[l]);
+    I b = std::numeric_limits<I>::max();
+    for (size_t l = 0; l < lanes; ++l) {
+      if (run[l] == best) b = std::min(b, blk[l]);
+    }
+    *value = best;
+    *block = static_cast<size_t>(b);
+  }
+};
+
+/// The scalar projection of sequence point k, the same expression the
+/// vector code and the reference evaluate.
+template <typename T>
+HWY_INLINE T ProjectScalar(const PointsView& v, size_t k, const Vec3& e, bool axis, T ox, T oy, T oz) {
+  const size_t i = v.BufferIndex(k);
+  T x = LoadScalar<T>(v.base[0], i, v.stride), y = LoadScalar<T>(v.base[1], i, v.stride),
+    z = LoadScalar<T>(v.base[2], i, v.stride);
+  if (!axis) x = x - ox, y = y - oy, z = z - oz;
+  return (static_cast<T>(e.x) * x + static_cast<T>(e.y) * y) + static_cast<T>(e.z) * z;
+}
+
+/// Finds, per direction, the earliest point attaining each bound by
+/// rescanning the one block that the tracking names.
+template <typename T>
+void ResolveExtremes(const PointsView& v, const std::vector<Vec3>& eval, const std::vector<char>& axis,
+                     size_t first_dir, const ExtremeTrack<T>& track, size_t lanes, internal::KdopRaw& raw) {
+  const size_t n = v.size(), block_points = kBlockVectors * lanes;
+  const T ox = static_cast<T>(raw.origin.x), oy = static_cast<T>(raw.origin.y), oz = static_cast<T>(raw.origin.z);
+  const size_t m = raw.min.size();
+  raw.argmin.assign(m, 0);
+  raw.argmax.assign(m, 0);
+  for (size_t dir = 0; dir < m; ++dir) {
+    const size_t t = dir + first_dir;
+    for (int side = 0; side < 2; ++side) {
+      T value;
+      size_t block;
+      ExtremeTrack<T>::Reduce((side == 0 ? track.run_min : track.run_max).get() + t * lanes,
+                              (side == 0 ? track.blk_min : track.blk_max).get() + t * lanes, lanes, side == 0,
+                              &value, &block);
+      const size_t end = std::min(n, (block + 1) * block_points);
+      size_t found = 0;
+      for (size_t k = block * block_points; k < end; ++k) {
+        if (ProjectScalar<T>(v, k, eval[t], axis[t], ox, oy, oz) == value) {
+          found = k;
+          break;
+        }
+      }
+      (side == 0 ? raw.argmin : raw.argmax)[dir] = found;
+      (side == 0 ? raw.min : raw.max)[dir] = static_cast<double>(value);
+    }
+  }
+}
+
+template <class D>
+HWY_INLINE hn::Vec<D> NonFiniteProbe(D /*d*/, hn::Vec<D> s) {
+  return hn::Sub(s, s);  // 0 for finite s, NaN for NaN or +-inf
+}
+
+// ---------------------------------------------------------------- fixed sets
+
+template <class D, const IntNormal* kTable, size_t kCount, bool kExtremes>
+struct FixedSink {
+  using T = hn::TFromD<D>;
+  using V = hn::Vec<D>;
+  // The (1, 1, 1) corner projection involves every coordinate: it doubles as
+  // the NaN/inf probe where the set has it.
+  static constexpr bool kHasCorner = kCount > 3 && kTable[3].x == 1 && kTable[3].y == 1 && kTable[3].z == 1;
+
+  V ox, oy, oz, probe;
+  V mn[kCount], mx[kCount];
+  ExtremeTrack<T>* track;
+
+  FixedSink(D d, T x0, T y0, T z0, ExtremeTrack<T>* t)
+      : ox(hn::Set(d, x0)), oy(hn::Set(d, y0)), oz(hn::Set(d, z0)), probe(hn::Zero(d)), track(t) {
+    Reset(d);
+  }
+  HWY_INLINE void Reset(D d) {
+    for (size_t i = 0; i < kCount; ++i) {
+      mn[i] = hn::Set(d, std::numeric_limits<T>::infinity());
+      mx[i] = hn::Set(d, -std::numeric_limits<T>::infinity());
+    }
+  }
+  template <size_t... Dir>
+  HWY_INLINE void Update(D d, V x, V y, V z, std::index_sequence<Dir...>) {
+    const V qx = hn::Sub(x, ox), qy = hn::Sub(y, oy), qz = hn::Sub(z, oz);
+    const V p[kCount] = {(Dir < 3 ? ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(x, y, z)
+                                  : ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(qx, qy, qz))...};
+    ((mn[Dir] = hn::Min(mn[Dir], p[Dir]), mx[Dir] = hn::Max(mx[Dir], p[Dir])), ...);
+    if constexpr (kHasCorner) {
+      probe = hn::Add(probe, NonFiniteProbe(d, p[3]));
+    } else {
+      probe = hn::Add(probe, NonFiniteProbe(d, hn::Add(hn::Add(x, y), z)));
+    }
+  }
+  HWY_INLINE void Add(D d, V x, V y, V z, size_t vi) {
+    Update(d, x, y, z, std::make_index_sequence<kCount>());
+    if constexpr (kExtremes) {
+      if (vi % kBlockVectors == kBlockVectors - 1) Flush(d, vi / kBlockVectors);
+    }
+  }
+  HWY_INLINE void Flush(D d, size_t block) {
+    for (size_t i = 0; i < kCount; ++i) track->Merge(d, i, mn[i], mx[i], block);
+    Reset(d);
+  }
+};
+
+template <class D, const IntNormal* kTable, size_t kCount, bool kExtremes>
+void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::KdopRaw& raw, bool* maybe_nonfinite) {
+  using T = hn::TFromD<D>;
+  const size_t N = hn::Lanes(d);
+  const size_t i0 = v.BufferIndex(0);
+  const T x0 = LoadScalar<T>(v.base[0], i0, v.stride), y0 = LoadScalar<T>(v.base[1], i0, v.stride),
+          z0 = LoadScalar<T>(v.base[2], i0, v.stride);
+  raw.origin = Vec3(x0, y0, z0);
+  raw.min.resize(kCount);
+  raw.max.resize(kCount);
+  ExtremeTrack<T> track(kExtremes ? kCount : 0, N);
+  FixedSink<D, kTable, kCount, kExtremes> sink(d, x0, y0, z0, &track);
+  const size_t vectors = StreamPoints(d, v, sink);
+  *maybe_nonfinite = !hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d)));
+  if constexpr (kExtremes) {
+    if (vectors % kBlockVectors != 0) sink.Flush(d, vectors / kBlockVectors);
+    std::vector<char> axis(kCount);
+    for (size_t i = 0; i < kCount; ++i) axis[i] = i < 3;
+    ResolveExtremes<T>(v, normals.eval(), axis, 0, track, N, raw);
+  } else {
+    for (size_t i = 0; i < kCount; ++i) {
+      raw.min[i] = hn::GetLane(hn::MinOfLanes(d, sink.mn[i]));
+      raw.max[i] = hn::GetLane(hn::MaxOfLanes(d, sink.mx[i]));
+    }
+  }
+  for (int c = 0; c < 3; ++c) raw.box.lo[c] = raw.min[c], raw.box.hi[c] = raw.max[c];
+}
+
+// --------------------------------------------------------------- custom sets
+
+/// Any normal set: coefficients and bounds live in memory; the three axes
+/// are always tracked first (they give the box the error bound needs).
+template <class D>
+void CustomKdop(D d, const PointsView& v, const NormalSet& normals, bool extremes, internal::KdopRaw& raw,
+                bool* maybe_nonfinite) {
+  using T = hn::TFromD<D>;
+  using V = hn::Vec<D>;
+  const size_t N = hn::Lanes(d);
+  const size_t m = normals.size() + 3;
+  std::vector<Vec3> eval = {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  eval.insert(eval.end(), normals.eval().begin(), normals.eval().end());
+  std::vector<char> axis(m);
+  std::vector<T> a(m), b(m), c(m);
+  for (size_t i = 0; i < m; ++i) {
+    a[i] = static_cast<T>(eval[i].x), b[i] = static_cast<T>(eval[i].y), c[i] = static_cast<T>(eval[i].z);
+    axis[i] = internal::IsAxis(eval[i]);
+  }
+  const size_t i0 = v.BufferIndex(0);
+  const T x0 = LoadScalar<T>(v.base[0], i0, v.stride), y0 = LoadScalar<T>(v.base[1], i0, v.stride),
+          z0 = LoadScalar<T>(v.base[2], i0, v.stride);
+  raw.origin = Vec3(x0, y0, z0);
+  ExtremeTrack<T> track(extremes ? m : 0, N);
+  auto mn_mem = hwy::AllocateAligned<T>(m * N), mx_mem = hwy::AllocateAligned<T>(m * N);
+  auto reset = [&] {
+    std::fill(mn_mem.get(), mn_mem.get() + m * N, std::numeric_limits<T>::infinity());
+    std::fill(mx_mem.get(), mx_mem.get() + m * N, -std::numeric_limits<T>::infinity());
+  };
+  reset();
+  struct Sink {
+    D d;
+    const std::vector<T>&a, &b, &c;
+    const std::vector<char>& axis;
+    T* mn;
+    T* mx;
+    V ox, oy, oz, probe;
+    size_t m, N;
+    bool extremes;
+    ExtremeTrack<T>* track;
+    decltype(reset)& reset_fn;
+    HWY_INLINE void Add(D, V x, V y, V z, size_t vi) {
+      const V qx = hn::Sub(x, ox), qy = hn::Sub(y, oy), qz = hn::Sub(z, oz);
+      probe = hn::Add(probe, NonFiniteProbe(d, hn::Add(hn::Add(x, y), z)));
+      for (size_t i = 0; i < m; ++i) {
+        const V px = axis[i] ? x : qx, py = axis[i] ? y : qy, pz = axis[i] ? z : qz;
+        const V p = hn::Add(hn::Add(hn::Mul(hn::Set(d, a[i]), px), hn::Mul(hn::Set(d, b[i]), py)),
+                            hn::Mul(hn::Set(d, c[i]), pz));
+        hn::Store(hn::Min(hn::Load(d, mn + i * N), p), d, mn + i * N);
+        hn::Store(hn::Max(hn::Load(d, mx + i * N), p), d, mx + i * N);
+      }
+      if (extremes && vi % kBlockVectors == kBlockVectors - 1) Flush(vi / kBlockVectors);
+    }
+    void Flush(size_t block) {
+      for (size_t i = 0; i < m; ++i) track->Merge(d, i, hn::Load(d, mn + i * N), hn::Load(d, mx + i * N), block);
+      reset_fn();
+    }
+  } sink{d, a, b, c, axis, mn_mem.get(), mx_mem.get(), hn::Set(d, x0), hn::Set(d, y0), hn::Set(d, z0),
+         hn::Zero(d), m, N, extremes, &track, reset};
+  const size_t vectors = StreamPoints(d, v, sink);
+  *maybe_nonfinite = !hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d)));
+  std::vector<double> all_min(m), all_max(m);
+  if (extremes) {
+    if (vectors % kBlockVectors != 0) sink.Flush(vectors / kBlockVectors);
+    internal::KdopRaw box_part;
+    box_part.origin = raw.origin;
+    box_part.min.resize(m);
+    box_part.max.resize(m);
+    ResolveExtremes<T>(v, eval, axis, 0, track, N, box_part);
+    for (int k = 0; k < 3; ++k) raw.box.lo[k] = box_part.min[k], raw.box.hi[k] = box_part.max[k];
+    raw.min.assign(box_part.min.begin() + 3, box_part.min.end());
+    raw.max.assign(box_part.max.begin() + 3, box_part.max.end());
+    raw.argmin.assign(box_part.argmin.begin() + 3, box_part.argmin.end());
+    raw.argmax.assign(box_part.argmax.begin() + 3, box_part.argmax.end());
+    return;
+  }
+  for (size_t i = 0; i < m; ++i) {
+    all_min[i] = hn::GetLane(hn::MinOfLanes(d, hn::Load(d, mn_mem.get() + i * N)));
+    all_max[i] = hn::GetLane(hn::MaxOfLanes(d, hn::Load(d, mx_mem.get() + i * N)));
+  }
+  for (int k = 0; k < 3; ++k) raw.box.lo[k] = all_min[k], raw.box.hi[k] = all_max[k];
+  raw.min.assign(all_min.begin() + 3, all_min.end());
+  raw.max.assign(all_max.begin() + 3, all_max.end());
+}
+
+// ------------------------------------------------------------------ entries
+
+template <typename T>
+void KdopRawT(const PointsView& v, const NormalSet& normals, bool extremes, internal::KdopRaw* raw, bool* bad) {
+  const hn::ScalableTag<T> d;
+  if (!normals.is_fixed()) return CustomKdop(d, v, normals, extremes, *raw, bad);
+  switch (normals.fixed_k()) {
+#define BVKIT_FIXED_CASE(K, TABLE, COUNT)                                          \
+  case K:                                                                          \
+    return extremes ? FixedKdop<decltype(d), TABLE, COUNT, true>(d, v, normals, *raw, bad) \
+                    : FixedKdop<decltype(d), TABLE, COUNT, false>(d, v, normals, *raw, bad);
+    BVKIT_FIXED_CASE(6, kNormals98, 3)
+    BVKIT_FIXED_CASE(14, kNormals98, 7)
+    BVKIT_FIXED_CASE(18, kNormals18, 9)
+    BVKIT_FIXED_CASE(26, kNormals98, 13)
+    BVKIT_FIXED_CASE(98, kNormals98, 49)
+#undef BVKIT_FIXED_CASE
+    default: return CustomKdop(d, v, normals, extremes, *raw, bad);
+  }
+}
+
+void KdopRawImpl(const PointsView& v, const NormalSet& normals, bool extremes, internal::KdopRaw* raw,
+                 bool* bad) {
+  if (v.type == ScalarType::kFloat32) return KdopRawT<float>(v, normals, extremes, raw, bad);
+  return KdopRawT<double>(v, normals, extremes, raw, bad);
+}
+
+// AABB: the 6-DOP pass without a local origin.
+template <class D>
+struct AabbSink {
+  using V = hn::Vec<D>;
+  V lo[3], hi[3], probe;
+  HWY_INLINE void Add(D d, V x, V y, V z, size_t) {
+    lo[0] = hn::Min(lo[0], x), hi[0] = hn::Max(hi[0], x);
+    lo[1] = hn::Min(lo[1], y), hi[1] = hn::Max(hi[1], y);
+    lo[2] = hn::Min(lo[2], z), hi[2] = hn::Max(hi[2], z);
+    probe = hn::Add(probe, NonFiniteProbe(d, hn::Add(hn::Add(x, y), z)));
+  }
+};
+
+template <typename T>
+void AabbT(const PointsView& v, Aabb* box, bool* bad) {
+  const hn::ScalableTag<T> d;
+  AabbSink<decltype(d)> sink;
+  for (int c = 0; c < 3; ++c) {
+    sink.lo[c] = hn::Set(d, std::numeric_limits<T>::infinity());
+    sink.hi[c] = hn::Set(d, -std::numeric_limits<T>::infinity());
+  }
+  sink.probe = hn::Zero(d);
+  StreamPoints(d, v, sink);
+  *bad = !hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d)));
+  for (int c = 0; c < 3; ++c) {
+    box->lo[c] = hn::GetLane(hn::MinOfLanes(d, sink.lo[c]));
+    box->hi[c] = hn::GetLane(hn::MaxOfLanes(d, sink.hi[c]));
+  }
+}
+
+void AabbImpl(const PointsView& v, Aabb* box, bool* bad) {
+  if (v.type == ScalarType::kFloat32) return AabbT<float>(v, box, bad);
+  return AabbT<double>(v, box, bad);
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace kernels
+}  // namespace bvkit
+HWY_AFTER_NAMESPACE();
+
+#endif  // BVKIT_KDOP_KERNELS_INL_H_

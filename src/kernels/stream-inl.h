@@ -1,0 +1,121 @@
+// Per-target point streaming: feeds a sink vectors of N points (x, y, z)
+// whatever the caller's layout. Packed xyz is deinterleaved in registers,
+// SoA is loaded directly, anything else (strides, index lists, the tail) is
+// swizzled into a small SoA buffer first (the paper's Figure 1, one chunk at
+// a time). The tail vector is padded with copies of the first point, which
+// changes no minimum, maximum or earliest index.
+#if defined(BVKIT_STREAM_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef BVKIT_STREAM_INL_H_
+#undef BVKIT_STREAM_INL_H_
+#else
+#define BVKIT_STREAM_INL_H_
+#endif
+
+#include <algorithm>
+#include <cstring>
+
+#include "bvkit/points.h"
+#include "hwy/highway.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace bvkit {
+namespace kernels {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+enum class Layout { kPacked, kSoa, kGather };
+
+template <typename T>
+Layout DetectLayout(const PointsView& v) {
+  if (v.indexed()) return Layout::kGather;
+  const char* b0 = static_cast<const char*>(v.base[0]);
+  if (v.stride == static_cast<ptrdiff_t>(3 * sizeof(T)) && v.base[1] == b0 + sizeof(T) &&
+      v.base[2] == b0 + 2 * sizeof(T)) {
+    return Layout::kPacked;
+  }
+  if (v.stride == static_cast<ptrdiff_t>(sizeof(T))) return Layout::kSoa;
+  return Layout::kGather;
+}
+
+template <typename T>
+HWY_INLINE T LoadScalar(const void* base, size_t i, ptrdiff_t stride) {
+  T t;  // memcpy: the caller's buffer may be unaligned for T
+  std::memcpy(&t, static_cast<const char*>(base) + static_cast<ptrdiff_t>(i) * stride, sizeof(T));
+  return t;
+}
+
+/// Copies points [first, first + count) of the view's sequence into SoA
+/// arrays, padded to `padded` entries with the view's first point.
+template <typename T>
+HWY_INLINE void Swizzle(const PointsView& v, size_t first, size_t count, size_t padded, T* x, T* y, T* z) {
+  for (size_t k = 0; k < count; ++k) {
+    const size_t i = v.BufferIndex(first + k);
+    x[k] = LoadScalar<T>(v.base[0], i, v.stride);
+    y[k] = LoadScalar<T>(v.base[1], i, v.stride);
+    z[k] = LoadScalar<T>(v.base[2], i, v.stride);
+  }
+  const size_t i0 = v.BufferIndex(0);
+  const T x0 = LoadScalar<T>(v.base[0], i0, v.stride), y0 = LoadScalar<T>(v.base[1], i0, v.stride),
+          z0 = LoadScalar<T>(v.base[2], i0, v.stride);
+  for (size_t k = count; k < padded; ++k) x[k] = x0, y[k] = y0, z[k] = z0;
+}
+
+inline constexpr size_t kSwizzleVectors = 32;
+
+/// Calls sink.Add(d, x, y, z, vector_index) for every vector of points, in
+/// order, then returns the number of vectors.
+template <class D, class Sink>
+HWY_INLINE size_t StreamPoints(D d, const PointsView& v, Sink& sink) {
+  using T = hn::TFromD<D>;
+  const size_t N = hn::Lanes(d);
+  const size_t n = v.size();
+  const size_t full = n / N;
+  size_t vi = 0;
+  constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
+  HWY_ALIGN T bx[kSwizzleVectors * kMaxLanes];
+  HWY_ALIGN T by[kSwizzleVectors * kMaxLanes];
+  HWY_ALIGN T bz[kSwizzleVectors * kMaxLanes];
+  switch (DetectLayout<T>(v)) {
+    case Layout::kPacked: {
+      const T* p = static_cast<const T*>(v.base[0]);
+      for (; vi < full; ++vi) {
+        hn::Vec<D> x, y, z;
+        hn::LoadInterleaved3(d, p + 3 * N * vi, x, y, z);
+        sink.Add(d, x, y, z, vi);
+      }
+      break;
+    }
+    case Layout::kSoa: {
+      const T* px = static_cast<const T*>(v.base[0]);
+      const T* py = static_cast<const T*>(v.base[1]);
+      const T* pz = static_cast<const T*>(v.base[2]);
+      for (; vi < full; ++vi) {
+        sink.Add(d, hn::LoadU(d, px + N * vi), hn::LoadU(d, py + N * vi), hn::LoadU(d, pz + N * vi), vi);
+      }
+      break;
+    }
+    case Layout::kGather:
+      while (vi < full) {
+        const size_t chunk = std::min(kSwizzleVectors, full - vi);
+        Swizzle(v, vi * N, chunk * N, chunk * N, bx, by, bz);
+        for (size_t j = 0; j < chunk; ++j) {
+          sink.Add(d, hn::Load(d, bx + j * N), hn::Load(d, by + j * N), hn::Load(d, bz + j * N), vi + j);
+        }
+        vi += chunk;
+      }
+      break;
+  }
+  if (full * N < n) {
+    Swizzle(v, full * N, n - full * N, N, bx, by, bz);
+    sink.Add(d, hn::Load(d, bx), hn::Load(d, by), hn::Load(d, bz), vi);
+    ++vi;
+  }
+  return vi;
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace kernels
+}  // namespace bvkit
+HWY_AFTER_NAMESPACE();
+
+#endif  // BVKIT_STREAM_INL_H_

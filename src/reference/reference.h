@@ -1,0 +1,30 @@
+// The scalar reference algorithms: the paper's "Seq" and the oracle for every
+// fast path. Plain loops, compiled without auto-vectorisation.
+#pragma once
+
+#include "bvkit/aabb.h"
+#include "bvkit/kdop.h"
+#include "bvkit/points.h"
+#include "bvkit/sphere.h"
+#include "core/kdop_raw.h"
+
+namespace bvkit::reference {
+
+/// Exact box: min/max of every coordinate.
+Aabb ComputeAabb(const PointsView& points);
+
+/// Raw k-DOP extents (see KdopRaw) with the {0, +-1, +-2} shortcut for
+/// integer normals; with `want_extremes`, the first point attaining each bound.
+internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& normals,
+                                 bool want_extremes);
+
+/// Ritter's sphere, Graphics Gems (1990) variant.
+Sphere ComputeRitter(const PointsView& points);
+
+/// Larsson's EPOS-k, k in {6, 14, 26, 98}.
+Sphere ComputeEpos(const PointsView& points, int k);
+
+/// Exact minimum enclosing sphere of all points.
+MinimumSphere ComputeMinimumSphere(const PointsView& points);
+
+}  // namespace bvkit::reference

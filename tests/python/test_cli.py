@@ -1,0 +1,57 @@
+"""The demo, the command line and the package metadata."""
+
+from __future__ import annotations
+
+import io
+import subprocess
+import sys
+
+import pytest
+
+import bvkit
+from bvkit import cli, demo
+
+
+def test_version():
+    assert bvkit.__version__ == "0.1.0"
+
+
+def test_cli_version(capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        cli.main(["--version"])
+    assert exit_info.value.code == 0
+    assert capsys.readouterr().out.strip() == f"bvkit {bvkit.__version__}"
+
+
+def test_python_dash_m_version():
+    result = subprocess.run([sys.executable, "-m", "bvkit", "--version"], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "bvkit 0.1.0"
+
+
+def test_cli_without_command_prints_help(capsys):
+    assert cli.main([]) == 2
+    assert "demo" in capsys.readouterr().out
+
+
+def test_demo_on_procedural_shapes(tmp_path):
+    out = io.StringIO()
+    demo.run(folder=tmp_path, repeats=1, out=out)  # an empty folder: procedural shapes
+    text = out.getvalue()
+    assert "procedural shapes" in text
+    for name in ("sphere", "torus", "blob", "box"):
+        assert f"\n{name} " in text
+    for method in bvkit.SPHERE_METHODS:
+        assert method in text
+
+
+def test_procedural_shapes_are_fixed():
+    first, second = demo.procedural_shapes(), demo.procedural_shapes()
+    assert [n for n, _ in first] == ["sphere", "torus", "blob", "box"]
+    for (_, a), (_, b) in zip(first, second):
+        assert 20_000 <= len(a) <= 50_000 and (a == b).all()
+
+
+def test_demo_command(tmp_path, capsys):
+    assert cli.main(["demo", "--meshes", str(tmp_path), "--repeats", "1"]) == 0
+    assert "Spheres" in capsys.readouterr().out
