@@ -43,6 +43,8 @@ add_library(bvkit
   src/core/target_select.cc
   src/core/polytope.cc
   src/kernels/kdop_kernels.cc
+  src/kernels/sphere_kernels.cc
+  src/core/exact_sphere.cc
   $<TARGET_OBJECTS:bvkit_reference>)
 add_library(bvkit::bvkit ALIAS bvkit)
 target_compile_options(bvkit PRIVATE ${BVKIT_FP_FLAGS})

@@ -29,7 +29,10 @@ int main() {
   // The AABB is exact: it must equal the coordinate-wise min and max.
   bvkit::Vec3 lo(xyz[0][0], xyz[0][1], xyz[0][2]), hi = lo;
   for (size_t i = 1; i < n; ++i) {
-    for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], xyz[i][c]), hi[c] = std::max(hi[c], xyz[i][c]);
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = std::min(lo[c], xyz[i][c]);
+      hi[c] = std::max(hi[c], xyz[i][c]);
+    }
   }
   if (!(box.lo == lo && box.hi == hi) || kdop.k() != 26 || !(sphere.radius > 0.0)) {
     std::fprintf(stderr, "bvkit_example: unexpected result\n");

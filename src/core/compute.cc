@@ -2,11 +2,13 @@
 #include "bvkit/compute.h"
 
 #include "bvkit/errors.h"
+#include "core/exact_sphere.h"
 #include "core/kdop_raw.h"
 #include "core/target_select.h"
 #include "core/sphere_growth.h"
 #include "core/validate.h"
 #include "kernels/kdop_kernels.h"
+#include "kernels/sphere_kernels.h"
 #include "reference/reference.h"
 
 
@@ -96,17 +98,25 @@ Sphere ComputeSphere(const PointsView& points, SphereMethod method, const Option
     return reference::ComputeEpos(points, EposK(method));
   }
   if (method == SphereMethod::kRitter) {
-    return internal::RitterFromExtremes(points, RawKdop(points, NormalSet::Fixed(6), true, target));
+    const internal::KdopRaw raw = RawKdop(points, NormalSet::Fixed(6), true, target);
+    Sphere s = internal::RitterInitialSphere(points, raw);
+    kernels::GrowthPass(points, s.center, s.radius, target.hwy_target);
+    return s;
   }
   const internal::KdopRaw raw = RawKdop(points, NormalSet::Fixed(EposK(method)), true, target);
   Sphere s = internal::EposInitialSphere(points, raw);
-  internal::GrowthPass(points, s.center, s.radius);
+  kernels::GrowthPass(points, s.center, s.radius, target.hwy_target);
   return s;
 }
 
 MinimumSphere ComputeMinimumSphere(const PointsView& points, const Options& options) {
-  Prepare(points, options);
-  return reference::ComputeMinimumSphere(points);
+  const internal::ResolvedTarget target = Prepare(points, options);
+  if (target.scalar) return reference::ComputeMinimumSphere(points);
+  // The seed pass flags non-finite input like every kernel.
+  bool maybe_nonfinite = false;
+  (void)kernels::ComputeAabb(points, target.hwy_target, &maybe_nonfinite);
+  if (maybe_nonfinite) internal::ValidateFinite(points);
+  return internal::CoreSetMinimumSphere(points, target.hwy_target);
 }
 
 }  // namespace bvkit

@@ -49,8 +49,8 @@ struct KdopRaw {
 /// proven error bound, so the Kdop contains every point exactly.
 Kdop FinishKdop(const KdopRaw& raw, const NormalSet& normals, ScalarType type);
 
-/// Ritter's sphere from the 6-DOP extremes (in reference/ritter_reference.cc).
-Sphere RitterFromExtremes(const PointsView& points, const KdopRaw& raw);
+/// Ritter's initial sphere from the 6-DOP extremes (reference/ritter_reference.cc).
+Sphere RitterInitialSphere(const PointsView& points, const KdopRaw& raw);
 /// EPOS's initial sphere: the exact sphere of the extremal points.
 Sphere EposInitialSphere(const PointsView& points, const KdopRaw& raw);
 

@@ -9,6 +9,7 @@
 #include "bvkit/points.h"
 #include "bvkit/sphere.h"
 #include "core/rounding.h"
+#include "reference/visit.h"
 
 namespace bvkit::internal {
 
@@ -54,14 +55,16 @@ inline double CertainlyInsideSquared(double r) {
 /// The growth pass over every point of the view, in order (paper Figure 3):
 /// a cheap squared-distance test per point, the rigorous update on violators.
 inline void GrowthPass(const PointsView& v, Vec3& c, double& r) {
-  const size_t n = v.size();
-  double inside2 = CertainlyInsideSquared(r);
-  for (size_t k = 0; k < n; ++k) {
-    Vec3 p = PointAt(v, k);
-    Vec3 d = p - c;
-    if (d.x * d.x + d.y * d.y + d.z * d.z <= inside2) continue;
-    if (GrowToContain(c, r, p)) inside2 = CertainlyInsideSquared(r);
-  }
+  reference::Visit(v, [&](const auto& pts) {
+    double inside2 = CertainlyInsideSquared(r);
+    for (size_t k = 0; k < pts.size; ++k) {
+      const Vec3 p(pts.Get(k, 0), pts.Get(k, 1), pts.Get(k, 2));
+      const Vec3 d = p - c;
+      if (d.x * d.x + d.y * d.y + d.z * d.z <= inside2) continue;
+      if (GrowToContain(c, r, p)) inside2 = CertainlyInsideSquared(r);
+    }
+    return 0;
+  });
 }
 
 }  // namespace bvkit::internal

@@ -72,24 +72,45 @@ KdopRaw ToRaw(Extents<T>& e, const Aabb& box, const Vec3& origin) {
   return raw;
 }
 
+#define BVKIT_ALWAYS_INLINE inline __attribute__((always_inline))
+
+// Strict comparisons keep the earliest point on ties.
+template <bool kExtremes, typename T>
+BVKIT_ALWAYS_INLINE void Update(T f, size_t k, T& mn, T& mx, size_t& amin, size_t& amax) {
+  if constexpr (kExtremes) {
+    if (f < mn) mn = f, amin = k;
+    if (f > mx) mx = f, amax = k;
+  } else {
+    mn = std::min(mn, f);
+    mx = std::max(mx, f);
+  }
+}
+
 template <const IntNormal* kTable, size_t kCount, bool kExtremes, typename P, size_t... D>
 KdopRaw FixedKdop(const P& p, std::index_sequence<D...>) {
   using T = std::decay_t<decltype(p.Get(0, 0))>;
   const T ox = p.Get(0, 0), oy = p.Get(0, 1), oz = p.Get(0, 2);
-  Extents<T> e(kCount, kExtremes);
+  // Local arrays, fully unrolled below: the compiler keeps them in registers.
+  T mn[kCount], mx[kCount];
+  size_t amin[kCount] = {}, amax[kCount] = {};
+  for (size_t d = 0; d < kCount; ++d) mn[d] = std::numeric_limits<T>::infinity(), mx[d] = -mn[d];
   for (size_t k = 0; k < p.size; ++k) {
     const T x = p.Get(k, 0), y = p.Get(k, 1), z = p.Get(k, 2);
     const T qx = x - ox, qy = y - oy, qz = z - oz;
     // Directions 0..2 are the axes (raw coordinates); the rest use q.
-    (e.Update(D,
-              D < 3 ? ProjectInt<kTable[D].x, kTable[D].y, kTable[D].z>(x, y, z)
-                    : ProjectInt<kTable[D].x, kTable[D].y, kTable[D].z>(qx, qy, qz),
-              k, kExtremes),
+    (Update<kExtremes>(D < 3 ? ProjectInt<kTable[D].x, kTable[D].y, kTable[D].z>(x, y, z)
+                             : ProjectInt<kTable[D].x, kTable[D].y, kTable[D].z>(qx, qy, qz),
+                       k, mn[D], mx[D], amin[D], amax[D]),
      ...);
   }
+  Extents<T> e(kCount, kExtremes);
+  for (size_t d = 0; d < kCount; ++d) {
+    e.mn[d] = mn[d], e.mx[d] = mx[d];
+    if (kExtremes) e.amin[d] = amin[d], e.amax[d] = amax[d];
+  }
   Aabb box;
-  box.lo = {double(e.mn[0]), double(e.mn[1]), double(e.mn[2])};
-  box.hi = {double(e.mx[0]), double(e.mx[1]), double(e.mx[2])};
+  box.lo = {double(mn[0]), double(mn[1]), double(mn[2])};
+  box.hi = {double(mx[0]), double(mx[1]), double(mx[2])};
   return ToRaw(e, box, Vec3(ox, oy, oz));
 }
 

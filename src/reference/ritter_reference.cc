@@ -6,7 +6,7 @@
 
 namespace bvkit::internal {
 
-Sphere RitterFromExtremes(const PointsView& points, const KdopRaw& raw) {
+Sphere RitterInitialSphere(const PointsView& points, const KdopRaw& raw) {
   Vec3 best_a, best_b;
   double best_span = -1.0;
   for (int axis = 0; axis < 3; ++axis) {
@@ -19,7 +19,6 @@ Sphere RitterFromExtremes(const PointsView& points, const KdopRaw& raw) {
   s.center = (best_a + best_b) * 0.5;
   const Vec3 ends[2] = {best_a, best_b};
   s.radius = EnclosingRadius(s.center, ends, 2, 0.0);
-  GrowthPass(points, s.center, s.radius);
   return s;
 }
 
@@ -28,7 +27,9 @@ Sphere RitterFromExtremes(const PointsView& points, const KdopRaw& raw) {
 namespace bvkit::reference {
 
 Sphere ComputeRitter(const PointsView& points) {
-  return internal::RitterFromExtremes(points, ComputeKdopRaw(points, NormalSet::Fixed(6), /*want_extremes=*/true));
+  Sphere s = internal::RitterInitialSphere(points, ComputeKdopRaw(points, NormalSet::Fixed(6), /*want_extremes=*/true));
+  internal::GrowthPass(points, s.center, s.radius);
+  return s;
 }
 
 }  // namespace bvkit::reference

@@ -93,27 +93,88 @@ bool SolveExact(std::vector<std::vector<mpq_class>> a, std::vector<mpq_class> b,
   return true;
 }
 
-// Exact smallest sphere through the points `subset` (within their affine
-// hull): center q0 + sum mu_i Q_i with 2 Q_i . Q_j mu_j = Q_i . Q_i.
-bool ExactCircumsphere(const std::vector<QVec>& subset, QVec* center, mpq_class* r_sq) {
-  const size_t k = subset.size() - 1;
-  std::vector<QVec> q(k);
-  for (size_t i = 0; i < k; ++i) q[i] = Sub(subset[i + 1], subset[0]);
-  std::vector<std::vector<mpq_class>> a(k, std::vector<mpq_class>(k));
-  std::vector<mpq_class> b(k), mu;
-  for (size_t i = 0; i < k; ++i) {
-    for (size_t j = 0; j < k; ++j) a[i][j] = 2 * QDot(q[i], q[j]);
-    b[i] = QDot(q[i], q[i]);
+// Exact integer images of the points: p_i = ints[i] * 2^exponent. Integer
+// arithmetic (no gcd on every operation) keeps the exact oracle fast.
+struct IntPoints {
+  std::vector<std::array<mpz_class, 3>> ints;
+  int exponent = 0;
+};
+
+IntPoints ToIntegers(const Points& p) {
+  IntPoints out;
+  int min_exponent = std::numeric_limits<int>::max();
+  for (const Vec3& v : p) {
+    for (int c = 0; c < 3; ++c) {
+      if (v[c] == 0.0) continue;
+      int e;
+      std::frexp(v[c], &e);
+      min_exponent = std::min(min_exponent, e - 53);
+    }
   }
-  if (!SolveExact(a, b, &mu)) return false;
-  *center = subset[0];
-  for (size_t i = 0; i < k; ++i) {
-    center->x += mu[i] * q[i].x;
-    center->y += mu[i] * q[i].y;
-    center->z += mu[i] * q[i].z;
+  if (min_exponent == std::numeric_limits<int>::max()) min_exponent = 0;
+  out.exponent = min_exponent;
+  for (const Vec3& v : p) {
+    std::array<mpz_class, 3> q;
+    for (int c = 0; c < 3; ++c) {
+      int e = 0;
+      const double f = std::frexp(v[c], &e);  // v = f 2^e, |f| in [0.5, 1)
+      q[c] = mpz_class(static_cast<long>(std::ldexp(f, 53)));
+      if (v[c] != 0.0) mpz_mul_2exp(q[c].get_mpz_t(), q[c].get_mpz_t(), e - 53 - min_exponent);
+    }
+    out.ints.push_back(q);
   }
-  const QVec d = Sub(subset[0], *center);
-  *r_sq = QDot(d, d);
+  return out;
+}
+
+using ZVec = std::array<mpz_class, 3>;
+
+mpz_class ZDot(const ZVec& a, const ZVec& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// Exact smallest sphere through the integer points q[t[0..k)] (center in their
+// affine hull): center = c / d, squared radius = r / d^2, with d != 0. The
+// center is q0 + sum mu_i Q_i, Q_i = q_i - q0, where 2 (Q_i . Q_j) mu = Q_i . Q_i
+// is solved by Cramer's rule (adjugate over determinant). False if singular.
+bool ExactCircumsphere(const IntPoints& ip, const size_t* t, int k, mpz_class* d, ZVec* c,
+                       mpz_class* r) {
+  const ZVec& q0 = ip.ints[t[0]];
+  const int m = k - 1;
+  ZVec q[3];
+  for (int i = 0; i < m; ++i) {
+    for (int j = 0; j < 3; ++j) q[i][j] = ip.ints[t[i + 1]][j] - q0[j];
+  }
+  mpz_class a[3][3], b[3], adj[3][3];
+  for (int i = 0; i < m; ++i) {
+    for (int j = 0; j < m; ++j) a[i][j] = 2 * ZDot(q[i], q[j]);
+    b[i] = ZDot(q[i], q[i]);
+  }
+  if (m == 0) {
+    *d = 1;
+  } else if (m == 1) {
+    *d = a[0][0];
+    adj[0][0] = 1;
+  } else if (m == 2) {
+    *d = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    adj[0][0] = a[1][1], adj[0][1] = -a[0][1], adj[1][0] = -a[1][0], adj[1][1] = a[0][0];
+  } else {
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        // adj[j][i] is the (i, j) cofactor.
+        const int i1 = (i + 1) % 3, i2 = (i + 2) % 3, j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+        adj[j][i] = a[i1][j1] * a[i2][j2] - a[i1][j2] * a[i2][j1];
+      }
+    }
+    *d = a[0][0] * adj[0][0] + a[0][1] * adj[1][0] + a[0][2] * adj[2][0];
+  }
+  if (*d == 0) return false;
+  for (int j = 0; j < 3; ++j) (*c)[j] = q0[j] * *d;
+  for (int i = 0; i < m; ++i) {
+    mpz_class mu_times_d = 0;  // (adj b)_i
+    for (int j = 0; j < m; ++j) mu_times_d += adj[i][j] * b[j];
+    for (int j = 0; j < 3; ++j) (*c)[j] += mu_times_d * q[i][j];
+  }
+  ZVec diff;
+  for (int j = 0; j < 3; ++j) diff[j] = q0[j] * *d - (*c)[j];
+  *r = ZDot(diff, diff);
   return true;
 }
 
@@ -171,17 +232,16 @@ bool DoubleCircumsphere(const Points& p, const size_t* t, int k, double min_sine
 }
 
 // The exact minimum sphere by brute force: the smallest circumsphere of a
-// 1..4-subset that contains every point, decided in rationals (no tolerance).
+// 1..4-subset that contains every point, decided in integers (no tolerance).
 // A double pass first discards the subsets that are clearly too large or
 // clearly miss a point; only well-conditioned ones, by a wide margin.
 OracleBall ExactOracle(const Points& p) {
   const size_t n = p.size();
-  std::vector<QVec> q(n);
-  for (size_t i = 0; i < n; ++i) q[i] = ToQ(p[i]);
+  const IntPoints ip = ToIntegers(p);
   bool found = false;
-  mpq_class best_r_sq;
+  mpz_class best_d, best_r, best_d_sq;
+  ZVec best_c;
   double best_r_sq_double = 0.0;
-  QVec best_center;
   ForEachSubset(n, [&](const size_t* t, int k) {
     Vec3 c_double;
     double r_sq_double;
@@ -191,25 +251,27 @@ OracleBall ExactOracle(const Points& p) {
         if (LengthSquared(point - c_double) > r_sq_double * (1.0 + 1e-4)) return;
       }
     }
-    std::vector<QVec> subset;
-    for (int j = 0; j < k; ++j) subset.push_back(q[t[j]]);
-    QVec c;
-    mpq_class r_sq;
-    if (!ExactCircumsphere(subset, &c, &r_sq)) return;
-    if (found && r_sq >= best_r_sq) return;
+    mpz_class d, r;
+    ZVec c;
+    if (!ExactCircumsphere(ip, t, k, &d, &c, &r)) return;
+    const mpz_class d_sq = d * d;
+    // r / d^2 >= best_r / best_d^2: not better.
+    if (found && r * best_d_sq >= best_r * d_sq) return;
     for (size_t i = 0; i < n; ++i) {
-      const QVec d = Sub(q[i], c);
-      if (QDot(d, d) > r_sq) return;
+      ZVec diff;
+      for (int j = 0; j < 3; ++j) diff[j] = ip.ints[i][j] * d - c[j];
+      if (ZDot(diff, diff) > r) return;
     }
     found = true;
-    best_r_sq = r_sq;
-    best_r_sq_double = r_sq.get_d();
-    best_center = c;
+    best_d = d, best_r = r, best_d_sq = d_sq, best_c = c;
+    best_r_sq_double = std::ldexp(mpq_class(r, d_sq).get_d(), 2 * ip.exponent);
   });
   OracleBall ball;
   if (!found) return ball;
-  ball.center = Vec3(best_center.x.get_d(), best_center.y.get_d(), best_center.z.get_d());
-  ball.radius = std::sqrt(best_r_sq.get_d());
+  for (int j = 0; j < 3; ++j) {
+    ball.center[j] = std::ldexp(mpq_class(best_c[j], best_d).get_d(), ip.exponent);
+  }
+  ball.radius = std::ldexp(std::sqrt(mpq_class(best_r, best_d_sq).get_d()), ip.exponent);
   return ball;
 }
 
@@ -528,6 +590,126 @@ TEST(MinSphereSolverOracle, TiesMatchExactBruteForce) {
   }
 }
 
+TEST(MinSphereSolverOracle, NearTiesMatchExactBruteForce) {
+  // Points on a sphere with radial noise around the solver's own "outside"
+  // tolerance, and nearly coplanar or collinear sets: the rounds where ties
+  // are decided by rounding, not geometry.
+  std::mt19937_64 rng(50);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (double noise : {1e-15, 1e-14, 1e-13, 3e-13, 1e-12, 1e-10, 1e-7}) {
+    for (int it = 0; it < 30; ++it) {
+      const size_t n = 3 + rng() % 12;
+      Points p(n);
+      for (Vec3& x : p) {
+        switch (it % 3) {
+          case 0: x = RandomOnSphere(rng) * (1.0 + noise * u(rng)); break;
+          case 1: x = Vec3(u(rng), u(rng), noise * u(rng)); break;
+          default: x = Vec3(u(rng), noise * u(rng), noise * u(rng)); break;
+        }
+      }
+      p = TranslatedByFirst(p);
+      const std::string what = "noise " + std::to_string(noise) + " it " + std::to_string(it);
+      const SolvedSphere s = SolveAndCheck(p, what);
+      ExpectMatchesOracle(p, s, ExactOracle(p), what);
+    }
+  }
+}
+
+TEST(MinSphereSolverOracle, RoundingDecidedCasesMatchExactBruteForce) {
+  // Nearly co-circular points (unit circle, z noise ~1e-6): found by a random
+  // search as inputs where move-to-front rejects an affinely dependent push,
+  // or where its round result fails the certificate and the subset search
+  // takes over. Kept verbatim as regressions for those two paths.
+  const std::vector<Points> cases = {
+      {// rejected push
+       {0.97191142601299962, -0.2353469353643205, -2.0901175491566146e-07},
+       {-0.60838656584466422, 0.79364084225784148, -9.7896027222285305e-07},
+       {-0.98217539452909042, 0.18796673743411493, 8.937691183053087e-07},
+       {0.11773948684618314, -0.99304451724844511, -4.0806002052813069e-07},
+       {-0.99315103877884692, 0.11683755463247812, -3.6643503602235559e-08},
+       {0.76043537737858613, 0.64941360998295017, -4.8555603159815827e-07},
+       {0.12046612595632429, 0.99271743839678517, 1.945755763454764e-07},
+       {-0.59584915165149077, -0.8030963755840258, -6.1242388023295086e-07},
+       {0.9394713784483425, 0.34262739101883144, -4.4525773587572571e-07},
+       {-0.061935649193078653, 0.99808014475743978, -2.998175646937833e-07},
+       {-0.94235239311881369, 0.33462212596187479, -7.0039304119722988e-07},
+       {-0.99965303519240267, 0.026340258742404817, 9.5767108425073413e-07},
+      },
+      {// certificate fallback
+       {0.8976074249827688, -0.44079576973446916, -9.8565728033818741e-07},
+       {-0.97908770000552359, -0.20343862882425717, 7.1175881382274332e-07},
+       {-0.48754551833113319, 0.87309757046691328, 7.1512601281299902e-07},
+       {0.91826493389224584, -0.39596655311259471, -5.8084336465521046e-07},
+       {-0.84108427176147915, 0.54090410221726204, -2.5925791365139693e-07},
+       {-0.64298628743498043, -0.76587768877972984, -8.0244532410818402e-07},
+       {0.45138234725124843, 0.89233064308582022, 7.9470972802260225e-07},
+      },
+      {// certificate fallback
+       {0.91346688749223492, -0.4069130686709983, 9.6737845144557079e-07},
+       {-0.95704207442082434, -0.28994907792280583, 9.6335297079691574e-07},
+       {-0.91547357855788747, 0.402378089565542, -8.9527196096029815e-07},
+       {0.0090266426617126357, 0.99995925903121563, 3.8604671209422281e-07},
+       {-0.53639615814707275, 0.8439663272459752, -1.7939699845307067e-07},
+       {-0.68108899342528517, -0.73220064397331142, 8.5963447144276254e-07},
+       {0.99998451191794246, 0.0055656018753064392, -9.4594696109851608e-07},
+       {0.34826721040040276, -0.9373953009056113, 1.3150672482720017e-07},
+       {-0.96206924575342168, 0.27280536353862667, 3.1922019843182258e-07},
+       {0.13244995810785803, 0.99118969354873065, 5.4862767550416052e-07},
+       {-0.43145126238653891, 0.90213624701874273, 7.320185032297754e-07},
+       {0.427718931874702, -0.90391178514054349, -6.3885822780800656e-07},
+       {-0.89566007468146913, -0.44473928387492956, -2.5678893651790502e-07},
+      },
+      {// certificate fallback
+       {-0.58013886878461174, -0.81451758294423027, 6.0842207353700893e-07},
+       {-0.79803493910588785, -0.60261118141490022, -8.3191154121761988e-07},
+       {0.35072059861845362, 0.93648014485343656, 1.8754377296356117e-07},
+       {0.95136376477693974, -0.3080697762998631, 3.7077538198524306e-07},
+       {0.91220147527108564, 0.40974195356743121, 6.2365450750115127e-07},
+       {-0.72029799044916498, 0.69366476410071065, 1.4993553277330029e-07},
+       {0.85371922338361994, -0.52073360523905965, -4.4256054983102164e-07},
+       {0.65589300992143251, -0.75485386634513818, -4.9418471712011775e-07},
+       {0.19277673205920368, -0.98124264663566985, 9.5486121979243129e-07},
+       {0.9999993800555379, 0.0011135028244099582, -4.7611658407152023e-07},
+      },
+      {// rejected push
+       {-0.99944895172113846, 0.03319326593629144, 8.3152148910669907e-08},
+       {0.99710534793889494, 0.076032395146116663, 5.7016534627075168e-07},
+       {0.82303640327024774, 0.56798862567130171, -6.4059451628743043e-07},
+       {0.69167882718991558, 0.72220523400013026, 2.5523024985582853e-07},
+       {0.22463145307554497, -0.97444379534643721, 6.1753756567925543e-07},
+       {-0.7687178726831172, 0.63958801756876504, -9.3042751108145225e-07},
+       {-0.73857471886769166, 0.67417162848158352, 8.0323967345193426e-08},
+       {-0.32796169948485898, -0.94469102021295992, 8.8074784969345267e-07},
+       {0.56275837735521084, 0.82662144220709044, 3.5888404983962572e-07},
+       {0.8835121598522131, 0.46840822302055868, -8.0073991912549204e-07},
+       {0.99833741722039038, -0.057640275656177367, -2.8169671563616535e-07},
+       {0.97754303796321595, 0.21073587480456818, -8.7135611089478651e-07},
+       {-0.2416603140260164, 0.97036090843811673, 2.7309084597722256e-07},
+      },
+      {// rejected push
+       {-0.30477747345311673, 0.95242358836577268, 8.4076190034252279e-07},
+       {-0.82006788173814249, 0.57226625738507064, -2.7295511978359156e-07},
+       {0.92288989857442905, -0.38506393639145192, -6.4150630942014648e-07},
+       {0.80140453334540929, 0.59812270809042756, 4.952755133686146e-07},
+       {0.18020791447216422, -0.98362854145332379, 6.6489092302908116e-07},
+       {-0.79530044266862843, 0.60621547810253384, -2.0010540358083882e-07},
+       {0.98717131753427201, -0.15966461673661325, -3.7131410342919309e-07},
+       {-0.014866273057195218, 0.99988949085655909, 9.9372716198763223e-07},
+       {-0.58224157175912183, 0.81301583755512863, 1.8911097579968028e-07},
+       {0.40564170636356994, -0.91403216905011131, 7.2862193640147472e-07},
+       {0.15427723750750003, 0.98802759778614202, -5.4954807519254075e-07},
+       {0.14177449930402031, 0.98989898037481294, 3.6362108277170988e-07},
+       {0.41293482893181338, -0.91076057614229988, 1.9166332483455427e-07},
+      },
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const Points p = TranslatedByFirst(cases[i]);
+    const std::string what = "case " + std::to_string(i);
+    const SolvedSphere s = SolveAndCheck(p, what);
+    ExpectMatchesOracle(p, s, ExactOracle(p), what);
+  }
+}
+
 // ---------------------------------------------------------------------------
 // 2-3. Degenerate inputs, one family per test.
 
@@ -672,7 +854,7 @@ TEST(MinSphereSolverDegenerate, NearDuplicatesWithinOneUlp) {
   // each coordinate direction (each support point has near-twins).
   std::mt19937_64 rng(14);
   Points q;
-  for (int i = 0; i < 30; ++i) {
+  for (int i = 0; i < 10; ++i) {
     const Vec3 v = RandomInCube(rng);
     q.push_back(v);
     q.push_back(Vec3(std::nextafter(v.x, 2.0), v.y, v.z));

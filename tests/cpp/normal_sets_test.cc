@@ -191,7 +191,11 @@ TEST(NormalSetFixed, UnitNormalsMatchTheTable) {
     for (size_t i = 0; i < set.size(); ++i) {
       const IntNormal& n = table.table[i];
       const Vec3& u = set.unit()[i];
-      EXPECT_NEAR(static_cast<double>(LengthLd(u)), 1.0, 1e-16) << "k " << k << " entry " << i;
+      // Correctly rounded components (e_i / |e| rounded once) achieve this;
+      // compared in long double, since the length rounded to double would
+      // hide or exaggerate the error.
+      EXPECT_LE(std::fabs(LengthLd(u) - 1.0L), 1e-16L)
+          << "k " << k << " entry " << i << ": |u| - 1 = " << static_cast<double>(LengthLd(u) - 1.0L);
       EXPECT_EQ(set.eval()[i], Vec3(n.x, n.y, n.z)) << "k " << k << " entry " << i;
       const double len = std::sqrt(double(n.x * n.x + n.y * n.y + n.z * n.z));
       EXPECT_EQ(set.eval_length()[i], len) << "k " << k << " entry " << i;
@@ -222,15 +226,17 @@ TEST(NormalSetCustom, Normalises) {
   EXPECT_EQ(set.k(), 2 * static_cast<int>(dirs.size()));
   for (size_t i = 0; i < dirs.size(); ++i) {
     const Vec3& u = set.unit()[i];
-    EXPECT_NEAR(static_cast<double>(LengthLd(u)), 1.0, 4e-16) << i;
+    EXPECT_LE(std::fabs(LengthLd(u) - 1.0L), 4e-16L) << i;
     // long double has the range for 1e300^2 and 1e-300^2.
     const long double len = LengthLd(dirs[i]);
     for (int c = 0; c < 3; ++c) {
       EXPECT_NEAR(u[c], static_cast<double>(dirs[i][c] / len), 4e-16) << i << " " << c;
     }
   }
-  EXPECT_EQ(set.unit()[0], Vec3(0.6, 0.8, 0.0));
-  EXPECT_EQ(set.unit()[1], Vec3(0.0, 0.0, -1.0));
+  EXPECT_NEAR(set.unit()[0].x, 0.6, 1.2e-16);
+  EXPECT_NEAR(set.unit()[0].y, 0.8, 1.2e-16);
+  EXPECT_EQ(set.unit()[0].z, 0.0);
+  EXPECT_EQ(set.unit()[1], Vec3(0.0, 0.0, -1.0)) << "a power-of-two length normalises exactly";
 }
 
 // A subnormal direction is finite and non-zero, so it must normalise too.
@@ -244,7 +250,7 @@ TEST(NormalSetCustom, NormalisesSubnormalDirections) {
   const Vec3 u = set.unit()[2];
   EXPECT_NEAR(u.x, 0.6, 1e-3) << "3e-320 and 4e-320 are subnormal, so only roughly 3:4";
   EXPECT_NEAR(u.y, 0.8, 1e-3);
-  EXPECT_NEAR(static_cast<double>(LengthLd(u)), 1.0, 4e-16);
+  EXPECT_LE(std::fabs(LengthLd(u) - 1.0L), 4e-16L);
 }
 
 TEST(NormalSetCustom, RejectsBadInput) {

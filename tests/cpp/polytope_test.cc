@@ -237,7 +237,9 @@ TEST(KdopPolytope, LooseAxesAndCornerPlanesGiveAnOctahedron) {
 
 TEST(KdopPolytope, CubeCornersGiveTheCubeForEveryFixedSet) {
   std::vector<Vec3> corners;
-  for (int c = 0; c < 8; ++c) corners.push_back({c & 1 ? 1.0 : -1.0, c & 2 ? 1.0 : -1.0, c & 4 ? 1.0 : -1.0});
+  for (int c = 0; c < 8; ++c) {
+    corners.push_back({c & 1 ? 1.0 : -1.0, c & 2 ? 1.0 : -1.0, c & 4 ? 1.0 : -1.0});
+  }
   for (int k : kFixedKs) {
     SCOPED_TRACE(k);
     const Polytope poly = KdopPolytope(KdopOf(corners, UnitNormals(k)));
@@ -286,9 +288,8 @@ bool IsCoplanar(const std::vector<Vec3>& points) {
   for (size_t i = 1; i < points.size(); ++i) {
     for (size_t j = i + 1; j < points.size(); ++j) {
       for (size_t l = j + 1; l < points.size(); ++l) {
-        if (Dot(points[i] - points[0], Cross(points[j] - points[0], points[l] - points[0])) != 0.0) {
-          return false;
-        }
+        const Vec3 a = points[i] - points[0], b = points[j] - points[0];
+        if (Dot(a, Cross(b, points[l] - points[0])) != 0.0) return false;
       }
     }
     if (i > 40) break;  // large clouds: enough triples tried
@@ -357,7 +358,8 @@ TEST(KdopPolytope, VolumeMatchesMonteCarloEstimate) {
     const int samples = 400000;
     int inside = 0;
     for (int s = 0; s < samples; ++s) inside += InKdop(kdop, {ux(rng), uy(rng), uz(rng)});
-    const double box = (kdop.hi[0] - kdop.lo[0]) * (kdop.hi[1] - kdop.lo[1]) * (kdop.hi[2] - kdop.lo[2]);
+    const double box =
+        (kdop.hi[0] - kdop.lo[0]) * (kdop.hi[1] - kdop.lo[1]) * (kdop.hi[2] - kdop.lo[2]);
     EXPECT_NEAR(volume, box * inside / samples, 0.01 * box);
   }
 }

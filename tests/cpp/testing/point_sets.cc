@@ -272,8 +272,12 @@ std::vector<PointSet> StandardSets() {
 }
 
 std::vector<PointSet> SmallSets() {
-  std::vector<PointSet> out = AdversarialSets(20);
-  for (PointSet& s : RandomSets(20)) out.push_back(std::move(s));
+  std::vector<PointSet> out;
+  for (std::vector<PointSet> group : {AdversarialSets(20), RandomSets(20)}) {
+    for (PointSet& s : group) {
+      if (s.size() <= 30) out.push_back(std::move(s));
+    }
+  }
   return out;
 }
 

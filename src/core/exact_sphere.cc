@@ -1,0 +1,46 @@
+#include "core/exact_sphere.h"
+
+#include <algorithm>
+
+#include "core/kdop_raw.h"
+#include "core/min_sphere_solver.h"
+#include "core/sphere_growth.h"
+#include "kernels/kdop_kernels.h"
+#include "kernels/sphere_kernels.h"
+#include "reference/reference.h"
+
+namespace bvkit::internal {
+
+MinimumSphere CoreSetMinimumSphere(const PointsView& points, int64_t target) {
+  const NormalSet seed_set = NormalSet::Fixed(26);
+  bool unused = false;
+  const KdopRaw raw = target ? kernels::ComputeKdopRaw(points, seed_set, true, target, &unused)
+                             : reference::ComputeKdopRaw(points, seed_set, true);
+  std::vector<size_t> candidates(raw.argmin);
+  candidates.insert(candidates.end(), raw.argmax.begin(), raw.argmax.end());
+  constexpr double kTolerance = 0x1p-40;
+  constexpr size_t kAddPerRound = 16;
+  for (int round = 0; round < kMaxCoreSetRounds; ++round) {
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    std::vector<Vec3> pts(candidates.size()), local(candidates.size());
+    for (size_t i = 0; i < candidates.size(); ++i) pts[i] = PointAt(points, candidates[i]);
+    for (size_t i = 0; i < candidates.size(); ++i) local[i] = pts[i] - pts[0];
+    const SolvedSphere solved = SolveMinimumSphere(local.data(), local.size());
+    const Vec3 center = solved.center + pts[0];
+    const double r = EnclosingRadius(center, pts.data(), pts.size(), 0.0);
+    const kernels::FarPoints far = target ? kernels::FindFarPoints(points, center, r, kTolerance, kAddPerRound, target)
+                                          : kernels::FindFarPointsScalar(points, center, r, kTolerance, kAddPerRound);
+    if (far.violator_count == 0) {
+      MinimumSphere result;
+      result.sphere.center = center;
+      result.sphere.radius = std::max(r, far.max_upper_distance);
+      for (size_t s : solved.support) result.support.push_back(points.BufferIndex(candidates[s]));
+      return result;
+    }
+    candidates.insert(candidates.end(), far.violators.begin(), far.violators.end());
+  }
+  return reference::ComputeMinimumSphere(points);
+}
+
+}  // namespace bvkit::internal

@@ -1,0 +1,37 @@
+// Dispatch for sphere_kernels.h: compiles sphere_kernels-inl.h once per target.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "kernels/sphere_kernels.cc"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+
+#include "kernels/sphere_kernels-inl.h"
+
+#if HWY_ONCE
+#include "kernels/dispatch.h"
+#include "kernels/far_points.h"
+#include "kernels/sphere_kernels.h"
+
+namespace bvkit::kernels {
+
+HWY_EXPORT(GrowthPassImpl);
+HWY_EXPORT(FindFarPointsImpl);
+
+void GrowthPass(const PointsView& points, Vec3& center, double& radius, int64_t target) {
+  BVKIT_DISPATCH(GrowthPassImpl, target)(points, &center, &radius);
+}
+
+FarPoints FindFarPoints(const PointsView& points, const Vec3& center, double r, double tolerance, size_t keep,
+                        int64_t target) {
+  FarPoints out;
+  BVKIT_DISPATCH(FindFarPointsImpl, target)(points, &center, r, tolerance, keep, &out);
+  return out;
+}
+
+FarPoints FindFarPointsScalar(const PointsView& points, const Vec3& center, double r, double tolerance,
+                              size_t keep) {
+  FarPointsCollector collect(center, r, tolerance, keep);
+  for (size_t k = 0; k < points.size(); ++k) collect.Visit(k, internal::PointAt(points, k));
+  return collect.Finish();
+}
+
+}  // namespace bvkit::kernels
+#endif  // HWY_ONCE
