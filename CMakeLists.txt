@@ -45,6 +45,8 @@ add_library(bvkit
   src/kernels/kdop_kernels.cc
   src/kernels/sphere_kernels.cc
   src/core/exact_sphere.cc
+  src/core/engine.cc
+  src/parallel/chunks.cc
   $<TARGET_OBJECTS:bvkit_reference>)
 add_library(bvkit::bvkit ALIAS bvkit)
 target_compile_options(bvkit PRIVATE ${BVKIT_FP_FLAGS})

@@ -27,4 +27,6 @@ target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bindings)
 target_link_libraries(_core PRIVATE bvkit)
 target_compile_definitions(_core PRIVATE BVKIT_PYTHON_VERSION="${PROJECT_VERSION}")
 
-install(TARGETS _core LIBRARY DESTINATION bvkit)
+# Only this component goes into the wheel (pyproject.toml: install.components), not the
+# C++ library, headers and CMake package that the top level installs.
+install(TARGETS _core LIBRARY DESTINATION bvkit COMPONENT python)

@@ -73,9 +73,10 @@ def _target_name(target) -> str:
         return ""
     if not isinstance(target, str):
         raise TypeError(f"target must be a str or None, got {type(target).__name__}")
-    if target not in _available_targets():
+    available = _available_targets()
+    if target not in available:
         raise ValueError(
-            f"unknown target {target!r}; available on this machine: {', '.join(_available_targets())}"
+            f"unknown target {target!r}; available on this machine: {', '.join(available)}"
         )
     return target
 
@@ -136,7 +137,9 @@ def kdop(points, k=26, *, normals=None, target=None, threads=None) -> Kdop:
     """
     array = as_points(points)
     k_value, directions = _normal_set(k, normals)
-    unit, lo, hi = _core.kdop(array, k_value, directions, _target_name(target), _thread_count(threads))
+    unit, lo, hi = _core.kdop(
+        array, k_value, directions, _target_name(target), _thread_count(threads)
+    )
     return Kdop(unit, lo, hi)
 
 
@@ -174,5 +177,7 @@ def sphere(points, method="epos26", *, target=None, threads=None) -> Sphere:
         raise TypeError(f"method must be a str, got {type(method).__name__}")
     if method not in SPHERE_METHODS:
         raise ValueError(f"unknown method {method!r}; choose one of {', '.join(SPHERE_METHODS)}")
-    center, radius, support = _core.sphere(array, method, _target_name(target), _thread_count(threads))
+    center, radius, support = _core.sphere(
+        array, method, _target_name(target), _thread_count(threads)
+    )
     return Sphere(center, radius, method, support)

@@ -44,7 +44,9 @@ def _as_numeric_array(values, name: str) -> np.ndarray:
     try:
         array = np.asarray(values)
     except (ValueError, TypeError) as error:  # ragged nested lists, odd objects
-        raise ValueError(f"{name} must have shape (n, 3): cannot make an array of it ({error})") from None
+        raise ValueError(
+            f"{name} must have shape (n, 3): cannot make an array of it ({error})"
+        ) from None
     kind, size = array.dtype.kind, array.dtype.itemsize
     if kind == "f":
         if size == 2:

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _core
 from ._points import as_float64_points
 
 __all__ = ["Aabb", "Kdop", "Sphere"]
@@ -24,8 +25,8 @@ _CONTAINS_CHUNK = 1 << 16
 def _frozen(values, name: str, shape: tuple) -> np.ndarray:
     """A private, read-only float64 copy of `values`; -1 in `shape` matches any size."""
     array = np.array(values, dtype=np.float64)
-    if array.ndim != len(shape) or any(want not in (-1, got) for want, got in zip(shape, array.shape)):
-        expected = "(" + ", ".join("m" if want == -1 else str(want) for want in shape) + (",)" if len(shape) == 1 else ")")
+    if array.ndim != len(shape) or any(w not in (-1, g) for w, g in zip(shape, array.shape)):
+        expected = str(tuple("m" if w == -1 else w for w in shape)).replace("'", "")
         raise ValueError(f"{name} must have shape {expected}, got {array.shape}")
     array.setflags(write=False)
     return array
@@ -146,12 +147,13 @@ class Kdop:
         milliseconds for the 98-DOP); meant for display and export. A flat or
         point-like k-DOP gives its vertices and no or degenerate triangles.
         """
-        from . import _core
-
         return _core.kdop_polytope(self._normals, self._lo, self._hi)
 
     def to_dict(self) -> dict:
-        """JSON-ready: {"kind": "kdop", "k": k, "normals": [[x, y, z], ...], "lo": [...], "hi": [...]}."""
+        """JSON-ready: {"kind": "kdop", "k": k, "normals": [[x, y, z], ..], "lo": [..], "hi": [..]}.
+
+        Floats are the stored float64 values (json round-trips them exactly).
+        """
         return {
             "kind": "kdop",
             "k": self.k,
@@ -211,10 +213,15 @@ class Sphere:
         """
         p = as_float64_points(points)
         d = p - self._center
-        return (d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2]) <= self._radius * self._radius
+        return (
+            d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2]
+        ) <= self._radius * self._radius
 
     def to_dict(self) -> dict:
-        """JSON-ready: {"kind": "sphere", "method": m, "center": [...], "radius": r, "support": [...] or None}."""
+        """JSON-ready: {"kind": "sphere", "method": m, "center": [..], "radius": r, "support": s}.
+
+        s is the list of support indices for method "exact", else None.
+        """
         return {
             "kind": "sphere",
             "method": self._method,

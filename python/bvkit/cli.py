@@ -16,7 +16,9 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="bvkit", description="Bounding volumes of 3D point sets.")
     parser.add_argument("--version", action="version", version=f"bvkit {bvkit.__version__}")
     commands = parser.add_subparsers(dest="command", metavar="command")
-    commands.add_parser("demo", help="every volume of every shared mesh, with timings", add_help=False)
+    commands.add_parser(
+        "demo", help="every volume of every shared mesh, with timings", add_help=False
+    )
     args, rest = parser.parse_known_args(argv)
     if args.command == "demo":
         from bvkit import demo

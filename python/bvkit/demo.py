@@ -33,7 +33,11 @@ def procedural_shapes() -> list:
     u, v = rng.uniform(0.0, 2.0 * np.pi, size=(2, 40_000))
     major, minor = 1.0, 0.3
     torus = np.stack(
-        [(major + minor * np.cos(v)) * np.cos(u), (major + minor * np.cos(v)) * np.sin(u), minor * np.sin(v)],
+        [
+            (major + minor * np.cos(v)) * np.cos(u),
+            (major + minor * np.cos(v)) * np.sin(u),
+            minor * np.sin(v),
+        ],
         axis=1,
     )
 
@@ -52,12 +56,12 @@ def procedural_shapes() -> list:
     ]
 
 
-def _best_ms(function, repeats: int):
-    """(result, best time in ms) of `repeats` calls."""
+def _best_ms(repeats: int, function, *args):
+    """(result, best time in ms) of `repeats` calls of function(*args)."""
     best = float("inf")
     for _ in range(repeats):
         start = time.perf_counter()
-        result = function()
+        result = function(*args)
         best = min(best, time.perf_counter() - start)
     return result, best * 1e3
 
@@ -65,49 +69,68 @@ def _best_ms(function, repeats: int):
 def _shapes(folder):
     files = io.mesh_files(folder)
     if files:
-        return [(path.stem, io.load_points(path)) for path in files], f"{len(files)} meshes from {folder or io.meshes_dir()}"
+        return [
+            (path.stem, io.load_points(path)) for path in files
+        ], f"{len(files)} meshes from {folder or io.meshes_dir()}"
     where = folder or io.meshes_dir()
     return procedural_shapes(), f"no meshes in {where}: procedural shapes (seed {_SEED})"
 
 
 def _table(header: list, rows: list) -> str:
     widths = [max(len(str(row[i])) for row in [header] + rows) for i in range(len(header))]
-    lines = ["  ".join(str(cell).rjust(w) if i else str(cell).ljust(w) for i, (cell, w) in enumerate(zip(row, widths))) for row in [header] + rows]
+    lines = [
+        "  ".join(
+            str(cell).rjust(w) if i else str(cell).ljust(w)
+            for i, (cell, w) in enumerate(zip(row, widths))
+        )
+        for row in [header] + rows
+    ]
     lines.insert(1, "  ".join("-" * w for w in widths))
     return "\n".join(lines)
 
 
-def run(folder=None, repeats: int = 5, out=sys.stdout) -> None:
-    """Computes every volume of every shape and prints the two tables to `out`."""
+def run(folder=None, repeats: int = 5, out=None) -> None:
+    """Computes every volume of every shape; prints two tables to `out` (default stdout)."""
+    out = sys.stdout if out is None else out
     shapes, source = _shapes(folder)
-    print(f"bvkit {bvkit.__version__} demo: {source}; target {bvkit.targets()[-1]}, best of {repeats} runs", file=out)
+    best_target = bvkit.targets()[-1]
+    print(f"bvkit {bvkit.__version__} demo: {source}", file=out)
+    print(f"target {best_target}, best of {repeats} runs per timing", file=out)
 
     box_rows, sphere_rows = [], []
     methods = [m for m in bvkit.SPHERE_METHODS if m != "exact"]
     for name, points in shapes:
-        box, aabb_ms = _best_ms(lambda: bvkit.aabb(points), repeats)
-        dop, kdop_ms = _best_ms(lambda: bvkit.kdop(points, 26), repeats)
+        box, aabb_ms = _best_ms(repeats, bvkit.aabb, points)
+        dop, kdop_ms = _best_ms(repeats, bvkit.kdop, points, 26)
         extent = box.extent
         scale = float(extent.max())
         widths = dop.widths
-        box_rows.append([
-            name,
-            len(points),
-            " x ".join(f"{e:.4g}" for e in extent),
-            f"{aabb_ms:.3f}",
-            f"{widths.min():.4g} .. {widths.max():.4g}",
-            f"{kdop_ms:.3f}",
-        ])
+        box_rows.append(
+            [
+                name,
+                len(points),
+                " x ".join(f"{e:.4g}" for e in extent),
+                f"{aabb_ms:.3f}",
+                f"{widths.min():.4g} .. {widths.max():.4g}",
+                f"{kdop_ms:.3f}",
+            ]
+        )
 
-        exact, exact_ms = _best_ms(lambda: bvkit.sphere(points, "exact"), repeats)
+        exact, exact_ms = _best_ms(repeats, bvkit.sphere, points, "exact")
         row = [name, f"{exact.radius / scale:.5f}", f"{exact_ms:.3f}"]
         for method in methods:
-            ball, ms = _best_ms(lambda: bvkit.sphere(points, method), repeats)
+            ball, ms = _best_ms(repeats, bvkit.sphere, points, method)
             row.append(f"{ball.radius / scale:.5f} x{ball.radius / exact.radius:.4f} {ms:.3f}")
         sphere_rows.append(row)
 
-    print("\nBoxes (AABB extent in the file's units; 26-DOP slab widths hi - lo; times in ms)", file=out)
-    print(_table(["mesh", "n", "AABB extent", "AABB ms", "26-DOP widths", "26-DOP ms"], box_rows), file=out)
+    print(
+        "\nBoxes (AABB extent in the file's units; 26-DOP slab widths hi - lo; times in ms)",
+        file=out,
+    )
+    print(
+        _table(["mesh", "n", "AABB extent", "AABB ms", "26-DOP widths", "26-DOP ms"], box_rows),
+        file=out,
+    )
     print(
         "\nSpheres (radius / AABB longest side; each method: radius, ratio to exact, ms)",
         file=out,
@@ -117,8 +140,12 @@ def run(folder=None, repeats: int = 5, out=sys.stdout) -> None:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="bvkit demo", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--meshes", help="folder of mesh files (default: $BVKIT_MESHES or ../shared/meshes)")
-    parser.add_argument("--repeats", type=int, default=5, help="runs per timing, best kept (default 5)")
+    parser.add_argument(
+        "--meshes", help="folder of mesh files (default: $BVKIT_MESHES or ../shared/meshes)"
+    )
+    parser.add_argument(
+        "--repeats", type=int, default=5, help="runs per timing, best kept (default 5)"
+    )
     args = parser.parse_args(argv)
     if args.repeats < 1:
         parser.error("--repeats must be at least 1")

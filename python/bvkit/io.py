@@ -42,12 +42,16 @@ def load_points(path) -> np.ndarray:
 
 
 def meshes_dir() -> Path:
-    """The shared benchmark meshes: $BVKIT_MESHES, default ../shared/meshes (from the repository root)."""
+    """The shared benchmark meshes: $BVKIT_MESHES, default ../shared/meshes.
+
+    The default is relative to the current directory: right when run from the
+    repository root.
+    """
     return Path(os.environ.get("BVKIT_MESHES", os.path.join("..", "shared", "meshes")))
 
 
 def mesh_files(folder=None) -> list:
-    """Mesh files in `folder` (default meshes_dir()), sorted by name; [] if the folder is missing."""
+    """Mesh files in `folder` (default meshes_dir()), sorted by name; [] if it is missing."""
     folder = Path(folder) if folder is not None else meshes_dir()
     if not folder.is_dir():
         return []

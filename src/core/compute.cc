@@ -1,16 +1,12 @@
-// The public compute functions: validate, pick the implementation, finish.
+// The public compute functions: validate, pick target and threads, run the
+// passes (core/engine.h), finish.
 #include "bvkit/compute.h"
 
 #include "bvkit/errors.h"
+#include "core/engine.h"
 #include "core/exact_sphere.h"
 #include "core/kdop_raw.h"
-#include "core/target_select.h"
-#include "core/sphere_growth.h"
 #include "core/validate.h"
-#include "kernels/kdop_kernels.h"
-#include "kernels/sphere_kernels.h"
-#include "reference/reference.h"
-
 
 namespace bvkit {
 namespace {
@@ -33,21 +29,12 @@ int EposK(SphereMethod m) {
 }
 
 /// Validates and resolves the target. The scalar path checks finiteness up
-/// front; SIMD kernels flag non-finite input themselves (see RawKdop).
-internal::ResolvedTarget Prepare(const PointsView& points, const Options& options) {
+/// front; SIMD kernels flag non-finite input themselves (core/engine.cc).
+internal::Exec Prepare(const PointsView& points, const Options& options) {
   internal::ValidateStructure(points, options);
-  internal::ResolvedTarget target = internal::ResolveTarget(options.target);
-  if (target.scalar) internal::ValidateFinite(points);
-  return target;
-}
-
-internal::KdopRaw RawKdop(const PointsView& points, const NormalSet& normals, bool extremes,
-                          const internal::ResolvedTarget& target) {
-  if (target.scalar) return reference::ComputeKdopRaw(points, normals, extremes);
-  bool maybe_nonfinite = false;
-  internal::KdopRaw raw = kernels::ComputeKdopRaw(points, normals, extremes, target.hwy_target, &maybe_nonfinite);
-  if (maybe_nonfinite) internal::ValidateFinite(points);  // throws, naming the row, unless a false alarm
-  return raw;
+  internal::Exec exec{internal::ResolveTarget(options.target), options.threads};
+  if (exec.target.scalar) internal::ValidateFinite(points);
+  return exec;
 }
 
 }  // namespace
@@ -56,7 +43,8 @@ SphereMethod ParseSphereMethod(const std::string& name) {
   for (const auto& m : kMethods) {
     if (name == m.name) return m.method;
   }
-  throw InputError("unknown sphere method '" + name + "'; use one of ritter, epos6, epos14, epos26, epos98, exact");
+  throw InputError("unknown sphere method '" + name +
+                   "'; use one of ritter, epos6, epos14, epos26, epos98, exact");
 }
 
 const char* SphereMethodName(SphereMethod method) {
@@ -67,22 +55,17 @@ const char* SphereMethodName(SphereMethod method) {
 }
 
 Aabb ComputeAabb(const PointsView& points, const Options& options) {
-  const internal::ResolvedTarget target = Prepare(points, options);
-  if (target.scalar) return reference::ComputeAabb(points);
-  bool maybe_nonfinite = false;
-  const Aabb box = kernels::ComputeAabb(points, target.hwy_target, &maybe_nonfinite);
-  if (maybe_nonfinite) internal::ValidateFinite(points);
-  return box;
+  return internal::AabbPass(points, Prepare(points, options));
 }
 
 Kdop ComputeKdop(const PointsView& points, const NormalSet& normals, const Options& options) {
-  const internal::ResolvedTarget target = Prepare(points, options);
-  return internal::FinishKdop(RawKdop(points, normals, false, target), normals, points.type);
+  const internal::Exec exec = Prepare(points, options);
+  return internal::FinishKdop(internal::KdopPass(points, normals, false, exec), normals, points.type);
 }
 
 KdopExtremes ComputeKdopExtremes(const PointsView& points, const NormalSet& normals, const Options& options) {
-  const internal::ResolvedTarget target = Prepare(points, options);
-  internal::KdopRaw raw = RawKdop(points, normals, true, target);
+  const internal::Exec exec = Prepare(points, options);
+  const internal::KdopRaw raw = internal::KdopPass(points, normals, true, exec);
   KdopExtremes out;
   out.kdop = internal::FinishKdop(raw, normals, points.type);
   for (size_t k : raw.argmin) out.argmin.push_back(points.BufferIndex(k));
@@ -92,31 +75,19 @@ KdopExtremes ComputeKdopExtremes(const PointsView& points, const NormalSet& norm
 
 Sphere ComputeSphere(const PointsView& points, SphereMethod method, const Options& options) {
   if (method == SphereMethod::kExact) return ComputeMinimumSphere(points, options).sphere;
-  const internal::ResolvedTarget target = Prepare(points, options);
-  if (target.scalar) {
-    if (method == SphereMethod::kRitter) return reference::ComputeRitter(points);
-    return reference::ComputeEpos(points, EposK(method));
-  }
+  const internal::Exec exec = Prepare(points, options);
+  Sphere s;
   if (method == SphereMethod::kRitter) {
-    const internal::KdopRaw raw = RawKdop(points, NormalSet::Fixed(6), true, target);
-    Sphere s = internal::RitterInitialSphere(points, raw);
-    kernels::GrowthPass(points, s.center, s.radius, target.hwy_target);
-    return s;
+    s = internal::RitterInitialSphere(points, internal::KdopPass(points, NormalSet::Fixed(6), true, exec));
+  } else {
+    s = internal::EposInitialSphere(points, internal::KdopPass(points, NormalSet::Fixed(EposK(method)), true, exec));
   }
-  const internal::KdopRaw raw = RawKdop(points, NormalSet::Fixed(EposK(method)), true, target);
-  Sphere s = internal::EposInitialSphere(points, raw);
-  kernels::GrowthPass(points, s.center, s.radius, target.hwy_target);
+  internal::GrowthPassExec(points, s.center, s.radius, exec);
   return s;
 }
 
 MinimumSphere ComputeMinimumSphere(const PointsView& points, const Options& options) {
-  const internal::ResolvedTarget target = Prepare(points, options);
-  if (target.scalar) return reference::ComputeMinimumSphere(points);
-  // The seed pass flags non-finite input like every kernel.
-  bool maybe_nonfinite = false;
-  (void)kernels::ComputeAabb(points, target.hwy_target, &maybe_nonfinite);
-  if (maybe_nonfinite) internal::ValidateFinite(points);
-  return internal::CoreSetMinimumSphere(points, target.hwy_target);
+  return internal::CoreSetMinimumSphere(points, Prepare(points, options));
 }
 
 }  // namespace bvkit

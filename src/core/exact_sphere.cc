@@ -5,17 +5,12 @@
 #include "core/kdop_raw.h"
 #include "core/min_sphere_solver.h"
 #include "core/sphere_growth.h"
-#include "kernels/kdop_kernels.h"
-#include "kernels/sphere_kernels.h"
 #include "reference/reference.h"
 
 namespace bvkit::internal {
 
-MinimumSphere CoreSetMinimumSphere(const PointsView& points, int64_t target) {
-  const NormalSet seed_set = NormalSet::Fixed(26);
-  bool unused = false;
-  const KdopRaw raw = target ? kernels::ComputeKdopRaw(points, seed_set, true, target, &unused)
-                             : reference::ComputeKdopRaw(points, seed_set, true);
+MinimumSphere CoreSetMinimumSphere(const PointsView& points, const Exec& exec) {
+  const KdopRaw raw = KdopPass(points, NormalSet::Fixed(26), true, exec);
   std::vector<size_t> candidates(raw.argmin);
   candidates.insert(candidates.end(), raw.argmax.begin(), raw.argmax.end());
   constexpr double kTolerance = 0x1p-40;
@@ -29,8 +24,7 @@ MinimumSphere CoreSetMinimumSphere(const PointsView& points, int64_t target) {
     const SolvedSphere solved = SolveMinimumSphere(local.data(), local.size());
     const Vec3 center = solved.center + pts[0];
     const double r = EnclosingRadius(center, pts.data(), pts.size(), 0.0);
-    const kernels::FarPoints far = target ? kernels::FindFarPoints(points, center, r, kTolerance, kAddPerRound, target)
-                                          : kernels::FindFarPointsScalar(points, center, r, kTolerance, kAddPerRound);
+    const kernels::FarPoints far = FarPointsPass(points, center, r, kTolerance, kAddPerRound, exec);
     if (far.violator_count == 0) {
       MinimumSphere result;
       result.sphere.center = center;

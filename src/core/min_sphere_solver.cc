@@ -11,7 +11,8 @@
 // In exact arithmetic the radius grows strictly every round, so rounds cannot
 // repeat a support set, and the loop ends when no point lies outside. Each
 // round costs one O(n) scan plus O(1) recursion; few rounds are needed in
-// practice (typically 5 to 20), hence expected O(n) time.
+// practice (1 to 10 on the tests' inputs, up to 1e6 points), hence expected
+// O(n) time.
 //
 // Hardening, for the rounding that exact-arithmetic proofs ignore:
 //  - All arithmetic runs in a local frame: coordinates relative to the first
@@ -27,10 +28,10 @@
 //    tolerance) is rejected instead of dividing by ~0.
 //  - Each round's result is certified on its at most 5 points: all contained,
 //    and the center inside the support's convex hull (barycentric coordinates
-//    >= 0). Move-to-front alone may end with a support whose hull misses the
-//    center when points tie (e.g. 4 corners of a cube), or leave a rejected
-//    point outside; then the round is redone by trying every subset of the
-//    at most 5 points, which always yields a certified ball.
+//    >= 0). When rounding decides near-ties, move-to-front alone may end with
+//    a support whose hull misses the center, or leave a rejected point
+//    outside; then the round is redone by trying every subset of its at most
+//    5 points, which always yields a certified ball.
 //  - The pivot loop is bounded (MaxPivotRounds) and also stops when the radius
 //    fails to grow (a numerical stall); the best ball found is then enlarged to
 //    contain every point. Either way the last scan doubles as the final
@@ -40,7 +41,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <limits>
 
 namespace bvkit::internal {
@@ -61,7 +61,7 @@ constexpr double kDependenceTolerance = 1e-14;
 constexpr double kLambdaTolerance = 1e-10;
 constexpr double kContainTolerance = 1e-12;
 
-// The pivot loop's hard bound: 64 + 4 * ceil(log2(n + 1)) rounds (140 for
+// The pivot loop's hard bound: 64 + 4 * ceil(log2(n + 1)) rounds (144 for
 // n = 1e6). Gaertner reports, and the tests observe, far fewer; the bound only
 // guards against a numerical cycle, each round costing one O(n) scan.
 size_t MaxPivotRounds(size_t n) {
@@ -172,13 +172,15 @@ struct Ball {
 
 // The map from input coordinates to the solver's: local(p) = (p s1 - o) s2,
 // with o = points[0] s1. s1 is 1, or 1/2 when the coordinates are so large
-// that a difference could overflow; s2 = 2^shift brings the local extent to
-// [0.5, 1). Both scalings are exact.
+// that a difference overflows; s2 = 2^shift brings the largest local
+// coordinate to [0.5, 1). Both scalings are exact.
 struct Frame {
   double pre_scale = 1.0;
   Vec3 origin;
   double scale = 1.0;
   int shift = 0;
+  size_t farthest = 0;  // a point far from points[0], the first pivot
+  bool all_equal = true;
 
   Vec3 Local(const Vec3& p) const {
     return Vec3((p.x * pre_scale - origin.x) * scale, (p.y * pre_scale - origin.y) * scale,
@@ -193,20 +195,36 @@ struct Frame {
   }
 };
 
+// The largest |coordinate| of d_i = points[i] * pre_scale - origin, and in
+// *farthest the i with the largest |d_i|^2, or with the largest coordinate
+// when the squares overflow or underflow (only a heuristic for the pivot).
+double MaxOffset(const Vec3* points, size_t n, double pre_scale, const Vec3& origin,
+                 size_t* farthest) {
+  double max_offset = 0.0, max_d_sq = 0.0;
+  size_t max_offset_index = 0, max_d_sq_index = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3 d = points[i] * pre_scale - origin;
+    const double offset = std::max(std::fabs(d.x), std::max(std::fabs(d.y), std::fabs(d.z)));
+    const double d_sq = LengthSquared(d);
+    if (offset > max_offset) max_offset = offset, max_offset_index = i;
+    if (d_sq > max_d_sq) max_d_sq = d_sq, max_d_sq_index = i;
+  }
+  const bool squares_ok = max_d_sq >= 0x1p-1000 && max_d_sq <= 0x1p1000;
+  *farthest = squares_ok ? max_d_sq_index : max_offset_index;
+  return max_offset;
+}
+
 Frame MakeFrame(const Vec3* points, size_t n) {
   Frame frame;
-  double max_abs = 0.0;
-  for (size_t i = 0; i < n; ++i) {
-    max_abs = std::max(max_abs, std::max(std::fabs(points[i].x),
-                                         std::max(std::fabs(points[i].y), std::fabs(points[i].z))));
+  frame.origin = points[0];
+  double max_local = MaxOffset(points, n, 1.0, frame.origin, &frame.farthest);
+  if (max_local >= 0x1p1023) {
+    // A difference may have overflowed (coordinates near +-DBL_MAX): halve.
+    frame.pre_scale = 0.5;
+    frame.origin = points[0] * 0.5;
+    max_local = MaxOffset(points, n, 0.5, frame.origin, &frame.farthest);
   }
-  if (max_abs >= 0x1p1022) frame.pre_scale = 0.5;
-  frame.origin = points[0] * frame.pre_scale;
-  double max_local = 0.0;
-  for (size_t i = 0; i < n; ++i) {
-    const Vec3 d = points[i] * frame.pre_scale - frame.origin;
-    max_local = std::max(max_local, std::max(std::fabs(d.x), std::max(std::fabs(d.y), std::fabs(d.z))));
-  }
+  frame.all_equal = !(max_local > 0.0);
   // The clamp keeps 2^shift finite: for all-subnormal differences the largest
   // local magnitude is then >= 2^-51, still safe to square.
   int exponent = 0;
@@ -224,16 +242,23 @@ class PivotSolver {
   // Runs the pivot loop. Returns the ball and sets *squared_radius to a
   // squared radius that encloses every point (in the scaled frame).
   Ball Run(size_t* rounds, double* squared_radius) {
+    // The first ball is points[0] alone (local origin, radius 0).
     support_.Clear();
     support_.Push(Point(0));
     support_index_[0] = 0;
     RecordBall();
+    *rounds = 0;
+    *squared_radius = 0.0;
+    if (frame_.all_equal) return ball_;
+    // Every other point lies outside it, so any may be the first pivot; the
+    // frame's pass already found the farthest, which saves a scan.
+    PivotRound(frame_.farthest);
+    *rounds = 1;
 
     const size_t max_rounds = MaxPivotRounds(n_);
     Ball best;
     double best_enclosing = std::numeric_limits<double>::infinity();
-    double previous_r_sq = -1.0;
-    *rounds = 0;
+    double previous_r_sq = 0.0;
     for (;;) {
       size_t farthest = 0;
       const double max_d_sq = FarthestPoint(&farthest);
@@ -303,8 +328,9 @@ class PivotSolver {
   }
 
   // Welzl's move-to-front recursion on list_[0..end) with the support set
-  // forced onto the boundary. Depth <= 3 below the pivot and end <= 4, so it
-  // does at most 4 + 4*3 + 4*3*2 + 4*3*2*1 = 64 pushes: it always terminates.
+  // forced onto the boundary. Each level loops over a shorter prefix than its
+  // caller's (end <= 4 at the top), so a round makes at most 2^4 - 1 = 15
+  // pushes: the recursion always terminates.
   void Mtf(int end) {
     if (support_.size() == kMaxSupport) return;
     for (int k = 0; k < end; ++k) {

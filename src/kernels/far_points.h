@@ -10,6 +10,12 @@
 
 namespace bvkit::kernels {
 
+/// The reference's outside test for the parallel growth pass's candidates.
+inline bool OutsideSquared(const Vec3& p, const Vec3& c, double threshold2) {
+  const Vec3 d = p - c;
+  return !(d.x * d.x + d.y * d.y + d.z * d.z <= threshold2);
+}
+
 /// Accumulates FindFarPoints' result point by point.
 class FarPointsCollector {
  public:
@@ -38,7 +44,7 @@ class FarPointsCollector {
 
   FarPoints Finish() {
     std::sort(heap_.begin(), heap_.end(), Nearer);
-    for (const auto& e : heap_) out_.violators.push_back(e.k);
+    for (const auto& e : heap_) out_.violators.push_back(e.k), out_.violator_distances.push_back(e.dist);
     return out_;
   }
 

@@ -31,24 +31,37 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 inline constexpr size_t kBlockVectors = 8;
 
+/// acc + A * q for A in {+-1, +-2}, as an addition or subtraction: IEEE
+/// defines a - b as a + (-b), so this equals the reference's sum exactly.
 template <int A, class V>
-HWY_INLINE V Scaled(V q) {
+HWY_INLINE V AddTerm(V acc, V q) {
+  static_assert(A == 1 || A == -1 || A == 2 || A == -2);
+  if constexpr (A == 1) return hn::Add(acc, q);
+  if constexpr (A == -1) return hn::Sub(acc, q);
+  if constexpr (A == 2) return hn::Add(acc, hn::Add(q, q));
+  if constexpr (A == -2) return hn::Sub(acc, hn::Add(q, q));
+}
+
+template <int A, class V>
+HWY_INLINE V FirstTerm(V q) {
+  static_assert(A == 1 || A == 2, "the tables' first non-zero component is positive");
   if constexpr (A == 1) return q;
-  if constexpr (A == -1) return hn::Neg(q);
   if constexpr (A == 2) return hn::Add(q, q);
-  if constexpr (A == -2) return hn::Neg(hn::Add(q, q));
 }
 
 /// The reference's ProjectInt: zero terms skipped, summed x, y, z.
 template <int A, int B, int C, class V>
 HWY_INLINE V ProjectInt(V x, V y, V z) {
-  if constexpr (A != 0 && B != 0 && C != 0) return hn::Add(hn::Add(Scaled<A>(x), Scaled<B>(y)), Scaled<C>(z));
-  if constexpr (A != 0 && B != 0 && C == 0) return hn::Add(Scaled<A>(x), Scaled<B>(y));
-  if constexpr (A != 0 && B == 0 && C != 0) return hn::Add(Scaled<A>(x), Scaled<C>(z));
-  if constexpr (A == 0 && B != 0 && C != 0) return hn::Add(Scaled<B>(y), Scaled<C>(z));
-  if constexpr (A != 0 && B == 0 && C == 0) return Scaled<A>(x);
-  if constexpr (A == 0 && B != 0 && C == 0) return Scaled<B>(y);
-  if constexpr (A == 0 && B == 0 && C != 0) return Scaled<C>(z);
+  if constexpr (A != 0) {
+    const V s = FirstTerm<A>(x);
+    const V t = [&] { if constexpr (B != 0) return AddTerm<B>(s, y); else return s; }();
+    if constexpr (C != 0) return AddTerm<C>(t, z); else return t;
+  } else if constexpr (B != 0) {
+    const V t = FirstTerm<B>(y);
+    if constexpr (C != 0) return AddTerm<C>(t, z); else return t;
+  } else {
+    return FirstTerm<C>(z);
+  }
 }
 
 /// Running per-lane bounds and the block of their last strict improvement,
@@ -200,10 +213,7 @@ template <class D, const IntNormal* kTable, size_t kCount, bool kExtremes>
 void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::KdopRaw& raw, bool* maybe_nonfinite) {
   using T = hn::TFromD<D>;
   const size_t N = hn::Lanes(d);
-  const size_t i0 = v.BufferIndex(0);
-  const T x0 = LoadScalar<T>(v.base[0], i0, v.stride), y0 = LoadScalar<T>(v.base[1], i0, v.stride),
-          z0 = LoadScalar<T>(v.base[2], i0, v.stride);
-  raw.origin = Vec3(x0, y0, z0);
+  const T x0 = static_cast<T>(raw.origin.x), y0 = static_cast<T>(raw.origin.y), z0 = static_cast<T>(raw.origin.z);
   raw.min.resize(kCount);
   raw.max.resize(kCount);
   ExtremeTrack<T> track(kExtremes ? kCount : 0, N);
@@ -243,10 +253,7 @@ void CustomKdop(D d, const PointsView& v, const NormalSet& normals, bool extreme
     a[i] = static_cast<T>(eval[i].x), b[i] = static_cast<T>(eval[i].y), c[i] = static_cast<T>(eval[i].z);
     axis[i] = internal::IsAxis(eval[i]);
   }
-  const size_t i0 = v.BufferIndex(0);
-  const T x0 = LoadScalar<T>(v.base[0], i0, v.stride), y0 = LoadScalar<T>(v.base[1], i0, v.stride),
-          z0 = LoadScalar<T>(v.base[2], i0, v.stride);
-  raw.origin = Vec3(x0, y0, z0);
+  const T x0 = static_cast<T>(raw.origin.x), y0 = static_cast<T>(raw.origin.y), z0 = static_cast<T>(raw.origin.z);
   ExtremeTrack<T> track(extremes ? m : 0, N);
   auto mn_mem = hwy::AllocateAligned<T>(m * N), mx_mem = hwy::AllocateAligned<T>(m * N);
   auto reset = [&] {
@@ -330,8 +337,9 @@ void KdopRawT(const PointsView& v, const NormalSet& normals, bool extremes, inte
   }
 }
 
-void KdopRawImpl(const PointsView& v, const NormalSet& normals, bool extremes, internal::KdopRaw* raw,
-                 bool* bad) {
+void KdopRawImpl(const PointsView& v, const NormalSet& normals, bool extremes, const Vec3* origin,
+                 internal::KdopRaw* raw, bool* bad) {
+  raw->origin = *origin;
   if (v.type == ScalarType::kFloat32) return KdopRawT<float>(v, normals, extremes, raw, bad);
   return KdopRawT<double>(v, normals, extremes, raw, bad);
 }

@@ -15,9 +15,9 @@ HWY_EXPORT(KdopRawImpl);
 HWY_EXPORT(AabbImpl);
 
 internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& normals, bool want_extremes,
-                                 int64_t target, bool* maybe_nonfinite) {
+                                 int64_t target, const Vec3& origin, bool* maybe_nonfinite) {
   internal::KdopRaw raw;
-  BVKIT_DISPATCH(KdopRawImpl, target)(points, normals, want_extremes, &raw, maybe_nonfinite);
+  BVKIT_DISPATCH(KdopRawImpl, target)(points, normals, want_extremes, &origin, &raw, maybe_nonfinite);
   return raw;
 }
 

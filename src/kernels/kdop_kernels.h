@@ -20,10 +20,11 @@ std::vector<int64_t> SupportedTargets();
 /// "sse4", "avx2", "avx512", "neon", "sve", ... for a Highway target bit.
 const char* TargetName(int64_t target);
 
-/// Raw k-DOP (see internal::KdopRaw) on `target`. Sets *maybe_nonfinite when a
-/// coordinate may be NaN or infinite (callers then run the exact check).
-internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& normals,
-                                 bool want_extremes, int64_t target, bool* maybe_nonfinite);
+/// Raw k-DOP (see internal::KdopRaw) on `target`, relative to `origin` (a
+/// point of the set). Sets *maybe_nonfinite when a coordinate may be NaN or
+/// infinite (callers then run the exact check).
+internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& normals, bool want_extremes,
+                                 int64_t target, const Vec3& origin, bool* maybe_nonfinite);
 
 /// Exact AABB on `target`; sets *maybe_nonfinite like ComputeKdopRaw.
 Aabb ComputeAabb(const PointsView& points, int64_t target, bool* maybe_nonfinite);

@@ -144,6 +144,39 @@ void FindFarPointsImpl(const PointsView& v, const Vec3* center, double r, double
   *out = collect.Finish();
 }
 
+template <class D>
+struct CollectSink {
+  const PointsView& v;
+  std::vector<size_t>& out;
+  Vec3 c;
+  double threshold2;
+  size_t n;
+  hn::Vec<D> cx, cy, cz, filter;
+
+  HWY_INLINE void Add(D d, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D> z, size_t vi) {
+    const auto d2 = SquaredDistance(d, x, y, z, cx, cy, cz);
+    if (HWY_LIKELY(hn::AllTrue(d, hn::Le(d2, filter)))) return;
+    const size_t N = hn::Lanes(d);
+    const size_t end = std::min(n, (vi + 1) * N);
+    for (size_t k = vi * N; k < end; ++k) {
+      if (OutsideSquared(internal::PointAt(v, k), c, threshold2)) out.push_back(k);
+    }
+  }
+};
+
+void CollectOutsideImpl(const PointsView& v, const Vec3* center, double threshold2, std::vector<size_t>* out) {
+  auto run = [&](auto tag) {
+    using T = decltype(tag);
+    const hn::ScalableTag<T> d;
+    const InsideFilter<T> f(*center, threshold2);
+    CollectSink<decltype(d)> sink{v, *out, *center, threshold2, v.size(), hn::Set(d, f.cx), hn::Set(d, f.cy),
+                                  hn::Set(d, f.cz), hn::Set(d, f.threshold)};
+    StreamPoints(d, v, sink);
+  };
+  if (v.type == ScalarType::kFloat32) return run(float{});
+  return run(double{});
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace kernels
 }  // namespace bvkit

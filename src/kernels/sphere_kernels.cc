@@ -14,6 +14,21 @@ namespace bvkit::kernels {
 
 HWY_EXPORT(GrowthPassImpl);
 HWY_EXPORT(FindFarPointsImpl);
+HWY_EXPORT(CollectOutsideImpl);
+
+std::vector<size_t> CollectOutside(const PointsView& points, const Vec3& center, double threshold2, int64_t target) {
+  std::vector<size_t> out;
+  BVKIT_DISPATCH(CollectOutsideImpl, target)(points, &center, threshold2, &out);
+  return out;
+}
+
+std::vector<size_t> CollectOutsideScalar(const PointsView& points, const Vec3& center, double threshold2) {
+  std::vector<size_t> out;
+  for (size_t k = 0; k < points.size(); ++k) {
+    if (OutsideSquared(internal::PointAt(points, k), center, threshold2)) out.push_back(k);
+  }
+  return out;
+}
 
 void GrowthPass(const PointsView& points, Vec3& center, double& radius, int64_t target) {
   BVKIT_DISPATCH(GrowthPassImpl, target)(points, &center, &radius);

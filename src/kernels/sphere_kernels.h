@@ -26,6 +26,7 @@ struct FarPoints {
   /// Up to `keep` points farther than r * (1 + tolerance): sequence positions,
   /// farthest first (ties: earlier first).
   std::vector<size_t> violators;
+  std::vector<double> violator_distances;  ///< their UpperDistance, same order
   size_t violator_count = 0;
   /// The largest proven upper bound of |p - center| over points not certainly
   /// within r (0 if none): the radius that makes the sphere contain them all.
@@ -33,6 +34,12 @@ struct FarPoints {
 };
 FarPoints FindFarPoints(const PointsView& points, const Vec3& center, double r, double tolerance, size_t keep,
                         int64_t target);
+
+/// Sequence positions, in order, of the points whose squared distance to
+/// `center` (computed in double as the reference does) exceeds `threshold2`:
+/// the candidates of a parallel growth pass.
+std::vector<size_t> CollectOutside(const PointsView& points, const Vec3& center, double threshold2, int64_t target);
+std::vector<size_t> CollectOutsideScalar(const PointsView& points, const Vec3& center, double threshold2);
 
 /// Scalar version of FindFarPoints, with identical results (the oracle for the
 /// kernel and the path of the "scalar" target).

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "reference/reference.h"
+#include "core/sphere_growth.h"
 #include "reference/visit.h"
 
 namespace bvkit::reference {
@@ -87,9 +88,9 @@ BVKIT_ALWAYS_INLINE void Update(T f, size_t k, T& mn, T& mx, size_t& amin, size_
 }
 
 template <const IntNormal* kTable, size_t kCount, bool kExtremes, typename P, size_t... D>
-KdopRaw FixedKdop(const P& p, std::index_sequence<D...>) {
+KdopRaw FixedKdop(const P& p, const Vec3& origin, std::index_sequence<D...>) {
   using T = std::decay_t<decltype(p.Get(0, 0))>;
-  const T ox = p.Get(0, 0), oy = p.Get(0, 1), oz = p.Get(0, 2);
+  const T ox = T(origin.x), oy = T(origin.y), oz = T(origin.z);
   // Local arrays, fully unrolled below: the compiler keeps them in registers.
   T mn[kCount], mx[kCount];
   size_t amin[kCount] = {}, amax[kCount] = {};
@@ -115,18 +116,18 @@ KdopRaw FixedKdop(const P& p, std::index_sequence<D...>) {
 }
 
 template <bool kExtremes, typename P>
-KdopRaw FixedKdopForK(const P& p, int k) {
+KdopRaw FixedKdopForK(const P& p, int k, const Vec3& o) {
   switch (k) {
-    case 6: return FixedKdop<kNormals98, 3, kExtremes>(p, std::make_index_sequence<3>());
-    case 14: return FixedKdop<kNormals98, 7, kExtremes>(p, std::make_index_sequence<7>());
-    case 18: return FixedKdop<kNormals18, 9, kExtremes>(p, std::make_index_sequence<9>());
-    case 26: return FixedKdop<kNormals98, 13, kExtremes>(p, std::make_index_sequence<13>());
-    default: return FixedKdop<kNormals98, 49, kExtremes>(p, std::make_index_sequence<49>());
+    case 6: return FixedKdop<kNormals98, 3, kExtremes>(p, o, std::make_index_sequence<3>());
+    case 14: return FixedKdop<kNormals98, 7, kExtremes>(p, o, std::make_index_sequence<7>());
+    case 18: return FixedKdop<kNormals18, 9, kExtremes>(p, o, std::make_index_sequence<9>());
+    case 26: return FixedKdop<kNormals98, 13, kExtremes>(p, o, std::make_index_sequence<13>());
+    default: return FixedKdop<kNormals98, 49, kExtremes>(p, o, std::make_index_sequence<49>());
   }
 }
 
 template <typename P>
-KdopRaw CustomKdop(const P& p, const NormalSet& normals, bool extremes) {
+KdopRaw CustomKdop(const P& p, const NormalSet& normals, bool extremes, const Vec3& origin) {
   using T = std::decay_t<decltype(p.Get(0, 0))>;
   const size_t m = normals.size();
   std::vector<T> a(m), b(m), c(m);
@@ -136,9 +137,9 @@ KdopRaw CustomKdop(const P& p, const NormalSet& normals, bool extremes) {
     a[d] = T(n.x), b[d] = T(n.y), c[d] = T(n.z);
     axis[d] = internal::IsAxis(n);
   }
-  const T ox = p.Get(0, 0), oy = p.Get(0, 1), oz = p.Get(0, 2);
+  const T ox = T(origin.x), oy = T(origin.y), oz = T(origin.z);
   Extents<T> e(m, extremes);
-  T lo[3] = {ox, oy, oz}, hi[3] = {ox, oy, oz};
+  T lo[3] = {p.Get(0, 0), p.Get(0, 1), p.Get(0, 2)}, hi[3] = {lo[0], lo[1], lo[2]};
   for (size_t k = 0; k < p.size; ++k) {
     const T x = p.Get(k, 0), y = p.Get(k, 1), z = p.Get(k, 2);
     lo[0] = std::min(lo[0], x), hi[0] = std::max(hi[0], x);
@@ -158,13 +159,17 @@ KdopRaw CustomKdop(const P& p, const NormalSet& normals, bool extremes) {
 
 }  // namespace
 
-internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& normals,
-                                 bool want_extremes) {
+internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& normals, bool want_extremes,
+                                 const Vec3& origin) {
   return Visit(points, [&](const auto& p) {
-    if (!normals.is_fixed()) return CustomKdop(p, normals, want_extremes);
-    return want_extremes ? FixedKdopForK<true>(p, normals.fixed_k())
-                         : FixedKdopForK<false>(p, normals.fixed_k());
+    if (!normals.is_fixed()) return CustomKdop(p, normals, want_extremes, origin);
+    return want_extremes ? FixedKdopForK<true>(p, normals.fixed_k(), origin)
+                         : FixedKdopForK<false>(p, normals.fixed_k(), origin);
   });
+}
+
+internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& normals, bool want_extremes) {
+  return ComputeKdopRaw(points, normals, want_extremes, internal::PointAt(points, 0));
 }
 
 }  // namespace bvkit::reference

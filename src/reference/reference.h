@@ -17,6 +17,11 @@ Aabb ComputeAabb(const PointsView& points);
 /// integer normals; with `want_extremes`, the first point attaining each bound.
 internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& normals,
                                  bool want_extremes);
+/// The same with an explicit local origin (a point of the set, so exact in the
+/// input precision): chunks of one view share the view's origin, which makes
+/// their raw results merge into exactly the whole view's.
+internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& normals, bool want_extremes,
+                                 const Vec3& origin);
 
 /// Ritter's sphere, Graphics Gems (1990) variant.
 Sphere ComputeRitter(const PointsView& points);

@@ -2,12 +2,14 @@
 //
 // Three independent judges:
 //  - a brute-force oracle over all 1..4-point subsets, in double for random
-//    sets (n <= 40) and in exact rational arithmetic (GMP) for degenerate ones;
+//    sets (n <= 40) and in exact integer arithmetic (GMP) for degenerate ones
+//    and near-ties (n <= 14);
 //  - the optimality certificate: support points on the sphere, the center in
 //    their convex hull (barycentric coordinates solved exactly), every point
-//    inside. Together these prove the ball is the minimum one (any ball
-//    containing the support has radius >= r when the center is in its hull),
-//    so the check is as strong as an oracle and runs on 1e5-point inputs;
+//    inside. Together these prove the ball is the minimum one (when the
+//    center is in the hull of points on the sphere, no smaller ball contains
+//    those points), so the check is as strong as an oracle, up to its
+//    tolerances, and runs on 1e5-point inputs;
 //  - closed-form answers for the degenerate families (lattices, cube corners,
 //    exactly co-spherical integer points).
 
@@ -20,6 +22,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <set>
 #include <string>
@@ -61,7 +64,7 @@ double Extent(const Points& p) {
 }
 
 // ---------------------------------------------------------------------------
-// Exact rational arithmetic.
+// Exact arithmetic: rationals for the certificate, integers for the oracle.
 
 struct QVec {
   mpq_class x, y, z;
@@ -345,7 +348,7 @@ void ExpectCertificate(const Points& p, const SolvedSphere& s, const std::string
   EXPECT_EQ(worst, 0.0) << "point " << worst_index << " outside by " << worst;
 }
 
-// Solves, checks the certificate, and compares with a known answer.
+// Solves and checks the certificate.
 SolvedSphere SolveAndCheck(const Points& p, const std::string& what = "") {
   SolvedSphere s = SolveMinimumSphere(p.data(), p.size());
   ExpectCertificate(p, s, what);
@@ -360,13 +363,14 @@ void ExpectBall(const SolvedSphere& s, const Vec3& center, double radius, double
       << "center (" << s.center.x << ", " << s.center.y << ", " << s.center.z << ")";
 }
 
+// Radius to 1e-12 relative, center to center_tolerance times the extent.
 void ExpectMatchesOracle(const Points& p, const SolvedSphere& s, const OracleBall& oracle,
-                         const std::string& what) {
+                         const std::string& what, double center_tolerance = 1e-9) {
   SCOPED_TRACE(what);
   ASSERT_GE(oracle.radius, 0.0);
   EXPECT_LE(std::fabs(s.radius - oracle.radius), 1e-12 * oracle.radius)
       << "solver " << s.radius << " oracle " << oracle.radius;
-  EXPECT_LE(Distance(s.center, oracle.center), 1e-9 * Extent(p));
+  EXPECT_LE(Distance(s.center, oracle.center), center_tolerance * Extent(p));
 }
 
 // The caller's convention: coordinates relative to the first point.
@@ -379,15 +383,25 @@ Points TranslatedByFirst(const Points& p) {
 // ---------------------------------------------------------------------------
 // Point generators (fixed seeds: every run sees the same sets).
 
+// Three draws in a fixed order (the order in which function arguments are
+// evaluated is unspecified, and every compiler must see the same sets).
+template <typename Distribution>
+Vec3 Draw3(Distribution& d, std::mt19937_64& rng) {
+  const double x = d(rng);
+  const double y = d(rng);
+  const double z = d(rng);
+  return Vec3(x, y, z);
+}
+
 Vec3 RandomInCube(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  return Vec3(u(rng), u(rng), u(rng));
+  return Draw3(u, rng);
 }
 
 Vec3 RandomOnSphere(std::mt19937_64& rng) {
   std::normal_distribution<double> g(0.0, 1.0);
   for (;;) {
-    const Vec3 v(g(rng), g(rng), g(rng));
+    const Vec3 v = Draw3(g, rng);
     const double len = Length(v);
     if (len > 1e-3) return v * (1.0 / len);
   }
@@ -430,15 +444,24 @@ Points Generate(Dist dist, size_t n, uint64_t seed) {
   Points p(n);
   Vec3 centers[4];
   for (Vec3& c : centers) c = RandomInCube(rng) * 10.0;
-  const Vec3 axis = RandomOnSphere(rng), origin = RandomInCube(rng);
+  const Vec3 axis = RandomOnSphere(rng);
+  const Vec3 origin = RandomInCube(rng);
   for (size_t i = 0; i < n; ++i) {
     switch (dist) {
       case Dist::kCube: p[i] = RandomInCube(rng); break;
       case Dist::kBall: p[i] = RandomInBall(rng); break;
       case Dist::kSphere: p[i] = RandomOnSphere(rng) * 3.0; break;
-      case Dist::kGauss: p[i] = Vec3(g(rng), g(rng), g(rng)); break;
-      case Dist::kClustered: p[i] = centers[rng() % 4] + RandomInBall(rng) * 1e-3; break;
-      case Dist::kTinyClusters: p[i] = centers[rng() % 2] + RandomInBall(rng) * 1e-9; break;
+      case Dist::kGauss: p[i] = Draw3(g, rng); break;
+      case Dist::kClustered: {
+        const Vec3& center = centers[rng() % 4];
+        p[i] = center + RandomInBall(rng) * 1e-3;
+        break;
+      }
+      case Dist::kTinyClusters: {
+        const Vec3& center = centers[rng() % 2];
+        p[i] = center + RandomInBall(rng) * 1e-9;
+        break;
+      }
       case Dist::kSlab: {
         const Vec3 v = RandomInCube(rng);
         p[i] = Vec3(v.x, v.y, v.z * 1e-6);
@@ -455,7 +478,7 @@ Points Generate(Dist dist, size_t n, uint64_t seed) {
         break;
       }
       case Dist::kDuplicated: p[i] = i < 5 || rng() % 2 ? RandomInCube(rng) : p[rng() % i]; break;
-      case Dist::kGrid: p[i] = Vec3(small_int(rng), small_int(rng), small_int(rng)); break;
+      case Dist::kGrid: p[i] = Draw3(small_int, rng); break;
       case Dist::kCount: break;
     }
   }
@@ -602,9 +625,13 @@ TEST(MinSphereSolverOracle, NearTiesMatchExactBruteForce) {
       Points p(n);
       for (Vec3& x : p) {
         switch (it % 3) {
-          case 0: x = RandomOnSphere(rng) * (1.0 + noise * u(rng)); break;
-          case 1: x = Vec3(u(rng), u(rng), noise * u(rng)); break;
-          default: x = Vec3(u(rng), noise * u(rng), noise * u(rng)); break;
+          case 0: {
+            const Vec3 direction = RandomOnSphere(rng);
+            x = direction * (1.0 + noise * u(rng));
+            break;
+          }
+          case 1: x = Draw3(u, rng); x.z *= noise; break;
+          default: x = Draw3(u, rng); x.y *= noise, x.z *= noise; break;
         }
       }
       p = TranslatedByFirst(p);
@@ -620,6 +647,11 @@ TEST(MinSphereSolverOracle, RoundingDecidedCasesMatchExactBruteForce) {
   // search as inputs where move-to-front rejects an affinely dependent push,
   // or where its round result fails the certificate and the subset search
   // takes over. Kept verbatim as regressions for those two paths.
+  //
+  // The center is ill-conditioned here: shifting it by dz along the slab's
+  // normal changes the distances by only ~1e-6 dz, so the solver's relative
+  // tolerance on "outside" (1e-13 on r^2) leaves the center free to ~1e-7
+  // while the radius stays exact to 1e-13. The center is checked to 1e-6.
   const std::vector<Points> cases = {
       {// rejected push
        {0.97191142601299962, -0.2353469353643205, -2.0901175491566146e-07},
@@ -706,7 +738,7 @@ TEST(MinSphereSolverOracle, RoundingDecidedCasesMatchExactBruteForce) {
     const Points p = TranslatedByFirst(cases[i]);
     const std::string what = "case " + std::to_string(i);
     const SolvedSphere s = SolveAndCheck(p, what);
-    ExpectMatchesOracle(p, s, ExactOracle(p), what);
+    ExpectMatchesOracle(p, s, ExactOracle(p), what, 1e-6);
   }
 }
 
@@ -876,7 +908,8 @@ TEST(MinSphereSolverDegenerate, NearDuplicatesWithinOneUlp) {
 TEST(MinSphereSolverDegenerate, TinyAndHugeExtents) {
   const Points base = Generate(Dist::kCube, 5000, 15);
   const SolvedSphere reference = SolveAndCheck(base, "unit");
-  for (double scale : {1e-150, 1e-300, 1e150, 1e300}) {
+  // 8e307: differences of coordinates overflow double (the solver halves first).
+  for (double scale : {1e-150, 1e-300, 1e150, 1e300, 8e307}) {
     Points p(base.size());
     for (size_t i = 0; i < p.size(); ++i) p[i] = base[i] * scale;
     const SolvedSphere s = SolveAndCheck(p, "scale " + std::to_string(std::log10(scale)));

@@ -22,12 +22,48 @@ import pytest
 AXES = [(1, 0, 0), (0, 1, 0), (0, 0, 1)]
 CORNERS = [(1, 1, 1), (1, 1, -1), (1, -1, 1), (1, -1, -1)]
 EDGES = [(1, 1, 0), (1, -1, 0), (1, 0, 1), (1, 0, -1), (0, 1, 1), (0, 1, -1)]
-TYPE_012 = [(0, 1, 2), (0, 2, 1), (1, 0, 2), (2, 0, 1), (1, 2, 0), (2, 1, 0),
-            (0, 1, -2), (0, 2, -1), (1, 0, -2), (2, 0, -1), (1, -2, 0), (2, -1, 0)]
-TYPE_112 = [(1, 1, 2), (2, 1, 1), (1, 2, 1), (1, -1, 2), (1, 1, -2), (1, -1, -2),
-            (2, -1, 1), (2, 1, -1), (2, -1, -1), (1, -2, 1), (1, 2, -1), (1, -2, -1)]
-TYPE_122 = [(2, 2, 1), (1, 2, 2), (2, 1, 2), (2, -2, 1), (2, 2, -1), (2, -2, -1),
-            (1, -2, 2), (1, 2, -2), (1, -2, -2), (2, -1, 2), (2, 1, -2), (2, -1, -2)]
+TYPE_012 = [
+    (0, 1, 2),
+    (0, 2, 1),
+    (1, 0, 2),
+    (2, 0, 1),
+    (1, 2, 0),
+    (2, 1, 0),
+    (0, 1, -2),
+    (0, 2, -1),
+    (1, 0, -2),
+    (2, 0, -1),
+    (1, -2, 0),
+    (2, -1, 0),
+]
+TYPE_112 = [
+    (1, 1, 2),
+    (2, 1, 1),
+    (1, 2, 1),
+    (1, -1, 2),
+    (1, 1, -2),
+    (1, -1, -2),
+    (2, -1, 1),
+    (2, 1, -1),
+    (2, -1, -1),
+    (1, -2, 1),
+    (1, 2, -1),
+    (1, -2, -1),
+]
+TYPE_122 = [
+    (2, 2, 1),
+    (1, 2, 2),
+    (2, 1, 2),
+    (2, -2, 1),
+    (2, 2, -1),
+    (2, -2, -1),
+    (1, -2, 2),
+    (1, 2, -2),
+    (1, -2, -2),
+    (2, -1, 2),
+    (2, 1, -2),
+    (2, -1, -2),
+]
 INTEGER_NORMALS = {
     6: AXES,
     14: AXES + CORNERS,
@@ -81,7 +117,7 @@ def assert_kdop_contains_exactly(kdop, points, sample: int = 200) -> int:
 
 
 def assert_kdop_tight(kdop, points, rel: float) -> None:
-    """Each bound is within rel * (largest coordinate magnitude) of the float64 projection extreme."""
+    """Each bound is within rel * (largest |coordinate|) of the float64 projection extreme."""
     p = np.asarray(points, dtype=np.float64)
     projection = p @ kdop.normals.T
     scale = max(float(np.abs(p).max()), 1e-300)
@@ -94,7 +130,7 @@ def assert_kdop_tight(kdop, points, rel: float) -> None:
 
 
 def assert_sphere_contains_exactly(sphere, points, sample: int = 200) -> int:
-    """Every point satisfies sum((p - c)^2) <= r^2 in exact arithmetic. Returns rows checked exactly."""
+    """Every point has sum((p - c)^2) <= r^2 in exact arithmetic. Returns the rows checked so."""
     p = np.asarray(points, dtype=np.float64)
     c, r = sphere.center, sphere.radius
     assert r >= 0.0
@@ -108,7 +144,8 @@ def assert_sphere_contains_exactly(sphere, points, sample: int = 200) -> int:
     for row in sorted(undecided):
         exact = sum((fraction(a) - b) ** 2 for a, b in zip(p[row], cf))
         assert exact <= r2, (
-            f"point {row} {p[row].tolist()} outside the sphere: |p-c|^2 - r^2 = {float(exact - r2)!r}"
+            f"point {row} {p[row].tolist()} outside the sphere: "
+            f"|p-c|^2 - r^2 = {float(exact - r2)!r}"
         )
     return len(undecided)
 
@@ -133,6 +170,21 @@ def assert_minimum_sphere(sphere, points) -> None:
     assert np.all(lam >= -1e-7), f"center not in the hull of its support: lambda={lam}"
 
 
+def assert_exact_radius_smallest(
+    exact_radius: float, other_radius: float, points, label=""
+) -> None:
+    """exact <= other, up to the two radii's outward rounding (a few dozen ulps of the spread).
+
+    Both are true radii rounded up by an error bound; when a heuristic finds the
+    optimal sphere too (tiny or degenerate sets), its rounding can be the
+    smaller one, so a strict comparison would test rounding, not minimality.
+    """
+    p = np.asarray(points, dtype=np.float64)
+    spread = float((p.max(axis=0) - p.min(axis=0)).max())
+    slack = 64 * np.finfo(np.float64).eps * max(other_radius, spread)
+    assert exact_radius <= other_radius + slack, (label, exact_radius, other_radius)
+
+
 def tight_tolerance(dtype) -> float:
     """How close k-DOP bounds must be to the float64 extremes (relative)."""
     return 1e-5 if np.dtype(dtype) == np.float32 else 1e-12
@@ -150,7 +202,9 @@ def require_meshes() -> Path:
     """The mesh folder, or a skip (a failure when CI=true) if it is missing."""
     folder = meshes_folder()
     if not folder.is_dir() or not any(folder.glob("*.ply")):
-        message = f"shared meshes not found in {folder} (set BVKIT_MESHES to the folder of .ply files)"
+        message = (
+            f"shared meshes not found in {folder} (set BVKIT_MESHES to the folder of .ply files)"
+        )
         if os.environ.get("CI", "").lower() == "true":
             pytest.fail(message)
         pytest.skip(message)

@@ -24,7 +24,9 @@ def test_cli_version(capsys):
 
 
 def test_python_dash_m_version():
-    result = subprocess.run([sys.executable, "-m", "bvkit", "--version"], capture_output=True, text=True)
+    result = subprocess.run(
+        [sys.executable, "-m", "bvkit", "--version"], capture_output=True, text=True
+    )
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "bvkit 0.1.0"
 

@@ -54,7 +54,17 @@ def test_ragged_list(compute):
         None,
         object(),
     ],
-    ids=["bool", "complex", "str", "object", "datetime", "list-of-str", "a-str", "None", "object()"],
+    ids=[
+        "bool",
+        "complex",
+        "str",
+        "object",
+        "datetime",
+        "list-of-str",
+        "a-str",
+        "None",
+        "object()",
+    ],
 )
 def test_non_numeric(compute, bad):
     with pytest.raises(TypeError, match="points must be a numeric"):
@@ -87,7 +97,9 @@ def test_non_finite_in_a_strided_view_names_the_row(compute):
 
 @pytest.mark.parametrize("threads", [0, -1, -100])
 def test_threads_must_be_positive(compute, threads):
-    with pytest.raises(ValueError, match=r"threads must be a positive int or None, got " + str(threads)):
+    with pytest.raises(
+        ValueError, match=r"threads must be a positive int or None, got " + str(threads)
+    ):
         compute(np.ones((3, 3)), threads=threads)
 
 
@@ -103,7 +115,9 @@ def test_huge_thread_count_is_clamped(compute):
 
 
 def test_unknown_target_lists_the_valid_ones(compute):
-    with pytest.raises(ValueError, match=r"unknown target 'avx9000'; available on this machine: scalar"):
+    with pytest.raises(
+        ValueError, match=r"unknown target 'avx9000'; available on this machine: scalar"
+    ):
         compute(np.ones((3, 3)), target="avx9000")
     with pytest.raises(TypeError, match="target must be a str or None"):
         compute(np.ones((3, 3)), target=3)
@@ -116,7 +130,10 @@ def test_targets_listing():
 
 
 def test_unknown_method_lists_the_valid_ones():
-    with pytest.raises(ValueError, match=r"unknown method 'welzl'; choose one of ritter, epos6, epos14, epos26, epos98, exact"):
+    with pytest.raises(
+        ValueError,
+        match=r"unknown method 'welzl'; choose one of ritter, epos6, epos14, epos26, epos98, exact",
+    ):
         bvkit.sphere(np.ones((3, 3)), "welzl")
     with pytest.raises(ValueError, match="unknown method 'EXACT'"):
         bvkit.sphere(np.ones((3, 3)), "EXACT")

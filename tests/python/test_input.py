@@ -153,6 +153,28 @@ def test_trimesh_objects(rng):
     assert bvkit.aabb(mesh).contains(mesh).all()
 
 
+def test_concurrent_calls_from_threads(rng):
+    """The GIL is released during the C++ calls: threads run them side by side, correctly."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    points = rng.normal(size=(100_000, 3)).astype(np.float32)
+    expected = _all_volumes(points)
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        for result in pool.map(lambda _: _all_volumes(points), range(8)):
+            _assert_same_volumes(result, expected)
+
+
+def test_volume_constructors_check_shapes():
+    with pytest.raises(ValueError, match=r"lo must have shape \(3,\), got \(2,\)"):
+        bvkit.Aabb([0, 0], [1, 1, 1])
+    with pytest.raises(ValueError, match=r"normals must have shape \(m, 3\), got \(2, 2\)"):
+        bvkit.Kdop([[1, 0], [0, 1]], [0, 0], [1, 1])
+    with pytest.raises(ValueError, match=r"hi must have shape \(1,\), got \(2,\)"):
+        bvkit.Kdop([[1, 0, 0]], [0], [1, 2])
+    with pytest.raises(ValueError, match=r"center must have shape \(3,\)"):
+        bvkit.Sphere([0, 0, 0, 0], 1.0, "exact")
+
+
 def test_results_own_their_memory(rng):
     points = rng.normal(size=(100, 3))
     box = bvkit.aabb(points)

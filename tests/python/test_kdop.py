@@ -30,7 +30,9 @@ def test_kdop_contains_exactly_and_is_tight(cloud, k):
     dop = bvkit.kdop(cloud, k)
     assert isinstance(dop, bvkit.Kdop)
     assert dop.k == k
-    assert dop.normals.shape == (k // 2, 3) and dop.lo.shape == (k // 2,) and dop.hi.shape == (k // 2,)
+    assert (
+        dop.normals.shape == (k // 2, 3) and dop.lo.shape == (k // 2,) and dop.hi.shape == (k // 2,)
+    )
     np.testing.assert_allclose(dop.normals, unit_normals(k), rtol=0, atol=1e-15)
     np.testing.assert_allclose(np.linalg.norm(dop.normals, axis=1), 1.0, rtol=0, atol=1e-15)
     assert_kdop_contains_exactly(dop, cloud)
@@ -84,7 +86,11 @@ def test_kdop_to_dict_and_repr(cloud):
     dop = bvkit.kdop(cloud, 14)
     d = dop.to_dict()
     assert d["kind"] == "kdop" and d["k"] == 14 and type(d["k"]) is int
-    assert d["normals"] == dop.normals.tolist() and d["lo"] == dop.lo.tolist() and d["hi"] == dop.hi.tolist()
+    assert (
+        d["normals"] == dop.normals.tolist()
+        and d["lo"] == dop.lo.tolist()
+        and d["hi"] == dop.hi.tolist()
+    )
     assert json.loads(json.dumps(d)) == d
     assert repr(dop).startswith("Kdop(k=14")
 

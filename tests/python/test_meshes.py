@@ -10,6 +10,7 @@ import pytest
 
 import bvkit
 from bv_checks import (
+    assert_exact_radius_smallest,
     assert_kdop_contains_exactly,
     assert_kdop_tight,
     assert_minimum_sphere,
@@ -57,7 +58,8 @@ def test_mesh_volumes(mesh, dtype):
     for method in bvkit.SPHERE_METHODS:
         ball = exact if method == "exact" else bvkit.sphere(points, method)
         assert_sphere_contains_exactly(ball, points)
-        assert exact.radius <= ball.radius <= 1.25 * exact.radius, method
+        assert_exact_radius_smallest(exact.radius, ball.radius, points, method)
+        assert ball.radius <= 1.25 * exact.radius, method  # sanity: the heuristics are close
 
 
 def test_trimesh_object_equals_its_vertices(mesh):

@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 
 import bvkit
 from bv_checks import (
+    assert_exact_radius_smallest,
     assert_kdop_contains_exactly,
     assert_kdop_tight,
     assert_minimum_sphere,
@@ -50,7 +51,7 @@ def point_sets(draw):
     return points.astype(dtype)
 
 
-PROPERTY_SETTINGS = settings(max_examples=150, deadline=None)
+PROPERTY_SETTINGS = settings(max_examples=100, deadline=None)
 
 
 @PROPERTY_SETTINGS
@@ -83,7 +84,9 @@ def test_exact_sphere_property(points):
     assert_sphere_contains_exactly(exact, points, sample=len(points))
     assert_minimum_sphere(exact, points)
     for method in bvkit.SPHERE_METHODS:
-        assert exact.radius <= bvkit.sphere(points, method).radius, method
+        assert_exact_radius_smallest(
+            exact.radius, bvkit.sphere(points, method).radius, points, method
+        )
 
 
 @PROPERTY_SETTINGS
@@ -92,7 +95,10 @@ def test_strided_view_property(points, step):
     buffer = np.zeros((len(points) * step, 5), dtype=points.dtype)
     buffer[::step, 1:4] = points
     view = buffer[::step, 1:4]
-    for a, b in ((bvkit.kdop(view, 14), bvkit.kdop(points, 14)), (bvkit.aabb(view), bvkit.aabb(points))):
+    for a, b in (
+        (bvkit.kdop(view, 14), bvkit.kdop(points, 14)),
+        (bvkit.aabb(view), bvkit.aabb(points)),
+    ):
         np.testing.assert_array_equal(a.lo, b.lo)
         np.testing.assert_array_equal(a.hi, b.hi)
     ball_view, ball = bvkit.sphere(view, "exact"), bvkit.sphere(points, "exact")

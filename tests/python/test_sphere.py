@@ -8,7 +8,11 @@ import numpy as np
 import pytest
 
 import bvkit
-from bv_checks import assert_minimum_sphere, assert_sphere_contains_exactly
+from bv_checks import (
+    assert_exact_radius_smallest,
+    assert_minimum_sphere,
+    assert_sphere_contains_exactly,
+)
 
 METHODS = ["ritter", "epos6", "epos14", "epos26", "epos98", "exact"]
 
@@ -41,7 +45,7 @@ def test_exact_radius_is_the_smallest(cloud):
     exact = bvkit.sphere(cloud, "exact").radius
     for method in METHODS[:-1]:
         radius = bvkit.sphere(cloud, method).radius
-        assert exact <= radius, (method, exact, radius)
+        assert_exact_radius_smallest(exact, radius, cloud, method)
         assert radius <= 1.5 * exact, (method, exact, radius)  # sanity: the heuristics are close
 
 
@@ -75,7 +79,9 @@ def test_exact_sphere_of_co_spherical_points(rng):
 
 def test_sphere_contains_method(cloud):
     ball = bvkit.sphere(cloud, "ritter")
-    probes = ball.center + ball.radius * np.array([[0.5, 0, 0], [0, -0.99, 0], [1.01, 0, 0], [0, 0, -2]])
+    probes = ball.center + ball.radius * np.array(
+        [[0.5, 0, 0], [0, -0.99, 0], [1.01, 0, 0], [0, 0, -2]]
+    )
     np.testing.assert_array_equal(ball.contains(probes), [True, True, False, False])
     # float64 evaluation may misjudge points within a few ulps of the surface, no more
     assert ball.contains(cloud).sum() >= len(cloud) - 4
@@ -92,12 +98,14 @@ def test_sphere_to_dict_and_repr(cloud):
         assert repr(ball).startswith(f"Sphere(method={method!r}")
 
 
-def test_sphere_targets_and_threads_agree(rng):
+@pytest.mark.parametrize("method", METHODS)
+def test_sphere_targets_and_threads_agree(rng, method):
+    """compute.h: results are the same for every target (and thread count), bit for bit."""
     points = rng.normal(size=(200_000, 3)).astype(np.float32)
-    for method in METHODS:
-        reference = bvkit.sphere(points, method, target="scalar", threads=1)
-        for target in bvkit.targets():
-            for threads in (None, 2):
-                ball = bvkit.sphere(points, method, target=target, threads=threads)
-                np.testing.assert_array_equal(ball.center, reference.center, err_msg=f"{method} {target}")
-                assert ball.radius == reference.radius, (method, target, threads)
+    reference = bvkit.sphere(points, method, target="scalar", threads=1)
+    for target in bvkit.targets():
+        for threads in (None, 1, 2):
+            ball = bvkit.sphere(points, method, target=target, threads=threads)
+            where = f"{method}, target {target}, threads {threads}"
+            np.testing.assert_array_equal(ball.center, reference.center, err_msg=where)
+            assert ball.radius == reference.radius, where

@@ -9,15 +9,15 @@
 namespace bvkit::testing {
 namespace {
 
-// The filters' margins. u = 2^-53; a three-term dot product errs by at most
-// gamma_3 = 3u / (1 - 3u) times the sum of |terms|, and a sum of three squares
-// of rounded differences by about 6u; 2^-50 = 8u and 2^-49 = 16u cover those
-// plus the rounding of the filter's own comparisons.
-constexpr double kDotMargin = 0x1p-50;
-constexpr double kSquareMargin = 0x1p-49;
-// Underflowed products err absolutely, by at most half the smallest subnormal
-// each; this floor is far above that and far below any bound a test meets.
-constexpr double kAbsFloor = 0x1p-1000;
+// The filters work in long double (64-bit significand on x86-64): its
+// rounding error is about 2^-64 relative, some 2000 times finer than the
+// outward rounding the library applies (>= 2^-50 relative), so the filters
+// settle nearly every point and GMP sees only true boundary cases. The margins
+// are derived from the type's own epsilon, so they stay valid where long double
+// is plain double (MSVC). Double inputs cannot overflow or underflow it.
+using Ld = long double;
+const Ld kEps = std::numeric_limits<Ld>::epsilon();
+const Ld kLdTiny = std::numeric_limits<Ld>::min();
 
 bool Finite(double v) { return std::isfinite(v); }
 
@@ -38,14 +38,39 @@ bool InSlabExact(double lo, double hi, const mpq_class& f) {
   return true;
 }
 
-/// 1: certainly inside, 0: certainly outside or not decidable here; -1: undecided.
+/// a * b exactly as a double, if it is one (error-free product via fma, and
+/// no underflow that could hide an error).
+bool ExactProduct(double a, double b, double* p) {
+  *p = a * b;
+  if (a == 0.0 || b == 0.0) return true;
+  return std::fabs(*p) >= 0x1p-960 && std::isfinite(*p) && std::fma(a, b, -*p) == 0.0;
+}
+
+/// a + b exactly as a double, if it is one (TwoSum's error term is zero).
+bool ExactSum(double a, double b, double* s) {
+  *s = a + b;
+  if (!std::isfinite(*s)) return false;
+  const double bb = *s - a;
+  return (a - (*s - bb)) + (b - bb) == 0.0;
+}
+
+/// 1: inside the slab, 0: outside, -1: undecided (ask the rationals).
 int InSlabFiltered(const Vec3& n, double lo, double hi, double x, double y, double z) {
-  const double a = n.x * x, b = n.y * y, c = n.z * z;
-  const double f = (a + b) + c;
-  const double mag = std::fabs(a) + std::fabs(b) + std::fabs(c);
-  if (!Finite(f) || !Finite(mag)) return -1;
-  const double err = kDotMargin * (mag + std::fabs(f)) + kAbsFloor;
-  if (f - err >= lo && f + err <= hi) return 1;
+  if (std::isnan(lo) || std::isnan(hi)) return 0;
+  // Axis and small-integer normals on short coordinates often give an exact
+  // dot product in double; then the comparison is exact too.
+  double a, b, c, ab, f;
+  if (ExactProduct(n.x, x, &a) && ExactProduct(n.y, y, &b) && ExactProduct(n.z, z, &c) && ExactSum(a, b, &ab) &&
+      ExactSum(ab, c, &f)) {
+    return lo <= f && f <= hi ? 1 : 0;
+  }
+  // Three products (exact in long double up to 2^-64) and two sums: error
+  // < 4 eps (|terms| + |f|); 8 eps also covers the rounding of f -+ err.
+  const Ld ta = Ld(n.x) * x, tb = Ld(n.y) * y, tc = Ld(n.z) * z;
+  const Ld fl = (ta + tb) + tc;
+  const Ld err = 8 * kEps * (std::fabs(ta) + std::fabs(tb) + std::fabs(tc) + std::fabs(fl)) + kLdTiny;
+  if (fl - err >= lo && fl + err <= hi) return 1;
+  if (fl + err < lo || fl - err > hi) return 0;
   return -1;
 }
 

@@ -1,0 +1,25 @@
+# bvkit_bench: Google Benchmark programs for the kernels (see docs/performance.md;
+# scripts/perf_table.py runs them and writes that file).
+#
+# Names are  <algorithm>/<target>/<data>/<layout>, e.g. kdop26/avx512/gauss_1000000/xyz32,
+# so that --benchmark_filter can select by any of the four.
+
+add_executable(bvkit_bench
+  bvkit_bench.cc
+  stream_kernels.cc
+  best_compiler_loops.cc)
+# bvkit_bench.cc calls the scalar reference (the paper's "Seq") directly, from src/.
+# (and the repository root, for Highway's HWY_TARGET_INCLUDE "bench/stream_kernels.cc")
+target_include_directories(bvkit_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
+target_link_libraries(bvkit_bench PRIVATE bvkit::bvkit benchmark::benchmark hwy::hwy)
+
+# The streaming-read floor: Highway, one implementation per target, chosen at
+# run time; the same targets bvkit compiles.
+set_source_files_properties(stream_kernels.cc PROPERTIES COMPILE_DEFINITIONS
+  "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128|HWY_RVV)")
+
+# "The best a compiler makes from plain code": the plain scalar AABB and 26-DOP
+# loops with everything a user could switch on. GCC 12 vectorises float
+# min/max reductions only with -ffast-math.
+set_source_files_properties(best_compiler_loops.cc PROPERTIES COMPILE_OPTIONS
+  "-O3;-march=native;-ffast-math;-mprefer-vector-width=512")

@@ -1,0 +1,142 @@
+#include "core/engine.h"
+
+#include <algorithm>
+
+#include "core/sphere_growth.h"
+#include "core/validate.h"
+#include "kernels/kdop_kernels.h"
+#include "parallel/chunks.h"
+#include "parallel/run_chunks.h"
+#include "reference/reference.h"
+
+namespace bvkit::internal {
+namespace {
+
+// Sizes below which one thread wins, per pass (bench/ measures them; the
+// per-point cost sets them: cheap passes need more points to pay for a fork).
+constexpr size_t kSerialBelowKdop = 24 * 1024;
+constexpr size_t kSerialBelowAabb = 96 * 1024;
+constexpr size_t kSerialBelowSphere = 48 * 1024;
+
+KdopRaw KdopChunk(const PointsView& v, const NormalSet& normals, bool extremes, const Vec3& origin,
+                  const ResolvedTarget& target, bool* maybe_nonfinite) {
+  if (target.scalar) return reference::ComputeKdopRaw(v, normals, extremes, origin);
+  return kernels::ComputeKdopRaw(v, normals, extremes, target.hwy_target, origin, maybe_nonfinite);
+}
+
+/// Folds chunk `part` (whose positions start at `offset`) into `acc`. Chunks
+/// arrive in order, so on ties the earlier chunk's position stays.
+void MergeRaw(KdopRaw& acc, const KdopRaw& part, size_t offset) {
+  acc.box.Merge(part.box);
+  for (size_t d = 0; d < acc.min.size(); ++d) {
+    if (part.min[d] < acc.min[d]) {
+      acc.min[d] = part.min[d];
+      if (!acc.argmin.empty()) acc.argmin[d] = part.argmin[d] + offset;
+    }
+    if (part.max[d] > acc.max[d]) {
+      acc.max[d] = part.max[d];
+      if (!acc.argmax.empty()) acc.argmax[d] = part.argmax[d] + offset;
+    }
+  }
+}
+
+}  // namespace
+
+KdopRaw KdopPass(const PointsView& points, const NormalSet& normals, bool extremes, const Exec& exec) {
+  const size_t n = points.size();
+  const Vec3 origin = PointAt(points, 0);
+  const ChunkPlan plan = PlanChunks(n, exec.threads, kSerialBelowKdop);
+  std::vector<KdopRaw> parts(plan.chunks);
+  std::vector<char> flags(plan.chunks, 0);
+  RunChunks(plan, n, [&](size_t c, size_t begin, size_t end) {
+    bool flag = false;
+    parts[c] = KdopChunk(SubView(points, begin, end), normals, extremes, origin, exec.target, &flag);
+    flags[c] = flag;
+  });
+  if (std::find(flags.begin(), flags.end(), 1) != flags.end()) ValidateFinite(points);
+  KdopRaw raw = std::move(parts[0]);
+  for (size_t c = 1; c < plan.chunks; ++c) MergeRaw(raw, parts[c], c * plan.chunk_size);
+  return raw;
+}
+
+Aabb AabbPass(const PointsView& points, const Exec& exec) {
+  const size_t n = points.size();
+  const ChunkPlan plan = PlanChunks(n, exec.threads, kSerialBelowAabb);
+  std::vector<Aabb> parts(plan.chunks);
+  std::vector<char> flags(plan.chunks, 0);
+  RunChunks(plan, n, [&](size_t c, size_t begin, size_t end) {
+    const PointsView sub = SubView(points, begin, end);
+    bool flag = false;
+    parts[c] = exec.target.scalar ? reference::ComputeAabb(sub) : kernels::ComputeAabb(sub, exec.target.hwy_target, &flag);
+    flags[c] = flag;
+  });
+  if (std::find(flags.begin(), flags.end(), 1) != flags.end()) ValidateFinite(points);
+  Aabb box;
+  for (const Aabb& part : parts) box.Merge(part);
+  return box;
+}
+
+void GrowthPassExec(const PointsView& points, Vec3& center, double& radius, const Exec& exec) {
+  const size_t n = points.size();
+  const ChunkPlan plan = PlanChunks(n, exec.threads, kSerialBelowSphere);
+  if (plan.chunks <= 1) {
+    if (exec.target.scalar) return GrowthPass(points, center, radius);
+    return kernels::GrowthPass(points, center, radius, exec.target.hwy_target);
+  }
+  // Margin 2^-40: a point left out lies inside the initial sphere by more
+  // than the reference's own test margin (2^-48) for any later radius up to
+  // 128 times the initial one (growth passes stay under 5 times).
+  const double inside2 = CertainlyInsideSquared(radius);
+  const double threshold2 = inside2 < 0.0 ? -1.0 : inside2 * (1.0 - 0x1p-40);
+  std::vector<std::vector<size_t>> outside(plan.chunks);
+  const Vec3 c0 = center;
+  RunChunks(plan, n, [&](size_t c, size_t begin, size_t end) {
+    const PointsView sub = SubView(points, begin, end);
+    outside[c] = exec.target.scalar ? kernels::CollectOutsideScalar(sub, c0, threshold2)
+                                    : kernels::CollectOutside(sub, c0, threshold2, exec.target.hwy_target);
+    for (size_t& k : outside[c]) k += begin;
+  });
+  double inside2_now = inside2;
+  for (const auto& list : outside) {
+    for (size_t k : list) {
+      const Vec3 p = PointAt(points, k);
+      const Vec3 d = p - center;
+      if (d.x * d.x + d.y * d.y + d.z * d.z <= inside2_now) continue;
+      if (GrowToContain(center, radius, p)) inside2_now = CertainlyInsideSquared(radius);
+    }
+  }
+}
+
+kernels::FarPoints FarPointsPass(const PointsView& points, const Vec3& center, double r, double tolerance,
+                                 size_t keep, const Exec& exec) {
+  const size_t n = points.size();
+  const ChunkPlan plan = PlanChunks(n, exec.threads, kSerialBelowSphere);
+  std::vector<kernels::FarPoints> parts(plan.chunks);
+  RunChunks(plan, n, [&](size_t c, size_t begin, size_t end) {
+    const PointsView sub = SubView(points, begin, end);
+    parts[c] = exec.target.scalar ? kernels::FindFarPointsScalar(sub, center, r, tolerance, keep)
+                                  : kernels::FindFarPoints(sub, center, r, tolerance, keep, exec.target.hwy_target);
+    for (size_t& k : parts[c].violators) k += begin;
+  });
+  if (plan.chunks == 1) return std::move(parts[0]);
+  kernels::FarPoints out;
+  struct Entry {
+    double dist;
+    size_t k;
+  };
+  std::vector<Entry> all;
+  for (const auto& part : parts) {
+    out.violator_count += part.violator_count;
+    out.max_upper_distance = std::max(out.max_upper_distance, part.max_upper_distance);
+    for (size_t i = 0; i < part.violators.size(); ++i) all.push_back({part.violator_distances[i], part.violators[i]});
+  }
+  // The same total order as one pass keeps: farthest first, earlier on ties.
+  std::sort(all.begin(), all.end(), [](const Entry& a, const Entry& b) {
+    return a.dist > b.dist || (a.dist == b.dist && a.k < b.k);
+  });
+  if (all.size() > keep) all.resize(keep);
+  for (const auto& e : all) out.violators.push_back(e.k), out.violator_distances.push_back(e.dist);
+  return out;
+}
+
+}  // namespace bvkit::internal

@@ -1,0 +1,40 @@
+// The passes every algorithm is made of, on a chosen target and thread count.
+//
+// Each pass gives the same result, bit for bit, for every target (scalar
+// reference or SIMD) and every thread count: chunk results merge exactly.
+#pragma once
+
+#include <vector>
+
+#include "bvkit/aabb.h"
+#include "bvkit/kdop.h"
+#include "bvkit/points.h"
+#include "core/kdop_raw.h"
+#include "core/target_select.h"
+#include "kernels/sphere_kernels.h"
+
+namespace bvkit::internal {
+
+struct Exec {
+  ResolvedTarget target;
+  int threads = 0;  ///< Options::threads
+};
+
+/// Raw k-DOP relative to the view's first point. Non-finite input throws.
+KdopRaw KdopPass(const PointsView& points, const NormalSet& normals, bool extremes, const Exec& exec);
+
+/// Exact AABB. Non-finite input throws.
+Aabb AabbPass(const PointsView& points, const Exec& exec);
+
+/// Ritter's / EPOS's growth pass over all points in order. With several
+/// threads: the points outside the initial sphere (by a margin) are collected
+/// in parallel, in order, and the same sequential updates run over them; every
+/// point left out is inside every later sphere, so the result is identical.
+void GrowthPassExec(const PointsView& points, Vec3& center, double& radius, const Exec& exec);
+
+/// One distance pass of the exact solver (kernels::FindFarPoints), merged
+/// over chunks in a fixed order.
+kernels::FarPoints FarPointsPass(const PointsView& points, const Vec3& center, double r, double tolerance,
+                                 size_t keep, const Exec& exec);
+
+}  // namespace bvkit::internal
