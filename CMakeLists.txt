@@ -43,9 +43,13 @@ add_library(bvkit
   src/core/target_select.cc
   src/core/polytope.cc
   src/kernels/kdop_kernels.cc
+  src/kernels/aabb_kernels.cc
+  src/kernels/kdop_kernels_f32.cc
+  src/kernels/kdop_kernels_f64.cc
   src/kernels/sphere_kernels.cc
   src/core/exact_sphere.cc
   src/core/engine.cc
+  src/core/batch.cc
   src/parallel/chunks.cc
   $<TARGET_OBJECTS:bvkit_reference>)
 add_library(bvkit::bvkit ALIAS bvkit)
@@ -58,6 +62,7 @@ target_include_directories(bvkit
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE src)
 target_link_libraries(bvkit PRIVATE hwy::hwy TBB::tbb)
+target_compile_features(bvkit PUBLIC cxx_std_17)
 set_target_properties(bvkit PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
 # Installable package: find_package(bvkit CONFIG) gives bvkit::bvkit.

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "bvkit/aabb.h"
+#include "bvkit/batch.h"
 #include "bvkit/compute.h"
 #include "bvkit/errors.h"
 #include "bvkit/kdop.h"

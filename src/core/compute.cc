@@ -6,6 +6,7 @@
 #include "core/engine.h"
 #include "core/exact_sphere.h"
 #include "core/kdop_raw.h"
+#include "core/algorithms.h"
 #include "core/validate.h"
 
 namespace bvkit {
@@ -19,6 +20,8 @@ constexpr MethodName kMethods[] = {{SphereMethod::kRitter, "ritter"}, {SphereMet
                                    {SphereMethod::kEpos14, "epos14"}, {SphereMethod::kEpos26, "epos26"},
                                    {SphereMethod::kEpos98, "epos98"}, {SphereMethod::kExact, "exact"}};
 
+using internal::Prepare;
+
 int EposK(SphereMethod m) {
   switch (m) {
     case SphereMethod::kEpos6: return 6;
@@ -26,15 +29,6 @@ int EposK(SphereMethod m) {
     case SphereMethod::kEpos26: return 26;
     default: return 98;
   }
-}
-
-/// Validates and resolves the target. The scalar path checks finiteness up
-/// front; SIMD kernels flag non-finite input themselves (core/engine.cc).
-internal::Exec Prepare(const PointsView& points, const Options& options) {
-  internal::ValidateStructure(points, options);
-  internal::Exec exec{internal::ResolveTarget(options.target), options.threads};
-  if (exec.target.scalar) internal::ValidateFinite(points);
-  return exec;
 }
 
 }  // namespace
@@ -73,9 +67,10 @@ KdopExtremes ComputeKdopExtremes(const PointsView& points, const NormalSet& norm
   return out;
 }
 
-Sphere ComputeSphere(const PointsView& points, SphereMethod method, const Options& options) {
-  if (method == SphereMethod::kExact) return ComputeMinimumSphere(points, options).sphere;
-  const internal::Exec exec = Prepare(points, options);
+namespace internal {
+
+Sphere BuildSphere(const PointsView& points, SphereMethod method, const Exec& exec) {
+  if (method == SphereMethod::kExact) return CoreSetMinimumSphere(points, exec).sphere;
   Sphere s;
   if (method == SphereMethod::kRitter) {
     s = internal::RitterInitialSphere(points, internal::KdopPass(points, NormalSet::Fixed(6), true, exec));
@@ -84,6 +79,19 @@ Sphere ComputeSphere(const PointsView& points, SphereMethod method, const Option
   }
   internal::GrowthPassExec(points, s.center, s.radius, exec);
   return s;
+}
+
+internal::Exec Prepare(const PointsView& points, const Options& options) {
+  ValidateStructure(points, options);
+  Exec exec{ResolveTarget(options.target), options.threads};
+  if (exec.target.scalar) ValidateFinite(points);
+  return exec;
+}
+
+}  // namespace internal
+
+Sphere ComputeSphere(const PointsView& points, SphereMethod method, const Options& options) {
+  return internal::BuildSphere(points, method, Prepare(points, options));
 }
 
 MinimumSphere ComputeMinimumSphere(const PointsView& points, const Options& options) {

@@ -16,6 +16,15 @@
 namespace bvkit::internal {
 
 Kdop FinishKdop(const KdopRaw& raw, const NormalSet& normals, ScalarType type) {
+  Kdop kdop;
+  kdop.normals = normals.unit();
+  kdop.lo.resize(normals.size());
+  kdop.hi.resize(normals.size());
+  FinishKdopInto(raw, normals, type, kdop.lo.data(), kdop.hi.data());
+  return kdop;
+}
+
+void FinishKdopInto(const KdopRaw& raw, const NormalSet& normals, ScalarType type, double* out_lo, double* out_hi) {
   const double u_t = type == ScalarType::kFloat32 ? kFloatUnitRoundoff : kUnitRoundoff;
   const double gamma4 = 4.5 * u_t;  // > 4u / (1 - 4u)
   double reach = 0.0;               // A, rounded up
@@ -23,17 +32,13 @@ Kdop FinishKdop(const KdopRaw& raw, const NormalSet& normals, ScalarType type) {
     reach = std::max(reach, PadUp(std::fabs(raw.box.hi[c] - raw.origin[c])));
     reach = std::max(reach, PadUp(std::fabs(raw.box.lo[c] - raw.origin[c])));
   }
-  Kdop kdop;
-  kdop.normals = normals.unit();
   const size_t m = normals.size();
-  kdop.lo.resize(m);
-  kdop.hi.resize(m);
   for (size_t d = 0; d < m; ++d) {
     const Vec3& u = normals.unit()[d];
     const Vec3 e = EvalInPrecision(normals.eval()[d], type);
     if (IsAxis(e)) {  // exact: the projection is a coordinate or its negation
-      kdop.lo[d] = raw.min[d] + 0.0;  // + 0.0 turns -0 into +0: one canonical result
-      kdop.hi[d] = raw.max[d] + 0.0;
+      out_lo[d] = raw.min[d] + 0.0;  // + 0.0 turns -0 into +0: one canonical result
+      out_hi[d] = raw.max[d] + 0.0;
       continue;
     }
     const double s = normals.eval_length()[d];
@@ -49,10 +54,9 @@ Kdop FinishKdop(const KdopRaw& raw, const NormalSet& normals, ScalarType type) {
     // The two sums above round once each, relative to their terms' size.
     const double lo_pad = 2 * kUnitRoundoff * (std::fabs(u_dot_o) + std::fabs(raw.min[d] / s));
     const double hi_pad = 2 * kUnitRoundoff * (std::fabs(u_dot_o) + std::fabs(raw.max[d] / s));
-    kdop.lo[d] = PadDown(lo - PadUp(slack + lo_pad)) + 0.0;
-    kdop.hi[d] = PadUp(hi + PadUp(slack + hi_pad)) + 0.0;
+    out_lo[d] = PadDown(lo - PadUp(slack + lo_pad)) + 0.0;
+    out_hi[d] = PadUp(hi + PadUp(slack + hi_pad)) + 0.0;
   }
-  return kdop;
 }
 
 }  // namespace bvkit::internal

@@ -48,6 +48,8 @@ struct KdopRaw {
 /// Scales raw extents to the unit normals and rounds them outward by the
 /// proven error bound, so the Kdop contains every point exactly.
 Kdop FinishKdop(const KdopRaw& raw, const NormalSet& normals, ScalarType type);
+/// The same into caller arrays of normals.size() entries (no allocation).
+void FinishKdopInto(const KdopRaw& raw, const NormalSet& normals, ScalarType type, double* lo, double* hi);
 
 /// Ritter's initial sphere from the 6-DOP extremes (reference/ritter_reference.cc).
 Sphere RitterInitialSphere(const PointsView& points, const KdopRaw& raw);

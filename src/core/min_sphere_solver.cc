@@ -32,16 +32,18 @@
 //    a support whose hull misses the center, or leave a rejected point
 //    outside; then the round is redone by trying every subset of its at most
 //    5 points, which always yields a certified ball.
-//  - The pivot loop is bounded (MaxPivotRounds) and also stops when the radius
-//    fails to grow (a numerical stall); the best ball found is then enlarged to
-//    contain every point. Either way the last scan doubles as the final
+//  - The pivot loop is bounded (MaxPivotRounds) and also stops when a support
+//    set comes back (a numerical cycle); the best ball found is then enlarged
+//    to contain every point. Either way the last scan doubles as the final
 //    enclosing pass, so every point is inside the returned radius.
 
 #include "core/min_sphere_solver.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace bvkit::internal {
 namespace {
@@ -234,6 +236,17 @@ Frame MakeFrame(const Vec3* points, size_t n) {
   return frame;
 }
 
+// A support set as sorted input indices, unused slots last.
+using SupportKey = std::array<size_t, kMaxSupport>;
+
+SupportKey KeyOf(const Ball& ball) {
+  SupportKey key;
+  key.fill(std::numeric_limits<size_t>::max());
+  std::copy(ball.support, ball.support + ball.support_size, key.begin());
+  std::sort(key.begin(), key.end());
+  return key;
+}
+
 class PivotSolver {
  public:
   PivotSolver(const Vec3* points, size_t n, const Frame& frame)
@@ -250,15 +263,16 @@ class PivotSolver {
     *rounds = 0;
     *squared_radius = 0.0;
     if (frame_.all_equal) return ball_;
-    // Every other point lies outside it, so any may be the first pivot; the
-    // frame's pass already found the farthest, which saves a scan.
-    PivotRound(frame_.farthest);
-    *rounds = 1;
 
     const size_t max_rounds = MaxPivotRounds(n_);
+    std::vector<SupportKey> seen;  // the support of every round's ball
+    seen.reserve(max_rounds);
+    // Every other point lies outside the first ball, so any may be the first
+    // pivot; the frame's pass already found the farthest, which saves a scan.
+    PivotRound(frame_.farthest);
+    *rounds = 1;
     Ball best;
     double best_enclosing = std::numeric_limits<double>::infinity();
-    double previous_r_sq = 0.0;
     for (;;) {
       size_t farthest = 0;
       const double max_d_sq = FarthestPoint(&farthest);
@@ -272,10 +286,14 @@ class PivotSolver {
         best = ball_;
         best_enclosing = enclosing;
       }
-      // In exact arithmetic the radius grows every round; if it did not, the
-      // rounding has taken over and more rounds could cycle.
-      if (*rounds == max_rounds || !(ball_.squared_radius > previous_r_sq)) break;
-      previous_r_sq = ball_.squared_radius;
+      // In exact arithmetic the radius grows every round, so no support set
+      // comes back; if one does, rounding has taken over and the rounds would
+      // cycle. (The radius itself cannot tell: near ties it may grow by only
+      // about the square of the pivot's relative excess, below double
+      // resolution for an excess of 1e-9, while the center still moves.)
+      const SupportKey key = KeyOf(ball_);
+      if (*rounds == max_rounds || std::find(seen.begin(), seen.end(), key) != seen.end()) break;
+      seen.push_back(key);
       PivotRound(farthest);
       ++*rounds;
     }

@@ -337,47 +337,6 @@ void KdopRawT(const PointsView& v, const NormalSet& normals, bool extremes, inte
   }
 }
 
-void KdopRawImpl(const PointsView& v, const NormalSet& normals, bool extremes, const Vec3* origin,
-                 internal::KdopRaw* raw, bool* bad) {
-  raw->origin = *origin;
-  if (v.type == ScalarType::kFloat32) return KdopRawT<float>(v, normals, extremes, raw, bad);
-  return KdopRawT<double>(v, normals, extremes, raw, bad);
-}
-
-// AABB: the 6-DOP pass without a local origin.
-template <class D>
-struct AabbSink {
-  using V = hn::Vec<D>;
-  V lo[3], hi[3], probe;
-  HWY_INLINE void Add(D d, V x, V y, V z, size_t) {
-    lo[0] = hn::Min(lo[0], x), hi[0] = hn::Max(hi[0], x);
-    lo[1] = hn::Min(lo[1], y), hi[1] = hn::Max(hi[1], y);
-    lo[2] = hn::Min(lo[2], z), hi[2] = hn::Max(hi[2], z);
-    probe = hn::Add(probe, NonFiniteProbe(d, hn::Add(hn::Add(x, y), z)));
-  }
-};
-
-template <typename T>
-void AabbT(const PointsView& v, Aabb* box, bool* bad) {
-  const hn::ScalableTag<T> d;
-  AabbSink<decltype(d)> sink;
-  for (int c = 0; c < 3; ++c) {
-    sink.lo[c] = hn::Set(d, std::numeric_limits<T>::infinity());
-    sink.hi[c] = hn::Set(d, -std::numeric_limits<T>::infinity());
-  }
-  sink.probe = hn::Zero(d);
-  StreamPoints(d, v, sink);
-  *bad = !hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d)));
-  for (int c = 0; c < 3; ++c) {
-    box->lo[c] = hn::GetLane(hn::MinOfLanes(d, sink.lo[c]));
-    box->hi[c] = hn::GetLane(hn::MaxOfLanes(d, sink.hi[c]));
-  }
-}
-
-void AabbImpl(const PointsView& v, Aabb* box, bool* bad) {
-  if (v.type == ScalarType::kFloat32) return AabbT<float>(v, box, bad);
-  return AabbT<double>(v, box, bad);
-}
 
 }  // namespace HWY_NAMESPACE
 }  // namespace kernels

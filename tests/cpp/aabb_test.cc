@@ -72,6 +72,37 @@ TEST(ComputeAabb, EqualsBruteForceOnMeshes) {
   }
 }
 
+// The reader and the box together against the counts and boxes that
+// PROVENANCE.md lists for each file (printed there to 6 significant digits).
+TEST(ComputeAabb, MeshBoxesMatchProvenance) {
+  BVKIT_SKIP_OR_FAIL_IF_NO_MESHES();
+  struct Row {
+    const char* name;
+    size_t count;
+    bool float32;
+    Vec3 lo, hi;
+  };
+  const Row rows[] = {
+      {"frog", 3560, true, {-1.87962, -1.37873, -4.23433}, {1.8805, 3.9602, 4.97904}},
+      {"chair", 5966, false, {-20.75, -23.6008, -7.61796}, {22.9977, 22.9809, 13.1179}},
+      {"tiger", 29665, true, {-2.3089, -5.2341, -8.71013}, {2.30746, 16.7608, 2.75222}},
+      {"bunny", 35947, true, {-0.0946899, 0.0329874, -0.0618736}, {0.0610091, 0.187321, 0.0587997}},
+      {"horse", 48485, true, {-0.042003, -0.0916705, -0.076418}, {0.042003, 0.0916705, 0.076418}},
+      {"golfball", 98306, true, {-0.25613, -0.15618, -0.11931}, {0.30582, 0.149166, 0.124088}},
+      {"hand", 134345, true, {-0.034556, -0.049669, -0.049538}, {0.034556, 0.049669, 0.049538}},
+  };
+  for (const Row& row : rows) {
+    const testing::Mesh& mesh = testing::LoadMesh(row.name);
+    EXPECT_EQ(mesh.size(), row.count) << row.name;
+    EXPECT_EQ(mesh.stored_float32, row.float32) << row.name;
+    const Aabb box = ComputeAabb(testing::PackedView(mesh.xyz64));
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(box.lo[c], row.lo[c], 6e-6 * std::fabs(row.lo[c])) << row.name << " axis " << c;
+      EXPECT_NEAR(box.hi[c], row.hi[c], 6e-6 * std::fabs(row.hi[c])) << row.name << " axis " << c;
+    }
+  }
+}
+
 // Sizes around every plausible lane count and block size, where remainder
 // handling goes wrong: the extreme point is put last, where a tail loop must see it.
 TEST(ComputeAabb, ExtremeInTheTail) {

@@ -39,8 +39,7 @@ struct NamedNormals {
   NormalSet set;
 };
 
-/// Random directions plus a few that stress the evaluation: exact axes (one
-/// negative), and directions that are axes only after rounding to float.
+/// Ten random directions (seeded).
 NormalSet RandomCustomSet() {
   testing::Rng rng(4242);
   std::vector<Vec3> dirs;
@@ -48,8 +47,10 @@ NormalSet RandomCustomSet() {
   return NormalSet::Custom(dirs.data(), dirs.size());
 }
 
+/// Directions that stress the evaluation: exact axes (negative ones too),
+/// near-axes, and a direction given unnormalised.
 NormalSet EdgeCaseCustomSet() {
-  const std::vector<Vec3> dirs = {{0, -1, 0}, {1, 1e-20, 0}, {1, 0, 1e-50}, {0.3, -0.4, 1e-3}, {-2, 0, 0}};
+  const std::vector<Vec3> dirs = {{0, -1, 0}, {1, 1e-20, 0}, {0.3, -0.4, 1e-3}, {-2, 0, 0}, {1, -1, 1}};
   return NormalSet::Custom(dirs.data(), dirs.size());
 }
 
@@ -59,6 +60,13 @@ std::vector<NamedNormals> AllNormalSets() {
   out.push_back({"custom_random", RandomCustomSet()});
   out.push_back({"custom_edge", EdgeCaseCustomSet()});
   return out;
+}
+
+/// Directions that are not axes in double but become axes when rounded to
+/// float (1e-50 -> 0): for float32 input the evaluation vector is an axis.
+NamedNormals FloatAxisCustomSet() {
+  const std::vector<Vec3> dirs = {{1, 0, 1e-50}, {1e-60, -1, 0}, {0.5, 0.5, 0.5}};
+  return {"custom_float_axis", NormalSet::Custom(dirs.data(), dirs.size())};
 }
 
 /// Largest AABB side and largest |coordinate| of packed xyz.
@@ -132,10 +140,15 @@ bool SameBits(const Kdop& a, const Kdop& b) {
 
 /// Stops the compiler from contracting a * b + c into an FMA, so that the
 /// expression below rounds like the library's (built with -ffp-contract=off).
+/// Contraction needs FMA instructions, so only then is the (slow) barrier used.
 template <typename T>
 T NoContract(T v) {
+#if defined(__FMA__) || defined(__FP_FAST_FMA) || defined(__FP_FAST_FMAF)
   volatile T keep = v;
   return keep;
+#else
+  return v;
+#endif
 }
 
 /// The projection exactly as the library evaluates it (src/reference/
@@ -145,17 +158,10 @@ T NoContract(T v) {
 /// For the integer normals this equals the library's skipped-zero-term form:
 /// products by 0, +-1, +-2 are exact.
 template <typename T>
-std::vector<T> LibraryProjections(const Vec3& e, bool axis, const std::vector<double>& xyz) {
-  const T a = static_cast<T>(e.x), b = static_cast<T>(e.y), c = static_cast<T>(e.z);
-  const T ox = static_cast<T>(xyz[0]), oy = static_cast<T>(xyz[1]), oz = static_cast<T>(xyz[2]);
-  std::vector<T> out;
-  out.reserve(xyz.size() / 3);
-  for (size_t i = 0; 3 * i < xyz.size(); ++i) {
-    T x = static_cast<T>(xyz[3 * i]), y = static_cast<T>(xyz[3 * i + 1]), z = static_cast<T>(xyz[3 * i + 2]);
-    if (!axis) x = NoContract<T>(x - ox), y = NoContract<T>(y - oy), z = NoContract<T>(z - oz);
-    out.push_back(NoContract<T>(NoContract<T>(a * x) + NoContract<T>(b * y)) + NoContract<T>(c * z));
-  }
-  return out;
+T LibraryProjection(const T a, const T b, const T c, bool axis, const T* p, const T* o) {
+  T x = p[0], y = p[1], z = p[2];
+  if (!axis) x = NoContract<T>(x - o[0]), y = NoContract<T>(y - o[1]), z = NoContract<T>(z - o[2]);
+  return NoContract<T>(NoContract<T>(a * x) + NoContract<T>(b * y)) + NoContract<T>(c * z);
 }
 
 /// Whether the library treats direction e as an axis (kdop_raw.h's IsAxis).
@@ -173,12 +179,22 @@ struct ExpectedExtremes {
 
 template <typename T>
 ExpectedExtremes ExpectedExtremesT(const NormalSet& normals, const LaidOut& pts) {
+  const std::vector<double>& seen = pts.seen();
+  const std::vector<T> p(seen.begin(), seen.end());  // exact: seen holds T values
   ExpectedExtremes out;
   for (const Vec3& e : normals.eval()) {
-    const std::vector<T> f = LibraryProjections<T>(e, IsAxisDirection(e), pts.seen());
-    // min_element and max_element both return the first of equal extremes.
-    out.argmin.push_back(pts.buffer_index(std::min_element(f.begin(), f.end()) - f.begin()));
-    out.argmax.push_back(pts.buffer_index(std::max_element(f.begin(), f.end()) - f.begin()));
+    const T a = static_cast<T>(e.x), b = static_cast<T>(e.y), c = static_cast<T>(e.z);
+    const bool axis = IsAxisDirection(e);
+    T lo = std::numeric_limits<T>::infinity(), hi = -lo;
+    size_t kmin = 0, kmax = 0;
+    for (size_t k = 0; 3 * k < p.size(); ++k) {
+      const T f = LibraryProjection<T>(a, b, c, axis, &p[3 * k], &p[0]);
+      // Strict comparisons: the first of equal extremes stays.
+      if (f < lo) lo = f, kmin = k;
+      if (f > hi) hi = f, kmax = k;
+    }
+    out.argmin.push_back(pts.buffer_index(kmin));
+    out.argmax.push_back(pts.buffer_index(kmax));
   }
   return out;
 }
@@ -253,19 +269,25 @@ TEST(ComputeKdop, ContainsTightAndDeterministicOnEverySetAndLayout) {
   }
 }
 
+// Meshes are big: the full checks run on the packed layouts and on an index
+// list (its order differs); the other layouts must give the same bits as the
+// packed layout of the same precision, which makes their checks redundant.
 TEST(ComputeKdop, ContainsAndTightOnMeshes) {
   BVKIT_SKIP_OR_FAIL_IF_NO_MESHES();
   for (const std::string& name : testing::MeshNames()) {
     const testing::Mesh& mesh = testing::LoadMesh(name);
+    const LaidOut packed32 = testing::LayOut(mesh.xyz64, name, Layout::kPacked32);
+    const LaidOut packed64 = testing::LayOut(mesh.xyz64, name, Layout::kPacked64);
+    const LaidOut indexed = testing::LayOut(mesh.xyz64, name, Layout::kIndexU32F32);
     for (const NamedNormals& normals : AllNormalSets()) {
-      const TrueExtents truth32 = BruteExtents(normals.set, testing::LayOut(mesh.xyz64, name, Layout::kPacked32).seen());
-      const TrueExtents truth64 = BruteExtents(normals.set, mesh.xyz64);
-      for (Layout layout : testing::MeshLayouts()) {
+      const TrueExtents truth32 = BruteExtents(normals.set, packed32.seen());
+      const Kdop k32 = CheckLayout(packed32, normals, truth32);
+      const Kdop k64 = CheckLayout(packed64, normals, BruteExtents(normals.set, packed64.seen()));
+      CheckLayout(indexed, normals, truth32);
+      for (Layout layout : {Layout::kStride32F32, Layout::kSoa64}) {
         const LaidOut pts = testing::LayOut(mesh.xyz64, name, layout);
-        // The argmin/argmax oracle runs on two layouts: it is the same code
-        // for all of them, and this keeps the test quick.
-        CheckLayout(pts, normals, pts.float32() ? truth32 : truth64,
-                    layout == Layout::kPacked32 || layout == Layout::kIndexU32F32);
+        EXPECT_TRUE(SameBits(ComputeKdop(pts.view(), normals.set), pts.float32() ? k32 : k64))
+            << pts.name() << " " << normals.name << " differs from packed";
       }
     }
   }
@@ -295,6 +317,18 @@ TEST(ComputeKdopExtremes, TiesGoToTheEarliestPoint) {
   EXPECT_EQ(ex.argmin[1], 0u);
   EXPECT_EQ(ex.argmin[2], 0u);
   EXPECT_EQ(ex.argmax[2], 7u) << "(0, 0, 7) is the first point with z = 7";
+}
+
+// A custom direction that rounds to an axis in float must be evaluated
+// consistently: the kernel and the finishing step must agree on whether the
+// projection was taken on raw coordinates or relative to the local origin.
+TEST(ComputeKdop, CustomDirectionThatIsAnAxisOnlyInFloat) {
+  const NamedNormals normals = FloatAxisCustomSet();
+  for (const PointSet& set : {testing::UniformCube(100), testing::Offset1e6(100), testing::TwoPoints()}) {
+    for (Layout layout : {Layout::kPacked32, Layout::kPacked64, Layout::kIndexU32F32}) {
+      CheckLayout(testing::LayOut(set, layout), normals);
+    }
+  }
 }
 
 // Sizes around every plausible lane count, with the unique extreme last.

@@ -427,13 +427,14 @@ enum class Dist {
   kCollinear,
   kDuplicated,
   kGrid,
+  kCornerClusters,
   kCount
 };
 
 const char* DistName(Dist d) {
   static const char* kNames[] = {"cube",   "ball",      "sphere",     "gauss",
                                  "clustered", "tiny-clusters", "slab", "planar",
-                                 "collinear", "duplicated", "grid"};
+                                 "collinear", "duplicated", "grid", "corner-clusters"};
   return kNames[static_cast<int>(d)];
 }
 
@@ -479,6 +480,15 @@ Points Generate(Dist dist, size_t n, uint64_t seed) {
       }
       case Dist::kDuplicated: p[i] = i < 5 || rng() % 2 ? RandomInCube(rng) : p[rng() % i]; break;
       case Dist::kGrid: p[i] = Draw3(small_int, rng); break;
+      case Dist::kCornerClusters: {
+        // Cube corners blurred by 1e-9: the support is decided by the blur,
+        // and a pivot's excess (~1e-9) moves the center but grows the radius
+        // by less than double resolution.
+        const unsigned corner = rng() % 8;
+        const Vec3 base(corner & 1, (corner >> 1) & 1, (corner >> 2) & 1);
+        p[i] = base + RandomInBall(rng) * 1e-9;
+        break;
+      }
       case Dist::kCount: break;
     }
   }
@@ -566,10 +576,11 @@ TEST(MinSphereSolverOracle, RandomSetsMatchDoubleBruteForce) {
 }
 
 TEST(MinSphereSolverOracle, DegenerateSetsMatchExactBruteForce) {
-  const Dist kDegenerate[] = {Dist::kGrid, Dist::kDuplicated, Dist::kCollinear, Dist::kPlanar,
-                              Dist::kTinyClusters, Dist::kSphere};
-  for (uint64_t seed = 0; seed < 120; ++seed) {
-    const Dist dist = kDegenerate[seed % 6];
+  const Dist kDegenerate[] = {Dist::kGrid,         Dist::kDuplicated, Dist::kCollinear,
+                              Dist::kPlanar,       Dist::kTinyClusters, Dist::kSphere,
+                              Dist::kCornerClusters};
+  for (uint64_t seed = 0; seed < 140; ++seed) {
+    const Dist dist = kDegenerate[seed % 7];
     const size_t n = 1 + (seed * 104729) % 14;
     const Points p = TranslatedByFirst(Generate(dist, n, 1000 + seed));
     const std::string what = std::string(DistName(dist)) + " n=" + std::to_string(n) +

@@ -239,6 +239,16 @@ TEST(ComputeSphere, ContainsEveryPointOnMeshes) {
     for (Layout layout : testing::MeshLayouts()) {
       CheckLayout(testing::LayOut(mesh.xyz64, name, layout));
     }
+    // Other layouts of the same points in the same order: the same bits.
+    for (const auto& [layout, twin] : {std::pair{Layout::kStride32F32, Layout::kPacked32},
+                                       std::pair{Layout::kSoa64, Layout::kPacked64}}) {
+      const LaidOut pts = testing::LayOut(mesh.xyz64, name, layout);
+      const LaidOut ref = testing::LayOut(mesh.xyz64, name, twin);
+      for (SphereMethod method : kMethods) {
+        EXPECT_TRUE(SameBits(ComputeSphere(pts.view(), method), ComputeSphere(ref.view(), method)))
+            << pts.name() << " " << SphereMethodName(method) << " differs from packed";
+      }
+    }
   }
 }
 
@@ -342,7 +352,10 @@ TEST(SphereValue, MergeOfHalvesContainsBothAndAllPoints) {
       const long double d = Dist({sa.center.x, sa.center.y, sa.center.z}, {sb.center.x, sb.center.y, sb.center.z});
       const long double smallest =
           std::max({(long double)sa.radius, (long double)sb.radius, (d + sa.radius + sb.radius) / 2});
-      EXPECT_LE(m.radius, static_cast<double>(smallest) * (1 + 1e-12) + kTiny) << what;
+      // Plus the rounding of a double center of this magnitude (the merge works
+      // in absolute coordinates: at a 1e6 offset an ulp of the center is 1e-10).
+      const double mag = std::max({std::fabs(m.center.x), std::fabs(m.center.y), std::fabs(m.center.z)});
+      EXPECT_LE(m.radius, static_cast<double>(smallest) * (1 + 1e-12) + 32 * 0x1p-53 * mag + kTiny) << what;
       EXPECT_TRUE(AllExactlyInside(sb.Merged(sa), set.xyz)) << what << " (commuted)";
     }
   }

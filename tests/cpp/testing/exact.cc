@@ -14,7 +14,7 @@ namespace {
 // outward rounding the library applies (>= 2^-50 relative), so the filters
 // settle nearly every point and GMP sees only true boundary cases. The margins
 // are derived from the type's own epsilon, so they stay valid where long double
-// is plain double (MSVC). Double inputs cannot overflow or underflow it.
+// is plain double (MSVC), where a range check sends overflow and underflow to GMP.
 using Ld = long double;
 const Ld kEps = std::numeric_limits<Ld>::epsilon();
 const Ld kLdTiny = std::numeric_limits<Ld>::min();
@@ -57,20 +57,21 @@ bool ExactSum(double a, double b, double* s) {
 /// 1: inside the slab, 0: outside, -1: undecided (ask the rationals).
 int InSlabFiltered(const Vec3& n, double lo, double hi, double x, double y, double z) {
   if (std::isnan(lo) || std::isnan(hi)) return 0;
-  // Axis and small-integer normals on short coordinates often give an exact
-  // dot product in double; then the comparison is exact too.
-  double a, b, c, ab, f;
-  if (ExactProduct(n.x, x, &a) && ExactProduct(n.y, y, &b) && ExactProduct(n.z, z, &c) && ExactSum(a, b, &ab) &&
-      ExactSum(ab, c, &f)) {
-    return lo <= f && f <= hi ? 1 : 0;
-  }
-  // Three products (exact in long double up to 2^-64) and two sums: error
-  // < 4 eps (|terms| + |f|); 8 eps also covers the rounding of f -+ err.
+  // Three products (each rounded by at most eps / 2 in long double) and two
+  // sums: error < 4 eps (|terms| + |f|); 8 eps also covers f -+ err.
   const Ld ta = Ld(n.x) * x, tb = Ld(n.y) * y, tc = Ld(n.z) * z;
   const Ld fl = (ta + tb) + tc;
   const Ld err = 8 * kEps * (std::fabs(ta) + std::fabs(tb) + std::fabs(tc) + std::fabs(fl)) + kLdTiny;
   if (fl - err >= lo && fl + err <= hi) return 1;
   if (fl + err < lo || fl - err > hi) return 0;
+  // Within err of a bound. Axis and small-integer normals on short
+  // coordinates often give an exact dot product in double: then the
+  // comparison is exact too (points exactly on an axis bound end here).
+  double a, b, c, ab, f;
+  if (ExactProduct(n.x, x, &a) && ExactProduct(n.y, y, &b) && ExactProduct(n.z, z, &c) && ExactSum(a, b, &ab) &&
+      ExactSum(ab, c, &f)) {
+    return lo <= f && f <= hi ? 1 : 0;
+  }
   return -1;
 }
 
@@ -112,7 +113,9 @@ bool ExactlyInKdop(const Kdop& kdop, double x, double y, double z) {
   for (size_t d = 0; d < kdop.normals.size(); ++d) {
     const Vec3& n = kdop.normals[d];
     if (!Finite(n.x) || !Finite(n.y) || !Finite(n.z)) return false;
-    if (InSlabFiltered(n, kdop.lo[d], kdop.hi[d], x, y, z) == 1) continue;
+    const int filtered = InSlabFiltered(n, kdop.lo[d], kdop.hi[d], x, y, z);
+    if (filtered == 1) continue;
+    if (filtered == 0) return false;
     if (!InSlabExact(kdop.lo[d], kdop.hi[d], ExactDot(n, x, y, z))) return false;
   }
   return true;
@@ -127,12 +130,21 @@ bool ExactlyInSphereRational(const Sphere& s, double x, double y, double z) {
 
 bool ExactlyInSphere(const Sphere& s, double x, double y, double z) {
   if (!SphereValid(s)) return false;
-  const double dx = x - s.center.x, dy = y - s.center.y, dz = z - s.center.z;
-  const double d2 = dx * dx + dy * dy + dz * dz;
-  const double r2 = s.radius * s.radius;
-  // In range, neither underflow nor overflow spoils the relative error bound.
-  const bool in_range = d2 >= 0x1p-900 && d2 <= 0x1p900 && r2 >= 0x1p-900 && r2 <= 0x1p900;
-  if (in_range && d2 * (1.0 + kSquareMargin) <= r2 * (1.0 - kSquareMargin)) return true;
+  // Each difference of two doubles rounds once in long double (eps / 2
+  // relative), squares and sums add 2 eps, r * r eps / 2: 8 eps on each side
+  // is a safe margin. Exact zeros stay exact, so a point at the center of a
+  // zero-radius sphere is decided here too.
+  const Ld dx = Ld(x) - s.center.x, dy = Ld(y) - s.center.y, dz = Ld(z) - s.center.z;
+  const Ld d2 = dx * dx + dy * dy + dz * dz;
+  const Ld r2 = Ld(s.radius) * s.radius;
+  const Ld m = 8 * kEps;
+  // Only where long double is double can these overflow or underflow.
+  constexpr bool kWide = std::numeric_limits<Ld>::max_exponent > 4096;
+  const bool in_range = std::isfinite(d2) && std::isfinite(r2) && (d2 == 0 || d2 >= 0x1p-900L) &&
+                        (r2 == 0 || r2 >= 0x1p-900L);
+  if (!kWide && !in_range) return ExactlyInSphereRational(s, x, y, z);
+  if (d2 * (1 + m) <= r2 * (1 - m)) return true;
+  if (d2 * (1 - m) > r2 * (1 + m)) return false;
   return ExactlyInSphereRational(s, x, y, z);
 }
 
@@ -144,8 +156,31 @@ size_t FirstOutside(const Aabb& box, const std::vector<double>& xyz) {
 }
 
 size_t FirstOutside(const Kdop& kdop, const std::vector<double>& xyz) {
+  // A static filter first: with M = max |coordinate| of the set, a double dot
+  // product n . p errs by less than 4u |n|_1 M, so points that far inside
+  // every slab need nothing more; the rest take the full per-point path.
+  double m = 0.0;
+  for (double v : xyz) m = std::fmax(m, std::fabs(v));
+  const size_t slabs = kdop.normals.size();
+  std::vector<double> inner_lo(slabs), inner_hi(slabs);
+  const bool shapes_ok = kdop.lo.size() == slabs && kdop.hi.size() == slabs;
+  for (size_t d = 0; shapes_ok && d < slabs; ++d) {
+    const Vec3& n = kdop.normals[d];
+    const double err = 0x1p-50 * (std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z)) * m + 0x1p-1000;
+    // NaN bounds or normals leave NaN here, and NaN comparisons fail: full path.
+    inner_lo[d] = kdop.lo[d] + err + 0x1p-50 * std::fabs(kdop.lo[d]);
+    inner_hi[d] = kdop.hi[d] - err - 0x1p-50 * std::fabs(kdop.hi[d]);
+  }
+  const bool filter_ok = shapes_ok && std::isfinite(m) && m < 0x1p1000;
   for (size_t i = 0; 3 * i < xyz.size(); ++i) {
-    if (!ExactlyInKdop(kdop, xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2])) return i;
+    const double x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
+    bool clear = filter_ok;
+    for (size_t d = 0; clear && d < slabs; ++d) {
+      const Vec3& n = kdop.normals[d];
+      const double f = (n.x * x + n.y * y) + n.z * z;
+      clear = inner_lo[d] <= f && f <= inner_hi[d];
+    }
+    if (!clear && !ExactlyInKdop(kdop, x, y, z)) return i;
   }
   return kAllInside;
 }

@@ -241,8 +241,7 @@ PointSet NearDuplicateClusters(size_t n) {
 }
 
 std::vector<PointSet> AdversarialSets(size_t n) {
-  int m = static_cast<int>(std::round(std::cbrt(static_cast<double>(n))));
-  m = std::max(2, std::min(m, 8));  // 8x8x8 in the standard suite
+  const int m = n >= 100 ? 8 : 3;  // 512 points in the standard suite, 27 in the small one
   return {AllEqual(n),          SinglePoint(),          TwoPoints(),
           TwoDistinctRepeated(n), CollinearExact(n),    CollinearRounded(n),
           CoplanarExact(n),     CoplanarTilted(n),      CocircularExact(),
@@ -305,8 +304,7 @@ std::vector<Layout> AllLayouts() {
 }
 
 std::vector<Layout> MeshLayouts() {
-  return {Layout::kPacked32, Layout::kPacked64, Layout::kStride32F32, Layout::kSoa64,
-          Layout::kIndexU32F32};
+  return {Layout::kPacked32, Layout::kPacked64, Layout::kIndexU32F32};
 }
 
 const char* LayoutName(Layout layout) {

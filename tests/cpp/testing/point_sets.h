@@ -98,8 +98,8 @@ enum class Layout {
 };
 
 std::vector<Layout> AllLayouts();
-/// A few layouts that between them cover both precisions, a stride, SoA and
-/// indices: for the big meshes, where all of them would take too long.
+/// Packed float32 and float64 and an index list: for the big meshes, where
+/// every layout would take too long (tests check the others give the same bits).
 std::vector<Layout> MeshLayouts();
 const char* LayoutName(Layout layout);
 
