@@ -18,8 +18,11 @@ find_package(hwy REQUIRED)
 find_package(TBB REQUIRED)
 
 # Bit-identical results across targets need the same float operations
-# everywhere: no contraction of a*b+c into FMA behind our back.
-set(BVKIT_FP_FLAGS -ffp-contract=off -fno-fast-math)
+# everywhere: no contraction of a*b+c into FMA behind our back. And no SLP
+# auto-vectorisation of scalar code: GCC 12's SLP pass drops the rounding of
+# (double)(float)x round trips (seen in the SIMD filter's center, caught by
+# tests/cpp/targets_test.cc); the kernels are explicit Highway code anyway.
+set(BVKIT_FP_FLAGS -ffp-contract=off -fno-fast-math -fno-tree-slp-vectorize)
 
 # The scalar references are the paper's "Seq": never auto-vectorised.
 add_library(bvkit_reference OBJECT

@@ -67,24 +67,26 @@ def _best_ms(repeats: int, function, *args):
 
 
 def _shapes(folder):
-    files = io.mesh_files(folder)
+    """([(name, points)], a line saying where they come from)."""
+    where = folder if folder is not None else io.meshes_dir()
+    files = io.mesh_files(where)
     if files:
-        return [
-            (path.stem, io.load_points(path)) for path in files
-        ], f"{len(files)} meshes from {folder or io.meshes_dir()}"
-    where = folder or io.meshes_dir()
+        shapes = [(path.stem, io.load_points(path)) for path in files]
+        return shapes, f"{len(files)} meshes from {where}"
     return procedural_shapes(), f"no meshes in {where}: procedural shapes (seed {_SEED})"
 
 
 def _table(header: list, rows: list) -> str:
-    widths = [max(len(str(row[i])) for row in [header] + rows) for i in range(len(header))]
-    lines = [
-        "  ".join(
-            str(cell).rjust(w) if i else str(cell).ljust(w)
-            for i, (cell, w) in enumerate(zip(row, widths))
+    """Plain-text table: first column left-aligned, the others right-aligned."""
+    rows = [[str(cell) for cell in row] for row in [header] + rows]
+    widths = [max(len(row[i]) for row in rows) for i in range(len(header))]
+
+    def line(cells):
+        return "  ".join(
+            c.ljust(w) if i == 0 else c.rjust(w) for i, (c, w) in enumerate(zip(cells, widths))
         )
-        for row in [header] + rows
-    ]
+
+    lines = [line(row) for row in rows]
     lines.insert(1, "  ".join("-" * w for w in widths))
     return "\n".join(lines)
 

@@ -1,0 +1,128 @@
+// The batch API equals the single-object functions, object by object, bit for
+// bit, for every target and thread count; bad offsets are rejected.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "bvkit/bvkit.h"
+#include "testing/point_sets.h"
+
+namespace bvkit::testing {
+namespace {
+
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+/// Offsets of objects with sizes cycling through `sizes` (0 included: empty objects).
+std::vector<int64_t> Offsets(size_t total, const std::vector<size_t>& sizes) {
+  std::vector<int64_t> off = {0};
+  for (size_t i = 0; static_cast<size_t>(off.back()) < total; ++i) {
+    off.push_back(std::min<int64_t>(total, off.back() + sizes[i % sizes.size()]));
+  }
+  return off;
+}
+
+void ExpectBatchEqualsSingle(const PointsView& view, const std::vector<int64_t>& off, const Options& o,
+                             const std::string& what) {
+  const size_t m = off.size() - 1;
+  std::vector<double> lo(3 * m), hi(3 * m);
+  ComputeAabbBatch(view, off.data(), m, lo.data(), hi.data(), o);
+  const NormalSet n26 = NormalSet::Fixed(26);
+  std::vector<double> klo(13 * m), khi(13 * m);
+  ComputeKdopBatch(view, off.data(), m, n26, klo.data(), khi.data(), o);
+  std::vector<double> centers(3 * m), radii(m), ecenters(3 * m), eradii(m);
+  ComputeSphereBatch(view, off.data(), m, SphereMethod::kEpos26, centers.data(), radii.data(), o);
+  ComputeSphereBatch(view, off.data(), m, SphereMethod::kExact, ecenters.data(), eradii.data(), o);
+  Options single = o;
+  single.threads = 1;
+  for (size_t i = 0; i < m; ++i) {
+    const size_t begin = off[i], end = off[i + 1];
+    if (begin == end) {
+      EXPECT_EQ(lo[3 * i], std::numeric_limits<double>::infinity()) << what;
+      EXPECT_EQ(radii[i], -1.0) << what;
+      continue;
+    }
+    // The object as its own view: the same buffer, offset.
+    PointsView obj = view;
+    if (view.indexed()) {
+      obj.indices = static_cast<const char*>(view.indices) + begin * (view.index_type == IndexType::kUint32 ? 4 : 8);
+      obj.index_count = end - begin;
+    } else {
+      for (int c = 0; c < 3; ++c) obj.base[c] = static_cast<const char*>(view.base[c]) + begin * view.stride;
+      obj.count = end - begin;
+    }
+    const Aabb box = ComputeAabb(obj, single);
+    const Kdop kd = ComputeKdop(obj, n26, single);
+    const Sphere s = ComputeSphere(obj, SphereMethod::kEpos26, single);
+    const Sphere e = ComputeSphere(obj, SphereMethod::kExact, single);
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_TRUE(SameBits(lo[3 * i + c], box.lo[c]) && SameBits(hi[3 * i + c], box.hi[c])) << what << " aabb " << i;
+      ASSERT_TRUE(SameBits(centers[3 * i + c], s.center[c])) << what << " epos26 center " << i;
+      ASSERT_TRUE(SameBits(ecenters[3 * i + c], e.center[c])) << what << " exact center " << i;
+    }
+    for (int d = 0; d < 13; ++d) {
+      ASSERT_TRUE(SameBits(klo[13 * i + d], kd.lo[d]) && SameBits(khi[13 * i + d], kd.hi[d])) << what << " kdop " << i;
+    }
+    ASSERT_TRUE(SameBits(radii[i], s.radius)) << what << " epos26 radius " << i;
+    ASSERT_TRUE(SameBits(eradii[i], e.radius)) << what << " exact radius " << i;
+  }
+}
+
+TEST(Batch, EqualsSingleObjectCallsOnEveryTargetAndThreadCount) {
+  const PointSet set = Gaussian(20000, 21);
+  const std::vector<size_t> sizes = {1, 7, 64, 0, 100, 256, 3, 1000, 17};
+  for (Layout layout : {Layout::kPacked32, Layout::kPacked64, Layout::kStride32F32, Layout::kIndexU32F32}) {
+    const LaidOut laid = LayOut(set, layout);
+    const std::vector<int64_t> off = Offsets(laid.size(), sizes);
+    for (const std::string& target : AvailableTargets()) {
+      for (int threads : {1, 2, 0}) {
+        ExpectBatchEqualsSingle(laid.view(), off, {target, threads},
+                                laid.name() + "/" + target + "/t" + std::to_string(threads));
+      }
+    }
+  }
+}
+
+TEST(Batch, LargeObjectsSplitInside) {
+  const PointSet set = UniformBall(300000, 4);
+  const std::vector<float> xyz = ToFloat32(set.xyz);
+  const std::vector<int64_t> off = {0, 5, 200000, 300000};
+  ExpectBatchEqualsSingle(PackedView(xyz), off, {"", 0}, "large");
+}
+
+TEST(Batch, RejectsBadOffsets) {
+  const PointSet set = Gaussian(100, 2);
+  const PointsView view = PackedView(set.xyz);
+  std::vector<double> lo(30), hi(30);
+  auto run = [&](std::vector<int64_t> off) {
+    ComputeAabbBatch(view, off.data(), off.size() - 1, lo.data(), hi.data());
+  };
+  EXPECT_THROW(run({0, 50, 40, 100}), InputError);   // unsorted
+  EXPECT_THROW(run({0, 50, 99}), InputError);        // does not end at n
+  EXPECT_THROW(run({0, 50, 101}), InputError);       // past the end
+  EXPECT_THROW(run({-1, 50, 100}), InputError);      // negative
+  try {
+    run({0, 60, 30, 100});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("non-decreasing"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(run({0, 50, 100}));
+}
+
+TEST(Batch, NanInAnObjectNamesTheRow) {
+  PointSet set = Gaussian(100, 3);
+  set.xyz[3 * 42 + 1] = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<int64_t> off = {0, 40, 100};
+  std::vector<double> lo(6), hi(6);
+  for (const std::string& target : AvailableTargets()) {
+    try {
+      ComputeAabbBatch(PackedView(set.xyz), off.data(), 2, lo.data(), hi.data(), {target, 0});
+      FAIL() << target;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("points[42]"), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace bvkit::testing
