@@ -31,8 +31,9 @@ struct Sphere {
 /// The exact minimum enclosing sphere, with the points that determine it.
 struct MinimumSphere {
   Sphere sphere;
-  /// Indices (into the view's point sequence) of 1 to 4 support points that lie
-  /// on the sphere and whose convex hull contains the center.
+  /// Buffer indices (as KdopExtremes' argmin: with an index list, the listed
+  /// point indices) of 1 to 4 support points that lie on the sphere and whose
+  /// convex hull contains the center.
   std::vector<size_t> support;
 };
 

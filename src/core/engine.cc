@@ -56,6 +56,9 @@ KdopRaw KdopPass(const PointsView& points, const NormalSet& normals, bool extrem
   if (std::find(flags.begin(), flags.end(), 1) != flags.end()) ValidateFinite(points);
   KdopRaw raw = std::move(parts[0]);
   for (size_t c = 1; c < plan.chunks; ++c) MergeRaw(raw, parts[c], c * plan.chunk_size);
+  if (points.type == ScalarType::kFloat32 && ProjectionOverflowed(raw, normals)) {
+    return reference::ComputeKdopRawInDouble(points, normals, extremes, origin);
+  }
   return raw;
 }
 

@@ -24,7 +24,15 @@ Kdop FinishKdop(const KdopRaw& raw, const NormalSet& normals, ScalarType type) {
   return kdop;
 }
 
+bool ProjectionOverflowed(const KdopRaw& raw, const NormalSet& normals) {
+  for (size_t d = 0; d < normals.size(); ++d) {
+    if (!IsAxis(normals.eval()[d]) && (std::isinf(raw.min[d]) || std::isinf(raw.max[d]))) return true;
+  }
+  return false;
+}
+
 void FinishKdopInto(const KdopRaw& raw, const NormalSet& normals, ScalarType type, double* out_lo, double* out_hi) {
+  if (raw.in_double) type = ScalarType::kFloat64;
   const double u_t = type == ScalarType::kFloat32 ? kFloatUnitRoundoff : kUnitRoundoff;
   const double gamma4 = 4.5 * u_t;  // > 4u / (1 - 4u)
   double reach = 0.0;               // A, rounded up
@@ -36,7 +44,9 @@ void FinishKdopInto(const KdopRaw& raw, const NormalSet& normals, ScalarType typ
   for (size_t d = 0; d < m; ++d) {
     const Vec3& u = normals.unit()[d];
     const Vec3 e = EvalInPrecision(normals.eval()[d], type);
-    if (IsAxis(e)) {  // exact: the projection is a coordinate or its negation
+    // The kernels decide "axis" on the double vector: (1, 0, 1e-50) is no axis
+    // even though it rounds to one in float.
+    if (IsAxis(normals.eval()[d])) {  // exact: the projection is a coordinate or its negation
       out_lo[d] = raw.min[d] + 0.0;  // + 0.0 turns -0 into +0: one canonical result
       out_hi[d] = raw.max[d] + 0.0;
       continue;

@@ -43,7 +43,14 @@ struct KdopRaw {
   Aabb box;
   /// The local origin: the view's first point.
   Vec3 origin;
+  /// True when float32 input was evaluated in double because a float
+  /// projection overflowed (see reference::ComputeKdopRawInDouble).
+  bool in_double = false;
 };
+
+/// Whether a non-axis projection overflowed the input precision (finite
+/// input, infinite extent): then the pass is redone in double.
+bool ProjectionOverflowed(const KdopRaw& raw, const NormalSet& normals);
 
 /// Scales raw extents to the unit normals and rounds them outward by the
 /// proven error bound, so the Kdop contains every point exactly.

@@ -20,7 +20,7 @@ NormalSet NormalSet::Fixed(int k) {
     const double len = Length(e);  // sqrt of 1..9: correctly rounded
     set.eval_.push_back(e);
     set.eval_length_.push_back(len);
-    set.unit_.push_back(e * (1.0 / len));
+    set.unit_.push_back(Vec3(e.x / len, e.y / len, e.z / len));  // correctly rounded per component
   }
   return set;
 }
@@ -38,8 +38,10 @@ NormalSet NormalSet::Custom(const Vec3* directions, size_t count) {
     if (m == 0.0) throw InputError("normals[" + std::to_string(i) + "] is the zero vector");
     int e;
     std::frexp(m, &e);
-    const Vec3 scaled = d * std::ldexp(1.0, -e);
-    const Vec3 unit = scaled * (1.0 / Length(scaled));
+    // Per component: 2^-e alone overflows for subnormal directions.
+    const Vec3 scaled(std::ldexp(d.x, -e), std::ldexp(d.y, -e), std::ldexp(d.z, -e));
+    const double len = Length(scaled);
+    const Vec3 unit(scaled.x / len, scaled.y / len, scaled.z / len);
     set.unit_.push_back(unit);
     set.eval_.push_back(unit);
     set.eval_length_.push_back(1.0);

@@ -168,6 +168,31 @@ internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& norm
   });
 }
 
+namespace {
+
+/// A view's points read as stored and widened to double.
+template <typename P>
+struct Widened {
+  P p;
+  size_t size;
+  double Get(size_t k, int c) const { return static_cast<double>(p.Get(k, c)); }
+  size_t BufferIndex(size_t k) const { return p.BufferIndex(k); }
+};
+
+}  // namespace
+
+internal::KdopRaw ComputeKdopRawInDouble(const PointsView& points, const NormalSet& normals, bool want_extremes,
+                                         const Vec3& origin) {
+  internal::KdopRaw raw = Visit(points, [&](const auto& typed) {
+    const Widened<std::decay_t<decltype(typed)>> p{typed, typed.size};
+    if (!normals.is_fixed()) return CustomKdop(p, normals, want_extremes, origin);
+    return want_extremes ? FixedKdopForK<true>(p, normals.fixed_k(), origin)
+                         : FixedKdopForK<false>(p, normals.fixed_k(), origin);
+  });
+  raw.in_double = true;
+  return raw;
+}
+
 internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& normals, bool want_extremes) {
   return ComputeKdopRaw(points, normals, want_extremes, internal::PointAt(points, 0));
 }

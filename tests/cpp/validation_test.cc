@@ -149,7 +149,7 @@ TEST(Validation, AvailableTargets) {
 }
 
 TEST(Validation, UnknownSphereMethod) {
-  for (const std::string& bad : {"avx9", "", "Ritter", "epos", "epos7", "exact "}) {
+  for (const std::string bad : {"avx9", "", "Ritter", "epos", "epos7", "exact "}) {
     try {
       ParseSphereMethod(bad);
       ADD_FAILURE() << "'" << bad << "' parsed";
