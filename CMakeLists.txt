@@ -59,6 +59,13 @@ add_library(bvkit::bvkit ALIAS bvkit)
 target_compile_options(bvkit PRIVATE ${BVKIT_FP_FLAGS})
 # One kernel source for every width: SSE4, AVX2, AVX-512 on x86, NEON on Arm.
 # (SSSE3 adds nothing over SSE4 here; SVE/RVV need sizeless-type care not yet taken.)
+# The kernels keep one accumulator vector per slab (26 for a 26-DOP) in small
+# arrays; GCC only keeps such arrays in registers (SRA) below a size limit.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/kernels/kdop_kernels_f32.cc src/kernels/kdop_kernels_f64.cc
+    src/kernels/aabb_kernels.cc src/kernels/sphere_kernels.cc
+    PROPERTIES COMPILE_OPTIONS "--param=sra-max-scalarization-size-Ospeed=16384")
+endif()
 target_compile_definitions(bvkit PRIVATE
   "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128|HWY_RVV)")
 target_include_directories(bvkit

@@ -22,7 +22,8 @@ nanobind_add_module(_core NB_STATIC
   bindings/aabb.cc
   bindings/kdop.cc
   bindings/sphere.cc
-  bindings/targets.cc)
+  bindings/targets.cc
+  bindings/batch.cc)
 target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bindings)
 target_link_libraries(_core PRIVATE bvkit)
 target_compile_definitions(_core PRIVATE BVKIT_PYTHON_VERSION="${PROJECT_VERSION}")

@@ -11,8 +11,9 @@ build/cpp/bench/ and build/dev/bench/. Build it with
     cmake -S . -B build/bench -G Ninja -DBVKIT_BUILD_TESTS=OFF
     cmake --build build/bench -j2 --target bvkit_bench
 
-Every benchmark is one thread. Numbers are medians of N repetitions (default 5) of
-Google Benchmark's CPU time, reported as ns per point. The default selection keeps a
+Every benchmark is one thread. Numbers are medians of N repetitions (default 5, each
+at least --min-time 0.01 s) of Google Benchmark's CPU time, reported as ns per point;
+CPU time rather than wall time because the machine is shared. The default selection keeps a
 run to a few minutes on a 2-core machine: everything on the gaussian sets up to 1M
 points and on the meshes, the 10M set for the SIMD targets (and for seq/scalar only
 aabb, kdop26 and the baselines), and the other layouts at 100k and 1M points.
@@ -359,6 +360,27 @@ def render(res, context, args, cmdline, wall):
             L += t.grid("algorithm", rows, t.data)
             L.append("")
 
+    # --- fixed cost per call
+    small, mid = "gauss_4000", "gauss_30000"
+    if small in t.data and mid in t.data:
+        L.append("## Fixed cost per call")
+        L.append("")
+        L.append("Estimated as 4000 x (ns/point at 4k - ns/point at 30k), in microseconds: what a call "
+                 "costs beyond its per-point work (dispatch, validation, allocation, setup); a rough "
+                 "difference of two noisy medians (negative values are noise). A few microseconds "
+                 "is the whole budget of a 4k-point AABB.")
+        L.append("")
+        head = ["us per call"] + t.targets
+        L.append("| " + " | ".join(head) + " |")
+        L.append("|---|" + "---:|" * (len(head) - 1))
+        for a in ("aabb", "kdop26", "epos26", "exact"):
+            cells = []
+            for tg in t.targets:
+                x, y = t.ns(a, tg, small), t.ns(a, tg, mid)
+                cells.append("—" if x is None or y is None else "%.1f" % (4000 * (x - y) / 1000.0))
+            L.append("| %s | %s |" % (a, " | ".join(cells)))
+        L.append("")
+
     # --- layouts
     lay_data = [d for d in GAUSS
                 if any(t.ns(a, tg, d, l) is not None for a in ("aabb", "kdop26", "stream")
@@ -393,8 +415,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("bench", nargs="?", help="path of bvkit_bench")
     ap.add_argument("--reps", type=int, default=5, help="repetitions; the median is reported (5)")
-    ap.add_argument("--min-time", type=float, default=0.02,
-                    help="benchmark_min_time per repetition, seconds (0.02)")
+    ap.add_argument("--min-time", type=float, default=0.01,
+                    help="benchmark_min_time per repetition, seconds (0.01)")
     mode = ap.add_mutually_exclusive_group()
     mode.add_argument("--quick", action="store_true", help="a few algorithms on 3 data sets")
     mode.add_argument("--full", action="store_true", help="every registered benchmark (long)")
@@ -411,7 +433,7 @@ def main():
         a for a, on in ((" --quick", args.quick), (" --full", args.full)) if on)
     if args.reps != 5:
         cmdline += " --reps %d" % args.reps
-    if args.min_time != 0.02:
+    if args.min_time != 0.01:
         cmdline += " --min-time %g" % args.min_time
     for f in args.filter or []:
         cmdline += " --filter " + shlex.quote(f)

@@ -1,11 +1,15 @@
 // bvkit._core: the nanobind extension module. Each family registers itself
-// (points.cc, targets.cc, aabb.cc, kdop.cc, sphere.cc); this file ties them
+// (points.cc, targets.cc, aabb.cc, kdop.cc, sphere.cc, batch.cc); this file ties them
 // together and maps bvkit::InputError to ValueError.
 #include <exception>
 
 #include "bindings.h"
 
 namespace nb = nanobind;
+
+namespace bvkit::python {
+void RegisterBatch(nb::module_& m);  // batch.cc: aabb_batch, kdop_batch, sphere_batch, kdop_normals
+}  // namespace bvkit::python
 
 NB_MODULE(_core, m) {
   m.doc() =
@@ -27,4 +31,5 @@ NB_MODULE(_core, m) {
   bvkit::python::RegisterAabb(m);
   bvkit::python::RegisterKdop(m);
   bvkit::python::RegisterSphere(m);
+  bvkit::python::RegisterBatch(m);
 }

@@ -5,6 +5,14 @@
     >>> box = bvkit.aabb(points)                  # exact min / max
     >>> dop = bvkit.kdop(points, k=26)            # 13 slabs
     >>> ball = bvkit.sphere(points, "exact")      # the minimum enclosing sphere
+    >>> offsets = np.array([0, 4000, 4000, 10_000])  # 3 objects (the second empty)
+    >>> lo, hi = bvkit.kdop_batch(points, offsets, k=26)  # (3, 13) each
+
+Batches (aabb_batch, kdop_batch, sphere_batch) compute the volumes of many
+objects in one call: object i is points[offsets[i]:offsets[i+1]] (or, with
+indices=, points[indices[offsets[i]:offsets[i+1]]]); the results are arrays
+with row i for object i, bit-identical to the single-object functions, and
+the objects run in parallel. The rules are in bvkit._batch's docstring.
 
 Guarantee: every volume contains every input point exactly, as real numbers
 computed from the stored values (bounds that need arithmetic are rounded
@@ -44,6 +52,10 @@ __all__ = [
     "kdop",
     "kdop_extremes",
     "sphere",
+    "aabb_batch",
+    "kdop_batch",
+    "sphere_batch",
+    "kdop_normals",
     "targets",
     "KDOP_SIZES",
     "SPHERE_METHODS",
@@ -181,3 +193,8 @@ def sphere(points, method="epos26", *, target=None, threads=None) -> Sphere:
         array, method, _target_name(target), _thread_count(threads)
     )
     return Sphere(center, radius, method, support)
+
+
+# The batch functions use the helpers above (_target_name, _thread_count,
+# _normal_set, SPHERE_METHODS), so they are imported once those exist.
+from ._batch import aabb_batch, kdop_batch, kdop_normals, sphere_batch  # noqa: E402

@@ -72,9 +72,10 @@ struct ExtremeTrack {
   // Aligned: the vector code uses aligned loads and stores on these.
   hwy::AlignedFreeUniquePtr<T[]> run_min, run_max;
   hwy::AlignedFreeUniquePtr<I[]> blk_min, blk_max;
-  ExtremeTrack(size_t m, size_t lanes)
-      : run_min(hwy::AllocateAligned<T>(m * lanes + 1)), run_max(hwy::AllocateAligned<T>(m * lanes + 1)),
-        blk_min(hwy::AllocateAligned<I>(m * lanes + 1)), blk_max(hwy::AllocateAligned<I>(m * lanes + 1)) {
+  ExtremeTrack(size_t m, size_t lanes) {
+    if (m == 0) return;  // plain passes track nothing
+    run_min = hwy::AllocateAligned<T>(m * lanes), run_max = hwy::AllocateAligned<T>(m * lanes);
+    blk_min = hwy::AllocateAligned<I>(m * lanes), blk_max = hwy::AllocateAligned<I>(m * lanes);
     for (size_t i = 0; i < m * lanes; ++i) {
       run_min[i] = std::numeric_limits<T>::infinity(), run_max[i] = -std::numeric_limits<T>::infinity();
       blk_min[i] = blk_max[i] = 0;

@@ -46,13 +46,38 @@ HWY_INLINE T LoadScalar(const void* base, size_t i, ptrdiff_t stride) {
 
 /// Copies points [first, first + count) of the view's sequence into SoA
 /// arrays, padded to `padded` entries with the view's first point.
-template <typename T>
-HWY_INLINE void Swizzle(const PointsView& v, size_t first, size_t count, size_t padded, T* x, T* y, T* z) {
+template <typename T, typename Index>
+HWY_INLINE void SwizzleIndexed(const PointsView& v, const Index* list, size_t first, size_t count, T* x, T* y,
+                               T* z) {
   for (size_t k = 0; k < count; ++k) {
-    const size_t i = v.BufferIndex(first + k);
+    const size_t i = static_cast<size_t>(list[first + k]);
     x[k] = LoadScalar<T>(v.base[0], i, v.stride);
     y[k] = LoadScalar<T>(v.base[1], i, v.stride);
     z[k] = LoadScalar<T>(v.base[2], i, v.stride);
+  }
+}
+
+template <typename T>
+HWY_INLINE void Swizzle(const PointsView& v, size_t first, size_t count, size_t padded, T* x, T* y, T* z) {
+  // One loop per indexing kind: no per-point switch.
+  switch (v.index_type) {
+    case IndexType::kUint32:
+      SwizzleIndexed(v, static_cast<const uint32_t*>(v.indices), first, count, x, y, z);
+      break;
+    case IndexType::kInt64:
+      SwizzleIndexed(v, static_cast<const int64_t*>(v.indices), first, count, x, y, z);
+      break;
+    case IndexType::kNone: {
+      const char* px = static_cast<const char*>(v.base[0]) + static_cast<ptrdiff_t>(first) * v.stride;
+      const char* py = static_cast<const char*>(v.base[1]) + static_cast<ptrdiff_t>(first) * v.stride;
+      const char* pz = static_cast<const char*>(v.base[2]) + static_cast<ptrdiff_t>(first) * v.stride;
+      for (size_t k = 0; k < count; ++k, px += v.stride, py += v.stride, pz += v.stride) {
+        std::memcpy(x + k, px, sizeof(T));
+        std::memcpy(y + k, py, sizeof(T));
+        std::memcpy(z + k, pz, sizeof(T));
+      }
+      break;
+    }
   }
   const size_t i0 = v.BufferIndex(0);
   const T x0 = LoadScalar<T>(v.base[0], i0, v.stride), y0 = LoadScalar<T>(v.base[1], i0, v.stride),
