@@ -228,12 +228,21 @@ def short_count(n):
     return str(n)
 
 
-def render(res, context, args, cmdline, wall):
+def provenance(bench):
+    """Commit and tree state when the run starts (others may commit during it)."""
+    meta = {"commit": sh(["git", "rev-parse", "--short", "HEAD"]) or "unknown",
+            "dirty": bool(sh(["git", "--no-optional-locks", "status", "--porcelain",
+                              "--untracked-files=no"])),
+            "date": datetime.datetime.now().strftime("%Y-%m-%d %H:%M")}
+    if bench and os.path.exists(bench):
+        meta["built"] = datetime.datetime.fromtimestamp(os.path.getmtime(bench)).strftime("%Y-%m-%d %H:%M")
+    return meta
+
+
+def render(res, context, args, cmdline, wall, meta):
     t = Table(res)
     model, ncpu, caches = machine()
-    commit = sh(["git", "rev-parse", "--short", "HEAD"]) or "unknown"
-    dirty = sh(["git", "--no-optional-locks", "status", "--porcelain", "--untracked-files=no"])
-    today = datetime.datetime.now().strftime("%Y-%m-%d %H:%M")
+    commit, dirty, today = meta["commit"], meta["dirty"], meta["date"]
     L = []
     L.append("# bvkit performance")
     L.append("")
@@ -246,8 +255,10 @@ def render(res, context, args, cmdline, wall):
     L.append("```")
     L.append("")
     L.append("- **Machine:** %s, %d CPUs%s." % (model, ncpu, (" (" + caches + ")") if caches else ""))
-    L.append("- **Date:** %s. **Commit:** `%s`%s." % (
-        today, commit, " with uncommitted changes in the working tree" if dirty else ""))
+    L.append("- **Date:** %s. **Commit:** `%s`%s (%s)%s." % (
+        today, commit, " with uncommitted changes in the working tree" if dirty else "",
+        meta.get("when", "at the start of the run"),
+        "; `bvkit_bench` built %s" % meta["built"] if meta.get("built") else ""))
     L.append("- **bvkit targets here:** %s (Google Benchmark sees %s CPUs at %s MHz)." % (
         context.get("bvkit_targets", "?"), context.get("num_cpus", "?"), context.get("mhz_per_cpu", "?")))
     reps = sorted(v["reps"] for v in res.values() if "reps" in v)
@@ -423,7 +434,7 @@ def main():
     ap.add_argument("--filter", action="append",
                     help="benchmark_filter regex instead of the mode's (repeatable)")
     ap.add_argument("--out", default=os.path.join(REPO, "docs", "performance.md"))
-    ap.add_argument("--json", help="also save the raw benchmark JSON (a list of runs) here")
+    ap.add_argument("--json", help="also save the raw benchmark JSON (and the run's commit) here")
     ap.add_argument("--from-json", action="append",
                     help="render from saved JSON instead of running (repeatable)")
     args = ap.parse_args()
@@ -440,25 +451,32 @@ def main():
 
     start = datetime.datetime.now()
     docs = []
+    meta = None
     if args.from_json:
         for path in args.from_json:
             with open(path) as f:
                 loaded = json.load(f)
+            if isinstance(loaded, dict) and "runs" in loaded:  # saved by --json
+                meta = meta or loaded.get("meta")
+                loaded = loaded["runs"]
             docs += loaded if isinstance(loaded, list) else [loaded]
+        meta = meta or dict(provenance(None), when="when rendered from saved runs")
     else:
         bench = find_bench(args.bench)
+        meta = provenance(bench)
         for flt in args.filter or selections(modename, list_targets(bench)):
             docs.append(run_bench(bench, flt, args.reps, args.min_time))
-        if args.json:
-            with open(args.json, "w") as f:
-                json.dump(docs, f)
     wall = (datetime.datetime.now() - start).total_seconds()
+    if args.json and not args.from_json:
+        meta["wall"] = wall
+        with open(args.json, "w") as f:
+            json.dump({"meta": meta, "runs": docs}, f)
     if args.from_json:
-        wall = None  # unknown: rendered from saved runs
+        wall = meta.get("wall")  # from the saved run, if it was saved with --json
     res, context = collect(docs)
     if not res:
         sys.exit("no benchmark results (does the filter match anything?)")
-    text = render(res, context, args, cmdline, wall)
+    text = render(res, context, args, cmdline, wall, meta)
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     with open(args.out, "w") as f:
         f.write(text)

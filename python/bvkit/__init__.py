@@ -197,4 +197,4 @@ def sphere(points, method="epos26", *, target=None, threads=None) -> Sphere:
 
 # The batch functions use the helpers above (_target_name, _thread_count,
 # _normal_set, SPHERE_METHODS), so they are imported once those exist.
-from ._batch import aabb_batch, kdop_batch, kdop_normals, sphere_batch  # noqa: E402
+from ._batch import aabb_batch, kdop_batch, kdop_normals, sphere_batch

@@ -21,6 +21,8 @@ The rules for the arguments, in one place (the public functions refer here):
   ValueError (checked by the C++ library, which names the entry).
 * A float or bool offsets or indices array raises TypeError; a wrong number of
   dimensions raises ValueError. Each message names the argument.
+* As everywhere, points must not be empty; nor may indices be, unless there
+  are no objects (m = 0): the library then reports "points is empty".
 
 Results are fresh, writable float64 numpy arrays (the library writes into
 them directly), row i for object i, bit-identical to calling the
@@ -33,11 +35,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _core
-from . import _normal_set, _target_name, _thread_count, SPHERE_METHODS  # bvkit/__init__.py
+from . import SPHERE_METHODS, _core, _normal_set, _target_name, _thread_count  # __init__.py
 from ._points import as_points
 
-__all__ = ["aabb_batch", "kdop_batch", "sphere_batch", "kdop_normals"]
+__all__ = ["aabb_batch", "kdop_batch", "kdop_normals", "sphere_batch"]
 
 _INT64_MAX = np.iinfo(np.int64).max
 

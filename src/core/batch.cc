@@ -48,8 +48,8 @@ void ValidateOffsets(const PointsView& points, const int64_t* offsets, size_t m)
 template <typename Body, typename Empty>
 void ForEachObject(const PointsView& points, const int64_t* offsets, size_t m, const Options& options, Body&& body,
                    Empty&& empty) {
-  if (m == 0) return;
   ValidateOffsets(points, offsets, m);
+  if (m == 0) return;
   internal::ValidateStructure(points, options);
   const internal::Exec exec{internal::ResolveTarget(options.target), options.threads};
   // One finite check for the batch: the points outside every object do not

@@ -76,6 +76,8 @@ Aabb AabbPass(const PointsView& points, const Exec& exec) {
   if (std::find(flags.begin(), flags.end(), 1) != flags.end()) ValidateFinite(points);
   Aabb box;
   for (const Aabb& part : parts) box.Merge(part);
+  // min/max may return either zero when -0 and +0 meet; + 0.0 makes one answer.
+  for (int c = 0; c < 3; ++c) box.lo[c] += 0.0, box.hi[c] += 0.0;
   return box;
 }
 

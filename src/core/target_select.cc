@@ -12,7 +12,7 @@ std::vector<std::string> AvailableTargetNames() {
 }
 
 ResolvedTarget ResolveTarget(const std::string& name) {
-  const std::vector<int64_t> simd = kernels::SupportedTargets();
+  static const std::vector<int64_t> simd = kernels::SupportedTargets();
   if (name == "scalar") return ResolvedTarget{};
   if (name.empty()) return simd.empty() ? ResolvedTarget{} : ResolvedTarget{false, simd.back()};
   for (int64_t t : simd) {

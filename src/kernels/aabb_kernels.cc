@@ -82,14 +82,19 @@ const char* TargetName(int64_t target) {
 }
 
 std::vector<int64_t> SupportedTargets() {
-  std::vector<int64_t> out;
-  const int64_t usable = HWY_TARGETS & hwy::SupportedTargets() & ~(HWY_EMU128 | HWY_SCALAR);
-  // Highway numbers better targets with lower bits: walk from the top down.
-  for (int bit = 62; bit >= 0; --bit) {
-    const int64_t t = int64_t{1} << bit;
-    if (usable & t) out.push_back(t);
-  }
-  return out;
+  // Computed once: hwy::SupportedTargets() runs CPUID, which costs ~15 us in
+  // a VM, more than a whole small call.
+  static const std::vector<int64_t> targets = [] {
+    std::vector<int64_t> out;
+    const int64_t usable = HWY_TARGETS & hwy::SupportedTargets() & ~(HWY_EMU128 | HWY_SCALAR);
+    // Highway numbers better targets with lower bits: walk from the top down.
+    for (int bit = 62; bit >= 0; --bit) {
+      const int64_t t = int64_t{1} << bit;
+      if (usable & t) out.push_back(t);
+    }
+    return out;
+  }();
+  return targets;
 }
 
 }  // namespace bvkit::kernels

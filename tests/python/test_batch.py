@@ -39,7 +39,16 @@ def _offsets(sizes):
 
 def _buffer(rng, n, dtype):
     """An (n, 8) interleaved vertex buffer; its [:, :3] is the (strided) points."""
-    buffer = rng.normal(size=(n, 8)) * (4.0, 1.0, 0.5, 1, 1, 1, 1, 1) + (5.0, -2.0, 1.0, 0, 0, 0, 0, 0)
+    buffer = rng.normal(size=(n, 8)) * (4.0, 1.0, 0.5, 1, 1, 1, 1, 1) + (
+        5.0,
+        -2.0,
+        1.0,
+        0,
+        0,
+        0,
+        0,
+        0,
+    )
     return buffer.astype(dtype)
 
 
@@ -66,28 +75,25 @@ def batches():
 
 def _single_rows(objects, target):
     """What the single-object functions give, one row per object (empty: the empty volume)."""
-    rows = {}
-    d26, dc = 13, len(CUSTOM)
-    rows["aabb"] = [
-        (np.full(3, INF), np.full(3, -INF))
-        if len(o) == 0
-        else (lambda b: (b.lo, b.hi))(bvkit.aabb(o, target=target, threads=1))
-        for o in objects
-    ]
-    for name, kwargs, d in (("kdop26", {"k": 26}, d26), ("kdop-custom", {"normals": CUSTOM}, dc)):
-        rows[name] = [
-            (np.full(d, INF), np.full(d, -INF))
-            if len(o) == 0
-            else (lambda v: (v.lo, v.hi))(bvkit.kdop(o, target=target, threads=1, **kwargs))
-            for o in objects
-        ]
-    for method in bvkit.SPHERE_METHODS:
-        rows[method] = [
-            (np.zeros(3), -1.0)
-            if len(o) == 0
-            else (lambda s: (s.center, s.radius))(bvkit.sphere(o, method, target=target, threads=1))
-            for o in objects
-        ]
+    kw = {"target": target, "threads": 1}
+    rows = {name: [] for name in ("aabb", "kdop26", "kdop-custom", *bvkit.SPHERE_METHODS)}
+    for o in objects:
+        if len(o) == 0:
+            rows["aabb"].append((np.full(3, INF), np.full(3, -INF)))
+            rows["kdop26"].append((np.full(13, INF), np.full(13, -INF)))
+            rows["kdop-custom"].append((np.full(len(CUSTOM), INF), np.full(len(CUSTOM), -INF)))
+            for method in bvkit.SPHERE_METHODS:
+                rows[method].append((np.zeros(3), -1.0))
+            continue
+        box = bvkit.aabb(o, **kw)
+        rows["aabb"].append((box.lo, box.hi))
+        dop = bvkit.kdop(o, 26, **kw)
+        rows["kdop26"].append((dop.lo, dop.hi))
+        dop = bvkit.kdop(o, normals=CUSTOM, **kw)
+        rows["kdop-custom"].append((dop.lo, dop.hi))
+        for method in bvkit.SPHERE_METHODS:
+            ball = bvkit.sphere(o, method, **kw)
+            rows[method].append((ball.center, ball.radius))
     return rows
 
 
@@ -318,7 +324,10 @@ def batch(request):
         (np.int64(10), r"offsets must be a 1-D integer array, got shape \(\)"),
         ([[0, 10]], r"offsets must be a 1-D integer array, got shape \(1, 2\)"),
         ([0, [5], 10], r"offsets must be a 1-D integer array"),
-        (np.array([0, 2**63 + 5], np.uint64), r"offsets\[1\] = 9223372036854775813 is out of range"),
+        (
+            np.array([0, 2**63 + 5], np.uint64),
+            r"offsets\[1\] = 9223372036854775813 is out of range",
+        ),
     ],
     ids=[
         "unsorted",

@@ -133,7 +133,12 @@ def _adversarial_sets():
     for n in (61, 3001):
         far = (rng.normal(size=(n, 3)) + 1e6).astype(np.float32)
         cases.append((f"offset-1e6-{n}-float32", far))
-        cases.append((f"offset-1e6-lattice-{n}-float32", (np.round(rng.normal(size=(n, 3))) + 1e6).astype(np.float32)))
+        cases.append(
+            (
+                f"offset-1e6-lattice-{n}-float32",
+                (np.round(rng.normal(size=(n, 3))) + 1e6).astype(np.float32),
+            )
+        )
     return cases
 
 
@@ -152,7 +157,11 @@ def _signed_zero_sets():
         points = rng.uniform(-1.0, 1.0, size=(n, 3))
         points[:, 2] = np.where(rng.integers(0, 2, size=n) == 1, 0.0, -0.0)
         cases.append((f"mixed-zeros-{n}", points))
-    return [(f"{name}-{np.dtype(t)}", p.astype(t)) for name, p in cases for t in (np.float32, np.float64)]
+    return [
+        (f"{name}-{np.dtype(t)}", p.astype(t))
+        for name, p in cases
+        for t in (np.float32, np.float64)
+    ]
 
 
 SIGNED_ZEROS = _signed_zero_sets()
@@ -165,14 +174,9 @@ def test_signed_zeros_except_aabb(request, points):
     assert_same_everywhere(points, request.node.callspec.id, others)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="library bug: bvkit.aabb of coordinates mixing 0.0 and -0.0 returns 0.0 or -0.0 "
-    "depending on the target and thread count (scalar keeps the first one seen, the SIMD "
-    "targets the other); remove this mark once the AABB kernels agree",
-)
 def test_signed_zeros_aabb():
-    # e.g. [[0.0, 0, 0], [-0.0, 0, 0]] (float64): lo[0] is 0.0 on "scalar", -0.0 on "sse4"
+    # e.g. [[0.0, 0, 0], [-0.0, 0, 0]] (float64): min/max may return either zero;
+    # the library canonicalises bounds to +0.0 so that every target agrees.
     for name, points in SIGNED_ZEROS:
         assert_same_everywhere(points, name, {"aabb": _aabb})
 
@@ -187,18 +191,23 @@ def test_shared_meshes(name):
     vertices = np.asarray(trimesh.load(folder / f"{name}.ply", process=False).vertices)
     assert_same_everywhere(vertices.astype(np.float32), f"mesh {name} float32")
     # float64: the same kernels' other precision; fewer thread counts to keep the time down
-    assert_same_everywhere(vertices.astype(np.float64), f"mesh {name} float64", threads=(1, 8, None))
+    assert_same_everywhere(
+        vertices.astype(np.float64), f"mesh {name} float64", threads=(1, 8, None)
+    )
 
 
 def test_eight_python_threads_at_once():
-    """8 threads call kdop / sphere concurrently on one 200k-point array: same results."""
+    """8 threads call kdop / sphere (and the batches) at once on one 200k-point array."""
     points = np.random.default_rng(8).normal(size=(200_000, 3)) * (1.0, 3.0, 0.5)
+    offsets = [0, 1000, 1000, 70_000, 150_000, 200_000]
     calls = {
         "kdop26": lambda **kw: _kdop(26)(points, **kw),
         "kdop98": lambda **kw: _kdop(98)(points, **kw),
         "sphere-epos26": lambda **kw: _sphere("epos26")(points, **kw),
         "sphere-exact": lambda **kw: _sphere("exact")(points, **kw),
         "sphere-ritter": lambda **kw: _sphere("ritter")(points, **kw),
+        "kdop_batch": lambda **kw: bvkit.kdop_batch(points, offsets, 18, **kw),
+        "sphere_batch": lambda **kw: bvkit.sphere_batch(points, offsets, "epos14", **kw),
     }
     reference = {name: call(target="scalar", threads=1) for name, call in calls.items()}
     barrier = threading.Barrier(8)
