@@ -266,11 +266,18 @@ bvkit::SphereMethod EposMethod(int k) {
 }
 
 /// One call of `algo` on `v` with `target` ("seq": the reference directly).
-std::function<void()> MakeCall(const Algo& algo, const std::string& target, const bvkit::PointsView& v) {
+/// A target may carry a thread count: "avx512@2", "avx512@auto" (threads = 0).
+std::function<void()> MakeCall(const Algo& algo, const std::string& target_and_threads, const bvkit::PointsView& v) {
+  const size_t at = target_and_threads.find('@');
+  const std::string target = target_and_threads.substr(0, at);
   const bool seq = target == "seq";
   bvkit::Options opt;
   opt.target = target;
   opt.threads = 1;
+  if (at != std::string::npos) {
+    const std::string t = target_and_threads.substr(at + 1);
+    opt.threads = t == "auto" ? 0 : std::stoi(t);
+  }
   switch (algo.kind) {
     case Algo::kAabb:
       if (seq) return [v] { benchmark::DoNotOptimize(bvkit::reference::ComputeAabb(v)); };
@@ -383,6 +390,65 @@ std::string Sanitize(std::string s) {
 
 bool FileExists(const std::string& path) { return std::ifstream(path, std::ios::binary).good(); }
 
+/// The batch case of the parallel issue: `objects` objects of 64..256 points
+/// (cycling sizes), one kdop_batch call, on `threads` threads.
+void RunBatch(benchmark::State& state, size_t objects, size_t min_size, size_t max_size, int threads) {
+  Guarded(state, [&] {
+    std::vector<int64_t> offsets = {0};
+    for (size_t i = 0; i < objects; ++i) {
+      offsets.push_back(offsets.back() + static_cast<int64_t>(min_size + (i * 37) % (max_size - min_size + 1)));
+    }
+    const size_t n = static_cast<size_t>(offsets.back());
+    const std::vector<float> xyz = Gaussian(n);
+    const bvkit::PointsView view = bvkit::PointsView::Interleaved(xyz.data(), n);
+    const bvkit::NormalSet normals = bvkit::NormalSet::Fixed(26);
+    std::vector<double> lo(13 * objects), hi(13 * objects);
+    bvkit::Options opt;
+    opt.threads = threads;
+    for (auto _ : state) {
+      bvkit::ComputeKdopBatch(view, offsets.data(), objects, normals, lo.data(), hi.data(), opt);
+      benchmark::DoNotOptimize(lo.data());
+    }
+    Loaded fake;
+    fake.n = n;
+    fake.bytes = 12 * n;
+    SetCounters(state, fake);
+  });
+}
+
+/// Thread counts (wall time): 1, 2 and automatic on the best target, for the
+/// algorithms of the parallel issue, and the batch throughput curve.
+void RegisterThreads(const std::vector<DataSpec>& data) {
+  const std::string best = bvkit::BestTarget();
+  for (const DataSpec& spec : data) {
+    const bool big = spec.gauss_n >= 1000000;
+    if (spec.gauss_n != 0 && !big) continue;  // the meshes and the 1M / 10M sets
+    for (const Algo& algo : kAlgos) {
+      const std::string a = algo.name;
+      if (a != "aabb" && a != "kdop26" && a != "epos26" && a != "exact") continue;
+      for (const char* threads : {"1", "2", "auto"}) {
+        const std::string t = best + "@" + threads;
+        benchmark::RegisterBenchmark(("threads_" + a + "/" + Sanitize(t) + "/" + spec.name + "/xyz32").c_str(),
+                                     [=](benchmark::State& s) { RunAlgo(s, algo, t, spec, Layout::kXyz32); })
+            ->UseRealTime();
+      }
+    }
+  }
+  struct BatchCase {
+    size_t objects, min_size, max_size;
+  };
+  for (const BatchCase& c : {BatchCase{100000, 64, 256}, BatchCase{250000, 4, 32}, BatchCase{100000, 16, 64}}) {
+    for (int threads : {1, 2}) {
+      const std::string name = "batch_kdop26/" + best + "@" + std::to_string(threads) + "/objects_" +
+                               std::to_string(c.objects) + "_" + std::to_string(c.min_size) + "_" +
+                               std::to_string(c.max_size) + "/xyz32";
+      benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& s) {
+        RunBatch(s, c.objects, c.min_size, c.max_size, threads);
+      })->UseRealTime();
+    }
+  }
+}
+
 void RegisterAll() {
   std::vector<DataSpec> data;
   for (size_t n : kGaussSizes) data.push_back({"gauss_" + std::to_string(n), n, ""});
@@ -422,6 +488,7 @@ void RegisterAll() {
       }
     }
   }
+  RegisterThreads(data);
 }
 
 }  // namespace

@@ -52,18 +52,25 @@ void ForEachObject(const PointsView& points, const int64_t* offsets, size_t m, c
   if (m == 0) return;
   internal::ValidateStructure(points, options);
   const internal::Exec exec{internal::ResolveTarget(options.target), options.threads};
-  // One finite check for the batch: the points outside every object do not
-  // count, so check the objects' span.
-  const PointsView span = internal::SubView(points, static_cast<size_t>(offsets[0]), points.size());
-  if (span.size() > 0) internal::ValidateFinite(span);
+  const size_t first = static_cast<size_t>(offsets[0]);
+  // The scalar path checks finiteness up front (points outside every object
+  // do not count); SIMD kernels flag bad objects on the fly.
+  if (exec.target.scalar) internal::ValidateFinite(points, first, points.size());
   internal::Exec single = exec;
   single.threads = 1;
   auto one = [&](size_t i) {
     const size_t begin = static_cast<size_t>(offsets[i]), end = static_cast<size_t>(offsets[i + 1]);
     if (begin == end) return empty(i);
-    body(i, internal::SubView(points, begin, end), end - begin > kSplitObjectsAbove ? exec : single);
+    try {
+      body(i, internal::SubView(points, begin, end), end - begin > kSplitObjectsAbove ? exec : single);
+    } catch (const InputError&) {
+      // The object's own view numbers rows from its start: name the row in
+      // the caller's numbering instead.
+      internal::ValidateFinite(points, begin, end);
+      throw;
+    }
   };
-  const size_t total = span.size();
+  const size_t total = points.size() - first;
   if (options.threads == 1 || (options.threads == 0 && total < kSerialBatchBelow)) {
     for (size_t i = 0; i < m; ++i) one(i);
     return;

@@ -12,11 +12,12 @@
 namespace bvkit::internal {
 namespace {
 
-// Sizes below which one thread wins, per pass (bench/ measures them; the
-// per-point cost sets them: cheap passes need more points to pay for a fork).
-constexpr size_t kSerialBelowKdop = 24 * 1024;
-constexpr size_t kSerialBelowAabb = 96 * 1024;
-constexpr size_t kSerialBelowSphere = 48 * 1024;
+// Sizes below which one thread wins, per pass, from bench/ (threads_* rows,
+// docs/performance.md): waking oneTBB's workers costs tens of microseconds on
+// this kind of VM, so only passes of at least ~100 us go parallel.
+constexpr size_t kSerialBelowKdop = 64 * 1024;
+constexpr size_t kSerialBelowAabb = 256 * 1024;
+constexpr size_t kSerialBelowSphere = 128 * 1024;
 
 KdopRaw KdopChunk(const PointsView& v, const NormalSet& normals, bool extremes, const Vec3& origin,
                   const ResolvedTarget& target, bool* maybe_nonfinite) {
@@ -56,8 +57,12 @@ KdopRaw KdopPass(const PointsView& points, const NormalSet& normals, bool extrem
   if (std::find(flags.begin(), flags.end(), 1) != flags.end()) ValidateFinite(points);
   KdopRaw raw = std::move(parts[0]);
   for (size_t c = 1; c < plan.chunks; ++c) MergeRaw(raw, parts[c], c * plan.chunk_size);
-  if (points.type == ScalarType::kFloat32 && ProjectionOverflowed(raw, normals)) {
-    return reference::ComputeKdopRawInDouble(points, normals, extremes, origin);
+  if (NeedsWidePass(raw.box, points.type)) {
+    // float32: double has the range; float64: also scale by 2^-8.
+    const Aabb exact_box = raw.box;
+    raw = reference::ComputeKdopRawWide(points, normals, extremes, origin,
+                                        points.type == ScalarType::kFloat64 ? 8 : 0);
+    raw.exact_box = exact_box;
   }
   return raw;
 }

@@ -20,9 +20,10 @@ MinimumSphere CoreSetMinimumSphere(const PointsView& points, const Exec& exec) {
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
     std::vector<Vec3> pts(candidates.size()), local(candidates.size());
     for (size_t i = 0; i < candidates.size(); ++i) pts[i] = PointAt(points, candidates[i]);
-    for (size_t i = 0; i < candidates.size(); ++i) local[i] = pts[i] - pts[0];
+    const int e = SafeScaleExponent(pts.data(), pts.size());  // 0 unless near the double maximum
+    for (size_t i = 0; i < candidates.size(); ++i) local[i] = Scaled(pts[i], -e) - Scaled(pts[0], -e);
     const SolvedSphere solved = SolveMinimumSphere(local.data(), local.size());
-    const Vec3 center = solved.center + pts[0];
+    const Vec3 center = Scaled(solved.center, e) + pts[0];
     const double r = EnclosingRadius(center, pts.data(), pts.size(), 0.0);
     const kernels::FarPoints far = FarPointsPass(points, center, r, kTolerance, kAddPerRound, exec);
     if (far.violator_count == 0) {

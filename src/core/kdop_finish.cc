@@ -9,6 +9,7 @@
 // more for the double arithmetic that evaluates it.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/kdop_raw.h"
 #include "core/rounding.h"
@@ -24,9 +25,11 @@ Kdop FinishKdop(const KdopRaw& raw, const NormalSet& normals, ScalarType type) {
   return kdop;
 }
 
-bool ProjectionOverflowed(const KdopRaw& raw, const NormalSet& normals) {
-  for (size_t d = 0; d < normals.size(); ++d) {
-    if (!IsAxis(normals.eval()[d]) && (std::isinf(raw.min[d]) || std::isinf(raw.max[d]))) return true;
+bool NeedsWidePass(const Aabb& box, ScalarType type) {
+  const double limit = (type == ScalarType::kFloat32 ? double(std::numeric_limits<float>::max())
+                                                     : std::numeric_limits<double>::max()) / 16;
+  for (int c = 0; c < 3; ++c) {
+    if (std::fabs(box.lo[c]) > limit || std::fabs(box.hi[c]) > limit) return true;
   }
   return false;
 }
@@ -47,8 +50,16 @@ void FinishKdopInto(const KdopRaw& raw, const NormalSet& normals, ScalarType typ
     // The kernels decide "axis" on the double vector: (1, 0, 1e-50) is no axis
     // even though it rounds to one in float.
     if (IsAxis(normals.eval()[d])) {  // exact: the projection is a coordinate or its negation
-      out_lo[d] = raw.min[d] + 0.0;  // + 0.0 turns -0 into +0: one canonical result
-      out_hi[d] = raw.max[d] + 0.0;
+      double lo = raw.min[d], hi = raw.max[d];
+      if (raw.scale_exp != 0) {  // from the unscaled box: scaling may have rounded subnormals
+        const Vec3& e_axis = normals.eval()[d];
+        const int c = e_axis.x != 0 ? 0 : (e_axis.y != 0 ? 1 : 2);
+        const bool negative = e_axis[c] < 0;
+        lo = negative ? -raw.exact_box.hi[c] : raw.exact_box.lo[c];
+        hi = negative ? -raw.exact_box.lo[c] : raw.exact_box.hi[c];
+      }
+      out_lo[d] = lo + 0.0;  // + 0.0 turns -0 into +0: one canonical result
+      out_hi[d] = hi + 0.0;
       continue;
     }
     const double s = normals.eval_length()[d];
@@ -66,6 +77,10 @@ void FinishKdopInto(const KdopRaw& raw, const NormalSet& normals, ScalarType typ
     const double hi_pad = 2 * kUnitRoundoff * (std::fabs(u_dot_o) + std::fabs(raw.max[d] / s));
     out_lo[d] = PadDown(lo - PadUp(slack + lo_pad)) + 0.0;
     out_hi[d] = PadUp(hi + PadUp(slack + hi_pad)) + 0.0;
+    if (raw.scale_exp != 0) {  // exact, or +-inf (still containing) on overflow
+      out_lo[d] = std::ldexp(out_lo[d], raw.scale_exp);
+      out_hi[d] = std::ldexp(out_hi[d], raw.scale_exp);
+    }
   }
 }
 

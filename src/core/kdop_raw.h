@@ -43,14 +43,19 @@ struct KdopRaw {
   Aabb box;
   /// The local origin: the view's first point.
   Vec3 origin;
-  /// True when float32 input was evaluated in double because a float
-  /// projection overflowed (see reference::ComputeKdopRawInDouble).
+  /// Set by the wide fallback (reference::ComputeKdopRawWide) for input
+  /// whose projections could overflow the input precision: the values were
+  /// computed in double on the points scaled by 2^-scale_exp, and `exact_box`
+  /// keeps the unscaled box for the axis slabs.
   bool in_double = false;
+  int scale_exp = 0;
+  Aabb exact_box;
 };
 
-/// Whether a non-axis projection overflowed the input precision (finite
-/// input, infinite extent): then the pass is redone in double.
-bool ProjectionOverflowed(const KdopRaw& raw, const NormalSet& normals);
+/// Whether projections of the points in `box` could overflow `type` (an
+/// integer normal sums up to 5 coordinates of p - o): then the pass is redone
+/// wide. Decided on the exact box, so it is the same for every target.
+bool NeedsWidePass(const Aabb& box, ScalarType type);
 
 /// Scales raw extents to the unit normals and rounds them outward by the
 /// proven error bound, so the Kdop contains every point exactly.

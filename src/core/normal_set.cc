@@ -20,7 +20,10 @@ NormalSet NormalSet::Fixed(int k) {
     const double len = Length(e);  // sqrt of 1..9: correctly rounded
     set.eval_.push_back(e);
     set.eval_length_.push_back(len);
-    set.unit_.push_back(Vec3(e.x / len, e.y / len, e.z / len));  // correctly rounded per component
+    // In long double, then rounded once: correctly rounded components (a
+    // double sqrt and a double division would round twice).
+    const long double l = std::sqrt(static_cast<long double>(e.x * e.x + e.y * e.y + e.z * e.z));
+    set.unit_.push_back(Vec3(static_cast<double>(e.x / l), static_cast<double>(e.y / l), static_cast<double>(e.z / l)));
   }
   return set;
 }

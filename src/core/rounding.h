@@ -28,6 +28,12 @@ inline double PadDown(double x) { return x - std::fabs(x) * 0x1p-50 - 4 * kTiny;
 inline double UpperDistance(const Vec3& p, const Vec3& c) {
   double dx = p.x - c.x, dy = p.y - c.y, dz = p.z - c.z;
   double m = std::fmax(std::fabs(dx), std::fmax(std::fabs(dy), std::fabs(dz)));
+  if (std::isinf(m) && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(c.x) &&
+      std::isfinite(c.y) && std::isfinite(c.z)) {
+    // A difference of finite values overflowed: halve both (exact, but for
+    // subnormals, whose rounding the 8 * kTiny covers).
+    return 2.0 * UpperDistance(p * 0.5, c * 0.5) + 8 * kTiny;
+  }
   if (m == 0.0) {
     // Each difference rounded to zero only if it is exactly zero (Sterbenz or
     // exact cancellation); a difference never underflows to zero in double.
@@ -38,13 +44,22 @@ inline double UpperDistance(const Vec3& p, const Vec3& c) {
   if (m > 0x1p500 || m < 0x1p-500) {
     int e;
     std::frexp(m, &e);
-    scale = std::ldexp(1.0, e);
+    scale = std::ldexp(1.0, e - 1);  // 2^(e-1): 2^e itself overflows for m near the double maximum
     dx /= scale, dy /= scale, dz /= scale;  // exact: power of two
   }
   // |true diff| <= |d|(1+u); squares, two additions and sqrt add < 6u.
   double d = std::sqrt(dx * dx + dy * dy + dz * dz);
   return PadUp(d * (1.0 + 0x1p-50)) * scale;
 }
+
+/// A power-of-two exponent s such that points scaled by 2^-s have
+/// differences and squares far from overflow (0 for all ordinary data).
+inline int SafeScaleExponent(const Vec3* pts, size_t n) {
+  double m = 0.0;
+  for (size_t i = 0; i < n; ++i) m = std::fmax(m, std::fmax(std::fabs(pts[i].x), std::fmax(std::fabs(pts[i].y), std::fabs(pts[i].z))));
+  return m > 0x1p1000 ? 24 : 0;
+}
+inline Vec3 Scaled(const Vec3& p, int e) { return {std::ldexp(p.x, e), std::ldexp(p.y, e), std::ldexp(p.z, e)}; }
 
 /// Whether |p - c| <= r holds exactly, decided conservatively: true means
 /// certainly inside; false means outside or too close to call.

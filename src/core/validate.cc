@@ -42,10 +42,12 @@ void ValidateStructure(const PointsView& points, const Options& options) {
   }
 }
 
-void ValidateFinite(const PointsView& points) {
+void ValidateFinite(const PointsView& points) { ValidateFinite(points, 0, points.size()); }
+
+void ValidateFinite(const PointsView& points, size_t begin, size_t end) {
   // Finite check over the points the algorithms see; the first bad one is named.
   reference::Visit(points, [&](const auto& p) {
-    for (size_t k = 0; k < p.size; ++k) {
+    for (size_t k = begin; k < end; ++k) {
       const auto x = p.Get(k, 0), y = p.Get(k, 1), z = p.Get(k, 2);
       if (!std::isfinite((x - x) + (y - y) + (z - z))) {  // NaN iff one is NaN or inf
         const size_t row = p.BufferIndex(k);

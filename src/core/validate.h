@@ -13,5 +13,7 @@ void ValidateStructure(const PointsView& points, const Options& options);
 /// Cost: one pass. SIMD kernels detect such rows on the fly and call this only
 /// when they saw one, to name it.
 void ValidateFinite(const PointsView& points);
+/// The same for sequence positions [begin, end), rows named as in `points`.
+void ValidateFinite(const PointsView& points, size_t begin, size_t end);
 
 }  // namespace bvkit::internal

@@ -18,10 +18,11 @@ Sphere EposInitialSphere(const PointsView& points, const KdopRaw& raw) {
   std::vector<Vec3> pts(ids.size()), local(ids.size());
   for (size_t i = 0; i < ids.size(); ++i) pts[i] = PointAt(points, ids[i]);
   const Vec3 origin = pts[0];
-  for (size_t i = 0; i < ids.size(); ++i) local[i] = pts[i] - origin;
+  const int e = SafeScaleExponent(pts.data(), pts.size());
+  for (size_t i = 0; i < ids.size(); ++i) local[i] = Scaled(pts[i], -e) - Scaled(origin, -e);
   const SolvedSphere solved = SolveMinimumSphere(local.data(), local.size());
   Sphere s;
-  s.center = solved.center + origin;
+  s.center = Scaled(solved.center, e) + origin;
   s.radius = EnclosingRadius(s.center, pts.data(), pts.size(), 0.0);
   return s;
 }

@@ -7,6 +7,7 @@
 // replaced by the exact sign changes and additions they equal). SIMD kernels
 // evaluate the same expression, which is what makes them bit-identical.
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <utility>
 
@@ -175,21 +176,24 @@ template <typename P>
 struct Widened {
   P p;
   size_t size;
-  double Get(size_t k, int c) const { return static_cast<double>(p.Get(k, c)); }
+  int scale_exp;
+  double Get(size_t k, int c) const { return std::ldexp(static_cast<double>(p.Get(k, c)), -scale_exp); }
   size_t BufferIndex(size_t k) const { return p.BufferIndex(k); }
 };
 
 }  // namespace
 
-internal::KdopRaw ComputeKdopRawInDouble(const PointsView& points, const NormalSet& normals, bool want_extremes,
-                                         const Vec3& origin) {
+internal::KdopRaw ComputeKdopRawWide(const PointsView& points, const NormalSet& normals, bool want_extremes,
+                                     const Vec3& origin, int scale_exp) {
+  const Vec3 o(std::ldexp(origin.x, -scale_exp), std::ldexp(origin.y, -scale_exp), std::ldexp(origin.z, -scale_exp));
   internal::KdopRaw raw = Visit(points, [&](const auto& typed) {
-    const Widened<std::decay_t<decltype(typed)>> p{typed, typed.size};
-    if (!normals.is_fixed()) return CustomKdop(p, normals, want_extremes, origin);
-    return want_extremes ? FixedKdopForK<true>(p, normals.fixed_k(), origin)
-                         : FixedKdopForK<false>(p, normals.fixed_k(), origin);
+    const Widened<std::decay_t<decltype(typed)>> p{typed, typed.size, scale_exp};
+    if (!normals.is_fixed()) return CustomKdop(p, normals, want_extremes, o);
+    return want_extremes ? FixedKdopForK<true>(p, normals.fixed_k(), o)
+                         : FixedKdopForK<false>(p, normals.fixed_k(), o);
   });
   raw.in_double = true;
+  raw.scale_exp = scale_exp;
   return raw;
 }
 

@@ -11,10 +11,12 @@ MinimumSphere ComputeMinimumSphere(const PointsView& points) {
   const size_t n = points.size();
   std::vector<Vec3> local(n);
   const Vec3 origin = internal::PointAt(points, 0);
-  for (size_t k = 0; k < n; ++k) local[k] = internal::PointAt(points, k) - origin;
+  for (size_t k = 0; k < n; ++k) local[k] = internal::PointAt(points, k);
+  const int e = internal::SafeScaleExponent(local.data(), n);  // 0 unless near the double maximum
+  for (size_t k = 0; k < n; ++k) local[k] = internal::Scaled(local[k], -e) - internal::Scaled(origin, -e);
   const internal::SolvedSphere solved = internal::SolveMinimumSphere(local.data(), n);
   MinimumSphere result;
-  result.sphere.center = solved.center + origin;
+  result.sphere.center = internal::Scaled(solved.center, e) + origin;
   double r = 0.0;
   for (size_t k = 0; k < n; ++k) r = std::max(r, internal::UpperDistance(internal::PointAt(points, k), result.sphere.center));
   result.sphere.radius = r;

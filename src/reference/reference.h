@@ -23,11 +23,12 @@ internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& norm
 internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& normals, bool want_extremes,
                                  const Vec3& origin);
 
-/// The raw k-DOP of float32 input evaluated in double: the fallback when a
-/// float projection overflows (coordinates near the float maximum). Sets
-/// raw.in_double. Same for every target, so results stay identical.
-internal::KdopRaw ComputeKdopRawInDouble(const PointsView& points, const NormalSet& normals, bool want_extremes,
-                                         const Vec3& origin);
+/// The raw k-DOP evaluated in double on the points scaled by 2^-scale_exp
+/// (exact but for subnormals): the fallback when projections could overflow
+/// the input precision (coordinates near the float or double maximum). Same
+/// for every target, so results stay identical.
+internal::KdopRaw ComputeKdopRawWide(const PointsView& points, const NormalSet& normals, bool want_extremes,
+                                     const Vec3& origin, int scale_exp);
 
 /// Ritter's sphere, Graphics Gems (1990) variant.
 Sphere ComputeRitter(const PointsView& points);

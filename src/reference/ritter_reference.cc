@@ -16,7 +16,7 @@ Sphere RitterInitialSphere(const PointsView& points, const KdopRaw& raw) {
     if (span > best_span) best_span = span, best_a = a, best_b = b;
   }
   Sphere s;
-  s.center = (best_a + best_b) * 0.5;
+  s.center = best_a * 0.5 + best_b * 0.5;  // no overflow near the double maximum
   const Vec3 ends[2] = {best_a, best_b};
   s.radius = EnclosingRadius(s.center, ends, 2, 0.0);
   return s;

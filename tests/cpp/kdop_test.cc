@@ -79,7 +79,10 @@ void Measure(const std::vector<double>& xyz, double* extent, double* magnitude) 
     hi[i % 3] = std::max(hi[i % 3], xyz[i]);
     *magnitude = std::max(*magnitude, std::fabs(xyz[i]));
   }
-  *extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  // In long double: hi - lo overflows double for sets spanning +-1e308.
+  const long double side = std::max({(long double)hi[0] - lo[0], (long double)hi[1] - lo[1],
+                                     (long double)hi[2] - lo[2]});
+  *extent = static_cast<double>(std::min(side, (long double)std::numeric_limits<double>::max()));
 }
 
 /// How far a bound may sit outside the true extreme: the input precision's
@@ -177,10 +180,12 @@ struct ExpectedExtremes {
   std::vector<size_t> argmin, argmax;
 };
 
+/// The library's projections in T of the points scaled by 2^-scale_exp.
 template <typename T>
-ExpectedExtremes ExpectedExtremesT(const NormalSet& normals, const LaidOut& pts) {
+ExpectedExtremes ExpectedExtremesT(const NormalSet& normals, const LaidOut& pts, int scale_exp) {
   const std::vector<double>& seen = pts.seen();
-  const std::vector<T> p(seen.begin(), seen.end());  // exact: seen holds T values
+  std::vector<T> p(seen.begin(), seen.end());  // exact: seen holds T values (or T is double)
+  for (T& v : p) v = std::ldexp(v, -scale_exp);
   ExpectedExtremes out;
   for (const Vec3& e : normals.eval()) {
     const T a = static_cast<T>(e.x), b = static_cast<T>(e.y), c = static_cast<T>(e.z);
@@ -199,8 +204,18 @@ ExpectedExtremes ExpectedExtremesT(const NormalSet& normals, const LaidOut& pts)
   return out;
 }
 
+/// When a coordinate exceeds the precision's maximum / 16 (projections could
+/// overflow), the library evaluates the whole k-DOP in double, on the points
+/// scaled by 2^-8 for float64 input (kdop_raw.h, NeedsWidePass); so does this
+/// oracle.
 ExpectedExtremes ExpectedFor(const NormalSet& normals, const LaidOut& pts) {
-  return pts.float32() ? ExpectedExtremesT<float>(normals, pts) : ExpectedExtremesT<double>(normals, pts);
+  double m = 0.0;
+  for (double v : pts.seen()) m = std::max(m, std::fabs(v));
+  const double limit = (pts.float32() ? double(std::numeric_limits<float>::max()) : std::numeric_limits<double>::max()) / 16;
+  if (m <= limit) {
+    return pts.float32() ? ExpectedExtremesT<float>(normals, pts, 0) : ExpectedExtremesT<double>(normals, pts, 0);
+  }
+  return ExpectedExtremesT<double>(normals, pts, pts.float32() ? 0 : 8);
 }
 
 void CheckExtremes(const KdopExtremes& ex, const ExpectedExtremes& want, const std::string& what) {
@@ -365,15 +380,28 @@ TEST(ComputeKdop, ExtremeMagnitudesFloat32) {
 }
 
 // Valid finite input whose projections overflow the input precision
-// ((2, 2, 1) . p reaches 5 max|p|): the bounds must still contain every point
-// and stay finite and tight, e.g. by evaluating such sets in double / rescaled.
-TEST(ComputeKdop, ProjectionsThatOverflowTheInputPrecision) {
-  const PointSet f32_set = testing::ScaledBall(100, 2e38, "ball_2e38");
-  const PointSet f64_set = testing::ScaledBall(100, 1e308, "ball_1e308");
+// ((2, 2, 1) . (p - o) reaches 10 max|p|). Float32 sets near the float maximum
+// must still give finite, tight bounds (e.g. by evaluating in double).
+TEST(ComputeKdop, FloatProjectionsThatOverflow) {
+  const PointSet set = testing::ScaledBall(100, 2e38, "ball_2e38");
+  for (const NamedNormals& normals : AllNormalSets()) CheckLayout(testing::LayOut(set, Layout::kPacked32), normals);
+}
+
+// The same for float64 sets near the double maximum. Containment is the
+// guarantee and is checked on its own; tightness (finite bounds) after it.
+TEST(ComputeKdop, ContainsWhenDoubleProjectionsOverflow) {
+  const PointSet set = testing::ScaledBall(100, 1e308, "ball_1e308");
   for (const NamedNormals& normals : AllNormalSets()) {
-    CheckLayout(testing::LayOut(f32_set, Layout::kPacked32), normals);
-    CheckLayout(testing::LayOut(f64_set, Layout::kPacked64), normals);
+    for (const std::string& target : AvailableTargets()) {
+      const Kdop kdop = ComputeKdop(testing::PackedView(set.xyz), normals.set, {target});
+      EXPECT_TRUE(AllExactlyInside(kdop, set.xyz)) << set.name << " " << normals.name << " target " << target;
+    }
   }
+}
+
+TEST(ComputeKdop, TightWhenDoubleProjectionsOverflow) {
+  const PointSet set = testing::ScaledBall(100, 1e308, "ball_1e308");
+  for (const NamedNormals& normals : AllNormalSets()) CheckLayout(testing::LayOut(set, Layout::kPacked64), normals);
 }
 
 // Each half has its own local origin, so the merged bounds may differ from the

@@ -80,6 +80,13 @@ bool SphereValid(const Sphere& s) {
          Finite(s.center.z);
 }
 
+/// An infinite radius about a finite center contains every finite point:
+/// true as mathematics; tests check finiteness separately.
+bool InfiniteBall(const Sphere& s, double x, double y, double z) {
+  return s.radius == std::numeric_limits<double>::infinity() && Finite(s.center.x) && Finite(s.center.y) &&
+         Finite(s.center.z) && Finite(x) && Finite(y) && Finite(z);
+}
+
 std::string Fmt(double v) {
   char buf[40];
   std::snprintf(buf, sizeof(buf), "%.17g", v);
@@ -122,6 +129,7 @@ bool ExactlyInKdop(const Kdop& kdop, double x, double y, double z) {
 }
 
 bool ExactlyInSphereRational(const Sphere& s, double x, double y, double z) {
+  if (InfiniteBall(s, x, y, z)) return true;
   if (!SphereValid(s)) return false;
   const mpq_class dx = Q(x) - Q(s.center.x), dy = Q(y) - Q(s.center.y), dz = Q(z) - Q(s.center.z);
   const mpq_class r = Q(s.radius);
@@ -129,6 +137,7 @@ bool ExactlyInSphereRational(const Sphere& s, double x, double y, double z) {
 }
 
 bool ExactlyInSphere(const Sphere& s, double x, double y, double z) {
+  if (InfiniteBall(s, x, y, z)) return true;
   if (!SphereValid(s)) return false;
   // Each difference of two doubles rounds once in long double (eps / 2
   // relative), squares and sums add 2 eps, r * r eps / 2: 8 eps on each side

@@ -25,7 +25,8 @@ bool ExactlyInAabb(const Aabb& box, double x, double y, double z);
 /// lo[i] <= normals[i] . p <= hi[i] for every slab, the dot product taken
 /// exactly with the stored double normals. NaN bounds contain nothing.
 bool ExactlyInKdop(const Kdop& kdop, double x, double y, double z);
-/// sum (p - c)^2 <= r^2 exactly. An empty sphere (r < 0) contains nothing.
+/// sum (p - c)^2 <= r^2 exactly. An empty sphere (r < 0) contains nothing; an
+/// infinite radius (finite center) contains every finite point.
 bool ExactlyInSphere(const Sphere& sphere, double x, double y, double z);
 
 /// The same decisions without the double filter (rationals only): slow, for
