@@ -43,15 +43,17 @@ KdopExtremes ComputeKdopExtremes(const PointsView& points, const NormalSet& norm
                                  const Options& options = {});
 
 /// A bounding sphere. kRitter: Ritter (Graphics Gems 1990); kEposK: Larsson's
-/// EPOS-k; both O(n). kExact: the minimum enclosing sphere (as
+/// EPOS-k; both O(n), two passes. kExact: the minimum enclosing sphere (as
 /// ComputeMinimumSphere), expected O(n).
 Sphere ComputeSphere(const PointsView& points, SphereMethod method, const Options& options = {});
 
-/// The exact minimum enclosing sphere and its support points (Welzl's
-/// move-to-front with Gaertner's pivoting, in double, on coordinates relative
-/// to a local origin). Always terminates; correct on duplicates, collinear,
-/// coplanar and co-spherical input. The radius is the true one rounded outward
-/// so that every point is contained exactly.
+/// The exact minimum enclosing sphere and its support points. A core-set loop
+/// seeded by EPOS-26 (usually 1 to 3 passes over the points) around an exact
+/// solver for small sets (Welzl's move-to-front with Gaertner's pivoting, in
+/// double, in a local frame). Always terminates (bounded rounds, then the
+/// solver over all points); correct on duplicates, collinear, coplanar and
+/// co-spherical input. The radius is the true one rounded outward so that
+/// every point is contained exactly. Expected O(n).
 MinimumSphere ComputeMinimumSphere(const PointsView& points, const Options& options = {});
 
 }  // namespace bvkit
