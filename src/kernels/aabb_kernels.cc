@@ -23,9 +23,52 @@ struct AabbSink {
   }
 };
 
+/// Packed xyz without deinterleaving: min/max of the raw loads. Lane l of the
+/// j-th load of a triple holds coordinate (j * N + l) % 3 of some point, for
+/// every triple, so the per-lane bounds sort into x, y, z at the end. Exact,
+/// like every min/max; the NaN probe is the same sum as elsewhere.
+template <class D>
+void PackedAabb(D d, const hn::TFromD<D>* p, size_t vectors, hn::TFromD<D>* lo, hn::TFromD<D>* hi, bool* bad) {
+  using T = hn::TFromD<D>;
+  const size_t N = hn::Lanes(d);
+  auto lo0 = hn::Set(d, std::numeric_limits<T>::infinity()), lo1 = lo0, lo2 = lo0;
+  auto hi0 = hn::Set(d, -std::numeric_limits<T>::infinity()), hi1 = hi0, hi2 = hi0;
+  auto probe = hn::Zero(d);
+  for (size_t j = 0; j < vectors; ++j, p += 3 * N) {
+    const auto a = hn::LoadU(d, p), b = hn::LoadU(d, p + N), c = hn::LoadU(d, p + 2 * N);
+    lo0 = hn::Min(lo0, a), hi0 = hn::Max(hi0, a);
+    lo1 = hn::Min(lo1, b), hi1 = hn::Max(hi1, b);
+    lo2 = hn::Min(lo2, c), hi2 = hn::Max(hi2, c);
+    probe = hn::Add(probe, NonFiniteProbe(d, hn::Add(hn::Add(a, b), c)));
+  }
+  *bad = !hn::AllTrue(d, hn::Eq(probe, hn::Zero(d)));
+  constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
+  HWY_ALIGN T l[3 * kMaxLanes], h[3 * kMaxLanes];
+  hn::Store(lo0, d, l), hn::Store(lo1, d, l + N), hn::Store(lo2, d, l + 2 * N);
+  hn::Store(hi0, d, h), hn::Store(hi1, d, h + N), hn::Store(hi2, d, h + 2 * N);
+  for (size_t i = 0; i < 3 * N; ++i) lo[i % 3] = std::min(lo[i % 3], l[i]), hi[i % 3] = std::max(hi[i % 3], h[i]);
+}
+
 template <typename T>
 void AabbT(const PointsView& v, Aabb* box, bool* bad) {
   const hn::ScalableTag<T> d;
+  const size_t N = hn::Lanes(d);
+  if (DetectLayout<T>(v) == Layout::kPacked && v.size() >= N) {
+    T lo[3], hi[3];
+    for (int c = 0; c < 3; ++c) lo[c] = std::numeric_limits<T>::infinity(), hi[c] = -lo[c];
+    const size_t vectors = v.size() / N;
+    PackedAabb(d, static_cast<const T*>(v.base[0]), vectors, lo, hi, bad);
+    // The tail, in scalar: fewer than N points.
+    for (size_t k = vectors * N; k < v.size(); ++k) {
+      for (int c = 0; c < 3; ++c) {
+        const T x = LoadScalar<T>(v.base[c], k, v.stride);
+        lo[c] = std::min(lo[c], x), hi[c] = std::max(hi[c], x);
+        if (!std::isfinite(x)) *bad = true;
+      }
+    }
+    for (int c = 0; c < 3; ++c) box->lo[c] = lo[c], box->hi[c] = hi[c];
+    return;
+  }
   AabbSink<decltype(d)> sink;
   for (int c = 0; c < 3; ++c) {
     sink.lo[c] = hn::Set(d, std::numeric_limits<T>::infinity());
