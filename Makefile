@@ -9,7 +9,7 @@ JOBS      ?= $(shell nproc)
 export BVKIT_MESHES ?= $(abspath ../shared/meshes)
 
 APT_PACKAGES := build-essential cmake ninja-build pkg-config libhwy-dev libtbb-dev \
-                libgtest-dev libbenchmark-dev libgmp-dev python3-venv
+                libgtest-dev libbenchmark-dev libgmp-dev python3-dev python3-venv
 PIP_BUILD    := pip scikit-build-core nanobind numpy
 PIP_RUNTIME  := trimesh pytest hypothesis matplotlib
 
