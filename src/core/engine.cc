@@ -41,12 +41,30 @@ void MergeRaw(KdopRaw& acc, const KdopRaw& part, size_t offset) {
   }
 }
 
+/// Redoes the pass wide when its projections could have overflowed the
+/// input precision (NeedsWidePass): float32 in double, float64 in double on
+/// points scaled by 2^-8.
+KdopRaw WideIfNeeded(KdopRaw raw, const PointsView& points, const NormalSet& normals, bool extremes,
+                     const Vec3& origin) {
+  if (!NeedsWidePass(raw.box, points.type)) return raw;
+  KdopRaw wide = reference::ComputeKdopRawWide(points, normals, extremes, origin,
+                                               points.type == ScalarType::kFloat64 ? 8 : 0);
+  wide.exact_box = raw.box;
+  return wide;
+}
+
 }  // namespace
 
 KdopRaw KdopPass(const PointsView& points, const NormalSet& normals, bool extremes, const Exec& exec) {
   const size_t n = points.size();
   const Vec3 origin = PointAt(points, 0);
   const ChunkPlan plan = PlanChunks(n, exec.threads, kSerialBelowKdop);
+  if (plan.chunks == 1) {  // no per-chunk bookkeeping: small objects of a batch come here
+    bool flag = false;
+    KdopRaw raw = KdopChunk(points, normals, extremes, origin, exec.target, &flag);
+    if (flag) ValidateFinite(points);
+    return WideIfNeeded(std::move(raw), points, normals, extremes, origin);
+  }
   std::vector<KdopRaw> parts(plan.chunks);
   std::vector<char> flags(plan.chunks, 0);
   RunChunks(plan, n, [&](size_t c, size_t begin, size_t end) {
@@ -57,14 +75,7 @@ KdopRaw KdopPass(const PointsView& points, const NormalSet& normals, bool extrem
   if (std::find(flags.begin(), flags.end(), 1) != flags.end()) ValidateFinite(points);
   KdopRaw raw = std::move(parts[0]);
   for (size_t c = 1; c < plan.chunks; ++c) MergeRaw(raw, parts[c], c * plan.chunk_size);
-  if (NeedsWidePass(raw.box, points.type)) {
-    // float32: double has the range; float64: also scale by 2^-8.
-    const Aabb exact_box = raw.box;
-    raw = reference::ComputeKdopRawWide(points, normals, extremes, origin,
-                                        points.type == ScalarType::kFloat64 ? 8 : 0);
-    raw.exact_box = exact_box;
-  }
-  return raw;
+  return WideIfNeeded(std::move(raw), points, normals, extremes, origin);
 }
 
 Aabb AabbPass(const PointsView& points, const Exec& exec) {
