@@ -61,10 +61,4 @@ inline int SafeScaleExponent(const Vec3* pts, size_t n) {
 }
 inline Vec3 Scaled(const Vec3& p, int e) { return {std::ldexp(p.x, e), std::ldexp(p.y, e), std::ldexp(p.z, e)}; }
 
-/// Whether |p - c| <= r holds exactly, decided conservatively: true means
-/// certainly inside; false means outside or too close to call.
-inline bool CertainlyInside(const Vec3& p, const Vec3& c, double r) {
-  return UpperDistance(p, c) <= r;
-}
-
 }  // namespace bvkit::internal

@@ -108,73 +108,46 @@ void GrowthPassImpl(const PointsView& v, Vec3* center, double* radius) {
   return run(double{});
 }
 
-template <class D>
-struct FarSink {
-  using T = hn::TFromD<D>;
-  const PointsView& v;
-  FarPointsCollector& collect;
-  size_t n;
-  hn::Vec<D> cx, cy, cz, threshold;
-
-  HWY_INLINE void Add(D d, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D> z, size_t vi) {
-    const auto d2 = SquaredDistance(d, x, y, z, cx, cy, cz);
-    if (HWY_LIKELY(hn::AllTrue(d, hn::Le(d2, threshold)))) return;
-    const size_t N = hn::Lanes(d);
-    const size_t end = std::min(n, (vi + 1) * N);
-    for (size_t k = vi * N; k < end; ++k) collect.Visit(k, internal::PointAt(v, k));
-  }
-};
-
-void FindFarPointsImpl(const PointsView& v, const Vec3* center, double r, double tolerance, size_t keep,
-                       FarPoints* out) {
-  FarPointsCollector collect(*center, r, tolerance, keep);
+/// Streams the view through the vector filter of (center, inside2) and calls
+/// visit(k, p) for every point of each vector the filter did not clear, in
+/// order. The two filtered passes below differ only in `visit`.
+template <class Visit>
+void FilteredPass(const PointsView& v, const Vec3& center, double inside2, Visit&& visit) {
   auto run = [&](auto tag) {
     using T = decltype(tag);
     const hn::ScalableTag<T> d;
-    const InsideFilter<T> f(*center, collect.inside_squared());
-    FarSink<decltype(d)> sink{v, collect, v.size(), hn::Set(d, f.cx), hn::Set(d, f.cy), hn::Set(d, f.cz),
-                              hn::Set(d, f.threshold)};
-    StreamPoints(d, v, sink);
-  };
-  if (v.type == ScalarType::kFloat32) {
-    run(float{});
-  } else {
-    run(double{});
-  }
-  *out = collect.Finish();
-}
-
-template <class D>
-struct CollectSink {
-  const PointsView& v;
-  std::vector<size_t>& out;
-  Vec3 c;
-  double threshold2;
-  size_t n;
-  hn::Vec<D> cx, cy, cz, filter;
-
-  HWY_INLINE void Add(D d, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D> z, size_t vi) {
-    const auto d2 = SquaredDistance(d, x, y, z, cx, cy, cz);
-    if (HWY_LIKELY(hn::AllTrue(d, hn::Le(d2, filter)))) return;
-    const size_t N = hn::Lanes(d);
-    const size_t end = std::min(n, (vi + 1) * N);
-    for (size_t k = vi * N; k < end; ++k) {
-      if (OutsideSquared(internal::PointAt(v, k), c, threshold2)) out.push_back(k);
-    }
-  }
-};
-
-void CollectOutsideImpl(const PointsView& v, const Vec3* center, double threshold2, std::vector<size_t>* out) {
-  auto run = [&](auto tag) {
-    using T = decltype(tag);
-    const hn::ScalableTag<T> d;
-    const InsideFilter<T> f(*center, threshold2);
-    CollectSink<decltype(d)> sink{v, *out, *center, threshold2, v.size(), hn::Set(d, f.cx), hn::Set(d, f.cy),
-                                  hn::Set(d, f.cz), hn::Set(d, f.threshold)};
+    using D = decltype(d);
+    const InsideFilter<T> f(center, inside2);
+    struct Sink {
+      const PointsView& v;
+      Visit& visit;
+      size_t n;
+      hn::Vec<D> cx, cy, cz, threshold;
+      HWY_INLINE void Add(D d, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D> z, size_t vi) {
+        const auto d2 = SquaredDistance(d, x, y, z, cx, cy, cz);
+        if (HWY_LIKELY(hn::AllTrue(d, hn::Le(d2, threshold)))) return;
+        const size_t N = hn::Lanes(d);
+        const size_t end = std::min(n, (vi + 1) * N);
+        for (size_t k = vi * N; k < end; ++k) visit(k, internal::PointAt(v, k));
+      }
+    } sink{v, visit, v.size(), hn::Set(d, f.cx), hn::Set(d, f.cy), hn::Set(d, f.cz), hn::Set(d, f.threshold)};
     StreamPoints(d, v, sink);
   };
   if (v.type == ScalarType::kFloat32) return run(float{});
   return run(double{});
+}
+
+void FindFarPointsImpl(const PointsView& v, const Vec3* center, double r, double tolerance, size_t keep,
+                       FarPoints* out) {
+  FarPointsCollector collect(*center, r, tolerance, keep);
+  FilteredPass(v, *center, collect.inside_squared(), [&](size_t k, const Vec3& p) { collect.Visit(k, p); });
+  *out = collect.Finish();
+}
+
+void CollectOutsideImpl(const PointsView& v, const Vec3* center, double threshold2, std::vector<size_t>* out) {
+  FilteredPass(v, *center, threshold2, [&](size_t k, const Vec3& p) {
+    if (OutsideSquared(p, *center, threshold2)) out->push_back(k);
+  });
 }
 
 }  // namespace HWY_NAMESPACE

@@ -42,6 +42,20 @@ inline T ProjectInt(T x, T y, T z) {
   if constexpr (A == 0 && B == 0 && C != 0) return Scaled<C>(z);
 }
 
+#define BVKIT_ALWAYS_INLINE inline __attribute__((always_inline))
+
+// Strict comparisons keep the earliest point on ties.
+template <bool kExtremes, typename T>
+BVKIT_ALWAYS_INLINE void Update(T f, size_t k, T& mn, T& mx, size_t& amin, size_t& amax) {
+  if constexpr (kExtremes) {
+    if (f < mn) mn = f, amin = k;
+    if (f > mx) mx = f, amax = k;
+  } else {
+    mn = std::min(mn, f);
+    mx = std::max(mx, f);
+  }
+}
+
 template <typename T>
 struct Extents {
   std::vector<T> mn, mx;
@@ -50,15 +64,10 @@ struct Extents {
       : mn(m, std::numeric_limits<T>::infinity()), mx(m, -std::numeric_limits<T>::infinity()) {
     if (extremes) amin.assign(m, 0), amax.assign(m, 0);
   }
-  // Strict comparisons keep the earliest point on ties.
   inline void Update(size_t d, T f, size_t k, bool extremes) {
-    if (extremes) {
-      if (f < mn[d]) mn[d] = f, amin[d] = k;
-      if (f > mx[d]) mx[d] = f, amax[d] = k;
-    } else {
-      mn[d] = std::min(mn[d], f);
-      mx[d] = std::max(mx[d], f);
-    }
+    size_t unused = 0;
+    if (extremes) return reference::Update<true>(f, k, mn[d], mx[d], amin[d], amax[d]);
+    reference::Update<false>(f, k, mn[d], mx[d], unused, unused);
   }
 };
 
@@ -72,20 +81,6 @@ KdopRaw ToRaw(Extents<T>& e, const Aabb& box, const Vec3& origin) {
   raw.box = box;
   raw.origin = origin;
   return raw;
-}
-
-#define BVKIT_ALWAYS_INLINE inline __attribute__((always_inline))
-
-// Strict comparisons keep the earliest point on ties.
-template <bool kExtremes, typename T>
-BVKIT_ALWAYS_INLINE void Update(T f, size_t k, T& mn, T& mx, size_t& amin, size_t& amax) {
-  if constexpr (kExtremes) {
-    if (f < mn) mn = f, amin = k;
-    if (f > mx) mx = f, amax = k;
-  } else {
-    mn = std::min(mn, f);
-    mx = std::max(mx, f);
-  }
 }
 
 template <const IntNormal* kTable, size_t kCount, bool kExtremes, typename P, size_t... D>
