@@ -13,6 +13,7 @@ endif()
 option(BVKIT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BVKIT_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(BVKIT_BUILD_PYTHON "Build the nanobind extension (scikit-build-core sets this)" OFF)
+include(cmake/Sanitizers.cmake)  # BVKIT_SANITIZE, BVKIT_BUILD_FUZZ
 
 find_package(hwy REQUIRED)
 find_package(TBB REQUIRED)
@@ -53,6 +54,12 @@ add_library(bvkit
   src/core/exact_sphere.cc
   src/core/engine.cc
   src/core/batch.cc
+  src/core/obb.cc
+  src/core/obb_pass.cc
+  src/core/obb_dito.cc
+  src/core/obb_pca.cc
+  src/core/obb_finish.cc
+  src/core/passes.cc
   src/parallel/chunks.cc
   $<TARGET_OBJECTS:bvkit_reference>)
 add_library(bvkit::bvkit ALIAS bvkit)
@@ -96,6 +103,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bvkitConfig.cmake
 if(BVKIT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests/cpp)
+endif()
+if(BVKIT_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(BVKIT_BUILD_BENCH)
   find_package(benchmark QUIET)

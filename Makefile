@@ -9,11 +9,12 @@ JOBS      ?= $(shell nproc)
 export BVKIT_MESHES ?= $(abspath ../shared/meshes)
 
 APT_PACKAGES := build-essential cmake ninja-build pkg-config libhwy-dev libtbb-dev \
-                libgtest-dev libbenchmark-dev libgmp-dev python3-dev python3-venv
+                libgtest-dev libbenchmark-dev libgmp-dev python3-dev python3-venv \
+                clang libclang-rt-14-dev
 PIP_BUILD    := pip scikit-build-core nanobind numpy
-PIP_RUNTIME  := trimesh pytest hypothesis matplotlib
+PIP_RUNTIME  := trimesh pytest hypothesis matplotlib tqdm scipy dask distributed zarr
 
-.PHONY: setup apt venv install build test test-cpp test-python demo clean
+.PHONY: setup apt venv install build test test-cpp test-python demo clean test-asan test-tsan test-fuzz
 
 ## setup: system packages, the virtual environment, and bvkit installed into it (idempotent).
 setup: apt venv install
@@ -47,12 +48,59 @@ test-cpp: build
 test-python: setup
 	cd tests/python && ../../$(PY) -m pytest -q
 
-## test: everything, C++ then Python.
-test: setup test-cpp test-python
+## test: everything, C++ then Python, then the sanitizer and fuzzing runs.
+# test-tsan is not yet a prerequisite: it still reports oneTBB false positives (tests/sanitizers/tsan.supp).
+test: setup test-cpp test-python test-asan test-fuzz
 
-## demo: every volume for every mesh (or the built-in shapes), as a table.
+# Sanitizer builds (cmake/Sanitizers.cmake), each in its own dir, GCC, -O1, only
+# the test binaries they run: build/asan (ASan + UBSan), build/tsan (TSan; oneTBB
+# is not instrumented, tests/sanitizers/tsan.supp says what that leaves checked).
+SAN_CMAKE  := -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+              -DBVKIT_BUILD_BENCH=OFF
+# parallel_test and targets_test (86 s under ASan) run in the plain and TSan builds only.
+ASAN_TESTS := aabb_test kdop_test sphere_test min_sphere_solver_test validation_test normal_sets_test \
+              batch_test hostile_test degenerate_test obb_test passes_test
+TSAN_TESTS := parallel_test batch_test
+FUZZ_SECONDS ?= 60
+
+test-asan: apt
+	cmake -S . -B build/asan $(SAN_CMAKE) -DBVKIT_SANITIZE=address,undefined >/dev/null
+	cmake --build build/asan -j $(JOBS) --target $(ASAN_TESTS)
+	@for t in $(ASAN_TESTS); do echo "asan: $$t"; \
+	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  build/asan/tests/cpp/$$t --gtest_brief=1 || exit 1; done
+
+test-tsan: apt
+	cmake -S . -B build/tsan $(SAN_CMAKE) -DBVKIT_SANITIZE=thread >/dev/null
+	cmake --build build/tsan -j $(JOBS) --target $(TSAN_TESTS)
+	@for t in $(TSAN_TESTS); do echo "tsan: $$t"; \
+	  TSAN_OPTIONS="halt_on_error=1 suppressions=$(abspath tests/sanitizers/tsan.supp)" \
+	  build/tsan/tests/cpp/$$t --gtest_brief=1 || exit 1; done
+
+# The libFuzzer target: clang, -fsanitize=fuzzer,address,undefined on the target
+# and the exact checkers, linked against build/cpp's library (tests/fuzz/README.md
+# says why the library itself is not re-instrumented here).
+FUZZ_BIN := build/fuzz/fuzz_bvkit
+$(FUZZ_BIN): tests/fuzz/fuzz_bvkit.cc build
+	@mkdir -p build/fuzz
+	clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
+	  -Iinclude -Isrc -Itests/cpp $< $(BUILD)/tests/cpp/libbvkit_testing.a $(BUILD)/libbvkit.a \
+	  -lhwy -ltbb -lgmp -lgtest -lpthread -o $@
+
+## test-fuzz: libFuzzer for FUZZ_SECONDS over tests/fuzz/corpus (new inputs go to build/fuzz/corpus).
+test-fuzz: $(FUZZ_BIN)
+	@mkdir -p build/fuzz/corpus
+	$(FUZZ_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=60 -rss_limit_mb=4096 \
+	  -print_final_stats=1 -artifact_prefix=build/fuzz/ build/fuzz/corpus tests/fuzz/corpus
+
+## demo: the paper's benchmark tables (bvkit bench) on the meshes (or the built-in shapes),
+## then its Figure 4 (bvkit render) for every mesh and for the largest one, into out/.
 demo: setup
-	$(PY) -m bvkit demo
+	$(VENV)/bin/bvkit bench
+	@mkdir -p out
+	$(VENV)/bin/bvkit render -o out/figure4.png
+	$(VENV)/bin/bvkit render --largest --panel 600 --faces 20000 -o out/figure4-largest.png
+	@echo "pictures: $(abspath out/figure4.png) $(abspath out/figure4-largest.png)"
 
 clean:
 	rm -rf build $(VENV) out

@@ -23,3 +23,11 @@ set_source_files_properties(stream_kernels.cc PROPERTIES COMPILE_DEFINITIONS
 # min/max reductions only with -ffast-math.
 set_source_files_properties(best_compiler_loops.cc PROPERTIES COMPILE_OPTIONS
   "-O3;-march=native;-ffast-math;-mprefer-vector-width=512")
+
+# What the containment guarantee costs (docs/guarantees.md); needs the test
+# utilities (mesh reader), so only with BVKIT_BUILD_TESTS.
+if(TARGET bvkit_testing)
+  add_executable(guarantee_cost guarantee_cost.cc)
+  target_include_directories(guarantee_cost PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(guarantee_cost PRIVATE bvkit::bvkit bvkit_testing)
+endif()

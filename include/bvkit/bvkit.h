@@ -9,6 +9,7 @@
 #include "bvkit/errors.h"
 #include "bvkit/kdop.h"
 #include "bvkit/normal_sets.h"
+#include "bvkit/obb.h"
 #include "bvkit/points.h"
 #include "bvkit/polytope.h"
 #include "bvkit/sphere.h"

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 namespace bvkit {
 
@@ -40,8 +41,15 @@ struct PointsView {
   /// Coordinate c (0..2) of buffer point i, widened exactly to double.
   double Coord(size_t i, int c) const {
     const char* p = static_cast<const char*>(base[c]) + static_cast<ptrdiff_t>(i) * stride;
-    return type == ScalarType::kFloat32 ? static_cast<double>(*reinterpret_cast<const float*>(p))
-                                        : *reinterpret_cast<const double*>(p);
+    // memcpy: any alignment is allowed (a dereference of a misaligned double is UB).
+    if (type == ScalarType::kFloat32) {
+      float f;
+      std::memcpy(&f, p, sizeof f);
+      return static_cast<double>(f);
+    }
+    double d;
+    std::memcpy(&d, p, sizeof d);
+    return d;
   }
 
   /// Interleaved xyz (packed when stride == 3 * sizeof(T), else a vertex buffer).

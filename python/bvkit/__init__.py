@@ -30,6 +30,11 @@ Options shared by every function:
   target: None (the best SIMD target this CPU supports) or a name from
     bvkit.targets(); "scalar" is the plain reference.
   threads: None (automatic) or a positive int, the most threads to use.
+  nan_policy (aabb, kdop, kdop_extremes, sphere): "raise" (default) raises
+    ValueError naming the first row with a NaN or infinite coordinate;
+    "omit" drops such rows first (one extra pass, and a copy of the finite
+    rows when any is dropped); returned indices still refer to the
+    caller's rows.
 The GIL is released while the C++ library runs.
 """
 
@@ -38,8 +43,10 @@ from __future__ import annotations
 import functools
 import numbers
 
+import numpy as np
+
 from . import _core
-from ._points import as_normals, as_points
+from ._points import apply_nan_policy, as_normals, as_points
 from ._volumes import Aabb, Kdop, Sphere
 
 __version__: str = _core.__version__
@@ -48,6 +55,7 @@ __all__ = [
     "Aabb",
     "Kdop",
     "Sphere",
+    "Obb",
     "aabb",
     "kdop",
     "kdop_extremes",
@@ -55,6 +63,9 @@ __all__ = [
     "aabb_batch",
     "kdop_batch",
     "sphere_batch",
+    "obb",
+    "obb_batch",
+    "OBB_METHODS",
     "kdop_normals",
     "targets",
     "KDOP_SIZES",
@@ -121,18 +132,18 @@ def _normal_set(k, normals):
     return 2 * m, directions
 
 
-def aabb(points, *, target=None, threads=None) -> Aabb:
+def aabb(points, *, target=None, threads=None, nan_policy="raise") -> Aabb:
     """The axis-aligned bounding box of `points`.
 
     Exact: lo and hi are the coordinatewise min and max of the input values.
     Cost: one pass, O(n).
     """
-    array = as_points(points)
+    array, _ = apply_nan_policy(as_points(points), nan_policy)
     lo, hi = _core.aabb(array, _target_name(target), _thread_count(threads))
     return Aabb(lo, hi)
 
 
-def kdop(points, k=26, *, normals=None, target=None, threads=None) -> Kdop:
+def kdop(points, k=26, *, normals=None, target=None, threads=None, nan_policy="raise") -> Kdop:
     """The k-DOP of `points`: the tightest slabs along k/2 fixed directions.
 
     Args:
@@ -147,7 +158,7 @@ def kdop(points, k=26, *, normals=None, target=None, threads=None) -> Kdop:
     the input precision, relative to the points' spread) of the exact
     extreme. Cost: one pass, O(n k).
     """
-    array = as_points(points)
+    array, _ = apply_nan_policy(as_points(points), nan_policy)
     k_value, directions = _normal_set(k, normals)
     unit, lo, hi = _core.kdop(
         array, k_value, directions, _target_name(target), _thread_count(threads)
@@ -155,23 +166,26 @@ def kdop(points, k=26, *, normals=None, target=None, threads=None) -> Kdop:
     return Kdop(unit, lo, hi)
 
 
-def kdop_extremes(points, k=26, *, normals=None, target=None, threads=None):
+def kdop_extremes(points, k=26, *, normals=None, target=None, threads=None, nan_policy="raise"):
     """As kdop, also returning which points realise each bound.
 
     Returns:
       (Kdop, argmin, argmax): argmin[i] and argmax[i] (int64, shape (m,)) are
       the row indices of the points with the smallest and largest projection
-      on normals[i]; ties go to the earliest row.
+      on normals[i]; ties go to the earliest row. Rows of the caller's
+      array, also with nan_policy="omit".
     """
-    array = as_points(points)
+    array, rows = apply_nan_policy(as_points(points), nan_policy)
     k_value, directions = _normal_set(k, normals)
     unit, lo, hi, argmin, argmax = _core.kdop_extremes(
         array, k_value, directions, _target_name(target), _thread_count(threads)
     )
+    if rows is not None:
+        argmin, argmax = rows[argmin], rows[argmax]
     return Kdop(unit, lo, hi), argmin, argmax
 
 
-def sphere(points, method="epos26", *, target=None, threads=None) -> Sphere:
+def sphere(points, method="epos26", *, target=None, threads=None, nan_policy="raise") -> Sphere:
     """A bounding sphere of `points`.
 
     Methods (bvkit.SPHERE_METHODS):
@@ -184,7 +198,7 @@ def sphere(points, method="epos26", *, target=None, threads=None) -> Sphere:
     Guarantee: the radius is rounded outward so that every point lies in the
     ball exactly. The "exact" radius is the true minimum up to that rounding.
     """
-    array = as_points(points)
+    array, rows = apply_nan_policy(as_points(points), nan_policy)
     if not isinstance(method, str):
         raise TypeError(f"method must be a str, got {type(method).__name__}")
     if method not in SPHERE_METHODS:
@@ -192,9 +206,12 @@ def sphere(points, method="epos26", *, target=None, threads=None) -> Sphere:
     center, radius, support = _core.sphere(
         array, method, _target_name(target), _thread_count(threads)
     )
+    if rows is not None and support is not None:
+        support = rows[np.asarray(support, dtype=np.int64)]
     return Sphere(center, radius, method, support)
 
 
 # The batch functions use the helpers above (_target_name, _thread_count,
 # _normal_set, SPHERE_METHODS), so they are imported once those exist.
 from ._batch import aabb_batch, kdop_batch, kdop_normals, sphere_batch
+from ._obb import OBB_METHODS, Obb, obb, obb_batch  # noqa: E402 (uses the helpers above)

@@ -18,15 +18,21 @@ The rules, in one place (the public functions document them too):
   array and has a ``.vertices`` array) stands for its vertices. trimesh is not
   imported for this.
 
-NaN and infinite coordinates are not looked for here: the C++ library
-validates every point in its single pass and names the first bad row.
+NaN and infinite coordinates are not looked for here under the default
+``nan_policy="raise"``: the C++ library validates every point in its single
+pass and raises ValueError naming the first bad row. ``nan_policy="omit"``
+(apply_nan_policy) drops the rows with a non-finite coordinate first; that
+costs one numpy pass, and a copy of the finite rows when any row is dropped.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["as_points", "as_normals", "as_float64_points"]
+__all__ = ["as_points", "as_normals", "as_float64_points", "apply_nan_policy", "NAN_POLICIES"]
+
+#: The values nan_policy= accepts.
+NAN_POLICIES = ("raise", "omit")
 
 
 def _unwrap_geometry(points):
@@ -102,3 +108,32 @@ def as_normals(normals) -> np.ndarray:
     array = _as_numeric_array(normals, "normals")
     _check_shape(array, "normals", "m")
     return np.ascontiguousarray(array, dtype=np.float64)
+
+
+def apply_nan_policy(array: np.ndarray, nan_policy, name: str = "points"):
+    """(points to compute on, original row of each of them or None) under `nan_policy`.
+
+    "raise" returns the array untouched (the C++ library rejects non-finite
+    rows, naming the first). "omit" keeps the rows whose three coordinates are
+    all finite: the array itself if every row is (no copy), else a compacted
+    copy, with the int64 original row numbers so that indices the library
+    returns (k-DOP extremes, sphere support) can be mapped back. Raises
+    ValueError for an unknown policy or when no finite row is left; TypeError
+    for a non-str policy. Cost: O(1) for "raise"; one pass (plus the copy) for "omit".
+    """
+    if not isinstance(nan_policy, str):
+        raise TypeError(f"nan_policy must be 'raise' or 'omit', got {nan_policy!r}")
+    if nan_policy == "raise":
+        return array, None
+    if nan_policy != "omit":
+        raise ValueError(f"nan_policy must be 'raise' or 'omit', got {nan_policy!r}")
+    keep = np.isfinite(array).all(axis=1)
+    if keep.all():
+        return array, None
+    rows = np.flatnonzero(keep)
+    if rows.size == 0:
+        raise ValueError(
+            f"{name} has no finite row: all {array.shape[0]} rows have a NaN or infinite "
+            "coordinate (nan_policy='omit' drops them)"
+        )
+    return array[rows], rows.astype(np.int64)

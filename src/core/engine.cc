@@ -56,8 +56,12 @@ KdopRaw WideIfNeeded(KdopRaw raw, const PointsView& points, const NormalSet& nor
 }  // namespace
 
 KdopRaw KdopPass(const PointsView& points, const NormalSet& normals, bool extremes, const Exec& exec) {
+  return KdopPassAt(points, normals, extremes, PointAt(points, 0), exec);
+}
+
+KdopRaw KdopPassAt(const PointsView& points, const NormalSet& normals, bool extremes, const Vec3& origin,
+                   const Exec& exec) {
   const size_t n = points.size();
-  const Vec3 origin = PointAt(points, 0);
   const ChunkPlan plan = PlanChunks(n, exec.threads, kSerialBelowKdop);
   if (plan.chunks == 1) {  // no per-chunk bookkeeping: small objects of a batch come here
     bool flag = false;
@@ -104,11 +108,8 @@ void GrowthPassExec(const PointsView& points, Vec3& center, double& radius, cons
     if (exec.target.scalar) return GrowthPass(points, center, radius);
     return kernels::GrowthPass(points, center, radius, exec.target.hwy_target);
   }
-  // Margin 2^-40: a point left out lies inside the initial sphere by more
-  // than the reference's own test margin (2^-48) for any later radius up to
-  // 128 times the initial one (growth passes stay under 5 times).
   const double inside2 = CertainlyInsideSquared(radius);
-  const double threshold2 = inside2 < 0.0 ? -1.0 : inside2 * (1.0 - 0x1p-40);
+  const double threshold2 = GrowthCollectSquared(radius);
   std::vector<std::vector<size_t>> outside(plan.chunks);
   const Vec3 c0 = center;
   RunChunks(plan, n, [&](size_t c, size_t begin, size_t end) {

@@ -22,6 +22,12 @@ struct Exec {
 
 /// Raw k-DOP relative to the view's first point. Non-finite input throws.
 KdopRaw KdopPass(const PointsView& points, const NormalSet& normals, bool extremes, const Exec& exec);
+/// The same relative to `origin`, which must be representable in the input
+/// precision (0, or a value rounded to it). The oriented boxes pass an origin
+/// that does not depend on the order of the points: then every projection is
+/// a function of its point alone, and so are the raw extremes.
+KdopRaw KdopPassAt(const PointsView& points, const NormalSet& normals, bool extremes, const Vec3& origin,
+                   const Exec& exec);
 
 /// Exact AABB. Non-finite input throws.
 Aabb AabbPass(const PointsView& points, const Exec& exec);

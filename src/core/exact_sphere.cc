@@ -9,23 +9,34 @@
 
 namespace bvkit::internal {
 
+CandidateSphere SolveCandidates(const std::vector<Vec3>& pts) {
+  std::vector<Vec3> local(pts.size());
+  const int e = SafeScaleExponent(pts.data(), pts.size());  // 0 unless near the double maximum
+  for (size_t i = 0; i < pts.size(); ++i) local[i] = Scaled(pts[i], -e) - Scaled(pts[0], -e);
+  const SolvedSphere solved = SolveMinimumSphere(local.data(), local.size());
+  CandidateSphere out;
+  // Add in the scaled frame, then scale back: |center - pts[0]| may exceed
+  // the double maximum (pts[0] at +max, the center near -max / 8) where the
+  // center itself does not; for e == 0 this is the same sum.
+  out.sphere.center = Scaled(solved.center + Scaled(pts[0], -e), e);
+  out.sphere.radius = EnclosingRadius(out.sphere.center, pts.data(), pts.size(), 0.0);
+  out.support.assign(solved.support.begin(), solved.support.end());
+  return out;
+}
+
 MinimumSphere CoreSetMinimumSphere(const PointsView& points, const Exec& exec) {
   const KdopRaw raw = KdopPass(points, NormalSet::Fixed(26), true, exec);
   std::vector<size_t> candidates(raw.argmin);
   candidates.insert(candidates.end(), raw.argmax.begin(), raw.argmax.end());
-  constexpr double kTolerance = 0x1p-40;
-  constexpr size_t kAddPerRound = 16;
   for (int round = 0; round < kMaxCoreSetRounds; ++round) {
     std::sort(candidates.begin(), candidates.end());
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
-    std::vector<Vec3> pts(candidates.size()), local(candidates.size());
+    std::vector<Vec3> pts(candidates.size());
     for (size_t i = 0; i < candidates.size(); ++i) pts[i] = PointAt(points, candidates[i]);
-    const int e = SafeScaleExponent(pts.data(), pts.size());  // 0 unless near the double maximum
-    for (size_t i = 0; i < candidates.size(); ++i) local[i] = Scaled(pts[i], -e) - Scaled(pts[0], -e);
-    const SolvedSphere solved = SolveMinimumSphere(local.data(), local.size());
-    const Vec3 center = Scaled(solved.center, e) + pts[0];
-    const double r = EnclosingRadius(center, pts.data(), pts.size(), 0.0);
-    const kernels::FarPoints far = FarPointsPass(points, center, r, kTolerance, kAddPerRound, exec);
+    const CandidateSphere solved = SolveCandidates(pts);
+    const Vec3 center = solved.sphere.center;
+    const double r = solved.sphere.radius;
+    const kernels::FarPoints far = FarPointsPass(points, center, r, kCoreSetTolerance, kCoreSetAddPerRound, exec);
     if (far.violator_count == 0) {
       MinimumSphere result;
       result.sphere.center = center;

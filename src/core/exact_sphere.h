@@ -1,6 +1,8 @@
 // The fast exact minimum sphere: a core-set loop seeded by EPOS-26.
 #pragma once
 
+#include <vector>
+
 #include "bvkit/points.h"
 #include "bvkit/sphere.h"
 #include "core/engine.h"
@@ -17,5 +19,18 @@ namespace bvkit::internal {
 MinimumSphere CoreSetMinimumSphere(const PointsView& points, const Exec& exec);
 
 inline constexpr int kMaxCoreSetRounds = 32;
+/// A point counts as outside a round's sphere when farther than r (1 + 2^-40);
+/// each round adds the kCoreSetAddPerRound farthest such points.
+inline constexpr double kCoreSetTolerance = 0x1p-40;
+inline constexpr size_t kCoreSetAddPerRound = 16;
+
+/// One core-set round's solve: the exact sphere of `candidates` (in a scaled
+/// local frame), its radius rounded outward over the candidates, and the
+/// support as positions in `candidates`. Cost: the solver on m points.
+struct CandidateSphere {
+  Sphere sphere;
+  std::vector<size_t> support;
+};
+CandidateSphere SolveCandidates(const std::vector<Vec3>& candidates);
 
 }  // namespace bvkit::internal

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "core/kdop_raw.h"
 #include "core/rounding.h"
@@ -34,42 +35,81 @@ bool NeedsWidePass(const Aabb& box, ScalarType type) {
   return false;
 }
 
-void FinishKdopInto(const KdopRaw& raw, const NormalSet& normals, ScalarType type, double* out_lo, double* out_hi) {
-  if (raw.in_double) type = ScalarType::kFloat64;
+FinishPlan MakeFinishPlan(const NormalSet& normals, ScalarType type) {
+  FinishPlan plan;
+  plan.type = type;
   const double u_t = type == ScalarType::kFloat32 ? kFloatUnitRoundoff : kUnitRoundoff;
   const double gamma4 = 4.5 * u_t;  // > 4u / (1 - 4u)
-  double reach = 0.0;               // A, rounded up
+  plan.directions.resize(normals.size());
+  for (size_t d = 0; d < normals.size(); ++d) {
+    FinishPlan::Direction& out = plan.directions[d];
+    const Vec3& u = normals.unit()[d];
+    const Vec3 e = EvalInPrecision(normals.eval()[d], type);
+    out.unit = u;
+    // The kernels decide "axis" on the double vector: (1, 0, 1e-50) is no axis
+    // even though it rounds to one in float.
+    out.axis = IsAxis(normals.eval()[d]);
+    if (out.axis) {
+      const Vec3& e_axis = normals.eval()[d];
+      out.axis_component = e_axis.x != 0 ? 0 : (e_axis.y != 0 ? 1 : 2);
+      out.axis_negative = e_axis[out.axis_component] < 0;
+      continue;
+    }
+    out.length = normals.eval_length()[d];
+    const double s = out.length;
+    const double e_l1 = std::fabs(e.x) + std::fabs(e.y) + std::fabs(e.z);
+    const double drift = std::fabs(u.x - e.x / s) + std::fabs(u.y - e.y / s) + std::fabs(u.z - e.z / s);
+    out.rounding_per_reach = gamma4 * e_l1;
+    out.drift_per_reach = drift + 8 * kUnitRoundoff;
+  }
+  return plan;
+}
+
+void FinishKdopInto(const KdopRaw& raw, const NormalSet& normals, ScalarType type, double* out_lo, double* out_hi) {
+  FinishKdopInto(raw, MakeFinishPlan(normals, raw.in_double ? ScalarType::kFloat64 : type), out_lo, out_hi);
+}
+
+void FinishKdopInto(const KdopRaw& raw, const FinishPlan& plan, double* out_lo, double* out_hi) {
+  if (raw.in_double && plan.type != ScalarType::kFloat64) {
+    // The wide fallback computed in double: its bound is the double one.
+    throw std::logic_error("FinishKdopInto: a wide raw needs a float64 plan");
+  }
+  double reach = 0.0;  // A, rounded up
   for (int c = 0; c < 3; ++c) {
     reach = std::max(reach, PadUp(std::fabs(raw.box.hi[c] - raw.origin[c])));
     reach = std::max(reach, PadUp(std::fabs(raw.box.lo[c] - raw.origin[c])));
   }
-  const size_t m = normals.size();
+  const size_t m = plan.directions.size();
   for (size_t d = 0; d < m; ++d) {
-    const Vec3& u = normals.unit()[d];
-    const Vec3 e = EvalInPrecision(normals.eval()[d], type);
-    // The kernels decide "axis" on the double vector: (1, 0, 1e-50) is no axis
-    // even though it rounds to one in float.
-    if (IsAxis(normals.eval()[d])) {  // exact: the projection is a coordinate or its negation
+    const FinishPlan::Direction& dir = plan.directions[d];
+    if (dir.axis) {  // exact: the projection is a coordinate or its negation
       double lo = raw.min[d], hi = raw.max[d];
       if (raw.scale_exp != 0) {  // from the unscaled box: scaling may have rounded subnormals
-        const Vec3& e_axis = normals.eval()[d];
-        const int c = e_axis.x != 0 ? 0 : (e_axis.y != 0 ? 1 : 2);
-        const bool negative = e_axis[c] < 0;
-        lo = negative ? -raw.exact_box.hi[c] : raw.exact_box.lo[c];
-        hi = negative ? -raw.exact_box.lo[c] : raw.exact_box.hi[c];
+        const int c = dir.axis_component;
+        lo = dir.axis_negative ? -raw.exact_box.hi[c] : raw.exact_box.lo[c];
+        hi = dir.axis_negative ? -raw.exact_box.lo[c] : raw.exact_box.hi[c];
       }
       out_lo[d] = lo + 0.0;  // + 0.0 turns -0 into +0: one canonical result
       out_hi[d] = hi + 0.0;
       continue;
     }
-    const double s = normals.eval_length()[d];
-    const double e_l1 = std::fabs(e.x) + std::fabs(e.y) + std::fabs(e.z);
-    const double drift = std::fabs(u.x - e.x / s) + std::fabs(u.y - e.y / s) + std::fabs(u.z - e.z / s);
+    const Vec3& u = dir.unit;
+    const double s = dir.length;
     const double u_dot_o = Dot(u, raw.origin);
     const double u_dot_o_err = 4 * kUnitRoundoff *
         (std::fabs(u.x * raw.origin.x) + std::fabs(u.y * raw.origin.y) + std::fabs(u.z * raw.origin.z));
-    const double slack = PadUp(PadUp(gamma4 * e_l1 * reach) / s) + PadUp((drift + 8 * kUnitRoundoff) * reach) +
-                         PadUp(u_dot_o_err);
+    // Gradual underflow: each of the projection's 8 rounded operations (3
+    // subtractions, 3 products, 2 sums) may also err by half the input
+    // precision's smallest subnormal, which no relative bound covers (float
+    // subnormals, e.g. (0, 9.2e-41, 0) along (1, 2, 3), fell outside). With
+    // |e|_1 / s <= sqrt(3) (1 + u) and s >= 1 that is below 8 subnormals.
+    // When every point is the origin, all projections are exactly 0.
+    const bool one_point = raw.box.lo == raw.origin && raw.box.hi == raw.origin;
+    const double tiny_t = one_point ? 0.0
+                          : plan.type == ScalarType::kFloat32 ? double(std::numeric_limits<float>::denorm_min())
+                                                              : kTiny;
+    const double slack = PadUp(PadUp(dir.rounding_per_reach * reach) / s) + PadUp(dir.drift_per_reach * reach) +
+                         PadUp(u_dot_o_err) + 8 * tiny_t;
     const double lo = u_dot_o + raw.min[d] / s;
     const double hi = u_dot_o + raw.max[d] / s;
     // The two sums above round once each, relative to their terms' size.
@@ -77,10 +117,15 @@ void FinishKdopInto(const KdopRaw& raw, const NormalSet& normals, ScalarType typ
     const double hi_pad = 2 * kUnitRoundoff * (std::fabs(u_dot_o) + std::fabs(raw.max[d] / s));
     out_lo[d] = PadDown(lo - PadUp(slack + lo_pad)) + 0.0;
     out_hi[d] = PadUp(hi + PadUp(slack + hi_pad)) + 0.0;
-    if (raw.scale_exp != 0) {  // exact, or +-inf (still containing) on overflow
+    if (raw.scale_exp != 0) {  // exact, or +-inf on overflow
       out_lo[d] = std::ldexp(out_lo[d], raw.scale_exp);
       out_hi[d] = std::ldexp(out_hi[d], raw.scale_exp);
     }
+    // A lower bound that overflowed to +inf (every projection exceeds the
+    // double maximum, e.g. (1,1,1)/sqrt(3) . (max, max, max)) would contain
+    // nothing: the largest double is still a lower bound. Likewise for hi.
+    out_lo[d] = std::min(out_lo[d], std::numeric_limits<double>::max());
+    out_hi[d] = std::max(out_hi[d], -std::numeric_limits<double>::max());
   }
 }
 

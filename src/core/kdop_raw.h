@@ -60,8 +60,29 @@ bool NeedsWidePass(const Aabb& box, ScalarType type);
 /// Scales raw extents to the unit normals and rounds them outward by the
 /// proven error bound, so the Kdop contains every point exactly.
 Kdop FinishKdop(const KdopRaw& raw, const NormalSet& normals, ScalarType type);
-/// The same into caller arrays of normals.size() entries (no allocation).
+/// The same into caller arrays of normals.size() entries.
 void FinishKdopInto(const KdopRaw& raw, const NormalSet& normals, ScalarType type, double* lo, double* hi);
+
+/// The per-direction constants of the finishing step, which depend only on
+/// the normal set and the precision: a batch computes them once instead of
+/// once per object (divisions by the normals' lengths dominated the cost of
+/// finishing a small object).
+struct FinishPlan {
+  struct Direction {
+    bool axis = false;
+    int axis_component = 0;
+    bool axis_negative = false;
+    Vec3 unit;
+    double length = 1.0;              // s
+    double rounding_per_reach = 0.0;  // gamma_4(uT) |e|_1
+    double drift_per_reach = 0.0;     // |u - e/s|_1 + 8u
+  };
+  ScalarType type = ScalarType::kFloat64;
+  std::vector<Direction> directions;
+};
+FinishPlan MakeFinishPlan(const NormalSet& normals, ScalarType type);
+/// FinishKdopInto with a plan for raw's precision (float64 when raw.in_double); no allocation.
+void FinishKdopInto(const KdopRaw& raw, const FinishPlan& plan, double* lo, double* hi);
 
 /// Ritter's initial sphere from the 6-DOP extremes (reference/ritter_reference.cc).
 Sphere RitterInitialSphere(const PointsView& points, const KdopRaw& raw);

@@ -49,7 +49,11 @@ inline double UpperDistance(const Vec3& p, const Vec3& c) {
   }
   // |true diff| <= |d|(1+u); squares, two additions and sqrt add < 6u.
   double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-  return PadUp(d * (1.0 + 0x1p-50)) * scale;
+  const double r = PadUp(d * (1.0 + 0x1p-50)) * scale;
+  // Scaling back by 2^(e-1) < 1 can land among the subnormals, where the
+  // product rounds to the nearest multiple of kTiny (5.196 kTiny -> 5 kTiny
+  // for the distance between subnormal points): add that error back.
+  return scale < 1.0 ? r + 4 * kTiny : r;
 }
 
 /// A power-of-two exponent s such that points scaled by 2^-s have

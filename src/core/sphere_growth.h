@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <limits>
 #include <vector>
 
 #include "bvkit/points.h"
@@ -22,6 +23,12 @@ inline bool GrowToContain(Vec3& c, double& r, const Vec3& p) {
   if (d <= r) return false;
   if (r < 0.0) {  // empty sphere: becomes the point
     c = p, r = 0.0;
+    return true;
+  }
+  if (d == std::numeric_limits<double>::infinity()) {
+    // |p - c| exceeds the double range (points near +-max): only an infinite
+    // ball contains both; moving the center would compute inf / inf = NaN.
+    r = d;
     return true;
   }
   double t = 0.5 * ((d - r) / d);  // = (d - r) / (2d) exactly, without 2d overflowing
@@ -52,6 +59,17 @@ inline Vec3 PointAt(const PointsView& v, size_t k) {
 inline double CertainlyInsideSquared(double r) {
   double r2 = r * r;
   return (r2 >= 0x1p-900 && r2 <= 0x1p900) ? r2 * (1.0 - 0x1p-48) : -1.0;
+}
+
+/// The squared distance beyond which a parallel growth pass collects a point
+/// for the sequential growth over the collected points (-1: collect all).
+/// Margin 2^-40: a point left out lies inside the initial sphere by more than
+/// the test margin above (2^-48) for any later radius up to 128 times the
+/// initial one (growth passes stay under 5 times), so the sequential pass
+/// would not have moved the sphere for it.
+inline double GrowthCollectSquared(double r) {
+  const double inside2 = CertainlyInsideSquared(r);
+  return inside2 < 0.0 ? -1.0 : inside2 * (1.0 - 0x1p-40);
 }
 
 /// The growth pass over every point of the view, in order (paper Figure 3):

@@ -180,12 +180,16 @@ struct FixedSink {
       : ox(hn::Set(d, x0)), oy(hn::Set(d, y0)), oz(hn::Set(d, z0)), probe(hn::Zero(d)), track(t) {
     Reset(d);
   }
-  HWY_INLINE void Reset(D d) {
-    for (size_t i = 0; i < kCount; ++i) {
-      mn[i] = hn::Set(d, std::numeric_limits<T>::infinity());
-      mx[i] = hn::Set(d, -std::numeric_limits<T>::infinity());
-    }
+  // Every access to mn/mx uses a compile-time index (fold expressions, no
+  // loops): then GCC keeps the sink's accumulators in registers instead of
+  // storing all of them back to the stack on every vector.
+  template <size_t... Dir>
+  HWY_INLINE void ResetAll(D d, std::index_sequence<Dir...>) {
+    ((mn[Dir] = hn::Set(d, std::numeric_limits<T>::infinity()),
+      mx[Dir] = hn::Set(d, -std::numeric_limits<T>::infinity())),
+     ...);
   }
+  HWY_INLINE void Reset(D d) { ResetAll(d, std::make_index_sequence<kCount>()); }
   template <size_t... Dir>
   HWY_INLINE void Update(D d, V x, V y, V z, std::index_sequence<Dir...>) {
     const V qx = hn::Sub(x, ox), qy = hn::Sub(y, oy), qz = hn::Sub(z, oz);
@@ -204,9 +208,19 @@ struct FixedSink {
       if (vi % kBlockVectors == kBlockVectors - 1) Flush(d, vi / kBlockVectors);
     }
   }
+  template <size_t... Dir>
+  HWY_INLINE void MergeAll(D d, size_t block, std::index_sequence<Dir...>) {
+    (track->Merge(d, Dir, mn[Dir], mx[Dir], block), ...);
+  }
   HWY_INLINE void Flush(D d, size_t block) {
-    for (size_t i = 0; i < kCount; ++i) track->Merge(d, i, mn[i], mx[i], block);
+    MergeAll(d, block, std::make_index_sequence<kCount>());
     Reset(d);
+  }
+  template <size_t... Dir>
+  HWY_INLINE void ReduceAll(D d, internal::KdopRaw& raw, std::index_sequence<Dir...>) {
+    ((raw.min[Dir] = hn::GetLane(hn::MinOfLanes(d, mn[Dir])),
+      raw.max[Dir] = hn::GetLane(hn::MaxOfLanes(d, mx[Dir]))),
+     ...);
   }
 };
 
@@ -227,10 +241,7 @@ void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::Kdo
     for (size_t i = 0; i < kCount; ++i) axis[i] = i < 3;
     ResolveExtremes<T>(v, normals.eval(), axis, 0, track, N, raw);
   } else {
-    for (size_t i = 0; i < kCount; ++i) {
-      raw.min[i] = hn::GetLane(hn::MinOfLanes(d, sink.mn[i]));
-      raw.max[i] = hn::GetLane(hn::MaxOfLanes(d, sink.mx[i]));
-    }
+    sink.ReduceAll(d, raw, std::make_index_sequence<kCount>());
   }
   for (int c = 0; c < 3; ++c) raw.box.lo[c] = raw.min[c], raw.box.hi[c] = raw.max[c];
 }

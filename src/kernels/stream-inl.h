@@ -85,6 +85,59 @@ HWY_INLINE void Swizzle(const PointsView& v, size_t first, size_t count, size_t 
   for (size_t k = count; k < padded; ++k) x[k] = x0, y[k] = y0, z[k] = z0;
 }
 
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+namespace detail {
+// Lane i of coordinate c of packed xyz is element 3i + c of the three loaded
+// registers A, B, C. Stage one gathers the lanes that lie in A or B, stage two
+// fills the rest from C.
+template <typename I, size_t N>
+struct XyzPermutes {
+  alignas(64) I from_ab[3][N];
+  alignas(64) I from_c[3][N];
+  constexpr XyzPermutes() : from_ab(), from_c() {
+    for (size_t c = 0; c < 3; ++c) {
+      for (size_t i = 0; i < N; ++i) {
+        const size_t s = 3 * i + c;
+        from_ab[c][i] = static_cast<I>(s < 2 * N ? s : 0);
+        from_c[c][i] = static_cast<I>(s < 2 * N ? i : N + (s - 2 * N));
+      }
+    }
+  }
+};
+inline constexpr XyzPermutes<int32_t, 16> kXyzPermutes32{};
+inline constexpr XyzPermutes<int64_t, 8> kXyzPermutes64{};
+}  // namespace detail
+#endif
+
+/// Deinterleaves N packed xyz points. On AVX-512 two two-register permutes per
+/// coordinate (six per vector) replace Highway 1.0.3's generic byte-shuffle
+/// LoadInterleaved3 (about twenty operations, all on the shuffle port), which
+/// cost a third of a 26-DOP pass.
+template <class D>
+HWY_INLINE void LoadXyz(D d, const hn::TFromD<D>* HWY_RESTRICT p, hn::Vec<D>& x, hn::Vec<D>& y,
+                        hn::Vec<D>& z) {
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  using T = hn::TFromD<D>;
+  if constexpr (sizeof(hn::Vec<D>) == 64) {
+    const hn::Vec<D> a = hn::LoadU(d, p), b = hn::LoadU(d, p + hn::Lanes(d)), c = hn::LoadU(d, p + 2 * hn::Lanes(d));
+    hn::Vec<D>* out[3] = {&x, &y, &z};
+    for (int k = 0; k < 3; ++k) {
+      if constexpr (sizeof(T) == 4) {
+        const auto& t = detail::kXyzPermutes32;
+        const __m512 ab = _mm512_permutex2var_ps(a.raw, _mm512_load_si512(t.from_ab[k]), b.raw);
+        out[k]->raw = _mm512_permutex2var_ps(ab, _mm512_load_si512(t.from_c[k]), c.raw);
+      } else {
+        const auto& t = detail::kXyzPermutes64;
+        const __m512d ab = _mm512_permutex2var_pd(a.raw, _mm512_load_si512(t.from_ab[k]), b.raw);
+        out[k]->raw = _mm512_permutex2var_pd(ab, _mm512_load_si512(t.from_c[k]), c.raw);
+      }
+    }
+    return;
+  }
+#endif
+  hn::LoadInterleaved3(d, p, x, y, z);
+}
+
 inline constexpr size_t kSwizzleVectors = 32;
 
 /// Calls sink.Add(d, x, y, z, vector_index) for every vector of points, in
@@ -105,7 +158,7 @@ HWY_INLINE size_t StreamPoints(D d, const PointsView& v, Sink& sink) {
       const T* p = static_cast<const T*>(v.base[0]);
       for (; vi < full; ++vi) {
         hn::Vec<D> x, y, z;
-        hn::LoadInterleaved3(d, p + 3 * N * vi, x, y, z);
+        LoadXyz(d, p + 3 * N * vi, x, y, z);
         sink.Add(d, x, y, z, vi);
       }
       break;

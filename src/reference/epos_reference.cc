@@ -22,7 +22,7 @@ Sphere EposInitialSphere(const PointsView& points, const KdopRaw& raw) {
   for (size_t i = 0; i < ids.size(); ++i) local[i] = Scaled(pts[i], -e) - Scaled(origin, -e);
   const SolvedSphere solved = SolveMinimumSphere(local.data(), local.size());
   Sphere s;
-  s.center = Scaled(solved.center, e) + origin;
+  s.center = Scaled(solved.center + Scaled(origin, -e), e);  // no overflow of center - origin
   s.radius = EnclosingRadius(s.center, pts.data(), pts.size(), 0.0);
   return s;
 }

@@ -16,7 +16,7 @@ MinimumSphere ComputeMinimumSphere(const PointsView& points) {
   for (size_t k = 0; k < n; ++k) local[k] = internal::Scaled(local[k], -e) - internal::Scaled(origin, -e);
   const internal::SolvedSphere solved = internal::SolveMinimumSphere(local.data(), n);
   MinimumSphere result;
-  result.sphere.center = internal::Scaled(solved.center, e) + origin;
+  result.sphere.center = internal::Scaled(solved.center + internal::Scaled(origin, -e), e);  // no overflow of center - origin
   double r = 0.0;
   for (size_t k = 0; k < n; ++k) r = std::max(r, internal::UpperDistance(internal::PointAt(points, k), result.sphere.center));
   result.sphere.radius = r;

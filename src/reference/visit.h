@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 
 #include "bvkit/points.h"
 
@@ -25,7 +26,11 @@ struct TypedPoints {
   Index index;
   size_t size;
   T Get(size_t k, int c) const {
-    return *reinterpret_cast<const T*>(base[c] + static_cast<ptrdiff_t>(index(k)) * stride);
+    // memcpy: views may be misaligned (packed doubles at a 4-byte offset), where
+    // a dereference is undefined behaviour (UBSan); it compiles to one load.
+    T v;
+    std::memcpy(&v, base[c] + static_cast<ptrdiff_t>(index(k)) * stride, sizeof(T));
+    return v;
   }
   size_t BufferIndex(size_t k) const { return index(k); }
 };

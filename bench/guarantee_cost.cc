@@ -1,0 +1,101 @@
+// guarantee_cost: what the containment guarantee costs, per algorithm, on the
+// shared meshes (docs/guarantees.md, "Cost of the guarantee").
+//
+// Method. The AABB needs no rounding at all (min/max are exact): cost 0 by
+// construction. A k-DOP's guarantee is the a-priori error bound applied once
+// per call in the finishing step (O(k), after the O(n k) pass). So the
+// guaranteed time is the public ComputeKdop, and the unguaranteed time is the
+// same call minus (finish with the bound - finish without it), where "finish
+// without" is the same conversion (u.o + f / s) with no slack, timed here
+// alongside. Each time is the median of `reps` runs, all in one process on
+// the same warm data. Spheres are not separated here: their guarantee is
+// interleaved with every growth update (docs/guarantees.md says why and what
+// it amounts to).
+//
+//   build/cpp/bench/guarantee_cost [reps=51] [target=""] [threads=1]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "bvkit/bvkit.h"
+#include "core/algorithms.h"
+#include "core/engine.h"
+#include "core/kdop_raw.h"
+#include "testing/meshes.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+template <typename F>
+double MedianSeconds(int reps, F&& f) {
+  std::vector<double> t;
+  for (int i = 0; i < reps; ++i) {
+    const auto a = Clock::now();
+    f();
+    t.push_back(std::chrono::duration<double>(Clock::now() - a).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+/// The finishing step without the outward rounding: what an unguaranteed
+/// k-DOP would store.
+void UnroundedFinish(const bvkit::internal::KdopRaw& raw, const bvkit::NormalSet& normals, double* lo, double* hi) {
+  for (size_t d = 0; d < normals.size(); ++d) {
+    const bvkit::Vec3& u = normals.unit()[d];
+    const double s = normals.eval_length()[d];
+    const double o = u.x * raw.origin.x + u.y * raw.origin.y + u.z * raw.origin.z;
+    lo[d] = o + raw.min[d] / s;
+    hi[d] = o + raw.max[d] / s;
+  }
+}
+
+volatile double g_sink;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int reps = argc > 1 ? std::atoi(argv[1]) : 51;
+  bvkit::Options options;
+  options.target = argc > 2 ? argv[2] : "";
+  options.threads = argc > 3 ? std::atoi(argv[3]) : 1;
+  if (!bvkit::testing::MeshesDirExists()) {
+    std::fprintf(stderr, "meshes not found in %s (set BVKIT_MESHES)\n", bvkit::testing::MeshesDir().c_str());
+    return 1;
+  }
+  std::printf("target %s, threads %d, median of %d\n", options.target.empty() ? "(best)" : options.target.c_str(),
+              options.threads, reps);
+  std::printf("%-9s %-6s %9s %11s %11s %9s\n", "mesh", "kdop", "api_us", "finish_us", "unround_us", "ratio");
+  for (const std::string& name : bvkit::testing::MeshNames()) {
+    const bvkit::testing::Mesh& mesh = bvkit::testing::LoadMesh(name);
+    const bvkit::PointsView view = bvkit::PointsView::Interleaved(mesh.xyz32.data(), mesh.size());
+    for (int k : {14, 18, 26, 98}) {
+      const bvkit::NormalSet set = bvkit::NormalSet::Fixed(k);
+      const double api = MedianSeconds(reps, [&] { g_sink = bvkit::ComputeKdop(view, set, options).hi[0]; });
+      const bvkit::internal::Exec exec = bvkit::internal::Prepare(view, options);
+      const bvkit::internal::KdopRaw raw = bvkit::internal::KdopPass(view, set, false, exec);
+      std::vector<double> lo(set.size()), hi(set.size());
+      // The finish is a few hundred ns: time 1000 of them per sample.
+      const double fin = MedianSeconds(reps, [&] {
+        for (int i = 0; i < 1000; ++i) {
+          bvkit::internal::FinishKdopInto(raw, set, view.type, lo.data(), hi.data());
+          g_sink = hi[0];
+        }
+      }) / 1000;
+      const double plain = MedianSeconds(reps, [&] {
+        for (int i = 0; i < 1000; ++i) {
+          UnroundedFinish(raw, set, lo.data(), hi.data());
+          g_sink = hi[0];
+        }
+      }) / 1000;
+      const double unguaranteed = api - std::max(0.0, fin - plain);
+      std::printf("%-9s %-6d %9.1f %11.3f %11.3f %9.4f\n", name.c_str(), k, api * 1e6, fin * 1e6, plain * 1e6,
+                  api / unguaranteed);
+    }
+  }
+  return 0;
+}

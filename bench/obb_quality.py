@@ -1,0 +1,270 @@
+"""Oriented boxes on the seven shared meshes: quality against the best known box, and speed.
+
+Quality: each bvkit method's box volume divided by the best box known for the
+mesh, the smaller of trimesh's ``bounding_box_oriented`` and a brute-force
+search over orientations (bench/data/obb_best.json, computed once offline by
+``--compute-best``: a grid of random rotations on the convex hull's vertices,
+the best few refined by a shrinking random local search).
+
+Speed (same run, same input, medians of repeated calls): bvkit's DiTO-26 and
+DiTO-14 against bvkit's own 26-DOP (``bvkit.kdop(p, 26)``), trimesh's
+``bounding_box_oriented`` and a numpy PCA box.
+
+    .venv/bin/python bench/obb_quality.py                  # tables (markdown)
+    .venv/bin/python bench/obb_quality.py --json out.json  # also the numbers
+    .venv/bin/python bench/obb_quality.py --compute-best   # redo obb_best.json (minutes)
+
+Needs trimesh and scipy (trimesh's box and the hull use scipy); meshes from
+$BVKIT_MESHES (default ../shared/meshes). float32 input, as the meshes ship
+(chair is float64 on disk and converted).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+import bvkit
+
+HERE = Path(__file__).resolve().parent
+BEST = HERE / "data" / "obb_best.json"
+MESHES = ["frog", "chair", "tiger", "bunny", "horse", "golfball", "hand"]
+METHODS = ["dito26", "dito14", "pca", "aabb"]
+
+
+def meshes_folder() -> Path:
+    return Path(os.environ.get("BVKIT_MESHES", HERE.parent.parent / "shared" / "meshes"))
+
+
+def load(name: str) -> np.ndarray:
+    import trimesh
+
+    mesh = trimesh.load(meshes_folder() / f"{name}.ply", process=False)
+    return np.asarray(mesh.vertices, dtype=np.float64)
+
+
+# ----------------------------------------------------------------- baselines
+
+
+def numpy_pca_box(points: np.ndarray):
+    """The textbook PCA box in numpy: covariance eigenvectors, then min/max along them."""
+    mean = points.mean(axis=0)
+    cov = np.cov((points - mean).T)
+    _, vectors = np.linalg.eigh(cov)
+    axes = vectors.T[::-1]
+    t = points @ axes.T
+    return axes, t.min(axis=0), t.max(axis=0)
+
+
+def trimesh_box(points: np.ndarray):
+    import trimesh
+
+    return trimesh.PointCloud(points).bounding_box_oriented
+
+
+# ------------------------------------------------------ brute force (offline)
+
+
+def _random_rotations(count: int, rng) -> np.ndarray:
+    """Uniform rotations (Shoemake's method on unit quaternions), (count, 3, 3)."""
+    u1, u2, u3 = rng.uniform(size=(3, count))
+    q = np.stack(
+        [
+            np.sqrt(1 - u1) * np.sin(2 * np.pi * u2),
+            np.sqrt(1 - u1) * np.cos(2 * np.pi * u2),
+            np.sqrt(u1) * np.sin(2 * np.pi * u3),
+            np.sqrt(u1) * np.cos(2 * np.pi * u3),
+        ],
+        axis=1,
+    )
+    return _quaternion_matrices(q)
+
+
+def _quaternion_matrices(q: np.ndarray) -> np.ndarray:
+    q = q / np.linalg.norm(q, axis=1, keepdims=True)
+    x, y, z, w = q.T
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
+            np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
+            np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        axis=1,
+    )
+
+
+def _volumes(rotations: np.ndarray, hull: np.ndarray) -> np.ndarray:
+    out = np.empty(len(rotations))
+    for start in range(0, len(rotations), 256):
+        r = rotations[start : start + 256]
+        t = np.einsum("rij,nj->rni", r, hull)
+        out[start : start + 256] = np.prod(t.max(axis=1) - t.min(axis=1), axis=1)
+    return out
+
+
+def _refine(rotation: np.ndarray, hull: np.ndarray, rng, iterations: int) -> tuple:
+    """Random local search: small rotations about random axes, the step shrinking on failure."""
+    best, best_volume = rotation, _volumes(rotation[None], hull)[0]
+    step = 0.05
+    for _ in range(iterations):
+        axis = rng.normal(size=(16, 3))
+        axis /= np.linalg.norm(axis, axis=1, keepdims=True)
+        half = 0.5 * step * rng.uniform(size=16)
+        q = np.c_[axis * np.sin(half)[:, None], np.cos(half)]
+        trial = np.einsum("rij,jk->rik", _quaternion_matrices(q), best)
+        volumes = _volumes(trial, hull)
+        i = int(np.argmin(volumes))
+        if volumes[i] < best_volume:
+            best, best_volume = trial[i], volumes[i]
+        else:
+            step *= 0.7
+            if step < 1e-7:
+                break
+    return best, best_volume
+
+
+def compute_best(grid: int, starts: int, iterations: int, seed: int) -> dict:
+    from scipy.spatial import ConvexHull
+
+    rng = np.random.default_rng(seed)
+    result = {
+        "how": (
+            "volume of the smallest box found for each mesh (float64 vertices): the smaller of "
+            "trimesh's bounding_box_oriented and a brute-force search on the convex hull's vertices "
+            f"({grid} uniformly random rotations, seed {seed}; the best {starts}, and trimesh's own "
+            f"orientation, refined by a random local search of up to {iterations} rounds of 16 "
+            "trial rotations with a shrinking step); computed once by "
+            "`python bench/obb_quality.py --compute-best`"
+        ),
+        "grid": grid,
+        "starts": starts,
+        "iterations": iterations,
+        "seed": seed,
+        "meshes": {},
+    }
+    for name in MESHES:
+        t0 = time.perf_counter()
+        points = load(name)
+        hull = points[ConvexHull(points).vertices]
+        tm = trimesh_box(points)
+        tm_rotation = np.asarray(tm.primitive.transform)[:3, :3].T
+        rotations = _random_rotations(grid, rng)
+        volumes = _volumes(rotations, hull)
+        order = np.argsort(volumes)[:starts]
+        candidates = [rotations[i] for i in order] + [tm_rotation]
+        refined = [_refine(r, hull, rng, iterations) for r in candidates]
+        rotation, brute_volume = min(refined, key=lambda rv: rv[1])
+        entry = {
+            "hull_vertices": int(len(hull)),
+            "trimesh_volume": float(tm.volume),
+            "grid_volume": float(volumes[order[0]]),
+            "brute_force_volume": float(brute_volume),
+            "brute_force_axes": rotation.tolist(),
+            "best_volume": float(min(brute_volume, tm.volume)),
+            "seconds": round(time.perf_counter() - t0, 1),
+        }
+        result["meshes"][name] = entry
+        print(name, json.dumps({k: v for k, v in entry.items() if k != "brute_force_axes"}), flush=True)
+    return result
+
+
+# -------------------------------------------------------------------- report
+
+
+def median_ms(fn, repeats: int) -> float:
+    fn()  # warm up
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return 1e3 * statistics.median(times)
+
+
+def report(repeats: int, trimesh_repeats: int) -> dict:
+    best = json.loads(BEST.read_text())["meshes"]
+    quality, speed = {}, {}
+    for name in MESHES:
+        p64 = load(name)
+        p = p64.astype(np.float32)
+        ref = best[name]["best_volume"]
+        quality[name] = {m: bvkit.obb(p, m).volume / ref for m in METHODS}
+        quality[name]["trimesh"] = best[name]["trimesh_volume"] / ref
+        axes, lo, hi = numpy_pca_box(p64)
+        quality[name]["numpy_pca"] = float(np.prod(hi - lo)) / ref
+        speed[name] = {
+            "n": len(p),
+            "kdop26_ms": median_ms(lambda: bvkit.kdop(p, 26), repeats),
+            "dito26_ms": median_ms(lambda: bvkit.obb(p, "dito26"), repeats),
+            "dito14_ms": median_ms(lambda: bvkit.obb(p, "dito14"), repeats),
+            "pca_ms": median_ms(lambda: bvkit.obb(p, "pca"), repeats),
+            "numpy_pca_ms": median_ms(lambda: numpy_pca_box(p), repeats),
+            "trimesh_ms": median_ms(lambda: trimesh_box(p), trimesh_repeats),
+        }
+    return {"quality": quality, "speed": speed}
+
+
+def print_tables(data: dict) -> None:
+    q, s = data["quality"], data["speed"]
+    cols = METHODS + ["numpy_pca", "trimesh"]
+    print("Volume / best known box (bench/data/obb_best.json); float32 input\n")
+    print("| mesh | " + " | ".join(cols) + " | dito26 vs pca |")
+    print("|---" * (len(cols) + 2) + "|")
+    for name in MESHES:
+        row = q[name]
+        print(
+            f"| {name} | "
+            + " | ".join(f"{row[c]:.3f}" for c in cols)
+            + f" | {100 * (row['dito26'] / row['pca'] - 1):+.1f}% |"
+        )
+    means = {c: statistics.mean(q[n][c] for n in MESHES) for c in cols}
+    print("| **mean** | " + " | ".join(f"{means[c]:.3f}" for c in cols) + " | |")
+    print("\nTime, median ms (same run); ratios to bvkit's 26-DOP and to the baselines\n")
+    print("| mesh | n | 26-DOP | DiTO-26 | DiTO-14 | bvkit PCA | numpy PCA | trimesh | "
+          "DiTO-26 / 26-DOP | trimesh / DiTO-26 | numpy PCA / DiTO-26 |")
+    print("|---" * 11 + "|")
+    for name in MESHES:
+        r = s[name]
+        print(
+            f"| {name} | {r['n']} | {r['kdop26_ms']:.3f} | {r['dito26_ms']:.3f} | {r['dito14_ms']:.3f} | "
+            f"{r['pca_ms']:.3f} | {r['numpy_pca_ms']:.3f} | {r['trimesh_ms']:.1f} | "
+            f"{r['dito26_ms'] / r['kdop26_ms']:.2f} | {r['trimesh_ms'] / r['dito26_ms']:.0f} | "
+            f"{r['numpy_pca_ms'] / r['dito26_ms']:.1f} |"
+        )
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--compute-best", action="store_true", help="redo bench/data/obb_best.json")
+    parser.add_argument("--grid", type=int, default=20000)
+    parser.add_argument("--starts", type=int, default=12)
+    parser.add_argument("--iterations", type=int, default=300)
+    parser.add_argument("--seed", type=int, default=2011)
+    parser.add_argument("--repeats", type=int, default=51)
+    parser.add_argument("--trimesh-repeats", type=int, default=5)
+    parser.add_argument("--json", type=Path, help="also write the numbers here")
+    args = parser.parse_args(argv)
+    if not meshes_folder().is_dir():
+        print(f"meshes not found in {meshes_folder()} (set BVKIT_MESHES)", file=sys.stderr)
+        return 2
+    if args.compute_best:
+        BEST.parent.mkdir(parents=True, exist_ok=True)
+        result = compute_best(args.grid, args.starts, args.iterations, args.seed)
+        BEST.write_text(json.dumps(result, indent=1) + "\n")
+        return 0
+    data = report(args.repeats, args.trimesh_repeats)
+    print_tables(data)
+    if args.json:
+        args.json.write_text(json.dumps(data, indent=1) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

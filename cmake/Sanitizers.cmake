@@ -1,0 +1,39 @@
+# Sanitizer and fuzzing builds (the Makefile's test-asan and test-tsan configure
+# build/asan and build/tsan with GCC and BVKIT_SANITIZE; test-fuzz builds only
+# the fuzz target, see tests/fuzz/README.md; BVKIT_BUILD_FUZZ is the fully
+# instrumented clang alternative, slow to compile).
+#
+#   BVKIT_SANITIZE="address,undefined"  ASan + UBSan on everything compiled here
+#   BVKIT_SANITIZE="thread"             TSan (oneTBB itself stays uninstrumented:
+#                                       tests/sanitizers/tsan.supp says why)
+#   BVKIT_BUILD_FUZZ=ON                 also coverage instrumentation for libFuzzer
+#                                       and the tests/fuzz target
+# Included before any target so that add_compile_options reaches all of them.
+set(BVKIT_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...), empty for none")
+option(BVKIT_BUILD_FUZZ "Build the libFuzzer target (clang only)" OFF)
+
+if(BVKIT_SANITIZE)
+  # Stop at the first report (a finding must fail the test, not scroll by);
+  # frame pointers for readable stacks.
+  add_compile_options(-fsanitize=${BVKIT_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${BVKIT_SANITIZE})
+endif()
+if(BVKIT_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "BVKIT_BUILD_FUZZ needs clang (CXX=clang++): libFuzzer ships with it")
+  endif()
+  # Edge coverage and comparison tracing in the library too, not only in the
+  # fuzz target, so that libFuzzer steers into the kernels' branches.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
+if(BVKIT_SANITIZE MATCHES "undefined")
+  # GCC 12's UBSan on the Highway k-DOP kernels (five SIMD targets, 26-49
+  # accumulators, all inlined) takes over 6 CPU minutes per file, against 76 s
+  # for ASan alone (measured): those two files get ASan without UBSan, so that
+  # `make test` stays within its time budget. Every other file, the scalar
+  # reference k-DOP included, has both. COMPILE_FLAGS, not COMPILE_OPTIONS,
+  # which CMakeLists.txt sets for these files.
+  set_property(SOURCE src/kernels/kdop_kernels_f32.cc src/kernels/kdop_kernels_f64.cc
+    APPEND_STRING PROPERTY COMPILE_FLAGS " -fno-sanitize=undefined")
+endif()

@@ -1,0 +1,96 @@
+// bvkit._core.obb, obb_batch, obb_methods: ComputeObb and ComputeObbBatch
+// (bvkit/obb.h) on numpy arrays, zero-copy, GIL released.
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bindings.h"
+
+namespace bvkit::python {
+
+namespace {
+
+/// (m + 1,) int64 object boundaries, read in place.
+using OffsetsArray = nb::ndarray<const int64_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+/// (N,) int64 or uint32 positions into points, read in place (dtype checked below).
+using IndicesArray = nb::ndarray<nb::ro, nb::ndim<1>, nb::device::cpu>;
+
+DoubleArray Owned(std::vector<double>&& values, std::initializer_list<size_t> shape) {
+  auto* data = new std::vector<double>(std::move(values));
+  nb::capsule owner(data, [](void* p) noexcept { delete static_cast<std::vector<double>*>(p); });
+  return DoubleArray(data->data(), shape.size(), shape.begin(), owner);
+}
+
+nb::tuple ObbOf(const PointsArray& points, const std::string& method_name, const std::string& target, int threads) {
+  const PointsView view = PointsFromArray(points);
+  const ObbMethod method = ParseObbMethod(method_name);
+  const Options options = MakeOptions(target, threads);
+  Obb obb;
+  {
+    nb::gil_scoped_release release;
+    obb = ComputeObb(view, method, options);
+  }
+  std::vector<double> axes;
+  for (const Vec3& a : obb.axes) axes.insert(axes.end(), {a.x, a.y, a.z});
+  return nb::make_tuple(ToArray(obb.center), Owned(std::move(axes), {3, 3}), ToArray(obb.half_extents),
+                        ToArray(std::vector<double>(obb.lo.begin(), obb.lo.end())),
+                        ToArray(std::vector<double>(obb.hi.begin(), obb.hi.end())));
+}
+
+/// As batch.cc's BatchView: points, restricted to `indices` when given.
+PointsView BatchView(const PointsArray& points, const std::optional<IndicesArray>& indices) {
+  PointsView view = PointsFromArray(points);
+  if (!indices) return view;
+  const IndicesArray& idx = *indices;
+  if (idx.shape(0) > 1 && idx.stride(0) != 1) throw nb::value_error("indices must be a contiguous array");
+  if (idx.dtype() == nb::dtype<int64_t>()) {
+    return view.WithIndices(static_cast<const int64_t*>(idx.data()), idx.shape(0));
+  }
+  if (idx.dtype() == nb::dtype<uint32_t>()) {
+    return view.WithIndices(static_cast<const uint32_t*>(idx.data()), idx.shape(0));
+  }
+  throw nb::type_error("indices must be an int64 or uint32 array");
+}
+
+nb::tuple ObbBatchOf(const PointsArray& points, const OffsetsArray& offsets,
+                     const std::optional<IndicesArray>& indices, const std::string& method_name,
+                     const std::string& target, int threads) {
+  const PointsView view = BatchView(points, indices);
+  if (offsets.shape(0) == 0) throw nb::value_error("offsets must have at least one entry (m + 1 for m objects)");
+  const size_t m = offsets.shape(0) - 1;
+  if (m == 0 && offsets.data()[0] != static_cast<int64_t>(view.size())) {
+    throw InputError("offsets must end at the number of points (" + std::to_string(view.size()) +
+                     "), got offsets[0] = " + std::to_string(offsets.data()[0]));
+  }
+  const ObbMethod method = ParseObbMethod(method_name);
+  const Options options = MakeOptions(target, threads);
+  std::vector<double> centers(3 * m), axes(9 * m), half(3 * m);
+  {
+    nb::gil_scoped_release release;
+    ComputeObbBatch(view, offsets.data(), m, method, centers.data(), axes.data(), half.data(), options);
+  }
+  return nb::make_tuple(Owned(std::move(centers), {m, 3}), Owned(std::move(axes), {m, 3, 3}),
+                        Owned(std::move(half), {m, 3}));
+}
+
+}  // namespace
+
+void RegisterObb(nb::module_& m) {
+  m.def("obb", &ObbOf, nb::arg("points"), nb::arg("method") = "dito26", nb::arg("target") = "",
+        nb::arg("threads") = 0,
+        "(center (3,), axes (3, 3) rows, half_extents (3,), lo (3,), hi (3,)) of an oriented\n"
+        "bounding box of an (n, 3) array by method dito14, dito26, pca or aabb.");
+  m.def("obb_batch", &ObbBatchOf, nb::arg("points"), nb::arg("offsets"), nb::arg("indices") = nb::none(),
+        nb::arg("method") = "dito26", nb::arg("target") = "", nb::arg("threads") = 0,
+        "(centers (m, 3), axes (m, 3, 3), half_extents (m, 3)) of the boxes of m objects (as\n"
+        "aabb_batch). Empty objects: center 0, identity axes, half_extents -1.");
+  m.def("obb_methods", [] { return std::vector<std::string>{"dito14", "dito26", "pca", "aabb"}; },
+        "The names accepted as method=.");
+}
+
+}  // namespace bvkit::python

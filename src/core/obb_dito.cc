@@ -1,0 +1,289 @@
+// DiTO's candidate search (Larsson and Kallberg 2011, Section 3) on the
+// extremal points of a k-DOP.
+//
+// p0, p1: the farthest pair; p2: the point farthest from the line p0 p1;
+// q0, q1: the points farthest below and above the plane of p0 p1 p2. The
+// ditetrahedron's triangles (the base and up to six sides) give three frames
+// each: (edge, normal, edge x normal) for each edge. The axis-aligned frame
+// is a candidate too (the box of a 14- or 26-DOP's extremes is never worse).
+// Each frame is scored by the surface area of the extremal points' box
+// along it, the smallest kept. Everything runs in double on at most 26
+// points: O(k^2) for the farthest pair, O(k) per candidate.
+//
+// A refinement (ours, not the paper's): for each axis of each candidate, the
+// rotation about it that minimises the area of the extremal points' 2-D
+// box (rotating calipers over their projected convex hull), O(k log k) per
+// axis. Scoring on about 26 points over-fits, so the refined frames do not
+// replace DiTO's: DiTO's best and the two best distinct refined frames go to
+// the final pass, which measures them on all points at once and keeps the
+// smallest volume (obb_finish.cc).
+//
+// Degenerate sets fall back to what exists: one distinct point -> the axes;
+// collinear -> a frame around the line; coplanar -> the base triangle's
+// frames only. Thresholds are relative (1e-12 of the diameter), so that sets
+// flat or straight only up to rounding are treated as such.
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "core/obb_internal.h"
+
+namespace bvkit::internal {
+namespace {
+
+constexpr double kFlat = 1e-12;
+
+Vec3 Normalized(const Vec3& v) {
+  const double len = Length(v);
+  return Vec3(v.x / len, v.y / len, v.z / len);
+}
+
+/// A right-handed frame whose first axis is the unit vector u: the second is
+/// the coordinate axis least aligned with u (the first on ties) made
+/// orthogonal to it.
+Frame FrameAround(const Vec3& u) {
+  int c = 0;
+  for (int i = 1; i < 3; ++i) {
+    if (std::fabs(u[i]) < std::fabs(u[c])) c = i;
+  }
+  Vec3 axis;
+  axis[c] = 1.0;
+  const Vec3 v = Normalized(axis - u * Dot(axis, u));
+  return {u, v, Cross(u, v)};
+}
+
+/// (edge, n made orthogonal to it, their cross product), or false when the
+/// edge has no length.
+bool FrameFromEdge(const Vec3& edge, const Vec3& n, Frame& frame) {
+  const double len = Length(edge);
+  if (!(len > 0.0)) return false;
+  const Vec3 u = edge * (1.0 / len);
+  const Vec3 v = n - u * Dot(n, u);
+  const double vl = Length(v);
+  if (!(vl > 0.5)) return false;  // n is a unit normal of a face holding the edge: vl ~ 1
+  const Vec3 vn = v * (1.0 / vl);
+  frame = {u, vn, Cross(u, vn)};
+  return true;
+}
+
+struct Point2 {
+  double x, y;
+  bool operator<(const Point2& o) const { return x < o.x || (x == o.x && y < o.y); }
+  bool operator==(const Point2& o) const { return x == o.x && y == o.y; }
+};
+
+double Turn(const Point2& o, const Point2& a, const Point2& b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+/// Convex hull (Andrew's monotone chain), counter-clockwise, no repeats.
+std::vector<Point2> Hull(std::vector<Point2> p) {
+  std::sort(p.begin(), p.end());
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  std::vector<Point2> h(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && Turn(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && Turn(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+/// The frame (u, d, u x d) whose rotation about the unit axis u gives the
+/// smallest-area 2-D box of pts projected on the plane normal to u (the
+/// optimum has a side along a hull edge); false if the projection is a point.
+bool BestAbout(const Vec3& u, const std::vector<Vec3>& pts, Frame& out) {
+  const Frame base = FrameAround(u);
+  std::vector<Point2> q;
+  for (const Vec3& p : pts) q.push_back({Dot(base[1], p), Dot(base[2], p)});
+  const std::vector<Point2> h = Hull(q);
+  if (h.size() < 2) return false;
+  double best = 0.0;
+  Point2 dir{1, 0};
+  bool any = false;
+  for (size_t i = 0; i < h.size(); ++i) {
+    const Point2& a = h[i];
+    const Point2& b = h[(i + 1) % h.size()];
+    const double len = std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y));  // scaled: no overflow
+    if (!(len > 0.0)) continue;
+    const Point2 e{(b.x - a.x) / len, (b.y - a.y) / len};
+    double lo0 = 0, hi0 = 0, lo1 = 0, hi1 = 0;
+    for (size_t j = 0; j < h.size(); ++j) {
+      const double s = e.x * h[j].x + e.y * h[j].y, t = e.x * h[j].y - e.y * h[j].x;
+      if (j == 0 || s < lo0) lo0 = s;
+      if (j == 0 || s > hi0) hi0 = s;
+      if (j == 0 || t < lo1) lo1 = t;
+      if (j == 0 || t > hi1) hi1 = t;
+    }
+    const double area = (hi0 - lo0) * (hi1 - lo1);
+    if (!any || area < best) best = area, dir = e, any = true;
+  }
+  if (!any) return false;
+  const Vec3 d = Normalized(base[1] * dir.x + base[2] * dir.y);
+  const Vec3 v = Normalized(d - u * Dot(d, u));
+  out = {u, v, Cross(u, v)};
+  return true;
+}
+
+/// Whether two frames have the same axes up to order and sign (to 1e-9).
+bool SameAxes(const Frame& a, const Frame& b) {
+  for (const Vec3& u : a) {
+    bool found = false;
+    for (const Vec3& v : b) found = found || std::fabs(Dot(u, v)) > 1.0 - 1e-9;
+    if (!found) return false;
+  }
+  return true;
+}
+
+struct Search {
+  const std::vector<Vec3>& pts;
+  Frame best;
+  double best_area = 0.0;
+  bool any = false;
+  std::vector<Frame> all;  // every candidate, in order (for the refinement)
+
+  double Area(const Frame& f) const {
+    double ext[3];
+    for (int i = 0; i < 3; ++i) {
+      double lo = Dot(f[i], pts[0]), hi = lo;
+      for (const Vec3& p : pts) {
+        const double t = Dot(f[i], p);
+        lo = t < lo ? t : lo, hi = t > hi ? t : hi;
+      }
+      ext[i] = hi - lo;
+    }
+    return ext[0] * ext[1] + ext[1] * ext[2] + ext[2] * ext[0];
+  }
+  void Consider(const Frame& f) {
+    all.push_back(f);
+    const double area = Area(f);
+    if (!any || area < best_area) best = f, best_area = area, any = true;  // strict: the first of equals stays
+  }
+  /// The three frames of triangle (a, b, c), if it is not degenerate.
+  void Triangle(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 ab = b - a, bc = c - b, ca = a - c;
+    const Vec3 cr = Cross(ab, c - a);
+    const double scale = Length(ab) * Length(c - a);
+    if (!(Length(cr) > kFlat * scale)) return;
+    const Vec3 n = Normalized(cr);
+    Frame f;
+    for (const Vec3& edge : {ab, bc, ca}) {
+      if (FrameFromEdge(edge, n, f)) Consider(f);
+    }
+  }
+};
+
+}  // namespace
+
+namespace {
+
+/// DiTO's candidates into `search` (all of them kept in search.all); returns the best.
+Frame DitoSearch(Search& search) {
+  const std::vector<Vec3>& pts = search.pts;
+  const Frame identity{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  search.Consider(identity);
+  if (pts.size() < 2) return search.best;
+
+  size_t i0 = 0, i1 = 1;
+  double far2 = -1.0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    for (size_t j = i + 1; j < pts.size(); ++j) {
+      const double d2 = LengthSquared(pts[j] - pts[i]);
+      if (d2 > far2) far2 = d2, i0 = i, i1 = j;
+    }
+  }
+  const Vec3 p0 = pts[i0], p1 = pts[i1];
+  if (!(far2 > 0.0)) return search.best;
+  const Vec3 e0 = Normalized(p1 - p0);
+  const double diameter = std::sqrt(far2);
+
+  size_t i2 = i0;
+  double line2 = -1.0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const Vec3 d = pts[i] - p0;
+    const double d2 = LengthSquared(d - e0 * Dot(d, e0));
+    if (d2 > line2) line2 = d2, i2 = i;
+  }
+  if (!(std::sqrt(line2) > kFlat * diameter)) {  // collinear
+    search.Consider(FrameAround(e0));
+    return search.best;
+  }
+  const Vec3 p2 = pts[i2];
+  search.Triangle(p0, p1, p2);
+  const Vec3 n = Normalized(Cross(p1 - p0, p2 - p0));
+
+  size_t below = i0, above = i0;
+  double lo = 0.0, hi = 0.0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const double t = Dot(n, pts[i] - p0);
+    if (t < lo) lo = t, below = i;
+    if (t > hi) hi = t, above = i;
+  }
+  for (const auto& [t, idx] : {std::pair<double, size_t>{hi, above}, std::pair<double, size_t>{-lo, below}}) {
+    if (!(t > kFlat * diameter)) continue;  // flat on this side
+    const Vec3 q = pts[idx];
+    search.Triangle(p0, p1, q);
+    search.Triangle(p1, p2, q);
+    search.Triangle(p2, p0, q);
+  }
+  return search.best;
+}
+
+}  // namespace
+
+std::vector<Frame> DitoFrames(const std::vector<Vec3>& input) {
+  // Scale by a power of two so that the largest coordinate is in [0.5, 1):
+  // differences and squares then neither overflow nor underflow, and the
+  // frame (a set of directions) does not change.
+  double big = 0.0;
+  for (const Vec3& p : input) big = std::fmax(big, std::fmax(std::fabs(p.x), std::fmax(std::fabs(p.y), std::fabs(p.z))));
+  int e = 0;
+  if (big > 0.0) std::frexp(big, &e);
+  std::vector<Vec3> pts;
+  for (const Vec3& p : input) {
+    const Vec3 q(std::ldexp(p.x, -e), std::ldexp(p.y, -e), std::ldexp(p.z, -e));
+    bool seen = false;
+    for (const Vec3& r : pts) seen = seen || r == q;
+    if (!seen) pts.push_back(q);
+  }
+  Search search{pts};
+  const Frame dito = DitoSearch(search);
+  Search scorer{pts};
+  struct Scored {
+    double area;
+    Frame frame;
+  };
+  std::vector<Scored> refined;
+  Frame f;
+  std::vector<Vec3> axes;  // each direction once (frames share edges and normals)
+  for (const Frame& c : search.all) {
+    for (const Vec3& u : c) {
+      bool seen = false;
+      for (const Vec3& w : axes) seen = seen || std::fabs(Dot(u, w)) > 1.0 - 1e-12;
+      if (seen) continue;
+      axes.push_back(u);
+      if (BestAbout(u, pts, f)) refined.push_back({scorer.Area(f), f});
+    }
+  }
+  // The two best distinct refined frames (by area on the points, the first
+  // of equals first) join DiTO's: scores on ~26 points rank the good frames
+  // high but not reliably first, so the final pass measures all three.
+  std::stable_sort(refined.begin(), refined.end(), [](const Scored& a, const Scored& b) { return a.area < b.area; });
+  std::vector<Frame> out = {dito};
+  for (const Scored& r : refined) {
+    if (out.size() == 3) break;
+    bool same = false;
+    for (const Frame& o : out) same = same || SameAxes(o, r.frame);
+    if (!same) out.push_back(r.frame);
+  }
+  return out;
+}
+
+}  // namespace bvkit::internal

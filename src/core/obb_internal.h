@@ -1,0 +1,71 @@
+// The pieces of ComputeObb (include/bvkit/obb.h), one file each:
+//   obb_pass.cc    k-DOP passes from a chosen origin; order-free extremal points
+//   obb_dito.cc    DiTO's candidate frames and their selection
+//   obb_pca.cc     the covariance frame
+//   obb_finish.cc  the final pass, the axis rule, slabs -> center/half-extents
+//   obb.cc         the public functions and the batch
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "bvkit/obb.h"
+#include "core/engine.h"
+#include "core/kdop_raw.h"
+
+namespace bvkit::internal {
+
+/// Three directions (rows), unit and orthogonal up to rounding.
+using Frame = std::array<Vec3, 3>;
+
+
+/// An origin for the passes that does not depend on the order of the points:
+/// 0, or the centre of `box` rounded to the input precision when the points
+/// lie far from 0 compared with their extent (where float projections from 0
+/// would lose the digits that tell extremal points apart).
+Vec3 CanonicalOrigin(const Aabb& box, ScalarType type);
+
+/// The extremal points of the fixed k-DOP (k = 14 or 26), one per bound
+/// (2 d: the minimum along direction d, 2 d + 1: the maximum), chosen
+/// independently of the order of the points: the unique row attaining a
+/// bound, or, when several rows attain it, the lexicographically smallest
+/// (x, y, z) among them (obb_pass.cc). Also returns the exact box and the
+/// origin used. Three k-DOP passes at most (forwards, again from a shifted
+/// origin for points far from 0, backwards), plus rescans between tied rows.
+struct ExtremalPoints {
+  std::vector<Vec3> points;  ///< 2 * (k / 2) entries, possibly repeated
+  Aabb box;
+  Vec3 origin;
+};
+ExtremalPoints FindExtremalPoints(const PointsView& points, int k, const Exec& exec);
+
+/// DiTO's frame for a small set of points (the extremal points): the
+/// candidate with the smallest surface area over `pts`, ties kept by the
+/// first candidate in a fixed order (so equal inputs give equal frames);
+/// then up to two distinct calipers refinements of the candidates, the best
+/// by area (obb_dito.cc). One to three frames, for FinishObb to choose from.
+std::vector<Frame> DitoFrames(const std::vector<Vec3>& pts);
+
+/// The eigenvectors of a symmetric 3 x 3 matrix (cyclic Jacobi), largest
+/// eigenvalue first, as a right-handed frame; the identity when it is zero.
+Frame EigenFrame(const double matrix[3][3]);
+
+/// The eigenvectors of the covariance of all points (largest eigenvalue
+/// first), relative to `origin`; the identity for points without spread.
+/// `box` is the points' exact box (for the scaling).
+Frame PcaFrame(const PointsView& points, const Vec3& origin, const Aabb& box);
+
+/// The box of all points along one of `frames` (1 to 3): one k-DOP pass from
+/// `origin` over all their axes (the engine's custom-normal kernel,
+/// outward-rounded slabs), the frame whose slabs have the smaller volume
+/// (the first on a tie), then the axis rule and the frame form (obb.h).
+Obb FinishObb(const PointsView& points, const std::vector<Frame>& frames, const Vec3& origin, const Exec& exec);
+/// The axis-aligned box as an Obb (exact slabs, identity axes).
+Obb ObbFromAabb(const Aabb& box);
+/// Fills center and half_extents from axes, lo and hi (the proven padding).
+void FrameFormFromSlabs(Obb& obb);
+
+/// ComputeObb without validation (shared with the batch).
+Obb BuildObb(const PointsView& points, ObbMethod method, const Exec& exec);
+
+}  // namespace bvkit::internal
