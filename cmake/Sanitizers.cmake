@@ -27,6 +27,16 @@ if(BVKIT_BUILD_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+if(BVKIT_SANITIZE)
+  # Debug info makes GCC's variable tracking explode on the instrumented Highway
+  # kernels (every SIMD target inlined into huge functions): with -g, ASan's
+  # build of kdop_kernels_f32.cc ran past 8 minutes; with -g0 it takes 2.4
+  # (measured). Reports from these files still name the function, not the line.
+  set_property(SOURCE src/kernels/kdop_kernels_f32.cc src/kernels/kdop_kernels_f64.cc
+    src/kernels/aabb_kernels.cc src/kernels/sphere_kernels.cc
+    APPEND_STRING PROPERTY COMPILE_FLAGS " -g0")
+endif()
+
 if(BVKIT_SANITIZE MATCHES "undefined")
   # GCC 12's UBSan on the Highway k-DOP kernels (five SIMD targets, 26-49
   # accumulators, all inlined) takes over 6 CPU minutes per file, against 76 s
