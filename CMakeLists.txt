@@ -51,6 +51,9 @@ add_library(bvkit
   src/kernels/kdop_kernels_f32.cc
   src/kernels/kdop_kernels_f64.cc
   src/kernels/sphere_kernels.cc
+  src/kernels/obb_kernels.cc
+  src/kernels/batch_kernels.cc
+  src/kernels/finish_kernels.cc
   src/core/exact_sphere.cc
   src/core/engine.cc
   src/core/batch.cc
@@ -70,7 +73,8 @@ target_compile_options(bvkit PRIVATE ${BVKIT_FP_FLAGS})
 # arrays; GCC only keeps such arrays in registers (SRA) below a size limit.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(src/kernels/kdop_kernels_f32.cc src/kernels/kdop_kernels_f64.cc
-    src/kernels/aabb_kernels.cc src/kernels/sphere_kernels.cc
+    src/kernels/aabb_kernels.cc src/kernels/sphere_kernels.cc src/kernels/batch_kernels.cc src/kernels/obb_kernels.cc
+    src/kernels/finish_kernels.cc
     PROPERTIES COMPILE_OPTIONS "--param=sra-max-scalarization-size-Ospeed=16384")
 endif()
 target_compile_definitions(bvkit PRIVATE

@@ -49,17 +49,18 @@ test-python: setup
 	cd tests/python && ../../$(PY) -m pytest -q
 
 ## test: everything, C++ then Python, then the sanitizer and fuzzing runs.
-# test-tsan is not yet a prerequisite: it still reports oneTBB false positives (tests/sanitizers/tsan.supp).
-test: setup test-cpp test-python test-asan test-fuzz
+test: setup test-cpp test-python test-asan test-tsan test-fuzz
 
 # Sanitizer builds (cmake/Sanitizers.cmake), each in its own dir, GCC, -O1, only
 # the test binaries they run: build/asan (ASan + UBSan), build/tsan (TSan; oneTBB
 # is not instrumented, tests/sanitizers/tsan.supp says what that leaves checked).
 SAN_CMAKE  := -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
               -DBVKIT_BUILD_BENCH=OFF
-# parallel_test and targets_test (86 s under ASan) run in the plain and TSan builds only.
+# parallel_test and targets_test (86 s together under ASan) are left out of ASan
+# for CI time: parallel_test runs in the plain and TSan builds, targets_test in
+# the plain build only.
 ASAN_TESTS := aabb_test kdop_test sphere_test min_sphere_solver_test validation_test normal_sets_test \
-              batch_test hostile_test degenerate_test obb_test passes_test
+              batch_test hostile_test degenerate_test obb_test passes_test finish_test
 TSAN_TESTS := parallel_test batch_test
 FUZZ_SECONDS ?= 60
 
@@ -74,7 +75,7 @@ test-tsan: apt
 	cmake -S . -B build/tsan $(SAN_CMAKE) -DBVKIT_SANITIZE=thread >/dev/null
 	cmake --build build/tsan -j $(JOBS) --target $(TSAN_TESTS)
 	@for t in $(TSAN_TESTS); do echo "tsan: $$t"; \
-	  TSAN_OPTIONS="halt_on_error=1 suppressions=$(abspath tests/sanitizers/tsan.supp)" \
+	  TSAN_OPTIONS="halt_on_error=1 history_size=7 suppressions=$(abspath tests/sanitizers/tsan.supp)" \
 	  build/tsan/tests/cpp/$$t --gtest_brief=1 || exit 1; done
 
 # The libFuzzer target: clang, -fsanitize=fuzzer,address,undefined on the target

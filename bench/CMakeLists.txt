@@ -31,3 +31,15 @@ if(TARGET bvkit_testing)
   target_include_directories(guarantee_cost PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(guarantee_cost PRIVATE bvkit::bvkit bvkit_testing)
 endif()
+
+# DiTO-26 against the 26-DOP, interleaved (docs/obb.md, "Speed"); needs the mesh reader.
+if(TARGET bvkit_testing)
+  add_executable(obb_speed obb_speed.cc)
+  target_link_libraries(obb_speed PRIVATE bvkit::bvkit bvkit_testing)
+endif()
+
+# 1 vs 2 vs automatic threads, interleaved pair by pair (docs/parallel.md); needs the mesh reader.
+if(TARGET bvkit_testing)
+  add_executable(thread_ratios thread_ratios.cc)
+  target_link_libraries(thread_ratios PRIVATE bvkit::bvkit bvkit_testing)
+endif()

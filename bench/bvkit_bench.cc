@@ -38,6 +38,7 @@
 
 #include "best_compiler_loops.h"
 #include "bvkit/bvkit.h"
+#include "kernels/kdop_kernels.h"
 #include "reference/reference.h"
 #include "stream_kernels.h"
 
@@ -247,6 +248,7 @@ struct Algo {
   const char* name;
   enum Kind { kAabb, kKdop, kKdopExtremes, kRitter, kEpos, kExact } kind;
   int k;  // k-DOP k or EPOS k
+  bool pruned = false;  // k-DOPs: adaptive block pruning on (kernels::SetKdopPruning(0))
 };
 
 constexpr Algo kAlgos[] = {
@@ -254,6 +256,9 @@ constexpr Algo kAlgos[] = {
     {"kdop26", Algo::kKdop, 26},    {"kdop98", Algo::kKdop, 98}, {"kdop26_extremes", Algo::kKdopExtremes, 26},
     {"ritter", Algo::kRitter, 0},   {"epos6", Algo::kEpos, 6},   {"epos14", Algo::kEpos, 14},
     {"epos26", Algo::kEpos, 26},    {"epos98", Algo::kEpos, 98}, {"exact", Algo::kExact, 0},
+    // The same passes with adaptive block pruning, in the same run (SIMD targets).
+    {"kdop14_pruned", Algo::kKdop, 14, true}, {"kdop26_pruned", Algo::kKdop, 26, true},
+    {"kdop26_extremes_pruned", Algo::kKdopExtremes, 26, true},
 };
 
 bvkit::SphereMethod EposMethod(int k) {
@@ -291,8 +296,19 @@ std::function<void()> MakeCall(const Algo& algo, const std::string& target_and_t
           benchmark::DoNotOptimize(bvkit::reference::ComputeKdopRaw(v, normals, extremes));
         };
       }
-      if (extremes) return [v, normals, opt] { benchmark::DoNotOptimize(bvkit::ComputeKdopExtremes(v, normals, opt)); };
-      return [v, normals, opt] { benchmark::DoNotOptimize(bvkit::ComputeKdop(v, normals, opt)); };
+      const int mode = algo.pruned ? 0 : bvkit::kernels::kDefaultKdopPruning;
+      if (extremes) {
+        return [v, normals, opt, mode] {
+          bvkit::kernels::SetKdopPruning(mode);
+          benchmark::DoNotOptimize(bvkit::ComputeKdopExtremes(v, normals, opt));
+          bvkit::kernels::SetKdopPruning(bvkit::kernels::kDefaultKdopPruning);
+        };
+      }
+      return [v, normals, opt, mode] {
+        bvkit::kernels::SetKdopPruning(mode);
+        benchmark::DoNotOptimize(bvkit::ComputeKdop(v, normals, opt));
+        bvkit::kernels::SetKdopPruning(bvkit::kernels::kDefaultKdopPruning);
+      };
     }
     case Algo::kRitter:
       if (seq) return [v] { benchmark::DoNotOptimize(bvkit::reference::ComputeRitter(v)); };
@@ -437,7 +453,13 @@ void RegisterThreads(const std::vector<DataSpec>& data) {
   struct BatchCase {
     size_t objects, min_size, max_size;
   };
-  for (const BatchCase& c : {BatchCase{100000, 64, 256}, BatchCase{250000, 4, 32}, BatchCase{100000, 16, 64}}) {
+  // The issue's case (16M points: 192 MB, far past the caches, so it meets the
+  // memory bandwidth), the same sizes on 1M points (cache-resident, like the
+  // 1M single call it is compared with), and the small-object curve: 1M points
+  // in objects of 4, 8, 16, 32 points (one object per lane in the kernel).
+  for (const BatchCase& c : {BatchCase{100000, 64, 256}, BatchCase{250000, 4, 32}, BatchCase{100000, 16, 64},
+                             BatchCase{6250, 64, 256}, BatchCase{250000, 4, 4}, BatchCase{125000, 8, 8},
+                             BatchCase{62500, 16, 16}, BatchCase{31250, 32, 32}}) {
     for (int threads : {1, 2}) {
       const std::string name = "batch_kdop26/" + best + "@" + std::to_string(threads) + "/objects_" +
                                std::to_string(c.objects) + "_" + std::to_string(c.min_size) + "_" +
@@ -482,6 +504,7 @@ void RegisterAll() {
         const std::string a = algo.name;
         if (!packed32 && a != "aabb" && a != "kdop26") continue;
         for (const std::string& t : targets) {
+          if (algo.pruned && (t == "seq" || t == "scalar")) continue;  // nothing pruned there
           benchmark::RegisterBenchmark((a + "/" + Sanitize(t) + suffix).c_str(),
                                        [=](benchmark::State& s) { RunAlgo(s, algo, t, spec, layout); });
         }

@@ -8,13 +8,22 @@
 // same call minus (finish with the bound - finish without it), where "finish
 // without" is the same conversion (u.o + f / s) with no slack, timed here
 // alongside. Each time is the median of `reps` runs, all in one process on
-// the same warm data. Spheres are not separated here: their guarantee is
-// interleaved with every growth update (docs/guarantees.md says why and what
-// it amounts to).
+// the same warm data.
+//
+// EPOS spheres: the guarantee lives in the growth pass (the filter threshold
+// shrunk by 2^-48 and the rigorous update GrowToContain on each point that
+// passes it). The bench runs that pass over the mesh in double from the same
+// initial sphere twice, once as bvkit does it (GrowthPass) and once with a
+// plain r^2 threshold and the textbook Ritter update; both do the same
+// per-point work otherwise, so their difference is the guarantee's cost, and
+// the unguaranteed time is the public call minus it. The exact sphere's
+// radius is the maximum of proven distances that its last pass computes
+// anyway: nothing to separate.
 //
 //   build/cpp/bench/guarantee_cost [reps=51] [target=""] [threads=1]
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -24,6 +33,7 @@
 #include "core/algorithms.h"
 #include "core/engine.h"
 #include "core/kdop_raw.h"
+#include "core/sphere_growth.h"
 #include "testing/meshes.h"
 
 namespace {
@@ -54,7 +64,66 @@ void UnroundedFinish(const bvkit::internal::KdopRaw& raw, const bvkit::NormalSet
   }
 }
 
+/// The points of the growth pass (sphere_growth.h's GrowthPass, over an
+/// array) that do not clear its threshold, in order: the ones that reach the
+/// rigorous update.
+std::vector<bvkit::Vec3> Violators(const std::vector<bvkit::Vec3>& pts, bvkit::Vec3 c, double r) {
+  std::vector<bvkit::Vec3> out;
+  double inside2 = bvkit::internal::CertainlyInsideSquared(r);
+  for (const bvkit::Vec3& p : pts) {
+    const bvkit::Vec3 d = p - c;
+    if (d.x * d.x + d.y * d.y + d.z * d.z <= inside2) continue;
+    out.push_back(p);
+    if (bvkit::internal::GrowToContain(c, r, p)) inside2 = bvkit::internal::CertainlyInsideSquared(r);
+  }
+  return out;
+}
+
+/// The textbook Ritter update with no outward rounding: what an unguaranteed
+/// EPOS would run on each violator.
+void PlainUpdate(bvkit::Vec3& c, double& r, const bvkit::Vec3& p) {
+  const bvkit::Vec3 d = p - c;
+  const double d2 = d.x * d.x + d.y * d.y + d.z * d.z;
+  if (d2 <= r * r) return;
+  const double dist = std::sqrt(d2), grown = 0.5 * (r + dist);
+  c = c + d * ((grown - r) / dist);
+  r = grown;
+}
+
 volatile double g_sink;
+
+void SphereRows(const std::string& name, const bvkit::PointsView& view, const bvkit::Options& options, int reps) {
+  using bvkit::SphereMethod;
+  const bvkit::internal::Exec exec = bvkit::internal::Prepare(view, options);
+  std::vector<bvkit::Vec3> pts(view.size());
+  for (size_t k = 0; k < pts.size(); ++k) pts[k] = bvkit::internal::PointAt(view, k);
+  for (SphereMethod m : {SphereMethod::kEpos6, SphereMethod::kEpos14, SphereMethod::kEpos26}) {
+    const int k = m == SphereMethod::kEpos6 ? 6 : m == SphereMethod::kEpos14 ? 14 : 26;
+    const double api = MedianSeconds(reps, [&] { g_sink = bvkit::ComputeSphere(view, m, options).radius; });
+    const bvkit::internal::KdopRaw raw = bvkit::internal::KdopPass(view, bvkit::NormalSet::Fixed(k), true, exec);
+    const bvkit::Sphere initial = bvkit::internal::EposInitialSphere(view, raw);
+    // Replay the violators through each update, 1000 times per sample (a
+    // pass has tens of them, a few ns each).
+    const std::vector<bvkit::Vec3> violators = Violators(pts, initial.center, initial.radius);
+    auto replay = [&](auto update) {
+      return MedianSeconds(reps, [&] {
+        for (int i = 0; i < 1000; ++i) {
+          bvkit::Vec3 c = initial.center;
+          double r = initial.radius;
+          for (const bvkit::Vec3& p : violators) update(c, r, p);
+          g_sink = r;
+        }
+      }) / 1000;
+    };
+    const double rigorous = replay([](bvkit::Vec3& c, double& r, const bvkit::Vec3& p) {
+      bvkit::internal::GrowToContain(c, r, p);
+    });
+    const double plain = replay(PlainUpdate);
+    const double unguaranteed = api - std::max(0.0, rigorous - plain);
+    std::printf("%-9s %-6s %9.1f %11.3f %11.3f %9.4f %5zu\n", name.c_str(), bvkit::SphereMethodName(m), api * 1e6,
+                rigorous * 1e6, plain * 1e6, api / unguaranteed, violators.size());
+  }
+}
 
 }  // namespace
 
@@ -96,6 +165,12 @@ int main(int argc, char** argv) {
       std::printf("%-9s %-6d %9.1f %11.3f %11.3f %9.4f\n", name.c_str(), k, api * 1e6, fin * 1e6, plain * 1e6,
                   api / unguaranteed);
     }
+  }
+  std::printf("\n%-9s %-6s %9s %11s %11s %9s %5s\n", "mesh", "sphere", "api_us", "update_us", "plain_us", "ratio",
+              "viol");
+  for (const std::string& name : bvkit::testing::MeshNames()) {
+    const bvkit::testing::Mesh& mesh = bvkit::testing::LoadMesh(name);
+    SphereRows(name, bvkit::PointsView::Interleaved(mesh.xyz32.data(), mesh.size()), options, reps);
   }
   return 0;
 }

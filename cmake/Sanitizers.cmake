@@ -33,17 +33,20 @@ if(BVKIT_SANITIZE)
   # build of kdop_kernels_f32.cc ran past 8 minutes; with -g0 it takes 2.4
   # (measured). Reports from these files still name the function, not the line.
   set_property(SOURCE src/kernels/kdop_kernels_f32.cc src/kernels/kdop_kernels_f64.cc
-    src/kernels/aabb_kernels.cc src/kernels/sphere_kernels.cc
+    src/kernels/aabb_kernels.cc src/kernels/sphere_kernels.cc src/kernels/batch_kernels.cc
+    src/kernels/obb_kernels.cc src/kernels/finish_kernels.cc
     APPEND_STRING PROPERTY COMPILE_FLAGS " -g0")
 endif()
 
 if(BVKIT_SANITIZE MATCHES "undefined")
   # GCC 12's UBSan on the Highway k-DOP kernels (five SIMD targets, 26-49
   # accumulators, all inlined) takes over 6 CPU minutes per file, against 76 s
-  # for ASan alone (measured): those two files get ASan without UBSan, so that
+  # for ASan alone (measured): those files, and the batch and OBB kernels built
+  # on the same in-register k-DOP sink, get ASan without UBSan, so that
   # `make test` stays within its time budget. Every other file, the scalar
   # reference k-DOP included, has both. COMPILE_FLAGS, not COMPILE_OPTIONS,
   # which CMakeLists.txt sets for these files.
   set_property(SOURCE src/kernels/kdop_kernels_f32.cc src/kernels/kdop_kernels_f64.cc
+    src/kernels/batch_kernels.cc src/kernels/obb_kernels.cc
     APPEND_STRING PROPERTY COMPILE_FLAGS " -fno-sanitize=undefined")
 endif()

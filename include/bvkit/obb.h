@@ -56,17 +56,17 @@ const char* ObbMethodName(ObbMethod method);
 /// kDito14 / kDito26: DiTO (Larsson and Kallberg, "Fast Computation of
 /// Tight-Fitting Oriented Bounding Boxes", 2011) on the extremal points of
 /// the 14- or 26-DOP: the candidate frames of the ditetrahedron they span,
-/// the one with the smallest surface area on the extremal points, and a
-/// rotating-calipers refinement of the candidates (DiTO's frame and the two
-/// best refined ones measured on all points in the one final pass, the
-/// smallest volume kept). kPca: the
+/// scored by surface area on the extremal points, and a rotating-calipers
+/// refinement about the best candidates' axes (the two best refined frames
+/// measured on all points in the one final pass, the smaller volume kept).
+/// kPca: the
 /// eigenvectors of the points' covariance (as DirectXMath and Open3D), for
 /// comparison. kAabb: the axis-aligned box (identity axes, exact slabs).
 ///
-/// Cost: DiTO O(n k) (three k-DOP passes: the extremes forwards and
-/// backwards, which makes ties order-free, and the final pass over up to 9
-/// axes); PCA O(n) (a covariance pass in double plus the final pass);
-/// AABB O(n).
+/// Cost: DiTO O(n k) (one k-DOP pass that also records block boxes, a scan
+/// of the few blocks holding extremes, which makes ties order-free, and the
+/// final pass over 6 axes, skipping blocks that cannot widen it); PCA O(n)
+/// (a covariance pass in double plus the final pass); AABB O(n).
 /// Guarantees: exact containment (see above); the same bits for every target
 /// and thread count; the same box for any order of the points (DiTO and
 /// AABB; PCA's covariance sums depend on the order in the last bits).

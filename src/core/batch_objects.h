@@ -3,6 +3,7 @@
 // passes, in parallel across objects (and inside large ones).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 
@@ -30,43 +31,73 @@ inline constexpr size_t kSplitObjectsAbove = 64 * 1024;
 // Below this many points in total the whole batch stays on the caller's thread.
 inline constexpr size_t kSerialBatchBelow = 16 * 1024;
 
-/// Validates once, then calls body(i, object_view, exec) for every non-empty
-/// object and empty(i) for the others, in parallel.
-template <typename Body, typename Empty>
-void ForEachObject(const PointsView& points, const int64_t* offsets, size_t m, const Options& options, Body&& body,
-                   Empty&& empty) {
-  ValidateOffsets(points, offsets, m);
-  if (m == 0) return;
+/// Validates the whole batch once (offsets, structure; finiteness up front
+/// for the scalar target) and returns how objects run. Requires m > 0.
+inline Exec PrepareBatch(const PointsView& points, const int64_t* offsets, const Options& options) {
   ValidateStructure(points, options);
   const Exec exec{ResolveTarget(options.target), options.threads};
-  const size_t first = static_cast<size_t>(offsets[0]);
   // The scalar path checks finiteness up front (points outside every object
   // do not count); SIMD kernels flag bad objects on the fly.
-  if (exec.target.scalar) ValidateFinite(points, first, points.size());
+  if (exec.target.scalar) ValidateFinite(points, static_cast<size_t>(offsets[0]), points.size());
+  return exec;
+}
+
+/// Object i through body(i, object_view, exec) (empty(i) when it has no
+/// points): one thread unless it is large. An InputError names the row in
+/// the caller's numbering.
+template <typename Body, typename Empty>
+void RunObject(const PointsView& points, const int64_t* offsets, size_t i, const Exec& exec, Body& body,
+               Empty& empty) {
+  const size_t begin = static_cast<size_t>(offsets[i]), end = static_cast<size_t>(offsets[i + 1]);
+  if (begin == end) return empty(i);
   Exec single = exec;
   single.threads = 1;
-  auto one = [&](size_t i) {
-    const size_t begin = static_cast<size_t>(offsets[i]), end = static_cast<size_t>(offsets[i + 1]);
-    if (begin == end) return empty(i);
-    try {
-      body(i, SubView(points, begin, end), end - begin > kSplitObjectsAbove ? exec : single);
-    } catch (const InputError&) {
-      // The object's own view numbers rows from its start: name the row in
-      // the caller's numbering instead.
-      ValidateFinite(points, begin, end);
-      throw;
-    }
+  try {
+    body(i, SubView(points, begin, end), end - begin > kSplitObjectsAbove ? exec : single);
+  } catch (const InputError&) {
+    // The object's own view numbers rows from its start: name the row in
+    // the caller's numbering instead.
+    ValidateFinite(points, begin, end);
+    throw;
+  }
+}
+
+// Points per task of a parallel batch: enough to hide a task's start-up
+// (about a microsecond), few enough for work stealing to balance, and small
+// enough that a range's scratch rows stay in the L2 cache.
+inline constexpr size_t kBatchRangePoints = 8 * 1024;
+
+/// Calls range(i0, i1) for consecutive object ranges covering [0, m): range r
+/// holds the objects starting within points [r, r + 1) x kBatchRangePoints of
+/// the batch (an object is never split across ranges; a large one splits
+/// inside, RunObject), in parallel on oneTBB (work stealing) unless `options` asks for
+/// one thread or the batch is small.
+template <typename Range>
+void ForEachObjectRange(const PointsView& points, const int64_t* offsets, size_t m, const Options& options,
+                        Range&& range) {
+  const int64_t first = offsets[0];
+  const size_t total = points.size() - static_cast<size_t>(first);
+  const size_t ranges = std::max<size_t>(1, (total + kBatchRangePoints - 1) / kBatchRangePoints);
+  // Range r starts at the first object starting at or after its share of points.
+  auto bound = [&](size_t r) -> size_t {
+    if (r == 0) return 0;
+    if (r >= ranges) return m;
+    const int64_t at = first + static_cast<int64_t>(r * kBatchRangePoints);
+    return static_cast<size_t>(std::lower_bound(offsets, offsets + m, at) - offsets);
   };
-  const size_t total = points.size() - first;
-  if (options.threads == 1 || (options.threads == 0 && total < kSerialBatchBelow)) {
-    for (size_t i = 0; i < m; ++i) one(i);
+  auto run = [&](size_t r) {
+    const size_t i0 = bound(r), i1 = bound(r + 1);
+    if (i0 < i1) range(i0, i1);
+  };
+  if (options.threads == 1 || (options.threads == 0 && total < kSerialBatchBelow) || ranges == 1) {
+    for (size_t r = 0; r < ranges; ++r) run(r);
     return;
   }
   TsanHandoff handoff;
   auto loop = [&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, m), [&](const tbb::blocked_range<size_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, ranges), [&](const tbb::blocked_range<size_t>& rs) {
       handoff.TaskBegin();
-      for (size_t i = r.begin(); i < r.end(); ++i) one(i);
+      for (size_t r = rs.begin(); r < rs.end(); ++r) run(r);
       handoff.TaskEnd();
     });
   };
@@ -78,6 +109,19 @@ void ForEachObject(const PointsView& points, const int64_t* offsets, size_t m, c
     loop();
   }
   handoff.AfterJoin();
+}
+
+/// Validates once, then calls body(i, object_view, exec) for every non-empty
+/// object and empty(i) for the others, in parallel.
+template <typename Body, typename Empty>
+void ForEachObject(const PointsView& points, const int64_t* offsets, size_t m, const Options& options, Body&& body,
+                   Empty&& empty) {
+  ValidateOffsets(points, offsets, m);
+  if (m == 0) return;
+  const Exec exec = PrepareBatch(points, offsets, options);
+  ForEachObjectRange(points, offsets, m, options, [&](size_t i0, size_t i1) {
+    for (size_t i = i0; i < i1; ++i) RunObject(points, offsets, i, exec, body, empty);
+  });
 }
 
 }  // namespace bvkit::internal

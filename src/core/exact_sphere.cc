@@ -10,15 +10,9 @@
 namespace bvkit::internal {
 
 CandidateSphere SolveCandidates(const std::vector<Vec3>& pts) {
-  std::vector<Vec3> local(pts.size());
-  const int e = SafeScaleExponent(pts.data(), pts.size());  // 0 unless near the double maximum
-  for (size_t i = 0; i < pts.size(); ++i) local[i] = Scaled(pts[i], -e) - Scaled(pts[0], -e);
-  const SolvedSphere solved = SolveMinimumSphere(local.data(), local.size());
+  const SolvedSphere solved = SolveMinimumSphereGlobal(pts.data(), pts.size());
   CandidateSphere out;
-  // Add in the scaled frame, then scale back: |center - pts[0]| may exceed
-  // the double maximum (pts[0] at +max, the center near -max / 8) where the
-  // center itself does not; for e == 0 this is the same sum.
-  out.sphere.center = Scaled(solved.center + Scaled(pts[0], -e), e);
+  out.sphere.center = solved.center;
   out.sphere.radius = EnclosingRadius(out.sphere.center, pts.data(), pts.size(), 0.0);
   out.support.assign(solved.support.begin(), solved.support.end());
   return out;

@@ -14,6 +14,7 @@
 
 #include "core/kdop_raw.h"
 #include "core/rounding.h"
+#include "kernels/finish_kernels.h"
 
 namespace bvkit::internal {
 
@@ -126,6 +127,35 @@ void FinishKdopInto(const KdopRaw& raw, const FinishPlan& plan, double* out_lo, 
     // nothing: the largest double is still a lower bound. Likewise for hi.
     out_lo[d] = std::min(out_lo[d], std::numeric_limits<double>::max());
     out_hi[d] = std::max(out_hi[d], -std::numeric_limits<double>::max());
+  }
+}
+
+// The batched finish: the same arithmetic on one object per lane
+// (kernels/finish_kernels.cc), or, for target 0, the definition itself object
+// by object. Batches finish many small objects, for which the per-object
+// cost above (3 divisions and about 40 other operations per non-axis
+// direction, latency-bound) was as large as the pass over their points.
+void FinishKdopBatch(const FinishPlan& plan, const KdopRawColumns& raws, double* lo, double* hi, size_t row_stride,
+                     int64_t hwy_target) {
+  if (raws.count == 0) return;
+  if (hwy_target != 0) return kernels::FinishKdopColumns(plan, raws, lo, hi, row_stride, hwy_target);
+  const size_t m = plan.directions.size();
+  KdopRaw raw;
+  raw.min.resize(m);
+  raw.max.resize(m);
+  for (size_t j = 0; j < raws.count; ++j) {
+    if (raws.skip != nullptr && raws.skip[j] != 0) continue;
+    for (size_t d = 0; d < m; ++d) {
+      raw.min[d] = raws.min[d * raws.stride + j];
+      raw.max[d] = raws.max[d * raws.stride + j];
+    }
+    for (int c = 0; c < 3; ++c) {
+      raw.box.lo[c] = raws.box_lo[c][j];
+      raw.box.hi[c] = raws.box_hi[c][j];
+      raw.origin[c] = raws.origin[c][j];
+    }
+    const size_t row = raws.object != nullptr ? raws.object[j] : j;
+    FinishKdopInto(raw, plan, lo + row * row_stride, hi + row * row_stride);
   }
 }
 

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "bvkit/aabb.h"
@@ -83,6 +84,30 @@ struct FinishPlan {
 FinishPlan MakeFinishPlan(const NormalSet& normals, ScalarType type);
 /// FinishKdopInto with a plan for raw's precision (float64 when raw.in_double); no allocation.
 void FinishKdopInto(const KdopRaw& raw, const FinishPlan& plan, double* lo, double* hi);
+
+/// Many objects' raw k-DOPs in structure-of-arrays form, for FinishKdopBatch:
+/// object j's value of direction d is min[d * stride + j] (likewise max), its
+/// box box_lo[c][j] / box_hi[c][j] and its origin origin[c][j]. Each object
+/// is a KdopRaw with in_double false and scale_exp 0 (the wide fallback's
+/// raws go through FinishKdopInto one by one).
+struct KdopRawColumns {
+  size_t count = 0;
+  const double* min = nullptr;
+  const double* max = nullptr;
+  size_t stride = 0;
+  const double* box_lo[3] = {nullptr, nullptr, nullptr};
+  const double* box_hi[3] = {nullptr, nullptr, nullptr};
+  const double* origin[3] = {nullptr, nullptr, nullptr};
+  /// Optional: objects with skip[j] != 0 are not written.
+  const uint8_t* skip = nullptr;
+  /// Optional: object j's output row is object[j] (j when null).
+  const uint32_t* object = nullptr;
+};
+/// FinishKdopInto(raw_j, plan, lo + r * row_stride, hi + r * row_stride), r
+/// object j's row, for every object j of `raws`, bit for bit, vectorised across objects on SIMD
+/// target `hwy_target` (a HWY_* bit; 0 runs FinishKdopInto object by object).
+void FinishKdopBatch(const FinishPlan& plan, const KdopRawColumns& raws, double* lo, double* hi, size_t row_stride,
+                     int64_t hwy_target);
 
 /// Ritter's initial sphere from the 6-DOP extremes (reference/ritter_reference.cc).
 Sphere RitterInitialSphere(const PointsView& points, const KdopRaw& raw);

@@ -39,6 +39,8 @@
 
 #include "core/min_sphere_solver.h"
 
+#include "core/rounding.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -456,6 +458,21 @@ SolvedSphere SolveMinimumSphere(const Vec3* points, size_t n) {
   result.radius = frame.GlobalLength(std::sqrt(squared_radius));
   result.support.assign(ball.support, ball.support + ball.support_size);
   return result;
+}
+
+SolvedSphere SolveMinimumSphereGlobal(const Vec3* points, size_t n) {
+  if (n == 0) return SolvedSphere();
+  const int e = SafeScaleExponent(points, n);  // 0 unless near the double maximum
+  const Vec3 origin = Scaled(points[0], -e);
+  std::vector<Vec3> local(n);
+  for (size_t i = 0; i < n; ++i) local[i] = Scaled(points[i], -e) - origin;
+  SolvedSphere solved = SolveMinimumSphere(local.data(), n);
+  // Add in the scaled frame, then scale back: |center - points[0]| may exceed
+  // the double maximum (points[0] at +max, the center near -max / 8) where the
+  // center itself does not.
+  solved.center = ClampFinite(Scaled(solved.center + origin, e));
+  solved.radius = std::ldexp(solved.radius, e);
+  return solved;
 }
 
 }  // namespace bvkit::internal

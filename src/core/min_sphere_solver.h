@@ -27,4 +27,13 @@ struct SolvedSphere {
 /// the arithmetic's error relative to the set's size. Expected O(n) time.
 SolvedSphere SolveMinimumSphere(const Vec3* points, size_t n);
 
+/// Minimum sphere of points in their own coordinates, of any magnitude up to
+/// the double maximum: translated to points[0] in a frame scaled by a power of
+/// two so that no difference overflows, solved, and the center mapped back.
+/// The center is clamped to the finite range: where the true center lies on
+/// the +-DBL_MAX boundary, one ulp of rounding would otherwise make it +-inf.
+/// Any finite center is valid, because callers take the radius as a proven
+/// enclosing radius about the center returned; `radius` here is the solver's.
+SolvedSphere SolveMinimumSphereGlobal(const Vec3* points, size_t n);
+
 }  // namespace bvkit::internal

@@ -52,7 +52,7 @@ Obb BuildObb(const PointsView& points, ObbMethod method, const Exec& exec) {
     }
     default: {
       const ExtremalPoints ext = FindExtremalPoints(points, method == ObbMethod::kDito14 ? 14 : 26, exec);
-      return FinishObb(points, DitoFrames(ext.points), ext.origin, exec);
+      return FinishObb(points, DitoFrames(ext.points), ext.origin, exec, &ext);
     }
   }
 }

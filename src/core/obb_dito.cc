@@ -10,13 +10,14 @@
 // along it, the smallest kept. Everything runs in double on at most 26
 // points: O(k^2) for the farthest pair, O(k) per candidate.
 //
-// A refinement (ours, not the paper's): for each axis of each candidate, the
-// rotation about it that minimises the area of the extremal points' 2-D
-// box (rotating calipers over their projected convex hull), O(k log k) per
-// axis. Scoring on about 26 points over-fits, so the refined frames do not
-// replace DiTO's: DiTO's best and the two best distinct refined frames go to
-// the final pass, which measures them on all points at once and keeps the
-// smallest volume (obb_finish.cc).
+// A refinement (ours, not the paper's): for each axis of the 8 best
+// candidates (by area), the rotation about it that minimises the area of
+// the extremal points' 2-D box (rotating calipers over their projected
+// convex hull), O(k log k) per axis. Scoring on about 26 points over-fits,
+// so the two best distinct refined frames both go to the final pass, which
+// measures them on all points at once and keeps the smaller volume
+// (obb_finish.cc); DiTO's own best frame competes only when fewer than two
+// refined frames exist (degenerate sets).
 //
 // Degenerate sets fall back to what exists: one distinct point -> the axes;
 // collinear -> a frame around the line; coplanar -> the base triangle's
@@ -24,6 +25,7 @@
 // flat or straight only up to rounding are treated as such.
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -33,6 +35,8 @@ namespace bvkit::internal {
 namespace {
 
 constexpr double kFlat = 1e-12;
+/// How many of DiTO's candidates (the best by area) are refined.
+constexpr size_t kRefined = 8;
 
 Vec3 Normalized(const Vec3& v) {
   const double len = Length(v);
@@ -77,23 +81,29 @@ double Turn(const Point2& o, const Point2& a, const Point2& b) {
   return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
 }
 
-/// Convex hull (Andrew's monotone chain), counter-clockwise, no repeats.
-std::vector<Point2> Hull(std::vector<Point2> p) {
-  std::sort(p.begin(), p.end());
-  p.erase(std::unique(p.begin(), p.end()), p.end());
-  if (p.size() < 3) return p;
-  std::vector<Point2> h(2 * p.size());
+/// At most this many points reach the refinement (the 26-DOP's extremes).
+constexpr size_t kMaxPoints = 32;
+
+/// Convex hull (Andrew's monotone chain) of p[0, n) (sorted and deduplicated
+/// in place), counter-clockwise, no repeats, into h (2 n entries); returns
+/// its size. Fixed arrays: this runs for every refined axis.
+size_t Hull(Point2* p, size_t n, Point2* h) {
+  std::sort(p, p + n);
+  n = static_cast<size_t>(std::unique(p, p + n) - p);
+  if (n < 3) {
+    std::copy(p, p + n, h);
+    return n;
+  }
   size_t k = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
+  for (size_t i = 0; i < n; ++i) {
     while (k >= 2 && Turn(h[k - 2], h[k - 1], p[i]) <= 0) --k;
     h[k++] = p[i];
   }
-  for (size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+  for (size_t i = n - 1, t = k + 1; i-- > 0;) {
     while (k >= t && Turn(h[k - 2], h[k - 1], p[i]) <= 0) --k;
     h[k++] = p[i];
   }
-  h.resize(k - 1);
-  return h;
+  return k - 1;
 }
 
 /// The frame (u, d, u x d) whose rotation about the unit axis u gives the
@@ -101,26 +111,25 @@ std::vector<Point2> Hull(std::vector<Point2> p) {
 /// optimum has a side along a hull edge); false if the projection is a point.
 bool BestAbout(const Vec3& u, const std::vector<Vec3>& pts, Frame& out) {
   const Frame base = FrameAround(u);
-  std::vector<Point2> q;
-  for (const Vec3& p : pts) q.push_back({Dot(base[1], p), Dot(base[2], p)});
-  const std::vector<Point2> h = Hull(q);
-  if (h.size() < 2) return false;
+  Point2 q[kMaxPoints], h[2 * kMaxPoints];
+  for (size_t i = 0; i < pts.size(); ++i) q[i] = {Dot(base[1], pts[i]), Dot(base[2], pts[i])};
+  const size_t hn = Hull(q, pts.size(), h);
+  if (hn < 2) return false;
   double best = 0.0;
   Point2 dir{1, 0};
   bool any = false;
-  for (size_t i = 0; i < h.size(); ++i) {
+  for (size_t i = 0; i < hn; ++i) {
     const Point2& a = h[i];
-    const Point2& b = h[(i + 1) % h.size()];
+    const Point2& b = h[i + 1 < hn ? i + 1 : 0];
     const double len = std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y));  // scaled: no overflow
     if (!(len > 0.0)) continue;
     const Point2 e{(b.x - a.x) / len, (b.y - a.y) / len};
-    double lo0 = 0, hi0 = 0, lo1 = 0, hi1 = 0;
-    for (size_t j = 0; j < h.size(); ++j) {
+    double lo0 = e.x * h[0].x + e.y * h[0].y, hi0 = lo0;
+    double lo1 = e.x * h[0].y - e.y * h[0].x, hi1 = lo1;
+    for (size_t j = 1; j < hn; ++j) {
       const double s = e.x * h[j].x + e.y * h[j].y, t = e.x * h[j].y - e.y * h[j].x;
-      if (j == 0 || s < lo0) lo0 = s;
-      if (j == 0 || s > hi0) hi0 = s;
-      if (j == 0 || t < lo1) lo1 = t;
-      if (j == 0 || t > hi1) hi1 = t;
+      lo0 = s < lo0 ? s : lo0, hi0 = s > hi0 ? s : hi0;
+      lo1 = t < lo1 ? t : lo1, hi1 = t > hi1 ? t : hi1;
     }
     const double area = (hi0 - lo0) * (hi1 - lo1);
     if (!any || area < best) best = area, dir = e, any = true;
@@ -147,7 +156,8 @@ struct Search {
   Frame best;
   double best_area = 0.0;
   bool any = false;
-  std::vector<Frame> all;  // every candidate, in order (for the refinement)
+  std::vector<Frame> all;    // every candidate, in order (for the refinement)
+  std::vector<double> areas;  // and its area
 
   double Area(const Frame& f) const {
     double ext[3];
@@ -164,6 +174,7 @@ struct Search {
   void Consider(const Frame& f) {
     all.push_back(f);
     const double area = Area(f);
+    areas.push_back(area);
     if (!any || area < best_area) best = f, best_area = area, any = true;  // strict: the first of equals stays
   }
   /// The three frames of triangle (a, b, c), if it is not degenerate.
@@ -239,6 +250,7 @@ Frame DitoSearch(Search& search) {
 }  // namespace
 
 std::vector<Frame> DitoFrames(const std::vector<Vec3>& input) {
+  if (input.size() > kMaxPoints) throw std::logic_error("bvkit: DitoFrames takes at most 32 points");
   // Scale by a power of two so that the largest coordinate is in [0.5, 1):
   // differences and squares then neither overflow nor underflow, and the
   // frame (a set of directions) does not change.
@@ -246,43 +258,56 @@ std::vector<Frame> DitoFrames(const std::vector<Vec3>& input) {
   for (const Vec3& p : input) big = std::fmax(big, std::fmax(std::fabs(p.x), std::fmax(std::fabs(p.y), std::fabs(p.z))));
   int e = 0;
   if (big > 0.0) std::frexp(big, &e);
+  const bool by_multiply = e > -1000 && e < 1000;  // then 2^-e is a normal double: the same as ldexp
+  const double scale = by_multiply ? std::ldexp(1.0, -e) : 1.0;
   std::vector<Vec3> pts;
+  pts.reserve(input.size());
   for (const Vec3& p : input) {
-    const Vec3 q(std::ldexp(p.x, -e), std::ldexp(p.y, -e), std::ldexp(p.z, -e));
+    const Vec3 q = by_multiply ? p * scale : Vec3(std::ldexp(p.x, -e), std::ldexp(p.y, -e), std::ldexp(p.z, -e));
     bool seen = false;
     for (const Vec3& r : pts) seen = seen || r == q;
     if (!seen) pts.push_back(q);
   }
   Search search{pts};
+  search.all.reserve(32), search.areas.reserve(32);
   const Frame dito = DitoSearch(search);
-  Search scorer{pts};
+  // The refinement: about each distinct axis of the kRefined best candidates
+  // (by area; the first of equals first).
+  std::vector<size_t> order(search.all.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return search.areas[a] < search.areas[b]; });
+  if (order.size() > kRefined) order.resize(kRefined);
   struct Scored {
     double area;
     Frame frame;
   };
   std::vector<Scored> refined;
+  refined.reserve(3 * kRefined);
+  Vec3 axes[3 * kRefined];  // each direction once (frames share edges and normals)
+  size_t axis_count = 0;
   Frame f;
-  std::vector<Vec3> axes;  // each direction once (frames share edges and normals)
-  for (const Frame& c : search.all) {
-    for (const Vec3& u : c) {
+  for (size_t ci : order) {
+    for (const Vec3& u : search.all[ci]) {
       bool seen = false;
-      for (const Vec3& w : axes) seen = seen || std::fabs(Dot(u, w)) > 1.0 - 1e-12;
+      for (size_t w = 0; w < axis_count; ++w) seen = seen || std::fabs(Dot(u, axes[w])) > 1.0 - 1e-12;
       if (seen) continue;
-      axes.push_back(u);
-      if (BestAbout(u, pts, f)) refined.push_back({scorer.Area(f), f});
+      axes[axis_count++] = u;
+      if (BestAbout(u, pts, f)) refined.push_back({search.Area(f), f});
     }
   }
   // The two best distinct refined frames (by area on the points, the first
-  // of equals first) join DiTO's: scores on ~26 points rank the good frames
-  // high but not reliably first, so the final pass measures all three.
+  // of equals first) go to the final pass: scores on ~26 points rank the
+  // good frames high but not reliably first, so it measures both on all
+  // points. DiTO's own frame competes only when fewer than two exist.
   std::stable_sort(refined.begin(), refined.end(), [](const Scored& a, const Scored& b) { return a.area < b.area; });
-  std::vector<Frame> out = {dito};
-  for (const Scored& r : refined) {
-    if (out.size() == 3) break;
+  std::vector<Frame> out;
+  auto add = [&](const Frame& frame) {
     bool same = false;
-    for (const Frame& o : out) same = same || SameAxes(o, r.frame);
-    if (!same) out.push_back(r.frame);
-  }
+    for (const Frame& o : out) same = same || SameAxes(o, frame);
+    if (!same && out.size() < 2) out.push_back(frame);
+  };
+  for (const Scored& r : refined) add(r.frame);
+  add(dito);
   return out;
 }
 

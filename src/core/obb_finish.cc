@@ -1,11 +1,11 @@
 // From a frame to an Obb that contains every point exactly.
 //
-// The final pass is the engine's k-DOP pass over a custom set of the
-// frames' axes (3 per frame, up to 3 frames competing): the custom-normal
-// Highway kernel (kernels/kdop_kernels-inl.h CustomKdop: every target and
-// layout, chunked on oneTBB, bit-identical),
-// and its bounds are rounded outward by kdop_finish.cc's proven bound. So the
-// slab form lo_i <= Dot(a_i, p) <= hi_i holds exactly for the stored axes a_i.
+// The final pass measures the frames' axes (3 per frame, up to 3 frames
+// competing) on all points, exactly as the engine's custom-normal k-DOP pass
+// would (FinalSlabs, obb_pass.cc: for DiTO the block kernel of
+// kernels/obb_kernels.h, for PCA the engine's pass), and its bounds are
+// rounded outward by kdop_finish.cc's proven bound. So the slab form
+// lo_i <= Dot(a_i, p) <= hi_i holds exactly for the stored axes a_i.
 //
 // The frame form. With A the matrix of the stored rows a_i, G = A A^T is
 // I + E, |E_ij| <= eps (the axes are unit and orthogonal only to rounding).
@@ -86,13 +86,13 @@ void FrameFormFromSlabs(Obb& obb) {
   for (int i = 0; i < 3; ++i) obb.half_extents[i] = PadUp(r[i] + pad);
 }
 
-Obb FinishObb(const PointsView& points, const std::vector<Frame>& frames, const Vec3& origin, const Exec& exec) {
+Obb FinishObb(const PointsView& points, const std::vector<Frame>& frames, const Vec3& origin, const Exec& exec,
+              const ExtremalPoints* ext) {
   std::vector<Vec3> directions;
   for (const Frame& f : frames) directions.insert(directions.end(), f.begin(), f.end());
   const NormalSet set = NormalSet::Custom(directions.data(), directions.size());
-  const KdopRaw raw = KdopPassAt(points, set, false, origin, exec);
   std::vector<double> lo(set.size()), hi(set.size());
-  FinishKdopInto(raw, set, points.type, lo.data(), hi.data());
+  FinalSlabs(points, set, origin, ext, exec, lo.data(), hi.data());
   size_t best = 0;
   double best_volume = 0.0;
   for (size_t f = 0; f < frames.size(); ++f) {

@@ -1,5 +1,5 @@
 // The pieces of ComputeObb (include/bvkit/obb.h), one file each:
-//   obb_pass.cc    k-DOP passes from a chosen origin; order-free extremal points
+//   obb_pass.cc    order-free extremal points and the final pass (kernels/obb_kernels.h)
 //   obb_dito.cc    DiTO's candidate frames and their selection
 //   obb_pca.cc     the covariance frame
 //   obb_finish.cc  the final pass, the axis rule, slabs -> center/half-extents
@@ -12,6 +12,8 @@
 #include "bvkit/obb.h"
 #include "core/engine.h"
 #include "core/kdop_raw.h"
+#include "kernels/obb_kernels.h"
+#include "parallel/chunks.h"
 
 namespace bvkit::internal {
 
@@ -29,21 +31,25 @@ Vec3 CanonicalOrigin(const Aabb& box, ScalarType type);
 /// (2 d: the minimum along direction d, 2 d + 1: the maximum), chosen
 /// independently of the order of the points: the unique row attaining a
 /// bound, or, when several rows attain it, the lexicographically smallest
-/// (x, y, z) among them (obb_pass.cc). Also returns the exact box and the
-/// origin used. Three k-DOP passes at most (forwards, again from a shifted
-/// origin for points far from 0, backwards), plus rescans between tied rows.
+/// (x, y, z) among them, -0 before +0 (obb_pass.cc). Also returns the exact
+/// box, the origin used, and the block boxes for the final pass. One k-DOP
+/// pass that also records the blocks' boxes (again from a shifted origin for
+/// points far from 0), then a scan of the blocks that can reach a bound.
 struct ExtremalPoints {
   std::vector<Vec3> points;  ///< 2 * (k / 2) entries, possibly repeated
   Aabb box;
   Vec3 origin;
+  ChunkPlan plan;                          ///< the chunks of the passes
+  std::vector<kernels::ObbBlocks> blocks;  ///< per chunk; empty in the wide case
 };
 ExtremalPoints FindExtremalPoints(const PointsView& points, int k, const Exec& exec);
 
-/// DiTO's frame for a small set of points (the extremal points): the
-/// candidate with the smallest surface area over `pts`, ties kept by the
-/// first candidate in a fixed order (so equal inputs give equal frames);
-/// then up to two distinct calipers refinements of the candidates, the best
-/// by area (obb_dito.cc). One to three frames, for FinishObb to choose from.
+/// DiTO's frames for a small set of points (at most 32: the extremal
+/// points): the candidates scored by surface area over `pts` (ties kept by
+/// the first in a fixed order, so equal inputs give equal frames), the
+/// calipers refinement about the axes of the 8 best, and the two best
+/// distinct refined frames by area (DiTO's best frame when fewer exist;
+/// obb_dito.cc). One or two frames, for FinishObb to choose from.
 std::vector<Frame> DitoFrames(const std::vector<Vec3>& pts);
 
 /// The eigenvectors of a symmetric 3 x 3 matrix (cyclic Jacobi), largest
@@ -55,11 +61,19 @@ Frame EigenFrame(const double matrix[3][3]);
 /// `box` is the points' exact box (for the scaling).
 Frame PcaFrame(const PointsView& points, const Vec3& origin, const Aabb& box);
 
-/// The box of all points along one of `frames` (1 to 3): one k-DOP pass from
-/// `origin` over all their axes (the engine's custom-normal kernel,
-/// outward-rounded slabs), the frame whose slabs have the smaller volume
-/// (the first on a tie), then the axis rule and the frame form (obb.h).
-Obb FinishObb(const PointsView& points, const std::vector<Frame>& frames, const Vec3& origin, const Exec& exec);
+/// The outward-rounded slabs (kdop_finish.cc) of all points along the
+/// directions of `set` (at most 9), from `origin`: with `ext` (DiTO), the
+/// block pass seeded by the extremal points (axis directions come from the
+/// exact box); without (PCA, or the wide case), the engine's custom-normal
+/// k-DOP pass. Both give the same bits. lo and hi have set.size() entries.
+void FinalSlabs(const PointsView& points, const NormalSet& set, const Vec3& origin, const ExtremalPoints* ext,
+                const Exec& exec, double* lo, double* hi);
+
+/// The box of all points along one of `frames` (1 to 3): FinalSlabs over all
+/// their axes, the frame whose slabs have the smaller volume (the first on a
+/// tie), then the axis rule and the frame form (obb.h).
+Obb FinishObb(const PointsView& points, const std::vector<Frame>& frames, const Vec3& origin, const Exec& exec,
+              const ExtremalPoints* ext = nullptr);
 /// The axis-aligned box as an Obb (exact slabs, identity axes).
 Obb ObbFromAabb(const Aabb& box);
 /// Fills center and half_extents from axes, lo and hi (the proven padding).

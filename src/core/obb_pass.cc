@@ -1,97 +1,45 @@
-// k-DOP passes from a chosen origin, and DiTO's order-free extremal points.
+// DiTO's order-free extremal points, and the final pass along the frames'
+// axes, on the block kernels of kernels/obb_kernels.h.
 //
-// The engine's KdopPass measures from the view's first point, so a permuted
-// input rounds its projections differently. Here the origin is a function of
-// the point set (0, or its box centre), which makes every projection a
-// function of its point alone: the extreme values and the set of rows
-// attaining each one are then the same for any order. Which of several tied
-// rows the kernels name (the earliest) still depends on the order, so the
-// pass runs forwards and backwards: when both name the same row the bound is
-// attained once and that point is the answer; otherwise every row attaining
-// it lies between the two, and a rescan of those rows (the kernels' exact
-// float expression) takes the lexicographically smallest point.
+// The passes measure from an origin that is a function of the point set (0,
+// or its box centre), which makes every projection a function of its point
+// alone: the extreme values, and the set of rows attaining each one, are then
+// the same for any order. Pass 1 (the fixed k-DOP, values only, plus the
+// exact box of every block of consecutive points) gives the extreme values;
+// the attainment scan then visits only the blocks whose box can reach one and
+// takes, per bound, the lexicographically smallest point attaining it (-0
+// before +0): a function of the set. The final pass along the frames' axes
+// starts from the extremal points' projections (attained values) and visits
+// only the blocks whose projected box reaches beyond them. Every step is
+// exact, so the result is the same for every target, thread count and order.
+//
+// Coordinates so large that projections could overflow (NeedsWidePass) take
+// a slow path: each bound settled over all points in long double, and the
+// engine's custom-normal pass (wide) for the final pass.
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <type_traits>
+#include <stdexcept>
 #include <vector>
 
 #include "core/obb_internal.h"
 #include "core/sphere_growth.h"
 #include "core/validate.h"
-#include "kernels/kdop_kernels.h"
+#include "kernels/obb_kernels.h"
 #include "parallel/chunks.h"
 #include "parallel/run_chunks.h"
-#include "reference/reference.h"
-#include "reference/visit.h"
 
 namespace bvkit::internal {
 namespace {
 
-/// The view's points in reverse order (sequence position k <-> n - 1 - k).
-/// `storage` keeps a reversed index list alive for indexed views.
-PointsView Reversed(const PointsView& v, std::vector<int64_t>& storage) {
-  const size_t n = v.size();
-  if (!v.indexed()) {
-    PointsView r = v;
-    for (int c = 0; c < 3; ++c) r.base[c] = static_cast<const char*>(v.base[c]) + static_cast<ptrdiff_t>(n - 1) * v.stride;
-    r.stride = -v.stride;
-    return r;
-  }
-  storage.resize(n);
-  for (size_t k = 0; k < n; ++k) storage[k] = static_cast<int64_t>(v.BufferIndex(n - 1 - k));
-  return v.WithIndices(storage.data(), n);
-}
+// Sizes below which one thread wins: the engine's k-DOP threshold.
+constexpr size_t kSerialBelow = 64 * 1024;
 
-bool LexLess(const Vec3& a, const Vec3& b) {
-  if (a.x != b.x) return a.x < b.x;
-  if (a.y != b.y) return a.y < b.y;
-  return a.z < b.z;
-}
+int64_t KernelTarget(const Exec& exec) { return exec.target.scalar ? 0 : exec.target.hwy_target; }
 
-/// The kernels' projection of q on a fixed set's integer normal e (entries in
-/// {0, +-1, +-2}): zero terms skipped, x then y then z, in the input
-/// precision T (the reference's ProjectInt, kdop_reference.cc).
-template <typename T>
-T ProjectFixed(const Vec3& e, T x, T y, T z) {
-  const T q[3] = {x, y, z};
-  T acc = 0;
-  bool first = true;
-  for (int c = 0; c < 3; ++c) {
-    if (e[c] == 0) continue;
-    const T term = e[c] == 1 ? q[c] : e[c] == -1 ? -q[c] : e[c] == 2 ? q[c] + q[c] : -(q[c] + q[c]);
-    acc = first ? term : acc + term;
-    first = false;
-  }
-  return acc;
-}
-
-/// A bound attained by several rows: `first` and `last` are the earliest and
-/// latest (from the forward and backward passes), so every row attaining it
-/// lies between them. Returns the lexicographically smallest (x, y, z) among
-/// those rows: a choice that depends on the set of points only.
-Vec3 SettleTie(const PointsView& points, const Vec3& e, bool axis, double value, const Vec3& origin, size_t first,
-               size_t last) {
-  Vec3 best = PointAt(points, first);
-  reference::Visit(SubView(points, first, last + 1), [&](const auto& p) {
-    using T = std::decay_t<decltype(p.Get(0, 0))>;
-    const T ox = T(origin.x), oy = T(origin.y), oz = T(origin.z);
-    for (size_t k = 0; k < p.size; ++k) {
-      const T x = p.Get(k, 0), y = p.Get(k, 1), z = p.Get(k, 2);
-      const T f = axis ? ProjectFixed<T>(e, x, y, z) : ProjectFixed<T>(e, T(x - ox), T(y - oy), T(z - oz));
-      if (double(f) != value) continue;
-      const Vec3 q(x, y, z);
-      if (LexLess(q, best)) best = q;
-    }
-  });
-  return best;
-}
-
-/// The wide fallback's projections are the reference's, in double on scaled
-/// points: rather than mirror them, bound j is settled over all points by
-/// the extreme of Dot(e, p - o) in long double (a function of the point
-/// alone), the lexicographically smallest on ties. Rare: coordinates near
-/// the float or double maximum.
+/// For the wide case (coordinates near the float or double maximum), bound j
+/// settled over all points: the extreme of Dot(e, p - o) in long double (a
+/// function of the point alone), the lexicographically smallest on ties.
 Vec3 SettleOverAll(const PointsView& points, const Vec3& e, bool is_min, const Vec3& origin) {
   long double best_value = 0;
   Vec3 best;
@@ -100,7 +48,7 @@ Vec3 SettleOverAll(const PointsView& points, const Vec3& e, bool is_min, const V
     long double f = 0;
     for (int c = 0; c < 3; ++c) f += static_cast<long double>(e[c]) * (static_cast<long double>(p[c]) - origin[c]);
     if (is_min) f = -f;
-    if (k == 0 || f > best_value || (f == best_value && LexLess(p, best))) best_value = f, best = p;
+    if (k == 0 || f > best_value || (f == best_value && kernels::ObbLexLess(p, best))) best_value = f, best = p;
   }
   return best;
 }
@@ -125,30 +73,104 @@ Vec3 CanonicalOrigin(const Aabb& box, ScalarType type) {
 ExtremalPoints FindExtremalPoints(const PointsView& points, int k, const Exec& exec) {
   const NormalSet normals = NormalSet::Fixed(k);
   const size_t m = normals.size(), n = points.size();
+  const int64_t target = KernelTarget(exec);
   ExtremalPoints out;
-  KdopRaw fwd = KdopPassAt(points, normals, true, Vec3(), exec);
-  out.box = fwd.in_double ? fwd.exact_box : fwd.box;
-  out.origin = CanonicalOrigin(out.box, points.type);
-  if (out.origin != Vec3()) fwd = KdopPassAt(points, normals, true, out.origin, exec);
-  std::vector<int64_t> storage;
-  const KdopRaw bwd = KdopPassAt(Reversed(points, storage), normals, true, out.origin, exec);
-  out.points.resize(2 * m);
-  for (size_t d = 0; d < m; ++d) {
-    const Vec3& e = normals.eval()[d];
-    for (int s = 0; s < 2; ++s) {
-      const size_t first = s == 0 ? fwd.argmin[d] : fwd.argmax[d];
-      const size_t last = n - 1 - (s == 0 ? bwd.argmin[d] : bwd.argmax[d]);
-      if (first == last) {
-        out.points[2 * d + s] = PointAt(points, first);  // attained once
-      } else if (fwd.in_double) {
-        out.points[2 * d + s] = SettleOverAll(points, e, s == 0, out.origin);
-      } else {
-        out.points[2 * d + s] =
-            SettleTie(points, e, d < 3, s == 0 ? fwd.min[d] : fwd.max[d], out.origin, first, last);
+  out.plan = PlanChunks(n, exec.threads, kSerialBelow);
+  out.blocks.resize(out.plan.chunks);
+  auto pass1 = [&](const Vec3& origin) {
+    std::vector<KdopRaw> parts(out.plan.chunks);
+    std::vector<char> flags(out.plan.chunks, 0);
+    RunChunks(out.plan, n, [&](size_t c, size_t begin, size_t end) {
+      bool flag = false;
+      kernels::ObbKdopBlocks(SubView(points, begin, end), k, origin, target, &parts[c], &out.blocks[c], &flag);
+      flags[c] = flag;
+    });
+    if (std::find(flags.begin(), flags.end(), 1) != flags.end()) ValidateFinite(points);
+    KdopRaw raw = std::move(parts[0]);
+    for (size_t c = 1; c < parts.size(); ++c) {
+      raw.box.Merge(parts[c].box);
+      for (size_t d = 0; d < m; ++d) {
+        raw.min[d] = std::min(raw.min[d], parts[c].min[d]);
+        raw.max[d] = std::max(raw.max[d], parts[c].max[d]);
       }
     }
+    // min/max may return either zero when -0 and +0 meet; + 0.0 makes one answer.
+    for (size_t d = 0; d < m; ++d) raw.min[d] += 0.0, raw.max[d] += 0.0;
+    for (int c = 0; c < 3; ++c) raw.box.lo[c] += 0.0, raw.box.hi[c] += 0.0;
+    return raw;
+  };
+  KdopRaw raw = pass1(Vec3());
+  out.box = raw.box;
+  out.origin = CanonicalOrigin(out.box, points.type);
+  out.points.resize(2 * m);
+  if (NeedsWidePass(out.box, points.type)) {
+    out.blocks.clear();  // the final pass goes wide too
+    for (size_t j = 0; j < 2 * m; ++j) {
+      out.points[j] = SettleOverAll(points, normals.eval()[j / 2], j % 2 == 0, out.origin);
+    }
+    return out;
+  }
+  if (out.origin != Vec3()) raw = pass1(out.origin);
+  std::vector<std::vector<Vec3>> best(out.plan.chunks, std::vector<Vec3>(2 * m));
+  std::vector<std::vector<char>> found(out.plan.chunks, std::vector<char>(2 * m));
+  RunChunks(out.plan, n, [&](size_t c, size_t begin, size_t end) {
+    kernels::ObbAttainers(SubView(points, begin, end), k, raw, out.blocks[c], target, best[c].data(),
+                          found[c].data());
+  });
+  for (size_t j = 0; j < 2 * m; ++j) {
+    bool any = false;
+    for (size_t c = 0; c < out.plan.chunks; ++c) {
+      if (found[c][j] && (!any || kernels::ObbLexLess(best[c][j], out.points[j]))) out.points[j] = best[c][j], any = true;
+    }
+    if (!any) throw std::logic_error("bvkit: an OBB extreme was attained by no point");  // cannot happen
   }
   return out;
+}
+
+void FinalSlabs(const PointsView& points, const NormalSet& set, const Vec3& origin, const ExtremalPoints* blocks,
+                const Exec& exec, double* lo, double* hi) {
+  if (blocks == nullptr || blocks->blocks.empty()) {  // PCA, and the wide case
+    FinishKdopInto(KdopPassAt(points, set, false, origin, exec), set, points.type, lo, hi);
+    return;
+  }
+  const ExtremalPoints& ext = *blocks;
+  // Axis directions are the exact box; the rest go to the block pass, from
+  // the extremal points' projections.
+  KdopRaw raw;
+  raw.box = ext.box;
+  raw.origin = ext.origin;
+  raw.min.resize(set.size()), raw.max.resize(set.size());
+  std::vector<Vec3> eval;
+  std::vector<size_t> slot;
+  std::vector<double> seed_lo, seed_hi;
+  for (size_t i = 0; i < set.size(); ++i) {
+    const Vec3& e = set.eval()[i];
+    if (IsAxis(e)) {
+      const int c = e.x != 0 ? 0 : e.y != 0 ? 1 : 2;
+      const bool neg = e[c] < 0;
+      raw.min[i] = neg ? -ext.box.hi[c] : ext.box.lo[c];
+      raw.max[i] = neg ? -ext.box.lo[c] : ext.box.hi[c];
+      continue;
+    }
+    double l = 0, h = 0;
+    for (size_t j = 0; j < ext.points.size(); ++j) {
+      const double f = kernels::ObbProject(points.type, e, ext.origin, ext.points[j]);
+      l = j == 0 ? f : std::min(l, f), h = j == 0 ? f : std::max(h, f);
+    }
+    eval.push_back(e), slot.push_back(i), seed_lo.push_back(l), seed_hi.push_back(h);
+  }
+  const size_t count = eval.size();
+  std::vector<std::vector<double>> plo(ext.plan.chunks, seed_lo), phi(ext.plan.chunks, seed_hi);
+  RunChunks(ext.plan, points.size(), [&](size_t c, size_t begin, size_t end) {
+    kernels::ObbAxesPass(SubView(points, begin, end), eval.data(), count, ext.origin, ext.blocks[c],
+                         KernelTarget(exec), plo[c].data(), phi[c].data());
+  });
+  for (size_t q = 0; q < count; ++q) {
+    double l = plo[0][q], h = phi[0][q];
+    for (size_t c = 1; c < ext.plan.chunks; ++c) l = std::min(l, plo[c][q]), h = std::max(h, phi[c][q]);
+    raw.min[slot[q]] = l + 0.0, raw.max[slot[q]] = h + 0.0;  // one zero, as above
+  }
+  FinishKdopInto(raw, set, points.type, lo, hi);
 }
 
 }  // namespace bvkit::internal

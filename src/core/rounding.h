@@ -5,6 +5,7 @@
 // small multiple of the proven error (see docs/guarantees.md).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -64,5 +65,17 @@ inline int SafeScaleExponent(const Vec3* pts, size_t n) {
   return m > 0x1p1000 ? 24 : 0;
 }
 inline Vec3 Scaled(const Vec3& p, int e) { return {std::ldexp(p.x, e), std::ldexp(p.y, e), std::ldexp(p.z, e)}; }
+
+/// p with each coordinate clamped to [-DBL_MAX, DBL_MAX] (NaN kept). For a
+/// computed center that should lie between finite points but rounded one ulp
+/// past the double maximum: any finite center is valid once the radius is
+/// taken as a proven enclosing radius about it.
+inline Vec3 ClampFinite(const Vec3& p) {
+  auto clamp = [](double v) {
+    const double max = std::numeric_limits<double>::max();
+    return std::isnan(v) ? v : std::min(max, std::max(-max, v));
+  };
+  return {clamp(p.x), clamp(p.y), clamp(p.z)};
+}
 
 }  // namespace bvkit::internal

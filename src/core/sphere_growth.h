@@ -34,7 +34,8 @@ inline bool GrowToContain(Vec3& c, double& r, const Vec3& p) {
   double t = 0.5 * ((d - r) / d);  // = (d - r) / (2d) exactly, without 2d overflowing
   // (p/2 - c/2) * 2t is (p - c) * t bit for bit, without overflowing near the
   // double maximum (halving and doubling are exact).
-  Vec3 moved = c + (p * 0.5 - c * 0.5) * (2.0 * t);
+  // Between c and p up to rounding, which near +-max can step past the range.
+  Vec3 moved = ClampFinite(c + (p * 0.5 - c * 0.5) * (2.0 * t));
   double new_r = std::max(PadUp(UpperDistance(moved, c) + r), UpperDistance(p, moved));
   c = moved, r = new_r;
   return true;

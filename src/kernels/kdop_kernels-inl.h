@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/kdop_raw.h"
+#include "kernels/kdop_kernels.h"
 #include "hwy/aligned_allocator.h"
 #include "hwy/highway.h"
 #include "kernels/stream-inl.h"
@@ -224,16 +225,294 @@ struct FixedSink {
   }
 };
 
+
+// ------------------------------------------------------- pruned fixed sets
+//
+// Block pruning (AVX-512, packed float32, fixed sets of 7 or more
+// directions). The points are cut into blocks of one vector (16 points). Per
+// chunk of 1024 blocks, pass 1 takes every block's box from the raw loads
+// (four two-register permutes put each point in a 128-bit chunk as x y z x,
+// then min/max across the chunks and across blocks, no deinterleave), and
+// evaluates, 16 blocks per vector, the bound of every direction's projection
+// over the box. The fixed sets' projections are sums and differences of the
+// coordinates (and their doubles) in the input precision: each rounding is
+// monotone, so evaluating the same expression on the box corner that
+// maximises (minimises) it gives, exactly in the kernel's arithmetic, an
+// upper (lower) bound of every point's projection in the block. A block is
+// skipped only when, along every direction, that bound is strictly inside a
+// value some point already attains (a coarse sample seeds these values, every
+// chunk improves them). Skipped points are then strictly inside the final
+// extremes along every direction: they change no value, no sign of a zero
+// (min/max pick among equal values by position only), no lane's first strict
+// improvement and so no extremal index. Surviving blocks go through the same
+// sink, in the same order and lanes, as in the plain pass: the result is bit
+// for bit the plain pass's. Pass 1 probes every point for NaN/inf. When too
+// many blocks of a chunk survive (incoherent vertex order), the next chunks
+// run plain and pruning is retried later.
+#undef BVKIT_HAVE_PRUNED_KDOP
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+#define BVKIT_HAVE_PRUNED_KDOP 1
+namespace detail {
+// Chunk c of A_k holds point 4k + c of the block as x y z x; A_0, A_1 read
+// registers (v0, v1), A_2, A_3 read (v1, v2).
+struct BoxPermutes {
+  alignas(64) int32_t idx[4][16];
+  constexpr BoxPermutes() : idx() {
+    for (int k = 0; k < 4; ++k) {
+      for (int c = 0; c < 4; ++c) {
+        for (int j = 0; j < 4; ++j) {
+          const int f = 3 * (4 * k + c) + (j == 3 ? 0 : j);
+          idx[k][4 * c + j] = k < 2 ? f : f - 16;
+        }
+      }
+    }
+  }
+};
+inline constexpr BoxPermutes kBoxPermutes{};
+}  // namespace detail
+
+inline constexpr size_t kPruneChunkGroups = 64;  // groups of 16 blocks per chunk
+inline constexpr size_t kPruneProbeGroups = 4;   // the first chunk after (re)starting
+
+/// Pruning pays when pass 1 and the check cost less than the projections of
+/// the blocks they skip: the survivor fraction must stay below this
+/// (measured on the shared meshes: break-even near 50% for the 26-DOP, 25%
+/// for the 14-DOP).
+inline double PruneMaxSurvivors(size_t count) {
+  if (count >= 49) return 0.75;
+  if (count >= 13) return 0.50;
+  return 0.25;  // 14- and 18-DOP: cheap projections
+}
+
+inline bool UsePruned(const PointsView& v, size_t /*count*/) {
+  const int mode = PruningMode();
+  if (mode == 1) return false;
+  if (DetectLayout<float>(v) != Layout::kPacked) return false;
+  return v.size() >= (mode == 2 ? 256 : 2048);
+}
+
+/// Box of the 16 points at p (min / max per 128-bit chunk as x y z x, each
+/// chunk over points {c, c+4, c+8, c+12}) and the NaN/inf probe.
+HWY_INLINE void BlockBox(const float* HWY_RESTRICT p, const __m512i (&idx)[4], __m512& mn, __m512& mx,
+                         __m512& probe) {
+  const __m512 v0 = _mm512_loadu_ps(p), v1 = _mm512_loadu_ps(p + 16), v2 = _mm512_loadu_ps(p + 32);
+  const __m512 a0 = _mm512_permutex2var_ps(v0, idx[0], v1), a1 = _mm512_permutex2var_ps(v0, idx[1], v1);
+  const __m512 a2 = _mm512_permutex2var_ps(v1, idx[2], v2), a3 = _mm512_permutex2var_ps(v1, idx[3], v2);
+  mn = _mm512_min_ps(_mm512_min_ps(a0, a1), _mm512_min_ps(a2, a3));
+  mx = _mm512_max_ps(_mm512_max_ps(a0, a1), _mm512_max_ps(a2, a3));
+  const __m512 t = _mm512_add_ps(_mm512_add_ps(v0, v1), v2);
+  probe = _mm512_add_ps(probe, _mm512_sub_ps(t, t));
+}
+
+/// Four blocks' chunk boxes -> one vector whose chunk c is block c's box.
+template <bool kMin>
+HWY_INLINE __m512 Reduce4(__m512 m0, __m512 m1, __m512 m2, __m512 m3) {
+  auto op = [](__m512 a, __m512 b) { return kMin ? _mm512_min_ps(a, b) : _mm512_max_ps(a, b); };
+  const __m512 r01 = op(_mm512_shuffle_f32x4(m0, m1, 0x44), _mm512_shuffle_f32x4(m0, m1, 0xEE));
+  const __m512 r23 = op(_mm512_shuffle_f32x4(m2, m3, 0x44), _mm512_shuffle_f32x4(m2, m3, 0xEE));
+  return op(_mm512_shuffle_f32x4(r01, r23, 0x88), _mm512_shuffle_f32x4(r01, r23, 0xDD));
+}
+
+/// Q_q (chunk c = block 4c + q, as x y z x) -> x, y, z with lane b = block b.
+HWY_INLINE void TransposeBoxes(const __m512 (&q)[4], __m512& x, __m512& y, __m512& z) {
+  const __m512 t0 = _mm512_unpacklo_ps(q[0], q[1]), t1 = _mm512_unpackhi_ps(q[0], q[1]);
+  const __m512 t2 = _mm512_unpacklo_ps(q[2], q[3]), t3 = _mm512_unpackhi_ps(q[2], q[3]);
+  x = _mm512_castpd_ps(_mm512_unpacklo_pd(_mm512_castps_pd(t0), _mm512_castps_pd(t2)));
+  y = _mm512_castpd_ps(_mm512_unpackhi_pd(_mm512_castps_pd(t0), _mm512_castps_pd(t2)));
+  z = _mm512_castpd_ps(_mm512_unpacklo_pd(_mm512_castps_pd(t1), _mm512_castps_pd(t3)));
+}
+
+/// The corner of [lo, hi] that maximises (kUpper) or minimises a term with
+/// coefficient A: AddTerm/FirstTerm are nondecreasing in q for A > 0 and
+/// nonincreasing for A < 0.
+template <int A, bool kUpper, class V>
+HWY_INLINE V Corner(V lo, V hi) {
+  if constexpr ((A > 0) == kUpper) return hi; else return lo;
+}
+
+/// Which of 16 blocks (boxes lx..hz, one block per lane) can reach or pass the
+/// attained values bmin / bmax along some direction.
+template <class D, const IntNormal* kTable, size_t... Dir>
+HWY_INLINE uint32_t Survivors(D d, hn::Vec<D> lx, hn::Vec<D> ly, hn::Vec<D> lz, hn::Vec<D> hx, hn::Vec<D> hy,
+                              hn::Vec<D> hz, hn::Vec<D> ox, hn::Vec<D> oy, hn::Vec<D> oz,
+                              const float* bmin, const float* bmax, std::index_sequence<Dir...>) {
+  using V = hn::Vec<D>;
+  // q = p - o is nondecreasing in p: the box of q is the rounded box.
+  const V qlx = hn::Sub(lx, ox), qly = hn::Sub(ly, oy), qlz = hn::Sub(lz, oz);
+  const V qhx = hn::Sub(hx, ox), qhy = hn::Sub(hy, oy), qhz = hn::Sub(hz, oz);
+  auto mask = hn::FirstN(d, 0);
+  auto one = [&](auto dir_c) {
+    constexpr size_t Dr = decltype(dir_c)::value;
+    constexpr int A = kTable[Dr].x, B = kTable[Dr].y, C = kTable[Dr].z;
+    V up, dn;
+    if constexpr (Dr < 3) {
+      up = ProjectInt<A, B, C>(Corner<A, true>(lx, hx), Corner<B, true>(ly, hy), Corner<C, true>(lz, hz));
+      dn = ProjectInt<A, B, C>(Corner<A, false>(lx, hx), Corner<B, false>(ly, hy), Corner<C, false>(lz, hz));
+    } else {
+      up = ProjectInt<A, B, C>(Corner<A, true>(qlx, qhx), Corner<B, true>(qly, qhy), Corner<C, true>(qlz, qhz));
+      dn = ProjectInt<A, B, C>(Corner<A, false>(qlx, qhx), Corner<B, false>(qly, qhy), Corner<C, false>(qlz, qhz));
+    }
+    // Not (up < bmax): NaN bounds survive too.
+    mask = hn::Or(mask, hn::Not(hn::Lt(up, hn::Set(d, bmax[Dr]))));
+    mask = hn::Or(mask, hn::Not(hn::Gt(dn, hn::Set(d, bmin[Dr]))));
+  };
+  (one(std::integral_constant<size_t, Dir>()), ...);
+  return static_cast<uint32_t>(mask.raw);
+}
+
 template <class D, const IntNormal* kTable, size_t kCount, bool kExtremes>
-void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::KdopRaw& raw, bool* maybe_nonfinite) {
+HWY_INLINE size_t PrunedStream(D d, const PointsView& v, FixedSink<D, kTable, kCount, kExtremes>& sink, bool* pass1_bad) {
+  using V = hn::Vec<D>;
+  constexpr size_t N = 16;
+  const size_t n = v.size();
+  const size_t full = n / N;
+  const size_t groups = full / 16;
+  const float* p = static_cast<const float*>(v.base[0]);
+  const int mode = PruningMode();
+  const double max_survivors = mode == 2 ? 2.0 : PruneMaxSurvivors(kCount);
+  const auto seq = std::make_index_sequence<kCount>();
+
+  // Attained values that seed the bounds: a coarse sample of vectors, in a
+  // separate sink (it must not touch the pass's own accumulators).
+  alignas(64) float bmin[kCount], bmax[kCount];
+  {
+    FixedSink<D, kTable, kCount, false> probe_sink(d, hn::GetLane(sink.ox), hn::GetLane(sink.oy),
+                                                   hn::GetLane(sink.oz), nullptr);
+    const size_t samples = std::min<size_t>(128, std::max<size_t>(1, full / 16));
+    const size_t step = full / samples;
+    for (size_t s = 0; s < samples; ++s) {
+      V x, y, z;
+      LoadXyz(d, p + 3 * N * (s * step + step / 2), x, y, z);
+      probe_sink.Update(d, x, y, z, seq);
+    }
+    for (size_t i = 0; i < kCount; ++i) {
+      bmin[i] = hn::GetLane(hn::MinOfLanes(d, probe_sink.mn[i]));
+      bmax[i] = hn::GetLane(hn::MaxOfLanes(d, probe_sink.mx[i]));
+    }
+  }
+  auto improve_bounds = [&] {
+    if constexpr (kExtremes) {
+      const ExtremeTrack<float>& t = *sink.track;
+      for (size_t i = 0; i < kCount; ++i) {
+        for (size_t l = 0; l < N; ++l) {
+          bmin[i] = std::min(bmin[i], t.run_min[i * N + l]);
+          bmax[i] = std::max(bmax[i], t.run_max[i * N + l]);
+        }
+      }
+    } else {
+      alignas(64) float tmp[N];
+      for (size_t i = 0; i < kCount; ++i) {
+        hn::Store(sink.mn[i], d, tmp);
+        for (size_t l = 0; l < N; ++l) bmin[i] = std::min(bmin[i], tmp[l]);
+        hn::Store(sink.mx[i], d, tmp);
+        for (size_t l = 0; l < N; ++l) bmax[i] = std::max(bmax[i], tmp[l]);
+      }
+    }
+  };
+
+  __m512i idx[4];
+  for (int k = 0; k < 4; ++k) idx[k] = _mm512_load_si512(detail::kBoxPermutes.idx[k]);
+  const V ox = sink.ox, oy = sink.oy, oz = sink.oz;
+  __m512 probe = _mm512_setzero_ps();
+  uint16_t masks[kPruneChunkGroups];
+  size_t plain_chunks_left = 0, backoff = 1;
+  bool probing = true;
+  size_t g = 0;
+  while (g < groups) {
+    // A chunk that (re)starts pruning is a short probe: an incoherent order
+    // costs only its pass 1 before the plain pass takes over.
+    const size_t gend = std::min(groups, g + (probing && plain_chunks_left == 0 ? kPruneProbeGroups : kPruneChunkGroups));
+    if (plain_chunks_left > 0) {
+      for (size_t vi = g * 16; vi < gend * 16; ++vi) {
+        V x, y, z;
+        LoadXyz(d, p + 3 * N * vi, x, y, z);
+        sink.Add(d, x, y, z, vi);
+      }
+      if (--plain_chunks_left == 0) improve_bounds(), probing = true;
+      g = gend;
+      continue;
+    }
+    // Pass 1: boxes and survivors, 16 blocks at a time.
+    size_t survivors = 0;
+    for (size_t gi = g; gi < gend; ++gi) {
+      const float* P = p + 3 * N * 16 * gi;
+      __m512 qlo[4], qhi[4];
+      for (int q = 0; q < 4; ++q) {
+        __m512 m[4], M[4];
+        for (int c = 0; c < 4; ++c) BlockBox(P + 3 * N * (4 * c + q), idx, m[c], M[c], probe);
+        qlo[q] = Reduce4<true>(m[0], m[1], m[2], m[3]);
+        qhi[q] = Reduce4<false>(M[0], M[1], M[2], M[3]);
+      }
+      V lx, ly, lz, hx, hy, hz;
+      TransposeBoxes(qlo, lx.raw, ly.raw, lz.raw);
+      TransposeBoxes(qhi, hx.raw, hy.raw, hz.raw);
+      const uint32_t bits = Survivors<D, kTable>(d, lx, ly, lz, hx, hy, hz, ox, oy, oz, bmin, bmax, seq);
+      masks[gi - g] = static_cast<uint16_t>(bits);
+      survivors += static_cast<size_t>(__builtin_popcount(bits));
+    }
+    // Pass 2: the surviving blocks, in order, through the plain sink.
+    size_t pending = ~size_t{0};  // the extremes block with unflushed bounds
+    for (size_t gi = g; gi < gend; ++gi) {
+      uint32_t bits = masks[gi - g];
+      while (bits != 0) {
+        const size_t vi = gi * 16 + static_cast<size_t>(__builtin_ctz(bits));
+        bits &= bits - 1;
+        V x, y, z;
+        LoadXyz(d, p + 3 * N * vi, x, y, z);
+        if constexpr (kExtremes) {
+          const size_t blk = vi / kBlockVectors;
+          if (pending != blk && pending != ~size_t{0}) sink.Flush(d, pending);
+          pending = blk;
+          sink.Update(d, x, y, z, seq);
+        } else {
+          sink.Add(d, x, y, z, vi);
+        }
+      }
+    }
+    if constexpr (kExtremes) {
+      if (pending != ~size_t{0}) sink.Flush(d, pending);
+    }
+    improve_bounds();
+    const size_t blocks = (gend - g) * 16;
+    PruningStats().checked.fetch_add(blocks, std::memory_order_relaxed);
+    PruningStats().skipped.fetch_add(blocks - survivors, std::memory_order_relaxed);
+    if (static_cast<double>(survivors) > max_survivors * static_cast<double>(blocks)) {
+      plain_chunks_left = backoff;  // retry later, less often each time
+      backoff = std::min<size_t>(backoff * 2, 16);
+    } else {
+      backoff = 1;
+      probing = false;
+    }
+    g = gend;
+  }
+  *pass1_bad = !hn::AllTrue(d, hn::Eq(V{probe}, hn::Zero(d)));
+  // The rest as in StreamPoints: whole vectors, then the padded tail.
+  for (size_t vi = groups * 16; vi < full; ++vi) {
+    V x, y, z;
+    LoadXyz(d, p + 3 * N * vi, x, y, z);
+    sink.Add(d, x, y, z, vi);
+  }
+  size_t vectors = full;
+  if (full * N < n) {
+    HWY_ALIGN float bx[N], by[N], bz[N];
+    Swizzle(v, full * N, n - full * N, N, bx, by, bz);
+    sink.Add(d, hn::Load(d, bx), hn::Load(d, by), hn::Load(d, bz), vectors);
+    ++vectors;
+  }
+  return vectors;
+}
+#else
+#define BVKIT_HAVE_PRUNED_KDOP 0
+#endif
+
+/// The end of a fixed-set pass, plain or pruned: the probe's verdict, then
+/// the extremal indices or the reduced values, and the box from the axes.
+template <class D, const IntNormal* kTable, size_t kCount, bool kExtremes>
+HWY_INLINE void CompleteFixedKdop(D d, const PointsView& v, const NormalSet& normals,
+                                  FixedSink<D, kTable, kCount, kExtremes>& sink, ExtremeTrack<hn::TFromD<D>>& track,
+                                  size_t vectors, internal::KdopRaw& raw, bool* maybe_nonfinite) {
   using T = hn::TFromD<D>;
   const size_t N = hn::Lanes(d);
-  const T x0 = static_cast<T>(raw.origin.x), y0 = static_cast<T>(raw.origin.y), z0 = static_cast<T>(raw.origin.z);
-  raw.min.resize(kCount);
-  raw.max.resize(kCount);
-  ExtremeTrack<T> track(kExtremes ? kCount : 0, N);
-  FixedSink<D, kTable, kCount, kExtremes> sink(d, x0, y0, z0, &track);
-  const size_t vectors = StreamPoints(d, v, sink);
   *maybe_nonfinite = !hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d)));
   if constexpr (kExtremes) {
     if (vectors % kBlockVectors != 0) sink.Flush(d, vectors / kBlockVectors);
@@ -245,6 +524,46 @@ void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::Kdo
   }
   for (int c = 0; c < 3; ++c) raw.box.lo[c] = raw.min[c], raw.box.hi[c] = raw.max[c];
 }
+
+#if BVKIT_HAVE_PRUNED_KDOP
+/// FixedKdop with block pruning: a function of its own, so that the plain
+/// pass keeps its sink in registers (GCC spills it once its address escapes).
+template <class D, const IntNormal* kTable, size_t kCount, bool kExtremes>
+HWY_NOINLINE void PrunedFixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::KdopRaw& raw,
+                                  bool* maybe_nonfinite) {
+  using T = hn::TFromD<D>;
+  const size_t N = hn::Lanes(d);
+  const T x0 = static_cast<T>(raw.origin.x), y0 = static_cast<T>(raw.origin.y), z0 = static_cast<T>(raw.origin.z);
+  raw.min.resize(kCount);
+  raw.max.resize(kCount);
+  ExtremeTrack<T> track(kExtremes ? kCount : 0, N);
+  FixedSink<D, kTable, kCount, kExtremes> sink(d, x0, y0, z0, &track);
+  bool pass1_bad = false;
+  const size_t vectors = PrunedStream<D, kTable, kCount, kExtremes>(d, v, sink, &pass1_bad);
+  if (pass1_bad) sink.probe = hn::Set(d, std::numeric_limits<T>::quiet_NaN());
+  CompleteFixedKdop<D, kTable, kCount, kExtremes>(d, v, normals, sink, track, vectors, raw, maybe_nonfinite);
+}
+#endif
+
+
+template <class D, const IntNormal* kTable, size_t kCount, bool kExtremes>
+void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::KdopRaw& raw, bool* maybe_nonfinite) {
+  using T = hn::TFromD<D>;
+#if BVKIT_HAVE_PRUNED_KDOP
+  if constexpr (sizeof(T) == 4 && sizeof(hn::Vec<D>) == 64 && kCount >= 7) {
+    if (UsePruned(v, kCount)) return PrunedFixedKdop<D, kTable, kCount, kExtremes>(d, v, normals, raw, maybe_nonfinite);
+  }
+#endif
+  const size_t N = hn::Lanes(d);
+  const T x0 = static_cast<T>(raw.origin.x), y0 = static_cast<T>(raw.origin.y), z0 = static_cast<T>(raw.origin.z);
+  raw.min.resize(kCount);
+  raw.max.resize(kCount);
+  ExtremeTrack<T> track(kExtremes ? kCount : 0, N);
+  FixedSink<D, kTable, kCount, kExtremes> sink(d, x0, y0, z0, &track);
+  const size_t vectors = StreamPoints(d, v, sink);
+  CompleteFixedKdop<D, kTable, kCount, kExtremes>(d, v, normals, sink, track, vectors, raw, maybe_nonfinite);
+}
+
 
 // --------------------------------------------------------------- custom sets
 

@@ -15,14 +15,10 @@ Sphere EposInitialSphere(const PointsView& points, const KdopRaw& raw) {
   ids.insert(ids.end(), raw.argmax.begin(), raw.argmax.end());
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  std::vector<Vec3> pts(ids.size()), local(ids.size());
+  std::vector<Vec3> pts(ids.size());
   for (size_t i = 0; i < ids.size(); ++i) pts[i] = PointAt(points, ids[i]);
-  const Vec3 origin = pts[0];
-  const int e = SafeScaleExponent(pts.data(), pts.size());
-  for (size_t i = 0; i < ids.size(); ++i) local[i] = Scaled(pts[i], -e) - Scaled(origin, -e);
-  const SolvedSphere solved = SolveMinimumSphere(local.data(), local.size());
   Sphere s;
-  s.center = Scaled(solved.center + Scaled(origin, -e), e);  // no overflow of center - origin
+  s.center = SolveMinimumSphereGlobal(pts.data(), pts.size()).center;
   s.radius = EnclosingRadius(s.center, pts.data(), pts.size(), 0.0);
   return s;
 }

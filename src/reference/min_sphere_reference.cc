@@ -9,14 +9,11 @@ namespace bvkit::reference {
 
 MinimumSphere ComputeMinimumSphere(const PointsView& points) {
   const size_t n = points.size();
-  std::vector<Vec3> local(n);
-  const Vec3 origin = internal::PointAt(points, 0);
-  for (size_t k = 0; k < n; ++k) local[k] = internal::PointAt(points, k);
-  const int e = internal::SafeScaleExponent(local.data(), n);  // 0 unless near the double maximum
-  for (size_t k = 0; k < n; ++k) local[k] = internal::Scaled(local[k], -e) - internal::Scaled(origin, -e);
-  const internal::SolvedSphere solved = internal::SolveMinimumSphere(local.data(), n);
+  std::vector<Vec3> pts(n);
+  for (size_t k = 0; k < n; ++k) pts[k] = internal::PointAt(points, k);
+  const internal::SolvedSphere solved = internal::SolveMinimumSphereGlobal(pts.data(), n);
   MinimumSphere result;
-  result.sphere.center = internal::Scaled(solved.center + internal::Scaled(origin, -e), e);  // no overflow of center - origin
+  result.sphere.center = solved.center;
   double r = 0.0;
   for (size_t k = 0; k < n; ++k) r = std::max(r, internal::UpperDistance(internal::PointAt(points, k), result.sphere.center));
   result.sphere.radius = r;

@@ -200,6 +200,29 @@ TEST(Extremes, SlabBeyondTheDoubleRangeKeepsAFiniteInnerBound) {
   EXPECT_TRUE(AllExactlyInside(e, q));
 }
 
+// Found by the libFuzzer target: the minimum sphere of these points has its
+// center on z = -max exactly, and one ulp of rounding in the solver's scaled
+// frame put it at -inf (every EPOS method and the exact sphere). Any finite
+// center with an infinite radius is a valid answer; an infinite center is not.
+TEST(Extremes, CenterOnTheDoubleBoundaryStaysFinite) {
+  std::vector<double> p = {7.0312499999999999e+37, 0.4609375, 9.531250000000001e+299,  //
+                           -kDblMax, -8.8281250000000008e+29, -kDblMax,             //
+                           kDblMax, 6.0937499999999998e-39, -kDblMax,               //
+                           -kDblMax, kDblMax, -kDblMax};
+  for (int i = 0; i < 21; ++i) p.insert(p.end(), {-kDblMax, -kDblMax, -kDblMax});
+  p.insert(p.end(), {0, 0, 0, 0, 0, 0});
+  for (const std::string& target : AvailableTargets()) {
+    for (SphereMethod m : {SphereMethod::kRitter, SphereMethod::kEpos6, SphereMethod::kEpos14, SphereMethod::kEpos26,
+                           SphereMethod::kEpos98, SphereMethod::kExact}) {
+      const Sphere s = ComputeSphere(testing::PackedView(p), m, {target, 1});
+      SCOPED_TRACE(target + " " + SphereMethodName(m));
+      EXPECT_TRUE(std::isfinite(s.center.x) && std::isfinite(s.center.y) && std::isfinite(s.center.z))
+          << testing::FormatPoint(s.center.x, s.center.y, s.center.z);
+      EXPECT_TRUE(AllExactlyInside(s, p));
+    }
+  }
+}
+
 // Found by the libFuzzer target: float32 subnormal differences along custom
 // (unit, non-integer) normals: the float projection's underflow error was not
 // in the bound, and (0, 9.2e-41, 0) fell outside the slab along (1, 2, 3).

@@ -4,7 +4,14 @@
 // strides, SoA, unaligned and reversed buffers, index lists, float64.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+#include <random>
+
 #include "bvkit/bvkit.h"
+#include "kernels/kdop_kernels.h"
+#include "reference/reference.h"
 #include "testing/all_volumes.h"
 #include "testing/meshes.h"
 #include "testing/point_sets.h"
@@ -86,6 +93,172 @@ TEST(Targets, SharedMeshes) {
     const Mesh& mesh = LoadMesh(name);
     ExpectTargetsAgree(PackedView(mesh.xyz32), name + "/packed32");
     ExpectTargetsAgree(PackedView(mesh.xyz64), name + "/packed64");
+  }
+}
+
+
+// ------------------------------------------------------------ block pruning
+//
+// The fixed-set k-DOP passes may skip blocks whose box cannot reach the
+// extremes (AVX-512, packed float32). Pruned (forced, no fallback), plain and
+// adaptive passes must give the same raw bits (signs of zeros included) and
+// indices, equal to the scalar reference, on every target.
+
+/// Restores the default pruning mode when a test ends, even on failure.
+struct PruningGuard {
+  ~PruningGuard() { kernels::SetKdopPruning(kernels::kDefaultKdopPruning); }
+};
+
+uint64_t Bits(double x) {
+  uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+std::string RawDiff(const internal::KdopRaw& a, const internal::KdopRaw& b, bool signs) {
+  if (a.min.size() != b.min.size()) return "sizes";
+  for (size_t d = 0; d < a.min.size(); ++d) {
+    const bool same = signs ? Bits(a.min[d]) == Bits(b.min[d]) && Bits(a.max[d]) == Bits(b.max[d])
+                            : a.min[d] == b.min[d] && a.max[d] == b.max[d];
+    if (!same) return "value of direction " + std::to_string(d);
+  }
+  if (a.argmin != b.argmin) return "argmin";
+  if (a.argmax != b.argmax) return "argmax";
+  for (int c = 0; c < 3; ++c) {
+    if (a.box.lo[c] != b.box.lo[c] || a.box.hi[c] != b.box.hi[c]) return "box";
+  }
+  return "";
+}
+
+void ExpectPrunedAgrees(const PointsView& view, const std::string& what) {
+  PruningGuard guard;
+  // The passes' own origin: the first point (every test view is float32).
+  Vec3 origin{0, 0, 0};
+  if (view.size() > 0) {
+    float c[3];
+    for (int k = 0; k < 3; ++k) std::memcpy(&c[k], view.base[k], sizeof(float));
+    origin = Vec3{c[0], c[1], c[2]};
+  }
+  for (int k : {14, 18, 26, 98}) {
+    const NormalSet normals = NormalSet::Fixed(k);
+    for (bool extremes : {false, true}) {
+      const internal::KdopRaw ref = reference::ComputeKdopRaw(view, normals, extremes, origin);
+      for (int64_t target : kernels::SupportedTargets()) {
+        internal::KdopRaw raw[3];
+        bool bad[3] = {false, false, false};
+        for (int mode = 0; mode < 3; ++mode) {
+          kernels::SetKdopPruning(mode);
+          raw[mode] = kernels::ComputeKdopRaw(view, normals, extremes, target, origin, &bad[mode]);
+        }
+        const std::string where = what + " k=" + std::to_string(k) + (extremes ? " extremes" : "") + " on " +
+                                  kernels::TargetName(target);
+        EXPECT_EQ(RawDiff(raw[1], raw[2], true), "") << where << ": pruned vs plain";
+        EXPECT_EQ(RawDiff(raw[1], raw[0], true), "") << where << ": adaptive vs plain";
+        EXPECT_EQ(RawDiff(ref, raw[2], false), "") << where << ": pruned vs reference";
+        EXPECT_EQ(bad[1], bad[2]) << where << ": non-finite flag";
+      }
+    }
+  }
+}
+
+std::vector<float> Floats(const std::vector<double>& xyz) { return ToFloat32(xyz); }
+
+/// The point order permuted: shuffled, sorted along x, reverse sorted.
+std::vector<float> Reordered(const std::vector<float>& xyz, int how, uint64_t seed = 7) {
+  const size_t n = xyz.size() / 3;
+  std::vector<size_t> order(n);
+  std::iota(order.begin(), order.end(), size_t{0});
+  if (how == 0) {
+    std::mt19937_64 rng(seed);
+    std::shuffle(order.begin(), order.end(), rng);
+  } else {
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return xyz[3 * a] < xyz[3 * b]; });
+    if (how == 2) std::reverse(order.begin(), order.end());
+  }
+  std::vector<float> out(xyz.size());
+  for (size_t i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) out[3 * i + c] = xyz[3 * order[i] + c];
+  }
+  return out;
+}
+
+TEST(Pruning, SizesAroundBlocksAndGroups) {
+  const std::vector<float> pool = Floats(Gaussian(5000, 21).xyz);
+  std::vector<size_t> sizes;
+  for (size_t n = 0; n <= 70; ++n) sizes.push_back(n);
+  for (size_t base : {256, 512, 4096}) {
+    for (size_t n = base - 17; n <= base + 17; ++n) sizes.push_back(n);
+  }
+  for (size_t n : sizes) {
+    const std::vector<float> xyz(pool.begin(), pool.begin() + 3 * n);
+    ExpectPrunedAgrees(PackedView(xyz), "gauss" + std::to_string(n));
+  }
+}
+
+TEST(Pruning, AdversarialOrdersAndTies) {
+  // A coherent order (a sorted sphere), its reverse, a shuffle, all equal,
+  // a lattice (many points on every extreme plane), and the first point the
+  // unique extreme of everything.
+  const std::vector<float> ball = Floats(UniformBall(20000, 5).xyz);
+  for (int how : {0, 1, 2}) ExpectPrunedAgrees(PackedView(Reordered(ball, how)), "ball order " + std::to_string(how));
+  ExpectPrunedAgrees(PackedView(Floats(AllEqual(3000).xyz)), "all equal");
+  const std::vector<float> lattice = Floats(Lattice(14).xyz);
+  ExpectPrunedAgrees(PackedView(lattice), "lattice");
+  ExpectPrunedAgrees(PackedView(Reordered(lattice, 2)), "lattice reversed");
+  ExpectPrunedAgrees(PackedView(Floats(TwoDistinctRepeated(4000).xyz)), "two distinct repeated");
+  std::vector<float> spike = Reordered(ball, 1);
+  spike[0] = 50, spike[1] = 50, spike[2] = 50;
+  ExpectPrunedAgrees(PackedView(spike), "spike first");
+  spike[0] = spike[1] = spike[2] = 0;
+  spike[spike.size() - 3] = -50;
+  ExpectPrunedAgrees(PackedView(spike), "spike last");
+}
+
+TEST(Pruning, SignedZerosAtTheExtremes) {
+  // Every coordinate <= 0 with max 0 reached as -0 and +0 in many places; the
+  // pruned pass must pick the same zero and the same earliest index.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<float> u(-1.0f, 0.0f);
+  std::vector<float> xyz(3 * 6000);
+  for (float& c : xyz) c = u(rng);
+  for (size_t i = 0; i < 6000; i += 97) xyz[3 * i + (i % 3)] = (i / 97) % 2 ? -0.0f : 0.0f;
+  for (size_t i = 5; i < 6000; i += 389) xyz[3 * i] = xyz[3 * i + 1] = xyz[3 * i + 2] = (i % 2) ? -0.0f : 0.0f;
+  ExpectPrunedAgrees(PackedView(xyz), "signed zeros");
+}
+
+TEST(Pruning, UnalignedStartAndNonFinite) {
+  const std::vector<float> ball = Floats(UniformBall(3001, 9).xyz);
+  std::vector<float> shifted(ball.size() + 1);
+  std::copy(ball.begin(), ball.end(), shifted.begin() + 1);
+  ExpectPrunedAgrees(PointsView::Interleaved(shifted.data() + 1, 3001), "unaligned");
+  // A NaN in a block that pruning would skip still raises the flag.
+  PruningGuard guard;
+  std::vector<float> with_nan = Reordered(ball, 1);
+  with_nan[3 * 1500 + 1] = std::numeric_limits<float>::quiet_NaN();
+  for (int mode : {0, 2}) {
+    kernels::SetKdopPruning(mode);
+    for (int64_t target : kernels::SupportedTargets()) {
+      bool bad = false;
+      kernels::ComputeKdopRaw(PackedView(with_nan), NormalSet::Fixed(26), false, target, Vec3{0, 0, 0}, &bad);
+      EXPECT_TRUE(bad) << kernels::TargetName(target) << " mode " << mode;
+    }
+  }
+}
+
+TEST(Pruning, SharedMeshes) {
+  BVKIT_SKIP_OR_FAIL_IF_NO_MESHES();
+  for (const std::string& name : MeshNames()) {
+    const Mesh& mesh = LoadMesh(name);
+    const uint64_t skipped = kernels::PruningStats().skipped.load();
+    kernels::SetKdopPruning(0);
+    ExpectPrunedAgrees(PackedView(mesh.xyz32), name);
+    const std::vector<int64_t> t = kernels::SupportedTargets();
+    if (std::find_if(t.begin(), t.end(), [](int64_t x) { return std::string(kernels::TargetName(x)) == "avx512"; }) !=
+        t.end()) {
+      // The meshes' vertex orders are coherent: pruning skips blocks there.
+      EXPECT_GT(kernels::PruningStats().skipped.load(), skipped) << name << ": nothing pruned";
+    }
+    ExpectPrunedAgrees(PackedView(Reordered(mesh.xyz32, 0)), name + " shuffled");
   }
 }
 

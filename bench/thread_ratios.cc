@@ -1,0 +1,110 @@
+// thread_ratios: one thread against two, and against automatic (threads = 0),
+// measured interleaved (docs/parallel.md, "Ratios, interleaved").
+//
+// Google Benchmark runs each configuration's repetitions back to back, so on
+// a VM whose speed drifts within minutes a ratio of two of its rows mixes the
+// drift in. Here the two configurations alternate sample by sample (ABBA
+// order), each sample long enough (>= 2 ms, many calls for small meshes) to
+// be above the clock's noise, and the figure reported is the median of the
+// per-pair ratios, beside each configuration's median time.
+//
+//   build/cpp/bench/thread_ratios [pairs=41] [target=""] [sizes=1000000,10000000]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bvkit/bvkit.h"
+#include "testing/meshes.h"
+#include "testing/point_sets.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+volatile double g_sink;
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+/// Seconds per call of `f`, over `calls` calls.
+double TimeCalls(const std::function<void()>& f, int calls) {
+  const auto a = Clock::now();
+  for (int i = 0; i < calls; ++i) f();
+  return std::chrono::duration<double>(Clock::now() - a).count() / calls;
+}
+
+struct Pair {
+  double a, b, ratio;  // median seconds of A and B, median of A_i / B_i
+};
+
+Pair Interleaved(const std::function<void()>& a, const std::function<void()>& b, int pairs) {
+  a(), b();  // warm up (and first-touch any lazily built tables)
+  const double one = std::max(TimeCalls(a, 1), 1e-7);
+  const int calls = std::max(1, static_cast<int>(2e-3 / one));
+  std::vector<double> ta, tb, r;
+  for (int i = 0; i < pairs; ++i) {
+    double x, y;
+    if (i % 2 == 0) {
+      x = TimeCalls(a, calls), y = TimeCalls(b, calls);
+    } else {
+      y = TimeCalls(b, calls), x = TimeCalls(a, calls);
+    }
+    ta.push_back(x), tb.push_back(y), r.push_back(x / y);
+  }
+  return {Median(ta), Median(tb), Median(r)};
+}
+
+std::function<void()> Call(const std::string& algo, const bvkit::PointsView& v, const bvkit::Options& o) {
+  if (algo == "aabb") return [=] { g_sink = bvkit::ComputeAabb(v, o).hi.x; };
+  if (algo == "kdop26") return [=] { g_sink = bvkit::ComputeKdop(v, bvkit::NormalSet::Fixed(26), o).hi[0]; };
+  if (algo == "epos26") return [=] { g_sink = bvkit::ComputeSphere(v, bvkit::SphereMethod::kEpos26, o).radius; };
+  return [=] { g_sink = bvkit::ComputeSphere(v, bvkit::SphereMethod::kExact, o).radius; };
+}
+
+void Rows(const std::string& name, const bvkit::PointsView& v, const std::string& target, int pairs) {
+  for (const char* algo : {"aabb", "kdop26", "epos26", "exact"}) {
+    const bvkit::Options one{target, 1}, two{target, 2}, automatic{target, 0};
+    const Pair p2 = Interleaved(Call(algo, v, one), Call(algo, v, two), pairs);
+    const Pair pa = Interleaved(Call(algo, v, one), Call(algo, v, automatic), pairs);
+    std::printf("| %s | %zu | %s | %.4f | %.4f | %.4f | %.2fx | %.3fx |\n", name.c_str(), v.size(), algo, p2.a * 1e3,
+                p2.b * 1e3, pa.b * 1e3, p2.ratio, pa.ratio);
+    std::fflush(stdout);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int pairs = argc > 1 ? std::atoi(argv[1]) : 41;
+  const std::string target = argc > 2 ? argv[2] : "";
+  std::vector<size_t> sizes = {1000000, 10000000};
+  if (argc > 3) {
+    sizes.clear();
+    std::stringstream list(argv[3]);
+    for (std::string item; std::getline(list, item, ',');) sizes.push_back(std::stoul(item));
+  }
+  std::printf("target %s; median of %d interleaved pairs; ratios are 1-thread time / other time\n\n",
+              target.empty() ? "(best)" : target.c_str(), pairs);
+  std::printf("| data | points | algorithm | 1 thread ms | 2 threads ms | auto ms | 2 vs 1 | auto vs 1 |\n");
+  std::printf("|---|---:|---|---:|---:|---:|---:|---:|\n");
+  if (bvkit::testing::MeshesDirExists()) {
+    for (const std::string& name : bvkit::testing::MeshNames()) {
+      const bvkit::testing::Mesh& mesh = bvkit::testing::LoadMesh(name);
+      Rows(name, bvkit::PointsView::Interleaved(mesh.xyz32.data(), mesh.size()), target, pairs);
+    }
+  } else {
+    std::fprintf(stderr, "meshes not found in %s (set BVKIT_MESHES): synthetic sets only\n",
+                 bvkit::testing::MeshesDir().c_str());
+  }
+  for (size_t n : sizes) {
+    const std::vector<float> xyz = bvkit::testing::ToFloat32(bvkit::testing::Gaussian(n).xyz);
+    Rows("gauss", bvkit::PointsView::Interleaved(xyz.data(), n), target, std::max(11, pairs / 4));
+  }
+  return 0;
+}

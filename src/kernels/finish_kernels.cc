@@ -1,0 +1,156 @@
+// Per-target batched k-DOP finish (finish_kernels.h), compiled once per target.
+//
+// Mirrors FinishKdopInto (core/kdop_finish.cc) operation by operation: each
+// expression below is the scalar one with the same operands in the same
+// order (Mul and Add are commutative bit for bit; association is kept), and
+// std::max / std::min are emulated exactly (a < b ? b : a and b < a ? b : a),
+// so even signed zeros and NaNs would come out as in the scalar code.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "kernels/finish_kernels.cc"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+
+#include "core/kdop_raw.h"
+#include "core/rounding.h"
+#include "hwy/highway.h"
+#include "kernels/finish_kernels.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace bvkit {
+namespace kernels {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE V FinPadUp(D d, V x) {  // PadUp: x + |x| 2^-50 + 4 kTiny
+  return hn::Add(hn::Add(x, hn::Mul(hn::Abs(x), hn::Set(d, 0x1p-50))), hn::Set(d, 4 * internal::kTiny));
+}
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE V FinPadDown(D d, V x) {  // PadDown: x - |x| 2^-50 - 4 kTiny
+  return hn::Sub(hn::Sub(x, hn::Mul(hn::Abs(x), hn::Set(d, 0x1p-50))), hn::Set(d, 4 * internal::kTiny));
+}
+template <class V>
+HWY_INLINE V StdMax(V a, V b) {  // std::max(a, b): a < b ? b : a
+  return hn::IfThenElse(hn::Lt(a, b), b, a);
+}
+template <class V>
+HWY_INLINE V StdMin(V a, V b) {  // std::min(a, b): b < a ? b : a
+  return hn::IfThenElse(hn::Lt(b, a), b, a);
+}
+
+/// Lanes [j0, j0 + n) of column p; lanes past n repeat lane j0 (n >= 1).
+template <class D>
+HWY_INLINE hn::Vec<D> LoadColumn(D d, const double* p, size_t n, double* buf) {
+  const size_t N = hn::Lanes(d);
+  if (n == N) return hn::LoadU(d, p);
+  for (size_t j = 0; j < N; ++j) buf[j] = p[j < n ? j : 0];
+  return hn::Load(d, buf);
+}
+
+void FinishColumnsImpl(const internal::FinishPlan& plan, const internal::KdopRawColumns& raws, double* out_lo,
+                       double* out_hi, size_t row_stride) {
+  const hn::ScalableTag<double> d;
+  using V = hn::Vec<decltype(d)>;
+  const size_t N = hn::Lanes(d);
+  constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(double);
+  HWY_ALIGN double buf[kMaxLanes];
+  HWY_ALIGN double lane_lo[kMaxLanes];
+  HWY_ALIGN double lane_hi[kMaxLanes];
+  const double tiny = plan.type == ScalarType::kFloat32 ? double(std::numeric_limits<float>::denorm_min())
+                                                        : internal::kTiny;
+  const V zero = hn::Zero(d);
+  const V four_u = hn::Set(d, 4 * internal::kUnitRoundoff);
+  const V two_u = hn::Set(d, 2 * internal::kUnitRoundoff);
+  const V eight_tiny = hn::Set(d, 8 * tiny);
+  const V max_double = hn::Set(d, std::numeric_limits<double>::max());
+  const V min_double = hn::Set(d, -std::numeric_limits<double>::max());
+  const size_t m = plan.directions.size();
+  for (size_t j0 = 0; j0 < raws.count; j0 += N) {
+    const size_t n = std::min(N, raws.count - j0);
+    // The rows this block writes (as offsets), skipped objects compacted out.
+    size_t row[kMaxLanes];
+    size_t lane[kMaxLanes];
+    size_t n_out = 0;
+    for (size_t j = 0; j < n; ++j) {
+      if (raws.skip != nullptr && raws.skip[j0 + j] != 0) continue;
+      lane[n_out] = j;
+      row[n_out++] = (raws.object != nullptr ? raws.object[j0 + j] : j0 + j) * row_stride;
+    }
+    if (n_out == 0) continue;
+    V o[3], blo[3], bhi[3];
+    for (int c = 0; c < 3; ++c) {
+      o[c] = LoadColumn(d, raws.origin[c] + j0, n, buf);
+      blo[c] = LoadColumn(d, raws.box_lo[c] + j0, n, buf);
+      bhi[c] = LoadColumn(d, raws.box_hi[c] + j0, n, buf);
+    }
+    V reach = zero;
+    for (int c = 0; c < 3; ++c) {
+      reach = StdMax(reach, FinPadUp(d, hn::Abs(hn::Sub(bhi[c], o[c]))));
+      reach = StdMax(reach, FinPadUp(d, hn::Abs(hn::Sub(blo[c], o[c]))));
+    }
+    const auto one_point = hn::And(hn::And(hn::And(hn::Eq(blo[0], o[0]), hn::Eq(blo[1], o[1])),
+                                           hn::And(hn::Eq(blo[2], o[2]), hn::Eq(bhi[0], o[0]))),
+                                   hn::And(hn::Eq(bhi[1], o[1]), hn::Eq(bhi[2], o[2])));
+    const V tiny8 = hn::IfThenZeroElse(one_point, eight_tiny);  // 8 * tiny_t
+    for (size_t dir_i = 0; dir_i < m; ++dir_i) {
+      const internal::FinishPlan::Direction& dir = plan.directions[dir_i];
+      const V mn = LoadColumn(d, raws.min + dir_i * raws.stride + j0, n, buf);
+      const V mx = LoadColumn(d, raws.max + dir_i * raws.stride + j0, n, buf);
+      V lo, hi;
+      if (dir.axis) {
+        lo = hn::Add(mn, zero);
+        hi = hn::Add(mx, zero);
+      } else {
+        const V ux = hn::Set(d, dir.unit.x), uy = hn::Set(d, dir.unit.y), uz = hn::Set(d, dir.unit.z);
+        const V s = hn::Set(d, dir.length);
+        const V px = hn::Mul(ux, o[0]), py = hn::Mul(uy, o[1]), pz = hn::Mul(uz, o[2]);
+        const V u_dot_o = hn::Add(hn::Add(px, py), pz);
+        const V u_dot_o_err = hn::Mul(four_u, hn::Add(hn::Add(hn::Abs(px), hn::Abs(py)), hn::Abs(pz)));
+        const V slack = hn::Add(
+            hn::Add(hn::Add(FinPadUp(d, hn::Div(FinPadUp(d, hn::Mul(hn::Set(d, dir.rounding_per_reach), reach)), s)),
+                            FinPadUp(d, hn::Mul(hn::Set(d, dir.drift_per_reach), reach))),
+                    FinPadUp(d, u_dot_o_err)),
+            tiny8);
+        const V mn_s = hn::Div(mn, s), mx_s = hn::Div(mx, s);
+        const V l = hn::Add(u_dot_o, mn_s);
+        const V h = hn::Add(u_dot_o, mx_s);
+        const V abs_udo = hn::Abs(u_dot_o);
+        const V lo_pad = hn::Mul(two_u, hn::Add(abs_udo, hn::Abs(mn_s)));
+        const V hi_pad = hn::Mul(two_u, hn::Add(abs_udo, hn::Abs(mx_s)));
+        lo = hn::Add(FinPadDown(d, hn::Sub(l, FinPadUp(d, hn::Add(slack, lo_pad)))), zero);
+        hi = hn::Add(FinPadUp(d, hn::Add(h, FinPadUp(d, hn::Add(slack, hi_pad)))), zero);
+        lo = StdMin(lo, max_double);
+        hi = StdMax(hi, min_double);
+      }
+      hn::Store(lo, d, lane_lo);
+      hn::Store(hi, d, lane_hi);
+      for (size_t j = 0; j < n_out; ++j) {
+        out_lo[row[j] + dir_i] = lane_lo[lane[j]];
+        out_hi[row[j] + dir_i] = lane_hi[lane[j]];
+      }
+    }
+  }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace kernels
+}  // namespace bvkit
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+#include "kernels/dispatch.h"
+
+namespace bvkit::kernels {
+
+HWY_EXPORT(FinishColumnsImpl);
+
+void FinishKdopColumns(const internal::FinishPlan& plan, const internal::KdopRawColumns& raws, double* lo,
+                       double* hi, size_t row_stride, int64_t target) {
+  BVKIT_DISPATCH(FinishColumnsImpl, target)(plan, raws, lo, hi, row_stride);
+}
+
+}  // namespace bvkit::kernels
+#endif  // HWY_ONCE

@@ -1,0 +1,410 @@
+// Per-target passes of the oriented boxes; included once per target by
+// obb_kernels.cc (foreach_target.h). See obb_kernels.h for the contract.
+//
+// Pass 1 is the fixed k-DOP sink of kdop_kernels-inl.h (accumulators in
+// registers, values only, the same projections) that also reduces the axis
+// accumulators every kObbBlockVectors vectors into the block's box, and the
+// other directions every kObbSuperBlocks blocks into the super-block's
+// extremes. The attainment scan visits, per bound, the super-blocks whose
+// own extreme equals it (exact) and in them the blocks whose box corner can
+// reach it, along that one direction. The final pass tests the block boxes
+// a vector of blocks at a time and streams only the runs of blocks that can
+// widen its bounds, with 3, 6 or 9 accumulator pairs in registers.
+#if defined(BVKIT_OBB_KERNELS_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef BVKIT_OBB_KERNELS_INL_H_
+#undef BVKIT_OBB_KERNELS_INL_H_
+#else
+#define BVKIT_OBB_KERNELS_INL_H_
+#endif
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "bvkit/normal_sets.h"
+#include "hwy/highway.h"
+#include "kernels/kdop_kernels-inl.h"
+#include "kernels/obb_kernels.h"
+#include "kernels/stream-inl.h"
+#include "parallel/chunks.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace bvkit {
+namespace kernels {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+/// Vectors per block: 128 float points on AVX-512, 64 on AVX2 (measured: 4
+/// prunes slightly more but costs pass 1 a tenth more).
+inline constexpr size_t kObbBlockVectors = 8;
+
+template <typename T>
+HWY_INLINE std::vector<T>& BlockStore(ObbBlocks& b) {
+  if constexpr (sizeof(T) == 4) return b.f; else return b.d;
+}
+template <typename T>
+HWY_INLINE const std::vector<T>& BlockStore(const ObbBlocks& b) {
+  if constexpr (sizeof(T) == 4) return b.f; else return b.d;
+}
+
+// ------------------------------------------------------------------ pass 1
+
+/// Blocks per super-block: the k-DOP's other directions are reduced per
+/// super-block (64 vectors), the axes per block.
+inline constexpr size_t kObbSuperBlocks = 8;
+
+template <class D, size_t kCount>
+struct BlocksSink {
+  using T = hn::TFromD<D>;
+  using V = hn::Vec<D>;
+  static constexpr const IntNormal* kTable = kNormals98;
+
+  V ox, oy, oz, probe;
+  V mn[kCount], mx[kCount];
+  T* box;      // 6 arrays of `stride`
+  T* sup;      // 2 kCount arrays of `sup_stride`: min of direction d, then max
+  size_t stride, sup_stride;
+
+  template <size_t... Dir>
+  HWY_INLINE void ResetFrom(D d, size_t first, std::index_sequence<Dir...>) {
+    ((Dir >= first ? (mn[Dir] = hn::Set(d, std::numeric_limits<T>::infinity()),
+                      mx[Dir] = hn::Set(d, -std::numeric_limits<T>::infinity()))
+                   : mn[Dir]),
+     ...);
+  }
+  template <size_t... Dir>
+  HWY_INLINE void Update(D d, V x, V y, V z, std::index_sequence<Dir...>) {
+    const V qx = hn::Sub(x, ox), qy = hn::Sub(y, oy), qz = hn::Sub(z, oz);
+    const V p[kCount] = {(Dir < 3 ? ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(x, y, z)
+                                  : ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(qx, qy, qz))...};
+    ((mn[Dir] = hn::Min(mn[Dir], p[Dir]), mx[Dir] = hn::Max(mx[Dir], p[Dir])), ...);
+    probe = hn::Add(probe, NonFiniteProbe(d, p[3]));  // (1, 1, 1): every coordinate
+  }
+  HWY_INLINE void Add(D d, V x, V y, V z, size_t vi) {
+    Update(d, x, y, z, std::make_index_sequence<kCount>());
+    if (vi % kObbBlockVectors == kObbBlockVectors - 1) FlushBlock(d, vi / kObbBlockVectors);
+    if (vi % (kObbBlockVectors * kObbSuperBlocks) == kObbBlockVectors * kObbSuperBlocks - 1) {
+      FlushSuper(d, vi / (kObbBlockVectors * kObbSuperBlocks));
+    }
+  }
+  /// The block's box from the axis accumulators, which then restart.
+  HWY_INLINE void FlushBlock(D d, size_t block) {
+    box[block] = hn::GetLane(hn::MinOfLanes(d, mn[0]));
+    box[stride + block] = hn::GetLane(hn::MinOfLanes(d, mn[1]));
+    box[2 * stride + block] = hn::GetLane(hn::MinOfLanes(d, mn[2]));
+    box[3 * stride + block] = hn::GetLane(hn::MaxOfLanes(d, mx[0]));
+    box[4 * stride + block] = hn::GetLane(hn::MaxOfLanes(d, mx[1]));
+    box[5 * stride + block] = hn::GetLane(hn::MaxOfLanes(d, mx[2]));
+    ResetFrom(d, 0, std::make_index_sequence<3>());
+  }
+  template <size_t... Dir>
+  HWY_INLINE void FlushSuperDirs(D d, size_t s, std::index_sequence<Dir...>) {
+    ((sup[(3 + Dir) * sup_stride + s] = hn::GetLane(hn::MinOfLanes(d, mn[3 + Dir])),
+      sup[(kCount + 3 + Dir) * sup_stride + s] = hn::GetLane(hn::MaxOfLanes(d, mx[3 + Dir]))),
+     ...);
+  }
+  /// The super-block's extremes of the non-axis directions (its blocks' boxes
+  /// give the axes later).
+  HWY_INLINE void FlushSuper(D d, size_t s) {
+    FlushSuperDirs(d, s, std::make_index_sequence<kCount - 3>());
+    ResetFrom(d, 3, std::make_index_sequence<kCount>());
+  }
+};
+
+template <class D, size_t kCount>
+void KdopBlocks(D d, const PointsView& v, const Vec3& origin, internal::KdopRaw& raw, ObbBlocks& blocks,
+                bool* maybe_nonfinite) {
+  using T = hn::TFromD<D>;
+  const size_t N = hn::Lanes(d), n = v.size();
+  raw.origin = origin;
+  raw.min.assign(kCount, std::numeric_limits<double>::infinity());
+  raw.max.assign(kCount, -std::numeric_limits<double>::infinity());
+  raw.argmin.clear(), raw.argmax.clear();
+  *maybe_nonfinite = false;
+  blocks.block_points = kObbBlockVectors * N;
+  blocks.super_blocks = kObbSuperBlocks;
+  blocks.directions = kCount;
+  blocks.count = (n + blocks.block_points - 1) / blocks.block_points;
+  blocks.stride = (blocks.count + 15) / 16 * 16;
+  blocks.super_count = (blocks.count + kObbSuperBlocks - 1) / kObbSuperBlocks;
+  blocks.super_stride = (blocks.super_count + 15) / 16 * 16;
+  std::vector<T>& store = BlockStore<T>(blocks);
+  store.resize(6 * blocks.stride + 2 * kCount * blocks.super_stride);
+  if (n == 0) return;
+  T* box = store.data();
+  T* sup = box + 6 * blocks.stride;
+  BlocksSink<D, kCount> sink;
+  sink.ox = hn::Set(d, static_cast<T>(origin.x)), sink.oy = hn::Set(d, static_cast<T>(origin.y));
+  sink.oz = hn::Set(d, static_cast<T>(origin.z)), sink.probe = hn::Zero(d);
+  sink.ResetFrom(d, 0, std::make_index_sequence<kCount>());
+  sink.box = box, sink.sup = sup, sink.stride = blocks.stride, sink.sup_stride = blocks.super_stride;
+  const size_t vectors = StreamPoints(d, v, sink);
+  *maybe_nonfinite = !hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d)));
+  if (vectors % kObbBlockVectors != 0) sink.FlushBlock(d, vectors / kObbBlockVectors);
+  if (vectors % (kObbBlockVectors * kObbSuperBlocks) != 0) {
+    sink.FlushSuper(d, vectors / (kObbBlockVectors * kObbSuperBlocks));
+  }
+  // Padding: copies of block 0 and super-block 0.
+  for (int a = 0; a < 6; ++a) {
+    for (size_t b = blocks.count; b < blocks.stride; ++b) box[a * blocks.stride + b] = box[a * blocks.stride];
+  }
+  // The super-blocks' axis extremes, from their blocks' boxes.
+  for (size_t sb = 0; sb < blocks.super_count; ++sb) {
+    const size_t b0 = sb * kObbSuperBlocks, b1 = std::min(blocks.count, b0 + kObbSuperBlocks);
+    for (int c = 0; c < 3; ++c) {
+      T lo = box[c * blocks.stride + b0], hi = box[(3 + c) * blocks.stride + b0];
+      for (size_t b = b0 + 1; b < b1; ++b) {
+        lo = std::min(lo, box[c * blocks.stride + b]), hi = std::max(hi, box[(3 + c) * blocks.stride + b]);
+      }
+      sup[c * blocks.super_stride + sb] = lo, sup[(kCount + c) * blocks.super_stride + sb] = hi;
+    }
+  }
+  for (size_t a = 0; a < 2 * kCount; ++a) {
+    T* row = sup + a * blocks.super_stride;
+    for (size_t b = blocks.super_count; b < blocks.super_stride; ++b) row[b] = row[0];
+  }
+  for (size_t dir = 0; dir < kCount; ++dir) {  // the k-DOP, from the super-blocks'
+    auto lo = hn::Set(d, std::numeric_limits<T>::infinity());
+    auto hi = hn::Set(d, -std::numeric_limits<T>::infinity());
+    for (size_t b = 0; b + N <= blocks.super_stride; b += N) {
+      lo = hn::Min(lo, hn::LoadU(d, sup + dir * blocks.super_stride + b));
+      hi = hn::Max(hi, hn::LoadU(d, sup + (kCount + dir) * blocks.super_stride + b));
+    }
+    raw.min[dir] = hn::GetLane(hn::MinOfLanes(d, lo));
+    raw.max[dir] = hn::GetLane(hn::MaxOfLanes(d, hi));
+  }
+  for (int c = 0; c < 3; ++c) raw.box.lo[c] = raw.min[c], raw.box.hi[c] = raw.max[c];
+}
+
+// ------------------------------------------------------- attainment scan
+
+/// The kernels' projection on one integer normal e (entries in {0, +-1, +-2},
+/// the first non-zero positive), chosen at run time: ProjectInt's operations
+/// in the same order.
+template <class V>
+HWY_INLINE V ProjectRuntime(const int e[3], V x, V y, V z) {
+  const V q[3] = {x, y, z};
+  V acc = x;
+  bool first = true;
+  for (int c = 0; c < 3; ++c) {
+    if (e[c] == 0) continue;
+    const V t = (e[c] == 2 || e[c] == -2) ? hn::Add(q[c], q[c]) : q[c];
+    acc = first ? t : e[c] > 0 ? hn::Add(acc, t) : hn::Sub(acc, t);
+    first = false;
+  }
+  return acc;
+}
+
+/// Streams the points of a block that may attain `value` along direction e;
+/// keeps the lexicographically smallest point attaining it.
+template <class D>
+struct AttainSink {
+  using T = hn::TFromD<D>;
+  using V = hn::Vec<D>;
+  V ox, oy, oz, target;
+  int e[3];
+  bool axis;
+  T value;
+  Vec3* best;
+  char* found;
+
+  HWY_INLINE void Add(D d, V x, V y, V z, size_t) {
+    const V p = axis ? ProjectRuntime(e, x, y, z)
+                     : ProjectRuntime(e, hn::Sub(x, ox), hn::Sub(y, oy), hn::Sub(z, oz));
+    const auto hit = hn::Eq(p, target);
+    if (HWY_LIKELY(hn::AllFalse(d, hit))) return;
+    constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
+    HWY_ALIGN T px[kMaxLanes], py[kMaxLanes], pz[kMaxLanes], pp[kMaxLanes];
+    hn::Store(x, d, px), hn::Store(y, d, py), hn::Store(z, d, pz), hn::Store(p, d, pp);
+    for (size_t l = 0; l < hn::Lanes(d); ++l) {
+      if (pp[l] != value) continue;
+      const Vec3 q(px[l], py[l], pz[l]);
+      if (!*found || ObbLexLess(q, *best)) *best = q, *found = 1;
+    }
+  }
+};
+
+template <class D, size_t kCount>
+void Attainers(D d, const PointsView& v, const internal::KdopRaw& raw, const ObbBlocks& blocks, Vec3* best,
+               char* found) {
+  using T = hn::TFromD<D>;
+  for (size_t j = 0; j < 2 * kCount; ++j) found[j] = 0;
+  if (blocks.count == 0) return;
+  const T* box = BlockStore<T>(blocks).data();
+  const T* sup = box + 6 * blocks.stride;
+  const size_t n = v.size(), s = blocks.stride;
+  AttainSink<D> sink;
+  sink.ox = hn::Set(d, static_cast<T>(raw.origin.x));
+  sink.oy = hn::Set(d, static_cast<T>(raw.origin.y));
+  sink.oz = hn::Set(d, static_cast<T>(raw.origin.z));
+  const T ox = static_cast<T>(raw.origin.x), oy = static_cast<T>(raw.origin.y), oz = static_cast<T>(raw.origin.z);
+  for (size_t dir = 0; dir < kCount; ++dir) {
+    const IntNormal& e = kNormals98[dir];
+    sink.e[0] = e.x, sink.e[1] = e.y, sink.e[2] = e.z;
+    sink.axis = dir < 3;
+    for (int side = 0; side < 2; ++side) {
+      const T value = static_cast<T>(side == 0 ? raw.min[dir] : raw.max[dir]);
+      sink.value = value, sink.target = hn::Set(d, value);
+      sink.best = best + 2 * dir + side, sink.found = found + 2 * dir + side;
+      const T* row = sup + (side * kCount + dir) * blocks.super_stride;
+      for (size_t sb = 0; sb < blocks.super_count; ++sb) {
+        if (row[sb] != value) continue;  // the super-block's own extreme: exact
+        const size_t b1 = std::min(blocks.count, (sb + 1) * kObbSuperBlocks);
+        for (size_t b = sb * kObbSuperBlocks; b < b1; ++b) {
+          // The block box's corner in the direction (monotone rounding): an
+          // upper bound of the block's projections (lower for the minimum).
+          const bool hi = side == 1;
+          const T cx = (e.x > 0) == hi ? box[3 * s + b] : box[b];
+          const T cy = (e.y > 0) == hi ? box[4 * s + b] : box[s + b];
+          const T cz = (e.z > 0) == hi ? box[5 * s + b] : box[2 * s + b];
+          const hn::CappedTag<T, 1> d1;
+          const auto f = hn::GetLane(sink.axis ? ProjectRuntime(sink.e, hn::Set(d1, cx), hn::Set(d1, cy), hn::Set(d1, cz))
+                                               : ProjectRuntime(sink.e, hn::Set(d1, T(cx - ox)), hn::Set(d1, T(cy - oy)),
+                                                                hn::Set(d1, T(cz - oz))));
+          if (hi ? f < value : f > value) continue;
+          const size_t begin = b * blocks.block_points, end = std::min(n, begin + blocks.block_points);
+          StreamPoints(d, internal::SubView(v, begin, end), sink);
+        }
+      }
+    }
+  }
+}
+
+/// Calls body(begin, end) for each run of consecutive marked blocks, as
+/// sequence positions of a view of n points.
+template <class Body>
+HWY_INLINE void ForEachRun(const std::vector<char>& visit, size_t block_points, size_t n, Body&& body) {
+  for (size_t b = 0; b < visit.size();) {
+    if (!visit[b]) {
+      ++b;
+      continue;
+    }
+    size_t e = b + 1;
+    while (e < visit.size() && visit[e]) ++e;
+    body(b * block_points, std::min(n, e * block_points));
+    b = e;
+  }
+}
+
+// -------------------------------------------------------------- final pass
+
+template <class D, size_t kCount>
+struct AxesSink {
+  using T = hn::TFromD<D>;
+  using V = hn::Vec<D>;
+  V ox, oy, oz;
+  V a[kCount], b[kCount], c[kCount];
+  V mn[kCount], mx[kCount];
+
+  template <size_t... Dir>
+  HWY_INLINE void Add(D, V x, V y, V z, std::index_sequence<Dir...>) {
+    const V qx = hn::Sub(x, ox), qy = hn::Sub(y, oy), qz = hn::Sub(z, oz);
+    const V p[kCount] = {hn::Add(hn::Add(hn::Mul(a[Dir], qx), hn::Mul(b[Dir], qy)), hn::Mul(c[Dir], qz))...};
+    ((mn[Dir] = hn::Min(mn[Dir], p[Dir]), mx[Dir] = hn::Max(mx[Dir], p[Dir])), ...);
+  }
+  HWY_INLINE void Add(D d, V x, V y, V z, size_t) { Add(d, x, y, z, std::make_index_sequence<kCount>()); }
+};
+
+template <class D, size_t kCount>
+void AxesPassK(D d, const PointsView& v, const Vec3* eval, size_t count, const Vec3& origin,
+               const ObbBlocks& blocks, double* lo, double* hi) {
+  using T = hn::TFromD<D>;
+  using V = hn::Vec<D>;
+  const size_t N = hn::Lanes(d), s = blocks.stride;
+  T ea[kCount], eb[kCount], ec[kCount], slo[kCount], shi[kCount];
+  for (size_t i = 0; i < kCount; ++i) {
+    const size_t j = i < count ? i : 0;  // padding: repeats of the first direction
+    ea[i] = static_cast<T>(eval[j].x), eb[i] = static_cast<T>(eval[j].y), ec[i] = static_cast<T>(eval[j].z);
+    slo[i] = static_cast<T>(lo[j]), shi[i] = static_cast<T>(hi[j]);
+  }
+  const V ox = hn::Set(d, static_cast<T>(origin.x)), oy = hn::Set(d, static_cast<T>(origin.y)),
+          oz = hn::Set(d, static_cast<T>(origin.z));
+  // The blocks to visit: those whose box projects outside [lo, hi] somewhere.
+  std::vector<char> visit(blocks.count, 0);
+  const T* box = BlockStore<T>(blocks).data();
+  HWY_ALIGN T flags[HWY_MAX_BYTES / sizeof(T)];
+  for (size_t b = 0; b < blocks.count; b += N) {
+    const V qlx = hn::Sub(hn::LoadU(d, box + b), ox), qly = hn::Sub(hn::LoadU(d, box + s + b), oy),
+            qlz = hn::Sub(hn::LoadU(d, box + 2 * s + b), oz);
+    const V qhx = hn::Sub(hn::LoadU(d, box + 3 * s + b), ox), qhy = hn::Sub(hn::LoadU(d, box + 4 * s + b), oy),
+            qhz = hn::Sub(hn::LoadU(d, box + 5 * s + b), oz);
+    auto out = hn::FirstN(d, 0);
+    for (size_t i = 0; i < count; ++i) {
+      const V a = hn::Set(d, ea[i]), bb = hn::Set(d, eb[i]), c = hn::Set(d, ec[i]);
+      const bool pa = ea[i] >= 0, pb = eb[i] >= 0, pc = ec[i] >= 0;
+      const V fmax = hn::Add(hn::Add(hn::Mul(a, pa ? qhx : qlx), hn::Mul(bb, pb ? qhy : qly)), hn::Mul(c, pc ? qhz : qlz));
+      const V fmin = hn::Add(hn::Add(hn::Mul(a, pa ? qlx : qhx), hn::Mul(bb, pb ? qly : qhy)), hn::Mul(c, pc ? qlz : qhz));
+      out = hn::Or(out, hn::Or(hn::Gt(fmax, hn::Set(d, shi[i])), hn::Lt(fmin, hn::Set(d, slo[i]))));
+    }
+    if (hn::AllFalse(d, out)) continue;
+    hn::Store(hn::VecFromMask(d, out), d, flags);
+    for (size_t l = 0; l < N && b + l < blocks.count; ++l) visit[b + l] = flags[l] != T(0);
+  }
+  AxesSink<D, kCount> sink;
+  sink.ox = ox, sink.oy = oy, sink.oz = oz;
+  for (size_t i = 0; i < kCount; ++i) {
+    sink.a[i] = hn::Set(d, ea[i]), sink.b[i] = hn::Set(d, eb[i]), sink.c[i] = hn::Set(d, ec[i]);
+    sink.mn[i] = hn::Set(d, slo[i]), sink.mx[i] = hn::Set(d, shi[i]);
+  }
+  ForEachRun(visit, blocks.block_points, v.size(),
+             [&](size_t begin, size_t end) { StreamPoints(d, internal::SubView(v, begin, end), sink); });
+  for (size_t i = 0; i < count; ++i) {
+    lo[i] = hn::GetLane(hn::MinOfLanes(d, sink.mn[i]));
+    hi[i] = hn::GetLane(hn::MaxOfLanes(d, sink.mx[i]));
+  }
+}
+
+// ------------------------------------------------------------------ entries
+
+template <typename T>
+void KdopBlocksT(const PointsView& v, int k, const Vec3& origin, internal::KdopRaw* raw, ObbBlocks* blocks,
+                 bool* bad) {
+  const hn::ScalableTag<T> d;
+  if (k == 14) return KdopBlocks<decltype(d), 7>(d, v, origin, *raw, *blocks, bad);
+  return KdopBlocks<decltype(d), 13>(d, v, origin, *raw, *blocks, bad);
+}
+
+void ObbKdopBlocksImpl(const PointsView& v, int k, const Vec3* origin, internal::KdopRaw* raw, ObbBlocks* blocks,
+                       bool* bad) {
+  if (v.type == ScalarType::kFloat32) return KdopBlocksT<float>(v, k, *origin, raw, blocks, bad);
+  return KdopBlocksT<double>(v, k, *origin, raw, blocks, bad);
+}
+
+template <typename T>
+void AttainersT(const PointsView& v, int k, const internal::KdopRaw& raw, const ObbBlocks& blocks, Vec3* best,
+                char* found) {
+  const hn::ScalableTag<T> d;
+  if (k == 14) return Attainers<decltype(d), 7>(d, v, raw, blocks, best, found);
+  return Attainers<decltype(d), 13>(d, v, raw, blocks, best, found);
+}
+
+void ObbAttainersImpl(const PointsView& v, int k, const internal::KdopRaw* raw, const ObbBlocks* blocks, Vec3* best,
+                      char* found) {
+  if (v.type == ScalarType::kFloat32) return AttainersT<float>(v, k, *raw, *blocks, best, found);
+  return AttainersT<double>(v, k, *raw, *blocks, best, found);
+}
+
+template <typename T>
+void AxesPassT(const PointsView& v, const Vec3* eval, size_t count, const Vec3& origin, const ObbBlocks& blocks,
+               double* lo, double* hi) {
+  const hn::ScalableTag<T> d;
+  if (count <= 3) return AxesPassK<decltype(d), 3>(d, v, eval, count, origin, blocks, lo, hi);
+  if (count <= 6) return AxesPassK<decltype(d), 6>(d, v, eval, count, origin, blocks, lo, hi);
+  return AxesPassK<decltype(d), 9>(d, v, eval, count, origin, blocks, lo, hi);
+}
+
+void ObbAxesPassImpl(const PointsView& v, const Vec3* eval, size_t count, const Vec3* origin,
+                     const ObbBlocks* blocks, double* lo, double* hi) {
+  if (count == 0) return;
+  if (v.type == ScalarType::kFloat32) return AxesPassT<float>(v, eval, count, *origin, *blocks, lo, hi);
+  return AxesPassT<double>(v, eval, count, *origin, *blocks, lo, hi);
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace kernels
+}  // namespace bvkit
+HWY_AFTER_NAMESPACE();
+
+#endif  // BVKIT_OBB_KERNELS_INL_H_
