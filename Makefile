@@ -7,10 +7,16 @@ PY        := $(VENV)/bin/python
 BUILD     := build/cpp
 JOBS      ?= $(shell nproc)
 export BVKIT_MESHES ?= $(abspath ../shared/meshes)
+# build/cpp and the Python wheel's build compile the library with the same
+# flags: ccache (CMake reads the launcher from the environment when it first
+# configures a build dir) compiles it once, which saves CI minutes. One
+# compiler name for both, so that the cache keys agree.
+export CMAKE_CXX_COMPILER_LAUNCHER ?= ccache
+export CXX ?= g++
 
 APT_PACKAGES := build-essential cmake ninja-build pkg-config libhwy-dev libtbb-dev \
                 libgtest-dev libbenchmark-dev libgmp-dev python3-dev python3-venv \
-                clang libclang-rt-14-dev
+                clang libclang-rt-14-dev ccache
 PIP_BUILD    := pip scikit-build-core nanobind numpy
 PIP_RUNTIME  := trimesh pytest hypothesis matplotlib tqdm scipy dask distributed zarr
 

@@ -38,6 +38,21 @@ if(BVKIT_SANITIZE)
     APPEND_STRING PROPERTY COMPILE_FLAGS " -g0")
 endif()
 
+if(BVKIT_SANITIZE)
+  # Instrumented builds of the Highway kernels cost minutes per file and
+  # target, and `make test` builds two of them within the CI budget. ASan
+  # (memory errors depend on the width: tails, overlapping last vectors)
+  # keeps the narrowest and the widest x86 targets (sse4, 4 lanes; avx512,
+  # 16 lanes) and leaves out avx2, the same source at 8 lanes. TSan checks
+  # the threading around the kernels, which is the same for every target:
+  # avx512 only. The plain build and its tests keep every target.
+  if(BVKIT_SANITIZE MATCHES "thread")
+    set(BVKIT_SANITIZER_DISABLED_TARGETS "|HWY_AVX2|HWY_SSE4")
+  else()
+    set(BVKIT_SANITIZER_DISABLED_TARGETS "|HWY_AVX2")
+  endif()
+endif()
+
 if(BVKIT_SANITIZE MATCHES "undefined")
   # GCC 12's UBSan on the Highway k-DOP kernels (five SIMD targets, 26-49
   # accumulators, all inlined) takes over 6 CPU minutes per file, against 76 s
