@@ -28,10 +28,12 @@ internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& norm
                                  int64_t target, const Vec3& origin, bool* maybe_nonfinite);
 
 /// Block pruning of the fixed-set k-DOP passes (see kdop_kernels-inl.h):
-/// 0 adaptive, 1 off (always the plain pass; the default until the adaptive
-/// choice is tuned on a quiet machine), 2 always (no fallback, also on small
-/// or incoherent sets: for tests). Results are the same bits in every mode;
-/// only the time differs.
+/// 0 adaptive, 1 off (always the plain pass), 2 always (no fallback, also on
+/// small or incoherent sets: for tests). Results are the same bits in every
+/// mode; only the time differs. Off is the default because adaptive pruning
+/// measured slower than the plain pass on every shared mesh (idle machine,
+/// randomly interleaved: hand 0.134 vs 0.109 ms, horse 0.042 vs 0.031, bunny
+/// 0.045 vs 0.028), even where 25-27 % of the blocks survive.
 inline constexpr int kDefaultKdopPruning = 1;
 inline std::atomic<int>& PruningModeFlag() {
   static std::atomic<int> mode{kDefaultKdopPruning};
