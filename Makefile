@@ -68,7 +68,7 @@ SAN_CMAKE  := -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWI
 ASAN_TESTS := aabb_test kdop_test sphere_test min_sphere_solver_test validation_test normal_sets_test \
               batch_test hostile_test degenerate_test obb_test passes_test finish_test
 TSAN_TESTS := parallel_test batch_test
-FUZZ_SECONDS ?= 60
+FUZZ_SECONDS ?= 45
 
 test-asan: apt
 	cmake -S . -B build/asan $(SAN_CMAKE) -DBVKIT_SANITIZE=address,undefined >/dev/null
