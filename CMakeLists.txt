@@ -77,6 +77,18 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     src/kernels/finish_kernels.cc
     PROPERTIES COMPILE_OPTIONS "--param=sra-max-scalarization-size-Ospeed=16384")
 endif()
+# On x86 the kernels' baseline is x86-64-v2 (SSE4.2, as every x86-64 CPU since
+# 2009): SSE4 becomes Highway's static target, so these files no longer also
+# compile Highway's emulated EMU128 target, which none of them calls (the
+# "scalar" target runs the scalar reference) and which took a third of their
+# compile time in each of the builds CI makes (measured: batch_kernels.cc 38 of
+# 120 s). obb_kernels.cc keeps EMU128: it is the OBB passes' scalar target.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_property(SOURCE src/kernels/kdop_kernels_f32.cc src/kernels/kdop_kernels_f64.cc
+    src/kernels/aabb_kernels.cc src/kernels/sphere_kernels.cc src/kernels/batch_kernels.cc
+    src/kernels/finish_kernels.cc
+    APPEND PROPERTY COMPILE_OPTIONS -msse4.2 -mpclmul -maes)
+endif()
 target_compile_definitions(bvkit PRIVATE
   "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128|HWY_RVV${BVKIT_SANITIZER_DISABLED_TARGETS})")
 target_include_directories(bvkit

@@ -35,22 +35,11 @@
 #include "core/kdop_raw.h"
 #include "core/sphere_growth.h"
 #include "testing/meshes.h"
+#include "timing.h"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-template <typename F>
-double MedianSeconds(int reps, F&& f) {
-  std::vector<double> t;
-  for (int i = 0; i < reps; ++i) {
-    const auto a = Clock::now();
-    f();
-    t.push_back(std::chrono::duration<double>(Clock::now() - a).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
+using bvkit::bench::MedianSeconds;
 
 /// The finishing step without the outward rounding: what an unguaranteed
 /// k-DOP would store.

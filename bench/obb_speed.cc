@@ -20,29 +20,11 @@
 
 #include "bvkit/bvkit.h"
 #include "testing/meshes.h"
+#include "timing.h"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
-/// Mean seconds per call of f, over enough calls to fill 0.5 ms.
-double TimeCall(const std::function<void()>& f, bool warm) {
-  if (warm) f();
-  int calls = 0;
-  const auto a = Clock::now();
-  double elapsed = 0.0;
-  do {
-    f();
-    ++calls;
-    elapsed = std::chrono::duration<double>(Clock::now() - a).count();
-  } while (elapsed < 5e-4);
-  return elapsed / calls;
-}
+using bvkit::bench::Median;
 
 struct Set {
   std::string name;
@@ -89,7 +71,7 @@ int main(int argc, char** argv) {
           [&] { sink += bvkit::ComputeObb(v, bvkit::ObbMethod::kDito26, opt).half_extents[0]; },
           [&] { sink += bvkit::ComputeObb(v, bvkit::ObbMethod::kDito14, opt).half_extents[0]; },
           [&] { sink += bvkit::ComputeObb(v, bvkit::ObbMethod::kPca, opt).half_extents[0]; }};
-      for (int m = 0; m < kMethods; ++m) t[s][m].push_back(TimeCall(calls[m], warm));
+      for (int m = 0; m < kMethods; ++m) t[s][m].push_back(bvkit::bench::SecondsPerCallFilling(calls[m], 5e-4, warm));
       ratio[s].push_back(t[s][1].back() / t[s][0].back());
     }
   }

@@ -21,44 +21,13 @@
 #include "bvkit/bvkit.h"
 #include "testing/meshes.h"
 #include "testing/point_sets.h"
+#include "timing.h"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using bvkit::bench::Interleaved;
+using bvkit::bench::Pair;
 volatile double g_sink;
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-/// Seconds per call of `f`, over `calls` calls.
-double TimeCalls(const std::function<void()>& f, int calls) {
-  const auto a = Clock::now();
-  for (int i = 0; i < calls; ++i) f();
-  return std::chrono::duration<double>(Clock::now() - a).count() / calls;
-}
-
-struct Pair {
-  double a, b, ratio;  // median seconds of A and B, median of A_i / B_i
-};
-
-Pair Interleaved(const std::function<void()>& a, const std::function<void()>& b, int pairs) {
-  a(), b();  // warm up (and first-touch any lazily built tables)
-  const double one = std::max(TimeCalls(a, 1), 1e-7);
-  const int calls = std::max(1, static_cast<int>(2e-3 / one));
-  std::vector<double> ta, tb, r;
-  for (int i = 0; i < pairs; ++i) {
-    double x, y;
-    if (i % 2 == 0) {
-      x = TimeCalls(a, calls), y = TimeCalls(b, calls);
-    } else {
-      y = TimeCalls(b, calls), x = TimeCalls(a, calls);
-    }
-    ta.push_back(x), tb.push_back(y), r.push_back(x / y);
-  }
-  return {Median(ta), Median(tb), Median(r)};
-}
 
 std::function<void()> Call(const std::string& algo, const bvkit::PointsView& v, const bvkit::Options& o) {
   if (algo == "aabb") return [=] { g_sink = bvkit::ComputeAabb(v, o).hi.x; };

@@ -45,9 +45,11 @@ if(BVKIT_SANITIZE)
   # keeps the narrowest and the widest x86 targets (sse4, 4 lanes; avx512,
   # 16 lanes) and leaves out avx2, the same source at 8 lanes. TSan checks
   # the threading around the kernels, which is the same for every target:
-  # avx512 only. The plain build and its tests keep every target.
+  # sse4 only (the kernels' static target on x86, see CMakeLists.txt, so the
+  # one that costs no extra compile). The plain build and its tests keep
+  # every target.
   if(BVKIT_SANITIZE MATCHES "thread")
-    set(BVKIT_SANITIZER_DISABLED_TARGETS "|HWY_AVX2|HWY_SSE4")
+    set(BVKIT_SANITIZER_DISABLED_TARGETS "|HWY_AVX2|HWY_AVX3")
   else()
     set(BVKIT_SANITIZER_DISABLED_TARGETS "|HWY_AVX2")
   endif()
