@@ -36,11 +36,10 @@ void PackedAabb(D d, const hn::TFromD<D>* p, size_t vectors, hn::TFromD<D>* lo, 
   auto hi0 = hn::Set(d, -std::numeric_limits<T>::infinity()), hi1 = hi0, hi2 = hi0;
   auto probe = hn::Zero(d);
   for (size_t j = 0; j < vectors; ++j, p += 3 * N) {
-    // 4 KiB ahead (one line per iteration; the hardware prefetcher fetches the
-    // rest): past L2 this keeps enough misses in flight to read at the
-    // streaming sum's rate, which has 8 independent loads per iteration where
-    // this loop has 3. A prefetch past the end of the buffer does not fault.
-    hwy::Prefetch(reinterpret_cast<const char*>(p) + 4096);
+    // Past L2 this keeps enough misses in flight to read near the streaming
+    // sum's rate, which has 8 independent loads per iteration where this
+    // loop has 3 (stream-inl.h).
+    PrefetchAhead(p, 3 * N * sizeof(T));
     const auto a = hn::LoadU(d, p), b = hn::LoadU(d, p + N), c = hn::LoadU(d, p + 2 * N);
     lo0 = hn::Min(lo0, a), hi0 = hn::Max(hi0, a);
     lo1 = hn::Min(lo1, b), hi1 = hn::Max(hi1, b);

@@ -96,6 +96,7 @@ struct BatchKdop {
       const T* p = static_cast<const T*>(v.base[0]) + 3 * begin;
       for (size_t vi = 0; vi < full; ++vi) {
         V x, y, z;
+        PrefetchAhead(p + 3 * N * vi, 3 * N * sizeof(T));
         LoadXyz(d, p + 3 * N * vi, x, y, z);
         sink.Add(d, x, y, z, vi);
       }
@@ -109,6 +110,8 @@ struct BatchKdop {
       const T* py = static_cast<const T*>(v.base[1]) + begin;
       const T* pz = static_cast<const T*>(v.base[2]) + begin;
       for (size_t vi = 0; vi < full; ++vi) {
+        PrefetchAhead(px + N * vi, N * sizeof(T)), PrefetchAhead(py + N * vi, N * sizeof(T));
+        PrefetchAhead(pz + N * vi, N * sizeof(T));
         sink.Add(d, hn::LoadU(d, px + N * vi), hn::LoadU(d, py + N * vi), hn::LoadU(d, pz + N * vi), vi);
       }
       if (full * N < n) {

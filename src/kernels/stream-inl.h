@@ -15,6 +15,7 @@
 #include <cstring>
 
 #include "bvkit/points.h"
+#include "hwy/cache_control.h"
 #include "hwy/highway.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -140,6 +141,21 @@ HWY_INLINE void LoadXyz(D d, const hn::TFromD<D>* HWY_RESTRICT p, hn::Vec<D>& x,
 
 inline constexpr size_t kSwizzleVectors = 32;
 
+/// How far ahead the streaming loops prefetch. Past the L2 the kernels are
+/// latency-bound without it: a 26-DOP step is ~45 operations, so the core
+/// has too few loads in flight for the hardware prefetcher alone to keep up
+/// (measured, 10M packed float32 points, AVX-512: 26-DOP 2.17 ns/point
+/// against 0.79 at 1M and a streaming sum's 0.83).
+inline constexpr size_t kPrefetchBytes = 4096;
+
+/// Prefetches the `bytes` (a step's loads, from p) kPrefetchBytes ahead, one
+/// request per cache line. A prefetch past the end of a buffer does not fault.
+template <typename T>
+HWY_INLINE void PrefetchAhead(const T* p, size_t bytes) {
+  const char* ahead = reinterpret_cast<const char*>(p) + kPrefetchBytes;
+  for (size_t b = 0; b < bytes; b += 64) hwy::Prefetch(ahead + b);
+}
+
 /// Calls sink.Add(d, x, y, z, vector_index) for every vector of points, in
 /// order, then returns the number of vectors.
 template <class D, class Sink>
@@ -158,6 +174,7 @@ HWY_INLINE size_t StreamPoints(D d, const PointsView& v, Sink& sink) {
       const T* p = static_cast<const T*>(v.base[0]);
       for (; vi < full; ++vi) {
         hn::Vec<D> x, y, z;
+        PrefetchAhead(p + 3 * N * vi, 3 * N * sizeof(T));
         LoadXyz(d, p + 3 * N * vi, x, y, z);
         sink.Add(d, x, y, z, vi);
       }
@@ -168,6 +185,8 @@ HWY_INLINE size_t StreamPoints(D d, const PointsView& v, Sink& sink) {
       const T* py = static_cast<const T*>(v.base[1]);
       const T* pz = static_cast<const T*>(v.base[2]);
       for (; vi < full; ++vi) {
+        PrefetchAhead(px + N * vi, N * sizeof(T)), PrefetchAhead(py + N * vi, N * sizeof(T));
+        PrefetchAhead(pz + N * vi, N * sizeof(T));
         sink.Add(d, hn::LoadU(d, px + N * vi), hn::LoadU(d, py + N * vi), hn::LoadU(d, pz + N * vi), vi);
       }
       break;
