@@ -38,7 +38,6 @@
 
 #include "best_compiler_loops.h"
 #include "bvkit/bvkit.h"
-#include "kernels/kdop_kernels.h"
 #include "reference/reference.h"
 #include "stream_kernels.h"
 
@@ -248,7 +247,6 @@ struct Algo {
   const char* name;
   enum Kind { kAabb, kKdop, kKdopExtremes, kRitter, kEpos, kExact } kind;
   int k;  // k-DOP k or EPOS k
-  bool pruned = false;  // k-DOPs: adaptive block pruning on (kernels::SetKdopPruning(0))
 };
 
 constexpr Algo kAlgos[] = {
@@ -256,9 +254,6 @@ constexpr Algo kAlgos[] = {
     {"kdop26", Algo::kKdop, 26},    {"kdop98", Algo::kKdop, 98}, {"kdop26_extremes", Algo::kKdopExtremes, 26},
     {"ritter", Algo::kRitter, 0},   {"epos6", Algo::kEpos, 6},   {"epos14", Algo::kEpos, 14},
     {"epos26", Algo::kEpos, 26},    {"epos98", Algo::kEpos, 98}, {"exact", Algo::kExact, 0},
-    // The same passes with adaptive block pruning, in the same run (SIMD targets).
-    {"kdop14_pruned", Algo::kKdop, 14, true}, {"kdop26_pruned", Algo::kKdop, 26, true},
-    {"kdop26_extremes_pruned", Algo::kKdopExtremes, 26, true},
 };
 
 bvkit::SphereMethod EposMethod(int k) {
@@ -296,19 +291,8 @@ std::function<void()> MakeCall(const Algo& algo, const std::string& target_and_t
           benchmark::DoNotOptimize(bvkit::reference::ComputeKdopRaw(v, normals, extremes));
         };
       }
-      const int mode = algo.pruned ? 0 : bvkit::kernels::kDefaultKdopPruning;
-      if (extremes) {
-        return [v, normals, opt, mode] {
-          bvkit::kernels::SetKdopPruning(mode);
-          benchmark::DoNotOptimize(bvkit::ComputeKdopExtremes(v, normals, opt));
-          bvkit::kernels::SetKdopPruning(bvkit::kernels::kDefaultKdopPruning);
-        };
-      }
-      return [v, normals, opt, mode] {
-        bvkit::kernels::SetKdopPruning(mode);
-        benchmark::DoNotOptimize(bvkit::ComputeKdop(v, normals, opt));
-        bvkit::kernels::SetKdopPruning(bvkit::kernels::kDefaultKdopPruning);
-      };
+      if (extremes) return [v, normals, opt] { benchmark::DoNotOptimize(bvkit::ComputeKdopExtremes(v, normals, opt)); };
+      return [v, normals, opt] { benchmark::DoNotOptimize(bvkit::ComputeKdop(v, normals, opt)); };
     }
     case Algo::kRitter:
       if (seq) return [v] { benchmark::DoNotOptimize(bvkit::reference::ComputeRitter(v)); };
@@ -504,7 +488,6 @@ void RegisterAll() {
         const std::string a = algo.name;
         if (!packed32 && a != "aabb" && a != "kdop26") continue;
         for (const std::string& t : targets) {
-          if (algo.pruned && (t == "seq" || t == "scalar")) continue;  // nothing pruned there
           benchmark::RegisterBenchmark((a + "/" + Sanitize(t) + suffix).c_str(),
                                        [=](benchmark::State& s) { RunAlgo(s, algo, t, spec, layout); });
         }

@@ -33,9 +33,7 @@ import sys
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 ALGOS = ["aabb", "kdop14", "kdop18", "kdop26", "kdop98", "kdop26_extremes",
-         "ritter", "epos6", "epos14", "epos26", "epos98", "exact",
-         # the k-DOP passes with adaptive block pruning (SIMD targets only)
-         "kdop14_pruned", "kdop26_pruned", "kdop26_extremes_pruned"]
+         "ritter", "epos6", "epos14", "epos26", "epos98", "exact"]
 BASELINES = ["stream", "best_compiler_aabb", "best_compiler_kdop26"]
 GAUSS = ["gauss_4000", "gauss_30000", "gauss_100000", "gauss_330000", "gauss_1000000",
          "gauss_10000000"]
@@ -345,14 +343,6 @@ def render(res, context, args, cmdline, wall, meta):
         rows.append(("kdop26 %s / best_compiler_kdop26" % tg,
                      lambda d, tg=tg: fmt_ratio(t.ratio(t.ns("kdop26", tg, d),
                                                         t.ns("best_compiler_kdop26", "native", d)))))
-    for tg in t.simd:
-        rows.append(("kdop26_pruned %s / best_compiler_kdop26" % tg,
-                     lambda d, tg=tg: fmt_ratio(t.ratio(t.ns("kdop26_pruned", tg, d),
-                                                        t.ns("best_compiler_kdop26", "native", d)))))
-    for a in ["kdop14", "kdop26", "kdop26_extremes"]:
-        for tg in t.simd:
-            rows.append(("%s_pruned %s / %s" % (a, tg, a),
-                         lambda d, a=a, tg=tg: fmt_ratio(t.ratio(t.ns(a + "_pruned", tg, d), t.ns(a, tg, d)))))
     for a in ["kdop14", "kdop26"]:
         for tg in t.simd:
             rows.append(("%s seq / %s" % (a, tg),

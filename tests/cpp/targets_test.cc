@@ -97,17 +97,11 @@ TEST(Targets, SharedMeshes) {
 }
 
 
-// ------------------------------------------------------------ block pruning
+// --------------------------------------------- fixed-set passes, hostile sets
 //
-// The fixed-set k-DOP passes may skip blocks whose box cannot reach the
-// extremes (AVX-512, packed float32). Pruned (forced, no fallback), plain and
-// adaptive passes must give the same raw bits (signs of zeros included) and
-// indices, equal to the scalar reference, on every target.
-
-/// Restores the default pruning mode when a test ends, even on failure.
-struct PruningGuard {
-  ~PruningGuard() { kernels::SetKdopPruning(kernels::kDefaultKdopPruning); }
-};
+// The fixed-set k-DOP passes on every target against the scalar reference's
+// raw values and indices, around vector and block sizes, on hostile orders,
+// ties and signed zeros.
 
 uint64_t Bits(double x) {
   uint64_t b;
@@ -130,8 +124,7 @@ std::string RawDiff(const internal::KdopRaw& a, const internal::KdopRaw& b, bool
   return "";
 }
 
-void ExpectPrunedAgrees(const PointsView& view, const std::string& what) {
-  PruningGuard guard;
+void ExpectRawMatchesReference(const PointsView& view, const std::string& what) {
   // The passes' own origin: the first point (every test view is float32).
   Vec3 origin{0, 0, 0};
   if (view.size() > 0) {
@@ -144,18 +137,12 @@ void ExpectPrunedAgrees(const PointsView& view, const std::string& what) {
     for (bool extremes : {false, true}) {
       const internal::KdopRaw ref = reference::ComputeKdopRaw(view, normals, extremes, origin);
       for (int64_t target : kernels::SupportedTargets()) {
-        internal::KdopRaw raw[3];
-        bool bad[3] = {false, false, false};
-        for (int mode = 0; mode < 3; ++mode) {
-          kernels::SetKdopPruning(mode);
-          raw[mode] = kernels::ComputeKdopRaw(view, normals, extremes, target, origin, &bad[mode]);
-        }
+        bool bad = false;
+        const internal::KdopRaw raw = kernels::ComputeKdopRaw(view, normals, extremes, target, origin, &bad);
         const std::string where = what + " k=" + std::to_string(k) + (extremes ? " extremes" : "") + " on " +
                                   kernels::TargetName(target);
-        EXPECT_EQ(RawDiff(raw[1], raw[2], true), "") << where << ": pruned vs plain";
-        EXPECT_EQ(RawDiff(raw[1], raw[0], true), "") << where << ": adaptive vs plain";
-        EXPECT_EQ(RawDiff(ref, raw[2], false), "") << where << ": pruned vs reference";
-        EXPECT_EQ(bad[1], bad[2]) << where << ": non-finite flag";
+        EXPECT_EQ(RawDiff(ref, raw, false), "") << where << ": against the reference";
+        EXPECT_FALSE(bad) << where << ": non-finite flag on finite points";
       }
     }
   }
@@ -182,7 +169,7 @@ std::vector<float> Reordered(const std::vector<float>& xyz, int how, uint64_t se
   return out;
 }
 
-TEST(Pruning, SizesAroundBlocksAndGroups) {
+TEST(FixedPasses, SizesAroundVectorsAndBlocks) {
   const std::vector<float> pool = Floats(Gaussian(5000, 21).xyz);
   std::vector<size_t> sizes;
   for (size_t n = 0; n <= 70; ++n) sizes.push_back(n);
@@ -191,74 +178,53 @@ TEST(Pruning, SizesAroundBlocksAndGroups) {
   }
   for (size_t n : sizes) {
     const std::vector<float> xyz(pool.begin(), pool.begin() + 3 * n);
-    ExpectPrunedAgrees(PackedView(xyz), "gauss" + std::to_string(n));
+    ExpectRawMatchesReference(PackedView(xyz), "gauss" + std::to_string(n));
   }
 }
 
-TEST(Pruning, AdversarialOrdersAndTies) {
+TEST(FixedPasses, AdversarialOrdersAndTies) {
   // A coherent order (a sorted sphere), its reverse, a shuffle, all equal,
   // a lattice (many points on every extreme plane), and the first point the
   // unique extreme of everything.
   const std::vector<float> ball = Floats(UniformBall(20000, 5).xyz);
-  for (int how : {0, 1, 2}) ExpectPrunedAgrees(PackedView(Reordered(ball, how)), "ball order " + std::to_string(how));
-  ExpectPrunedAgrees(PackedView(Floats(AllEqual(3000).xyz)), "all equal");
+  for (int how : {0, 1, 2}) ExpectRawMatchesReference(PackedView(Reordered(ball, how)), "ball order " + std::to_string(how));
+  ExpectRawMatchesReference(PackedView(Floats(AllEqual(3000).xyz)), "all equal");
   const std::vector<float> lattice = Floats(Lattice(14).xyz);
-  ExpectPrunedAgrees(PackedView(lattice), "lattice");
-  ExpectPrunedAgrees(PackedView(Reordered(lattice, 2)), "lattice reversed");
-  ExpectPrunedAgrees(PackedView(Floats(TwoDistinctRepeated(4000).xyz)), "two distinct repeated");
+  ExpectRawMatchesReference(PackedView(lattice), "lattice");
+  ExpectRawMatchesReference(PackedView(Reordered(lattice, 2)), "lattice reversed");
+  ExpectRawMatchesReference(PackedView(Floats(TwoDistinctRepeated(4000).xyz)), "two distinct repeated");
   std::vector<float> spike = Reordered(ball, 1);
   spike[0] = 50, spike[1] = 50, spike[2] = 50;
-  ExpectPrunedAgrees(PackedView(spike), "spike first");
+  ExpectRawMatchesReference(PackedView(spike), "spike first");
   spike[0] = spike[1] = spike[2] = 0;
   spike[spike.size() - 3] = -50;
-  ExpectPrunedAgrees(PackedView(spike), "spike last");
+  ExpectRawMatchesReference(PackedView(spike), "spike last");
 }
 
-TEST(Pruning, SignedZerosAtTheExtremes) {
+TEST(FixedPasses, SignedZerosAtTheExtremes) {
   // Every coordinate <= 0 with max 0 reached as -0 and +0 in many places; the
-  // pruned pass must pick the same zero and the same earliest index.
+  // passes must pick the reference's zero and its earliest index.
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<float> u(-1.0f, 0.0f);
   std::vector<float> xyz(3 * 6000);
   for (float& c : xyz) c = u(rng);
   for (size_t i = 0; i < 6000; i += 97) xyz[3 * i + (i % 3)] = (i / 97) % 2 ? -0.0f : 0.0f;
   for (size_t i = 5; i < 6000; i += 389) xyz[3 * i] = xyz[3 * i + 1] = xyz[3 * i + 2] = (i % 2) ? -0.0f : 0.0f;
-  ExpectPrunedAgrees(PackedView(xyz), "signed zeros");
+  ExpectRawMatchesReference(PackedView(xyz), "signed zeros");
 }
 
-TEST(Pruning, UnalignedStartAndNonFinite) {
+TEST(FixedPasses, UnalignedStartAndNonFinite) {
   const std::vector<float> ball = Floats(UniformBall(3001, 9).xyz);
   std::vector<float> shifted(ball.size() + 1);
   std::copy(ball.begin(), ball.end(), shifted.begin() + 1);
-  ExpectPrunedAgrees(PointsView::Interleaved(shifted.data() + 1, 3001), "unaligned");
-  // A NaN in a block that pruning would skip still raises the flag.
-  PruningGuard guard;
+  ExpectRawMatchesReference(PointsView::Interleaved(shifted.data() + 1, 3001), "unaligned");
+  // A NaN anywhere raises the flag.
   std::vector<float> with_nan = Reordered(ball, 1);
   with_nan[3 * 1500 + 1] = std::numeric_limits<float>::quiet_NaN();
-  for (int mode : {0, 2}) {
-    kernels::SetKdopPruning(mode);
-    for (int64_t target : kernels::SupportedTargets()) {
-      bool bad = false;
-      kernels::ComputeKdopRaw(PackedView(with_nan), NormalSet::Fixed(26), false, target, Vec3{0, 0, 0}, &bad);
-      EXPECT_TRUE(bad) << kernels::TargetName(target) << " mode " << mode;
-    }
-  }
-}
-
-TEST(Pruning, SharedMeshes) {
-  BVKIT_SKIP_OR_FAIL_IF_NO_MESHES();
-  for (const std::string& name : MeshNames()) {
-    const Mesh& mesh = LoadMesh(name);
-    const uint64_t skipped = kernels::PruningStats().skipped.load();
-    kernels::SetKdopPruning(0);
-    ExpectPrunedAgrees(PackedView(mesh.xyz32), name);
-    const std::vector<int64_t> t = kernels::SupportedTargets();
-    if (std::find_if(t.begin(), t.end(), [](int64_t x) { return std::string(kernels::TargetName(x)) == "avx512"; }) !=
-        t.end()) {
-      // The meshes' vertex orders are coherent: pruning skips blocks there.
-      EXPECT_GT(kernels::PruningStats().skipped.load(), skipped) << name << ": nothing pruned";
-    }
-    ExpectPrunedAgrees(PackedView(Reordered(mesh.xyz32, 0)), name + " shuffled");
+  for (int64_t target : kernels::SupportedTargets()) {
+    bool bad = false;
+    kernels::ComputeKdopRaw(PackedView(with_nan), NormalSet::Fixed(26), false, target, Vec3{0, 0, 0}, &bad);
+    EXPECT_TRUE(bad) << kernels::TargetName(target);
   }
 }
 
