@@ -70,12 +70,43 @@ struct BatchKdop {
   using V = hn::Vec<D>;
   using Sink = FixedSink<D, kTable, kCount, false>;
 
-  template <size_t... Dir>
-  static HWY_INLINE void ReduceInto(D d, const Sink& sink, double* mn, double* mx, size_t stride,
-                                    std::index_sequence<Dir...>) {
-    ((mn[Dir * stride] = static_cast<double>(hn::GetLane(hn::MinOfLanes(d, sink.mn[Dir]))),
-      mx[Dir * stride] = static_cast<double>(hn::GetLane(hn::MaxOfLanes(d, sink.mx[Dir])))),
-     ...);
+  /// Lane j of the result: the minimum (kMin) or maximum over all lanes of
+  /// v[j], for the N vectors v[0, N) (overwritten). A transposing tree:
+  /// ConcatEven / ConcatOdd pair lanes 2i and 2i+1 of two vectors at once,
+  /// so each level halves the vectors and the lanes per accumulator (lane
+  /// order inside an accumulator does not matter to min and max): N - 1
+  /// pair steps of three operations, where a MinOfLanes per accumulator
+  /// costs two per level for each one. Exact: only min and max of the same
+  /// values (which of two equal zeros survives is not kept: the finish makes
+  /// zeros canonical).
+  template <bool kMin>
+  static HWY_INLINE V TransposeReduce(D d, V* v) {
+    for (size_t width = hn::Lanes(d); width > 1; width /= 2) {
+      for (size_t i = 0; i < width / 2; ++i) {
+        const V even = hn::ConcatEven(d, v[2 * i + 1], v[2 * i]), odd = hn::ConcatOdd(d, v[2 * i + 1], v[2 * i]);
+        v[i] = kMin ? hn::Min(even, odd) : hn::Max(even, odd);
+      }
+    }
+    return v[0];
+  }
+
+  /// The object's bounds along every direction into its column entries
+  /// mn[d * stride], mx[d * stride], N directions per transposing reduction
+  /// (the last group padded with its first direction).
+  static HWY_INLINE void ReduceInto(D d, const Sink& sink, double* mn, double* mx, size_t stride) {
+    constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
+    const size_t N = hn::Lanes(d);
+    V group[kMaxLanes];
+    HWY_ALIGN T lanes[kMaxLanes];
+    for (size_t first = 0; first < kCount; first += N) {
+      const size_t count = std::min(N, kCount - first);
+      for (size_t j = 0; j < N; ++j) group[j] = sink.mn[first + (j < count ? j : 0)];
+      hn::Store(TransposeReduce<true>(d, group), d, lanes);
+      for (size_t j = 0; j < count; ++j) mn[(first + j) * stride] = static_cast<double>(lanes[j]);
+      for (size_t j = 0; j < N; ++j) group[j] = sink.mx[first + (j < count ? j : 0)];
+      hn::Store(TransposeReduce<false>(d, group), d, lanes);
+      for (size_t j = 0; j < count; ++j) mx[(first + j) * stride] = static_cast<double>(lanes[j]);
+    }
   }
 
   /// One object of n >= N points at sequence positions [begin, begin + n):
@@ -123,7 +154,7 @@ struct BatchKdop {
       StreamPoints(d, sub, sink);
     }
     *status = hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d))) ? kBatchOk : kBatchNonFinite;
-    ReduceInto(d, sink, mn, mx, stride, std::make_index_sequence<kCount>());
+    ReduceInto(d, sink, mn, mx, stride);
   }
 
   template <size_t... Dir>
