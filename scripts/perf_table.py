@@ -70,6 +70,8 @@ def selections(mode, simd):
         out.append("^%s/%s/gauss_10000000/xyz32$" % (alt([a for a in ALGOS if a not in big_ref]), alt(simd)))
     # the other layouts
     out.append("^[^/]+/[^/]+/(gauss_100000|gauss_1000000)/(soa32|stride32|xyz64)$")
+    # 1 and 2 threads and automatic, wall time (the paper's Table 5)
+    out.append("^threads_")
     return out
 
 
@@ -414,6 +416,34 @@ def render(res, context, args, cmdline, wall, meta):
             for tg in (t.simd if a == "stream" else t.targets):
                 cells = [fmt_ns(t.ns(a, tg, d, l)) for d in lay_data for l in LAYOUTS]
                 L.append("| %s | %s | %s |" % (a, tg, " | ".join(cells)))
+        L.append("")
+
+    # --- threads (the paper's Table 5)
+    thr = {}
+    for n, v in res.items():
+        p = n.split("/")
+        if len(p) >= 4 and p[0].startswith("threads_") and "ns" in v and v.get("points"):
+            target, _, count = p[1].rpartition("_")
+            thr[(p[2], p[0][len("threads_"):], count)] = (v["ns"] * v["points"] / 1e6, target)
+    if thr:
+        target = next(iter(thr.values()))[1]
+        L.append("## Threads: the paper's Table 5")
+        L.append("")
+        L.append("Wall time in ms on %s with 1 and 2 threads and `threads=None` (auto), the same "
+                 "repetitions as above; ratios are 1-thread time / other time. Google Benchmark runs "
+                 "each configuration's repetitions back to back, so on a drifting VM these ratios "
+                 "carry the drift: `bench/thread_ratios.cc` interleaves them (docs/parallel.md)." % target)
+        L.append("")
+        L.append("| data | algorithm | 1 thread ms | 2 threads ms | auto ms | 2 vs 1 | auto vs 1 |")
+        L.append("|---|---|---:|---:|---:|---:|---:|")
+        for d in MESHES + ["gauss_1000000", "gauss_10000000"]:
+            for a in ("aabb", "kdop26", "epos26", "exact"):
+                one, two, auto = (thr.get((d, a, c), (None,))[0] for c in ("1", "2", "auto"))
+                if one is None:
+                    continue
+                cells = ["—" if x is None else "%.4f" % x for x in (one, two, auto)]
+                cells += [fmt_ratio(t.ratio(one, two)), fmt_ratio(t.ratio(one, auto))]
+                L.append("| %s | %s | %s |" % (t.data_label(d), a, " | ".join(cells)))
         L.append("")
 
     errs = sorted((n, v["error"]) for n, v in res.items() if "error" in v)
