@@ -77,8 +77,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     src/kernels/finish_kernels.cc
     PROPERTIES COMPILE_OPTIONS "--param=sra-max-scalarization-size-Ospeed=16384")
 endif()
-# On x86 the kernels' baseline is x86-64-v2 (SSE4.2, as every x86-64 CPU since
-# 2009): SSE4 becomes Highway's static target, so these files no longer also
+# On x86 the kernels' baseline is x86-64-v2 (SSE4.2; the level RHEL 9 and
+# other distributions already require): SSE4 becomes Highway's static target, so these files no longer also
 # compile Highway's emulated EMU128 target, which none of them calls (the
 # "scalar" target runs the scalar reference) and which took a third of their
 # compile time in each of the builds CI makes (measured: batch_kernels.cc 38 of

@@ -3,8 +3,8 @@
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "bench/stream_kernels.cc"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
-#include "hwy/cache_control.h"
 #include "hwy/highway.h"
+#include "kernels/stream-inl.h"  // PrefetchAhead: the kernels' own prefetch
 
 HWY_BEFORE_NAMESPACE();
 namespace bvkit_bench {
@@ -20,9 +20,9 @@ HWY_NOINLINE T SumImpl(const T* HWY_RESTRICT p, size_t n) {
   auto a4 = hn::Zero(d), a5 = hn::Zero(d), a6 = hn::Zero(d), a7 = hn::Zero(d);
   size_t i = 0;
   for (; i + 8 * N <= n; i += 8 * N) {
-    // The same software prefetch as the kernels (kPrefetchBytes ahead, every
-    // line), so that the floor is the faster read, not the plainer one.
-    for (size_t b = 0; b < 8 * N * sizeof(T); b += 64) hwy::Prefetch(reinterpret_cast<const char*>(p + i) + 4096 + b);
+    // The kernels' software prefetch, so that the floor is the faster read,
+    // not the plainer one.
+    bvkit::kernels::HWY_NAMESPACE::PrefetchAhead(p + i, 8 * N * sizeof(T));
     a0 = hn::Add(a0, hn::LoadU(d, p + i));
     a1 = hn::Add(a1, hn::LoadU(d, p + i + N));
     a2 = hn::Add(a2, hn::LoadU(d, p + i + 2 * N));

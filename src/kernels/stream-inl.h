@@ -145,7 +145,7 @@ inline constexpr size_t kSwizzleVectors = 32;
 /// latency-bound without it: a 26-DOP step is ~45 operations, so the core
 /// has too few loads in flight for the hardware prefetcher alone to keep up
 /// (measured, 10M packed float32 points, AVX-512: 26-DOP 2.17 ns/point
-/// against 0.79 at 1M and a streaming sum's 0.83).
+/// against 0.79 at 1M and a streaming sum's 0.83; 0.96 with it).
 inline constexpr size_t kPrefetchBytes = 4096;
 
 /// Prefetches the `bytes` (a step's loads, from p) kPrefetchBytes ahead, one
