@@ -103,18 +103,13 @@ TEST(Targets, SharedMeshes) {
 // raw values and indices, around vector and block sizes, on hostile orders,
 // ties and signed zeros.
 
-uint64_t Bits(double x) {
-  uint64_t b;
-  std::memcpy(&b, &x, sizeof b);
-  return b;
-}
-
-std::string RawDiff(const internal::KdopRaw& a, const internal::KdopRaw& b, bool signs) {
+/// "" when a and b hold the same values (as numbers: the raw passes may
+/// differ in the sign of a zero, which finishing makes canonical) and
+/// extremal indices, else what differs.
+std::string RawDiff(const internal::KdopRaw& a, const internal::KdopRaw& b) {
   if (a.min.size() != b.min.size()) return "sizes";
   for (size_t d = 0; d < a.min.size(); ++d) {
-    const bool same = signs ? Bits(a.min[d]) == Bits(b.min[d]) && Bits(a.max[d]) == Bits(b.max[d])
-                            : a.min[d] == b.min[d] && a.max[d] == b.max[d];
-    if (!same) return "value of direction " + std::to_string(d);
+    if (a.min[d] != b.min[d] || a.max[d] != b.max[d]) return "value of direction " + std::to_string(d);
   }
   if (a.argmin != b.argmin) return "argmin";
   if (a.argmax != b.argmax) return "argmax";
@@ -141,7 +136,7 @@ void ExpectRawMatchesReference(const PointsView& view, const std::string& what) 
         const internal::KdopRaw raw = kernels::ComputeKdopRaw(view, normals, extremes, target, origin, &bad);
         const std::string where = what + " k=" + std::to_string(k) + (extremes ? " extremes" : "") + " on " +
                                   kernels::TargetName(target);
-        EXPECT_EQ(RawDiff(ref, raw, false), "") << where << ": against the reference";
+        EXPECT_EQ(RawDiff(ref, raw), "") << where << ": against the reference";
         EXPECT_FALSE(bad) << where << ": non-finite flag on finite points";
       }
     }
