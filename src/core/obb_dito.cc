@@ -109,29 +109,48 @@ size_t Hull(Point2* p, size_t n, Point2* h) {
 /// The frame (u, d, u x d) whose rotation about the unit axis u gives the
 /// smallest-area 2-D box of pts projected on the plane normal to u (the
 /// optimum has a side along a hull edge); false if the projection is a point.
+/// Rotating calipers: as the edge turns counter-clockwise, the vertices of
+/// largest and smallest projection along it and of largest distance from it
+/// advance counter-clockwise too, so three pointers visit the hull about
+/// once each, O(h) per axis where measuring every edge against every vertex
+/// took O(h^2) (most of the candidate search's time). Each pointer moves
+/// while the next vertex is at least as far (the projections of nearly
+/// equal vertices may wiggle by rounding; then the extent read off can be
+/// an ulp short, which only ranks frames, the final pass measures them) and
+/// at most h steps per edge. The edge's own endpoints give the smallest
+/// distance (the hull lies to its left).
 bool BestAbout(const Vec3& u, const std::vector<Vec3>& pts, Frame& out) {
   const Frame base = FrameAround(u);
   Point2 q[kMaxPoints], h[2 * kMaxPoints];
   for (size_t i = 0; i < pts.size(); ++i) q[i] = {Dot(base[1], pts[i]), Dot(base[2], pts[i])};
   const size_t hn = Hull(q, pts.size(), h);
   if (hn < 2) return false;
+  const auto next = [hn](size_t j) { return j + 1 < hn ? j + 1 : 0; };
+  const auto along = [&h](const Point2& e, size_t j) { return e.x * h[j].x + e.y * h[j].y; };
+  const auto left = [&h](const Point2& e, size_t j) { return e.x * h[j].y - e.y * h[j].x; };
   double best = 0.0;
   Point2 dir{1, 0};
   bool any = false;
+  size_t k_max = 0, k_min = 0, k_far = 0;
   for (size_t i = 0; i < hn; ++i) {
     const Point2& a = h[i];
-    const Point2& b = h[i + 1 < hn ? i + 1 : 0];
+    const Point2& b = h[next(i)];
     const double len = std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y));  // scaled: no overflow
     if (!(len > 0.0)) continue;
     const Point2 e{(b.x - a.x) / len, (b.y - a.y) / len};
-    double lo0 = e.x * h[0].x + e.y * h[0].y, hi0 = lo0;
-    double lo1 = e.x * h[0].y - e.y * h[0].x, hi1 = lo1;
-    for (size_t j = 1; j < hn; ++j) {
-      const double s = e.x * h[j].x + e.y * h[j].y, t = e.x * h[j].y - e.y * h[j].x;
-      lo0 = s < lo0 ? s : lo0, hi0 = s > hi0 ? s : hi0;
-      lo1 = t < lo1 ? t : lo1, hi1 = t > hi1 ? t : hi1;
+    if (!any) {  // the first edge: a full scan places the pointers
+      for (size_t j = 1; j < hn; ++j) {
+        if (along(e, j) > along(e, k_max)) k_max = j;
+        if (along(e, j) < along(e, k_min)) k_min = j;
+        if (left(e, j) > left(e, k_far)) k_far = j;
+      }
+    } else {
+      for (size_t step = 0; step < hn && along(e, next(k_max)) >= along(e, k_max); ++step) k_max = next(k_max);
+      for (size_t step = 0; step < hn && along(e, next(k_min)) <= along(e, k_min); ++step) k_min = next(k_min);
+      for (size_t step = 0; step < hn && left(e, next(k_far)) >= left(e, k_far); ++step) k_far = next(k_far);
     }
-    const double area = (hi0 - lo0) * (hi1 - lo1);
+    const double lo1 = std::min(left(e, i), left(e, next(i)));
+    const double area = (along(e, k_max) - along(e, k_min)) * (left(e, k_far) - lo1);
     if (!any || area < best) best = area, dir = e, any = true;
   }
   if (!any) return false;
