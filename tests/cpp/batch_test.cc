@@ -12,6 +12,22 @@ namespace {
 
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+/// Sequence positions [begin, end) of view as a view of their own: the same
+/// buffer, offset (built here, not by the library's SubView, so that the
+/// single-object calls the batch is checked against share no slicing code
+/// with it).
+PointsView ObjectView(const PointsView& view, size_t begin, size_t end) {
+  PointsView obj = view;
+  if (view.indexed()) {
+    obj.indices = static_cast<const char*>(view.indices) + begin * (view.index_type == IndexType::kUint32 ? 4 : 8);
+    obj.index_count = end - begin;
+  } else {
+    for (int c = 0; c < 3; ++c) obj.base[c] = static_cast<const char*>(view.base[c]) + begin * view.stride;
+    obj.count = end - begin;
+  }
+  return obj;
+}
+
 /// Offsets of objects with sizes cycling through `sizes` (0 included: empty objects).
 std::vector<int64_t> Offsets(size_t total, const std::vector<size_t>& sizes) {
   std::vector<int64_t> off = {0};
@@ -41,15 +57,7 @@ void ExpectBatchEqualsSingle(const PointsView& view, const std::vector<int64_t>&
       EXPECT_EQ(radii[i], -1.0) << what;
       continue;
     }
-    // The object as its own view: the same buffer, offset.
-    PointsView obj = view;
-    if (view.indexed()) {
-      obj.indices = static_cast<const char*>(view.indices) + begin * (view.index_type == IndexType::kUint32 ? 4 : 8);
-      obj.index_count = end - begin;
-    } else {
-      for (int c = 0; c < 3; ++c) obj.base[c] = static_cast<const char*>(view.base[c]) + begin * view.stride;
-      obj.count = end - begin;
-    }
+    const PointsView obj = ObjectView(view, begin, end);
     const Aabb box = ComputeAabb(obj, single);
     const Kdop kd = ComputeKdop(obj, n26, single);
     const Sphere s = ComputeSphere(obj, SphereMethod::kEpos26, single);
@@ -92,18 +100,7 @@ void ExpectKdopBatchEqualsSingle(const PointsView& view, const std::vector<int64
   ComputeAabbBatch(view, off.data(), m, lo.data(), hi.data(), o);
   Options single = o;
   single.threads = 1;
-  auto object = [&](size_t i) {
-    PointsView obj = view;
-    const size_t begin = off[i], end = off[i + 1];
-    if (view.indexed()) {
-      obj.indices = static_cast<const char*>(view.indices) + begin * (view.index_type == IndexType::kUint32 ? 4 : 8);
-      obj.index_count = end - begin;
-    } else {
-      for (int c = 0; c < 3; ++c) obj.base[c] = static_cast<const char*>(view.base[c]) + begin * view.stride;
-      obj.count = end - begin;
-    }
-    return obj;
-  };
+  auto object = [&](size_t i) { return ObjectView(view, static_cast<size_t>(off[i]), static_cast<size_t>(off[i + 1])); };
   for (size_t i = 0; i < m; ++i) {
     if (off[i] == off[i + 1]) {
       ASSERT_EQ(lo[3 * i], std::numeric_limits<double>::infinity()) << what;
