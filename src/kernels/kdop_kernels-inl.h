@@ -19,7 +19,6 @@
 #include <vector>
 
 #include "core/kdop_raw.h"
-#include "kernels/kdop_kernels.h"
 #include "hwy/aligned_allocator.h"
 #include "hwy/highway.h"
 #include "kernels/stream-inl.h"
@@ -225,28 +224,6 @@ struct FixedSink {
   }
 };
 
-/// The end of a fixed-set pass: the probe's verdict, then the extremal
-/// indices or the reduced values, and the box from the axes.
-template <class D, const IntNormal* kTable, size_t kCount, bool kExtremes>
-HWY_INLINE void CompleteFixedKdop(D d, const PointsView& v, const NormalSet& normals,
-                                  FixedSink<D, kTable, kCount, kExtremes>& sink, ExtremeTrack<hn::TFromD<D>>& track,
-                                  size_t vectors, internal::KdopRaw& raw, bool* maybe_nonfinite) {
-  using T = hn::TFromD<D>;
-  const size_t N = hn::Lanes(d);
-  *maybe_nonfinite = !hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d)));
-  if constexpr (kExtremes) {
-    if (vectors % kBlockVectors != 0) sink.Flush(d, vectors / kBlockVectors);
-    std::vector<char> axis(kCount);
-    for (size_t i = 0; i < kCount; ++i) axis[i] = i < 3;
-    ResolveExtremes<T>(v, normals.eval(), axis, 0, track, N, raw);
-  } else {
-    sink.ReduceAll(d, raw, std::make_index_sequence<kCount>());
-  }
-  for (int c = 0; c < 3; ++c) raw.box.lo[c] = raw.min[c], raw.box.hi[c] = raw.max[c];
-}
-
-
-
 template <class D, const IntNormal* kTable, size_t kCount, bool kExtremes>
 void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::KdopRaw& raw, bool* maybe_nonfinite) {
   using T = hn::TFromD<D>;
@@ -257,7 +234,16 @@ void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::Kdo
   ExtremeTrack<T> track(kExtremes ? kCount : 0, N);
   FixedSink<D, kTable, kCount, kExtremes> sink(d, x0, y0, z0, &track);
   const size_t vectors = StreamPoints(d, v, sink);
-  CompleteFixedKdop<D, kTable, kCount, kExtremes>(d, v, normals, sink, track, vectors, raw, maybe_nonfinite);
+  *maybe_nonfinite = !hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d)));
+  if constexpr (kExtremes) {
+    if (vectors % kBlockVectors != 0) sink.Flush(d, vectors / kBlockVectors);
+    std::vector<char> axis(kCount);
+    for (size_t i = 0; i < kCount; ++i) axis[i] = i < 3;
+    ResolveExtremes<T>(v, normals.eval(), axis, 0, track, N, raw);
+  } else {
+    sink.ReduceAll(d, raw, std::make_index_sequence<kCount>());
+  }
+  for (int c = 0; c < 3; ++c) raw.box.lo[c] = raw.min[c], raw.box.hi[c] = raw.max[c];
 }
 
 // --------------------------------------------------------------- custom sets
