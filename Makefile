@@ -18,7 +18,7 @@ APT_PACKAGES := build-essential cmake ninja-build pkg-config libhwy-dev libtbb-d
                 libgtest-dev libbenchmark-dev libgmp-dev python3-dev python3-venv \
                 clang libclang-rt-14-dev ccache
 PIP_BUILD    := pip scikit-build-core nanobind numpy
-PIP_RUNTIME  := trimesh pytest hypothesis matplotlib tqdm scipy dask distributed zarr
+PIP_RUNTIME  := trimesh pytest pytest-xdist hypothesis matplotlib tqdm scipy dask distributed zarr
 
 .PHONY: setup apt venv install build test test-cpp test-python demo clean test-asan test-tsan test-fuzz
 
@@ -51,8 +51,10 @@ build: apt
 test-cpp: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
+# Two workers (pytest-xdist): most tests are single-threaded numpy and
+# hypothesis work, so this halves a step that took two minutes of CI.
 test-python: setup
-	cd tests/python && ../../$(PY) -m pytest -q
+	cd tests/python && ../../$(PY) -m pytest -q -n $(JOBS)
 
 ## test: everything, C++ then Python, then the sanitizer and fuzzing runs.
 test: setup test-cpp test-python test-asan test-tsan test-fuzz
@@ -73,9 +75,12 @@ FUZZ_SECONDS ?= 45
 test-asan: apt
 	cmake -S . -B build/asan $(SAN_CMAKE) -DBVKIT_SANITIZE=address,undefined >/dev/null
 	cmake --build build/asan -j $(JOBS) --target $(ASAN_TESTS)
-	@for t in $(ASAN_TESTS); do echo "asan: $$t"; \
-	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-	  build/asan/tests/cpp/$$t --gtest_brief=1 || exit 1; done
+	@# JOBS binaries at a time (each mostly single-threaded), each into its own
+	@# log; a failing binary's log is printed and fails the step.
+	@mkdir -p build/asan/logs; printf '%s\n' $(ASAN_TESTS) | xargs -P $(JOBS) -I{} sh -c \
+	  'if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	      build/asan/tests/cpp/{} --gtest_brief=1 >build/asan/logs/{}.log 2>&1; then echo "asan: {} passed"; \
+	   else echo "asan: {} FAILED"; cat build/asan/logs/{}.log; exit 255; fi'
 
 test-tsan: apt
 	cmake -S . -B build/tsan $(SAN_CMAKE) -DBVKIT_SANITIZE=thread >/dev/null
