@@ -8,7 +8,10 @@
 // is a candidate too (the box of a 14- or 26-DOP's extremes is never worse).
 // Each frame is scored by the surface area of the extremal points' box
 // along it, the smallest kept. Everything runs in double on at most 26
-// points: O(k^2) for the farthest pair, O(k) per candidate.
+// points: O(k^2) for the farthest pair, O(k) per candidate. The points sit
+// in columns on the stack (Cloud): the projections of a frame's three axes
+// are then plain loops the compiler vectorises, and nothing is allocated
+// before the result (for obb_batch, this search is most of an object's cost).
 //
 // A refinement (ours, not the paper's): for each axis of the 8 best
 // candidates (by area), the rotation about it that minimises the area of
@@ -71,6 +74,31 @@ bool FrameFromEdge(const Vec3& edge, const Vec3& n, Frame& frame) {
   return true;
 }
 
+/// At most this many points reach the search (the 26-DOP's extremes).
+constexpr size_t kMaxPoints = 32;
+
+/// The distinct points in columns.
+struct Cloud {
+  double x[kMaxPoints], y[kMaxPoints], z[kMaxPoints];
+  size_t n = 0;
+
+  Vec3 operator[](size_t i) const { return Vec3(x[i], y[i], z[i]); }
+
+  /// hi - lo of Dot(a, p) over the points, Dot's order of operations: the
+  /// projections in one loop (vectorised), then the min and max (exact, so
+  /// any order gives the same extent).
+  double Extent(const Vec3& a) const {
+    double t[kMaxPoints];
+    for (size_t i = 0; i < n; ++i) t[i] = a.x * x[i] + a.y * y[i] + a.z * z[i];
+    double lo = t[0], hi = t[0];
+    for (size_t i = 1; i < n; ++i) lo = t[i] < lo ? t[i] : lo, hi = t[i] > hi ? t[i] : hi;
+    return hi - lo;
+  }
+};
+
+/// The surface area (up to a factor 2) of a box with these extents.
+double BoxArea(const double e[3]) { return e[0] * e[1] + e[1] * e[2] + e[2] * e[0]; }
+
 struct Point2 {
   double x, y;
   bool operator<(const Point2& o) const { return x < o.x || (x == o.x && y < o.y); }
@@ -80,9 +108,6 @@ struct Point2 {
 double Turn(const Point2& o, const Point2& a, const Point2& b) {
   return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
 }
-
-/// At most this many points reach the refinement (the 26-DOP's extremes).
-constexpr size_t kMaxPoints = 32;
 
 /// Convex hull (Andrew's monotone chain) of p[0, n) (sorted and deduplicated
 /// in place), counter-clockwise, no repeats, into h (2 n entries); returns
@@ -119,11 +144,14 @@ size_t Hull(Point2* p, size_t n, Point2* h) {
 /// an ulp short, which only ranks frames, the final pass measures them) and
 /// at most h steps per edge. The edge's own endpoints give the smallest
 /// distance (the hull lies to its left).
-bool BestAbout(const Vec3& u, const std::vector<Vec3>& pts, Frame& out) {
+bool BestAbout(const Vec3& u, const Cloud& pts, Frame& out) {
   const Frame base = FrameAround(u);
+  const Vec3 &s = base[1], &t = base[2];
   Point2 q[kMaxPoints], h[2 * kMaxPoints];
-  for (size_t i = 0; i < pts.size(); ++i) q[i] = {Dot(base[1], pts[i]), Dot(base[2], pts[i])};
-  const size_t hn = Hull(q, pts.size(), h);
+  for (size_t i = 0; i < pts.n; ++i) {
+    q[i] = {s.x * pts.x[i] + s.y * pts.y[i] + s.z * pts.z[i], t.x * pts.x[i] + t.y * pts.y[i] + t.z * pts.z[i]};
+  }
+  const size_t hn = Hull(q, pts.n, h);
   if (hn < 2) return false;
   const auto next = [hn](size_t j) { return j + 1 < hn ? j + 1 : 0; };
   const auto along = [&h](const Point2& e, size_t j) { return e.x * h[j].x + e.y * h[j].y; };
@@ -160,6 +188,18 @@ bool BestAbout(const Vec3& u, const std::vector<Vec3>& pts, Frame& out) {
   return true;
 }
 
+/// Insertion sort, stable (equal elements keep their order): for the few
+/// candidates, without std::stable_sort's heap buffer.
+template <class T, class Less>
+void StableSort(T* a, size_t n, Less less) {
+  for (size_t i = 1; i < n; ++i) {
+    T v = a[i];
+    size_t j = i;
+    for (; j > 0 && less(v, a[j - 1]); --j) a[j] = a[j - 1];
+    a[j] = v;
+  }
+}
+
 /// Whether two frames have the same axes up to order and sign (to 1e-9).
 bool SameAxes(const Frame& a, const Frame& b) {
   for (const Vec3& u : a) {
@@ -170,31 +210,26 @@ bool SameAxes(const Frame& a, const Frame& b) {
   return true;
 }
 
+/// At most this many candidates: the axes, then three frames for each of
+/// the base triangle and the six sides.
+constexpr size_t kMaxCandidates = 1 + 7 * 3;
+
 struct Search {
-  const std::vector<Vec3>& pts;
+  const Cloud& pts;
   Frame best;
   double best_area = 0.0;
-  bool any = false;
-  std::vector<Frame> all;    // every candidate, in order (for the refinement)
-  std::vector<double> areas;  // and its area
+  size_t count = 0;              // candidates so far, in order (for the refinement)
+  Frame all[kMaxCandidates];
+  double extents[kMaxCandidates][3];  // along each of its axes
+  double areas[kMaxCandidates];
 
-  double Area(const Frame& f) const {
-    double ext[3];
-    for (int i = 0; i < 3; ++i) {
-      double lo = Dot(f[i], pts[0]), hi = lo;
-      for (const Vec3& p : pts) {
-        const double t = Dot(f[i], p);
-        lo = t < lo ? t : lo, hi = t > hi ? t : hi;
-      }
-      ext[i] = hi - lo;
-    }
-    return ext[0] * ext[1] + ext[1] * ext[2] + ext[2] * ext[0];
-  }
   void Consider(const Frame& f) {
-    all.push_back(f);
-    const double area = Area(f);
-    areas.push_back(area);
-    if (!any || area < best_area) best = f, best_area = area, any = true;  // strict: the first of equals stays
+    double* ext = extents[count];
+    for (int i = 0; i < 3; ++i) ext[i] = pts.Extent(f[i]);
+    const double area = BoxArea(ext);
+    all[count] = f, areas[count] = area;
+    if (count == 0 || area < best_area) best = f, best_area = area;  // strict: the first of equals stays
+    ++count;
   }
   /// The three frames of triangle (a, b, c), if it is not degenerate.
   void Triangle(const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -216,15 +251,15 @@ namespace {
 
 /// DiTO's candidates into `search` (all of them kept in search.all); returns the best.
 Frame DitoSearch(Search& search) {
-  const std::vector<Vec3>& pts = search.pts;
+  const Cloud& pts = search.pts;
   const Frame identity{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
   search.Consider(identity);
-  if (pts.size() < 2) return search.best;
+  if (pts.n < 2) return search.best;
 
   size_t i0 = 0, i1 = 1;
   double far2 = -1.0;
-  for (size_t i = 0; i < pts.size(); ++i) {
-    for (size_t j = i + 1; j < pts.size(); ++j) {
+  for (size_t i = 0; i < pts.n; ++i) {
+    for (size_t j = i + 1; j < pts.n; ++j) {
       const double d2 = LengthSquared(pts[j] - pts[i]);
       if (d2 > far2) far2 = d2, i0 = i, i1 = j;
     }
@@ -236,7 +271,7 @@ Frame DitoSearch(Search& search) {
 
   size_t i2 = i0;
   double line2 = -1.0;
-  for (size_t i = 0; i < pts.size(); ++i) {
+  for (size_t i = 0; i < pts.n; ++i) {
     const Vec3 d = pts[i] - p0;
     const double d2 = LengthSquared(d - e0 * Dot(d, e0));
     if (d2 > line2) line2 = d2, i2 = i;
@@ -251,7 +286,7 @@ Frame DitoSearch(Search& search) {
 
   size_t below = i0, above = i0;
   double lo = 0.0, hi = 0.0;
-  for (size_t i = 0; i < pts.size(); ++i) {
+  for (size_t i = 0; i < pts.n; ++i) {
     const double t = Dot(n, pts[i] - p0);
     if (t < lo) lo = t, below = i;
     if (t > hi) hi = t, above = i;
@@ -279,53 +314,57 @@ std::vector<Frame> DitoFrames(const std::vector<Vec3>& input) {
   if (big > 0.0) std::frexp(big, &e);
   const bool by_multiply = e > -1000 && e < 1000;  // then 2^-e is a normal double: the same as ldexp
   const double scale = by_multiply ? std::ldexp(1.0, -e) : 1.0;
-  std::vector<Vec3> pts;
-  pts.reserve(input.size());
+  Cloud pts;
   for (const Vec3& p : input) {
     const Vec3 q = by_multiply ? p * scale : Vec3(std::ldexp(p.x, -e), std::ldexp(p.y, -e), std::ldexp(p.z, -e));
     bool seen = false;
-    for (const Vec3& r : pts) seen = seen || r == q;
-    if (!seen) pts.push_back(q);
+    for (size_t i = 0; i < pts.n; ++i) seen = seen || pts[i] == q;
+    if (!seen) pts.x[pts.n] = q.x, pts.y[pts.n] = q.y, pts.z[pts.n] = q.z, ++pts.n;
   }
   Search search{pts};
-  search.all.reserve(32), search.areas.reserve(32);
   const Frame dito = DitoSearch(search);
   // The refinement: about each distinct axis of the kRefined best candidates
   // (by area; the first of equals first).
-  std::vector<size_t> order(search.all.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return search.areas[a] < search.areas[b]; });
-  if (order.size() > kRefined) order.resize(kRefined);
+  size_t order[kMaxCandidates];
+  for (size_t i = 0; i < search.count; ++i) order[i] = i;
+  StableSort(order, search.count, [&](size_t a, size_t b) { return search.areas[a] < search.areas[b]; });
+  const size_t refine = std::min(search.count, kRefined);
   struct Scored {
     double area;
     Frame frame;
   };
-  std::vector<Scored> refined;
-  refined.reserve(3 * kRefined);
+  Scored refined[3 * kRefined];
+  size_t refined_count = 0;
   Vec3 axes[3 * kRefined];  // each direction once (frames share edges and normals)
   size_t axis_count = 0;
   Frame f;
-  for (size_t ci : order) {
-    for (const Vec3& u : search.all[ci]) {
+  for (size_t r = 0; r < refine; ++r) {
+    const size_t ci = order[r];
+    for (int a = 0; a < 3; ++a) {
+      const Vec3& u = search.all[ci][a];
       bool seen = false;
       for (size_t w = 0; w < axis_count; ++w) seen = seen || std::fabs(Dot(u, axes[w])) > 1.0 - 1e-12;
       if (seen) continue;
       axes[axis_count++] = u;
-      if (BestAbout(u, pts, f)) refined.push_back({search.Area(f), f});
+      if (!BestAbout(u, pts, f)) continue;
+      // f[0] is u itself: its extent is the candidate's.
+      const double ext[3] = {search.extents[ci][a], pts.Extent(f[1]), pts.Extent(f[2])};
+      refined[refined_count++] = {BoxArea(ext), f};
     }
   }
   // The two best distinct refined frames (by area on the points, the first
   // of equals first) go to the final pass: scores on ~26 points rank the
   // good frames high but not reliably first, so it measures both on all
   // points. DiTO's own frame competes only when fewer than two exist.
-  std::stable_sort(refined.begin(), refined.end(), [](const Scored& a, const Scored& b) { return a.area < b.area; });
+  StableSort(refined, refined_count, [](const Scored& a, const Scored& b) { return a.area < b.area; });
   std::vector<Frame> out;
+  out.reserve(2);
   auto add = [&](const Frame& frame) {
     bool same = false;
     for (const Frame& o : out) same = same || SameAxes(o, frame);
     if (!same && out.size() < 2) out.push_back(frame);
   };
-  for (const Scored& r : refined) add(r.frame);
+  for (size_t r = 0; r < refined_count; ++r) add(refined[r].frame);
   add(dito);
   return out;
 }
