@@ -16,8 +16,11 @@ namespace bvkit {
 /// caller's vectors. Construction validates (finite, non-zero).
 class NormalSet {
  public:
-  /// k in {6, 14, 18, 26, 98}; throws bvkit::InputError otherwise.
+  /// k in {6, 14, 18, 26, 98}; throws bvkit::InputError otherwise. A copy
+  /// of a set built once per process.
   static NormalSet Fixed(int k);
+  /// The same set, by reference (valid for the whole program): no copy.
+  static const NormalSet& FixedRef(int k);
   /// Any directions; each is normalised. Throws bvkit::InputError on an empty
   /// set, a zero, NaN or infinite vector.
   static NormalSet Custom(const Vec3* directions, size_t count);
@@ -34,6 +37,8 @@ class NormalSet {
   const std::vector<double>& eval_length() const { return eval_length_; }
 
  private:
+  static NormalSet Build(int k);
+
   std::vector<Vec3> unit_, eval_;
   std::vector<double> eval_length_;
   int fixed_k_ = 0;

@@ -73,9 +73,9 @@ Sphere BuildSphere(const PointsView& points, SphereMethod method, const Exec& ex
   if (method == SphereMethod::kExact) return CoreSetMinimumSphere(points, exec).sphere;
   Sphere s;
   if (method == SphereMethod::kRitter) {
-    s = internal::RitterInitialSphere(points, internal::KdopPass(points, NormalSet::Fixed(6), true, exec));
+    s = internal::RitterInitialSphere(points, internal::KdopPass(points, NormalSet::FixedRef(6), true, exec));
   } else {
-    s = internal::EposInitialSphere(points, internal::KdopPass(points, NormalSet::Fixed(EposK(method)), true, exec));
+    s = internal::EposInitialSphere(points, internal::KdopPass(points, NormalSet::FixedRef(EposK(method)), true, exec));
   }
   internal::GrowthPassExec(points, s.center, s.radius, exec);
   return s;

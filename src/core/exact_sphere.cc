@@ -19,7 +19,7 @@ CandidateSphere SolveCandidates(const std::vector<Vec3>& pts) {
 }
 
 MinimumSphere CoreSetMinimumSphere(const PointsView& points, const Exec& exec) {
-  const KdopRaw raw = KdopPass(points, NormalSet::Fixed(26), true, exec);
+  const KdopRaw raw = KdopPass(points, NormalSet::FixedRef(26), true, exec);
   std::vector<size_t> candidates(raw.argmin);
   candidates.insert(candidates.end(), raw.argmax.begin(), raw.argmax.end());
   for (int round = 0; round < kMaxCoreSetRounds; ++round) {

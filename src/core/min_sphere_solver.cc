@@ -471,7 +471,7 @@ SolvedSphere SolveMinimumSphereGlobal(const Vec3* points, size_t n) {
   // the double maximum (points[0] at +max, the center near -max / 8) where the
   // center itself does not.
   solved.center = ClampFinite(Scaled(solved.center + origin, e));
-  solved.radius = std::ldexp(solved.radius, e);
+  if (e != 0) solved.radius = std::ldexp(solved.radius, e);
   return solved;
 }
 

@@ -7,13 +7,11 @@
 
 namespace bvkit {
 
-NormalSet NormalSet::Fixed(int k) {
+NormalSet NormalSet::Build(int k) {
   const FixedNormalSet fixed = FixedSetForK(k);
-  if (fixed.table == nullptr) {
-    throw InputError("k must be one of 6, 14, 18, 26, 98 (got " + std::to_string(k) + ")");
-  }
   NormalSet set;
   set.fixed_k_ = k;
+  set.eval_.reserve(fixed.count), set.eval_length_.reserve(fixed.count), set.unit_.reserve(fixed.count);
   for (size_t i = 0; i < fixed.count; ++i) {
     const IntNormal& n = fixed.table[i];
     const Vec3 e(n.x, n.y, n.z);
@@ -27,6 +25,18 @@ NormalSet NormalSet::Fixed(int k) {
   }
   return set;
 }
+
+const NormalSet& NormalSet::FixedRef(int k) {
+  // Built once (thread-safe static initialisation): the long double
+  // arithmetic and the allocations cost more than a small input's pass.
+  static const NormalSet sets[] = {Build(6), Build(14), Build(18), Build(26), Build(98)};
+  for (const NormalSet& set : sets) {
+    if (set.fixed_k_ == k) return set;
+  }
+  throw InputError("k must be one of 6, 14, 18, 26, 98 (got " + std::to_string(k) + ")");
+}
+
+NormalSet NormalSet::Fixed(int k) { return FixedRef(k); }
 
 NormalSet NormalSet::Custom(const Vec3* directions, size_t count) {
   if (count == 0) throw InputError("normals is empty: give at least one direction");

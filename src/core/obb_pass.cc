@@ -71,7 +71,7 @@ Vec3 CanonicalOrigin(const Aabb& box, ScalarType type) {
 }
 
 ExtremalPoints FindExtremalPoints(const PointsView& points, int k, const Exec& exec) {
-  const NormalSet normals = NormalSet::Fixed(k);
+  const NormalSet& normals = NormalSet::FixedRef(k);
   const size_t m = normals.size(), n = points.size();
   const int64_t target = KernelTarget(exec);
   ExtremalPoints out;

@@ -64,7 +64,10 @@ inline int SafeScaleExponent(const Vec3* pts, size_t n) {
   for (size_t i = 0; i < n; ++i) m = std::fmax(m, std::fmax(std::fabs(pts[i].x), std::fmax(std::fabs(pts[i].y), std::fabs(pts[i].z))));
   return m > 0x1p1000 ? 24 : 0;
 }
-inline Vec3 Scaled(const Vec3& p, int e) { return {std::ldexp(p.x, e), std::ldexp(p.y, e), std::ldexp(p.z, e)}; }
+inline Vec3 Scaled(const Vec3& p, int e) {
+  if (e == 0) return p;  // the usual case: ldexp's library calls are most of a small solve's setup
+  return {std::ldexp(p.x, e), std::ldexp(p.y, e), std::ldexp(p.z, e)};
+}
 
 /// p with each coordinate clamped to [-DBL_MAX, DBL_MAX] (NaN kept). For a
 /// computed center that should lie between finite points but rounded one ulp

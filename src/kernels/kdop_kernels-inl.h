@@ -22,6 +22,7 @@
 #include "hwy/aligned_allocator.h"
 #include "hwy/highway.h"
 #include "kernels/stream-inl.h"
+#include "parallel/chunks.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace bvkit {
@@ -114,44 +115,59 @@ struct ExtremeTrack {
   }
 };
 
-/// The scalar projection of sequence point k, the same expression the
-/// vector code and the reference evaluate.
-template <typename T>
-HWY_INLINE T ProjectScalar(const PointsView& v, size_t k, const Vec3& e, bool axis, T ox, T oy, T oz) {
-  const size_t i = v.BufferIndex(k);
-  T x = LoadScalar<T>(v.base[0], i, v.stride), y = LoadScalar<T>(v.base[1], i, v.stride),
-    z = LoadScalar<T>(v.base[2], i, v.stride);
-  if (!axis) x = x - ox, y = y - oy, z = z - oz;
-  return (static_cast<T>(e.x) * x + static_cast<T>(e.y) * y) + static_cast<T>(e.z) * z;
-}
+/// Streams one block for the earliest point whose projection on e equals
+/// `target`: ((e.x qx + e.y qy) + e.z qz), the custom sets' expression and,
+/// since products by 0, +-1 and +-2 are exact, the fixed sets' value too.
+/// The tail's padding repeats the block's first point, so it never comes
+/// first.
+template <class D>
+struct FirstAttainer {
+  using V = hn::Vec<D>;
+  V ex, ey, ez, ox, oy, oz, target;
+  bool axis;
+  bool found = false;
+  size_t index = 0;
+
+  HWY_INLINE void Add(D d, V x, V y, V z, size_t vi) {
+    if (found) return;
+    if (!axis) x = hn::Sub(x, ox), y = hn::Sub(y, oy), z = hn::Sub(z, oz);
+    const V p = hn::Add(hn::Add(hn::Mul(ex, x), hn::Mul(ey, y)), hn::Mul(ez, z));
+    const intptr_t lane = hn::FindFirstTrue(d, hn::Eq(p, target));
+    if (lane >= 0) found = true, index = vi * hn::Lanes(d) + static_cast<size_t>(lane);
+  }
+};
 
 /// Finds, per direction, the earliest point attaining each bound by
-/// rescanning the one block that the tracking names.
-template <typename T>
-void ResolveExtremes(const PointsView& v, const std::vector<Vec3>& eval, const std::vector<char>& axis,
-                     size_t first_dir, const ExtremeTrack<T>& track, size_t lanes, internal::KdopRaw& raw) {
+/// rescanning the one block that the tracking names, a vector at a time.
+template <class D>
+void ResolveExtremes(D d, const PointsView& v, const std::vector<Vec3>& eval, const std::vector<char>& axis,
+                     const ExtremeTrack<hn::TFromD<D>>& track, internal::KdopRaw& raw) {
+  using T = hn::TFromD<D>;
+  const size_t lanes = hn::Lanes(d);
   const size_t n = v.size(), block_points = kBlockVectors * lanes;
-  const T ox = static_cast<T>(raw.origin.x), oy = static_cast<T>(raw.origin.y), oz = static_cast<T>(raw.origin.z);
+  FirstAttainer<D> scan;
+  scan.ox = hn::Set(d, static_cast<T>(raw.origin.x));
+  scan.oy = hn::Set(d, static_cast<T>(raw.origin.y));
+  scan.oz = hn::Set(d, static_cast<T>(raw.origin.z));
   const size_t m = raw.min.size();
   raw.argmin.assign(m, 0);
   raw.argmax.assign(m, 0);
   for (size_t dir = 0; dir < m; ++dir) {
-    const size_t t = dir + first_dir;
+    scan.ex = hn::Set(d, static_cast<T>(eval[dir].x));
+    scan.ey = hn::Set(d, static_cast<T>(eval[dir].y));
+    scan.ez = hn::Set(d, static_cast<T>(eval[dir].z));
+    scan.axis = axis[dir] != 0;
     for (int side = 0; side < 2; ++side) {
       T value;
       size_t block;
-      ExtremeTrack<T>::Reduce((side == 0 ? track.run_min : track.run_max).get() + t * lanes,
-                              (side == 0 ? track.blk_min : track.blk_max).get() + t * lanes, lanes, side == 0,
+      ExtremeTrack<T>::Reduce((side == 0 ? track.run_min : track.run_max).get() + dir * lanes,
+                              (side == 0 ? track.blk_min : track.blk_max).get() + dir * lanes, lanes, side == 0,
                               &value, &block);
-      const size_t end = std::min(n, (block + 1) * block_points);
-      size_t found = 0;
-      for (size_t k = block * block_points; k < end; ++k) {
-        if (ProjectScalar<T>(v, k, eval[t], axis[t], ox, oy, oz) == value) {
-          found = k;
-          break;
-        }
-      }
-      (side == 0 ? raw.argmin : raw.argmax)[dir] = found;
+      const size_t begin = std::min(n, block * block_points), end = std::min(n, begin + block_points);
+      scan.target = hn::Set(d, value);
+      scan.found = false;
+      if (begin < end) StreamPoints(d, internal::SubView(v, begin, end), scan);
+      (side == 0 ? raw.argmin : raw.argmax)[dir] = scan.found ? begin + scan.index : 0;
       (side == 0 ? raw.min : raw.max)[dir] = static_cast<double>(value);
     }
   }
@@ -239,7 +255,7 @@ void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::Kdo
     if (vectors % kBlockVectors != 0) sink.Flush(d, vectors / kBlockVectors);
     std::vector<char> axis(kCount);
     for (size_t i = 0; i < kCount; ++i) axis[i] = i < 3;
-    ResolveExtremes<T>(v, normals.eval(), axis, 0, track, N, raw);
+    ResolveExtremes(d, v, normals.eval(), axis, track, raw);
   } else {
     sink.ReduceAll(d, raw, std::make_index_sequence<kCount>());
   }
@@ -311,7 +327,7 @@ void CustomKdop(D d, const PointsView& v, const NormalSet& normals, bool extreme
     box_part.origin = raw.origin;
     box_part.min.resize(m);
     box_part.max.resize(m);
-    ResolveExtremes<T>(v, eval, axis, 0, track, N, box_part);
+    ResolveExtremes(d, v, eval, axis, track, box_part);
     for (int k = 0; k < 3; ++k) raw.box.lo[k] = box_part.min[k], raw.box.hi[k] = box_part.max[k];
     raw.min.assign(box_part.min.begin() + 3, box_part.min.end());
     raw.max.assign(box_part.max.begin() + 3, box_part.max.end());

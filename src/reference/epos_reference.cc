@@ -28,7 +28,7 @@ Sphere EposInitialSphere(const PointsView& points, const KdopRaw& raw) {
 namespace bvkit::reference {
 
 Sphere ComputeEpos(const PointsView& points, int k) {
-  const internal::KdopRaw raw = ComputeKdopRaw(points, NormalSet::Fixed(k), /*want_extremes=*/true);
+  const internal::KdopRaw raw = ComputeKdopRaw(points, NormalSet::FixedRef(k), /*want_extremes=*/true);
   Sphere s = internal::EposInitialSphere(points, raw);
   internal::GrowthPass(points, s.center, s.radius);
   return s;
