@@ -22,7 +22,6 @@
 #include "hwy/aligned_allocator.h"
 #include "hwy/highway.h"
 #include "kernels/stream-inl.h"
-#include "parallel/chunks.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace bvkit {
@@ -115,59 +114,59 @@ struct ExtremeTrack {
   }
 };
 
-/// Streams one block for the earliest point whose projection on e equals
-/// `target`: ((e.x qx + e.y qy) + e.z qz), the custom sets' expression and,
-/// since products by 0, +-1 and +-2 are exact, the fixed sets' value too.
-/// The tail's padding repeats the block's first point, so it never comes
-/// first.
-template <class D>
-struct FirstAttainer {
-  using V = hn::Vec<D>;
-  V ex, ey, ez, ox, oy, oz, target;
-  bool axis;
-  bool found = false;
-  size_t index = 0;
+/// The scalar projection of sequence point k: ((e.x qx + e.y qy) + e.z qz),
+/// the custom sets' expression and, since products by 0, +-1 and +-2 are
+/// exact, the fixed sets' value too.
+template <typename T>
+HWY_INLINE T ProjectScalar(const PointsView& v, size_t k, const Vec3& e, bool axis, T ox, T oy, T oz) {
+  const size_t i = v.BufferIndex(k);
+  T x = LoadScalar<T>(v.base[0], i, v.stride), y = LoadScalar<T>(v.base[1], i, v.stride),
+    z = LoadScalar<T>(v.base[2], i, v.stride);
+  if (!axis) x = x - ox, y = y - oy, z = z - oz;
+  return (static_cast<T>(e.x) * x + static_cast<T>(e.y) * y) + static_cast<T>(e.z) * z;
+}
 
-  HWY_INLINE void Add(D d, V x, V y, V z, size_t vi) {
-    if (found) return;
-    if (!axis) x = hn::Sub(x, ox), y = hn::Sub(y, oy), z = hn::Sub(z, oz);
-    const V p = hn::Add(hn::Add(hn::Mul(ex, x), hn::Mul(ey, y)), hn::Mul(ez, z));
-    const intptr_t lane = hn::FindFirstTrue(d, hn::Eq(p, target));
-    if (lane >= 0) found = true, index = vi * hn::Lanes(d) + static_cast<size_t>(lane);
-  }
-};
-
-/// Finds, per direction, the earliest point attaining each bound by
-/// rescanning the one block that the tracking names, a vector at a time.
-template <class D>
-void ResolveExtremes(D d, const PointsView& v, const std::vector<Vec3>& eval, const std::vector<char>& axis,
-                     const ExtremeTrack<hn::TFromD<D>>& track, internal::KdopRaw& raw) {
-  using T = hn::TFromD<D>;
-  const size_t lanes = hn::Lanes(d);
+/// Finds, per direction, the earliest point attaining each bound. The
+/// tracking names, per lane, the first block where that lane reached its
+/// extreme; the earliest block over the lanes attaining the bound holds the
+/// answer, and in it only those lanes can attain it (a lane that reached the
+/// bound later, or never, did not there). So only their kBlockVectors
+/// positions are projected, in sequence order (vector, then lane), instead
+/// of the whole block. (The tail's padding repeats point 0, which then
+/// attains the bound itself in block 0, lane 0, and comes first.)
+template <typename T>
+void ResolveExtremes(const PointsView& v, const std::vector<Vec3>& eval, const std::vector<char>& axis,
+                     const ExtremeTrack<T>& track, size_t lanes, internal::KdopRaw& raw) {
+  using I = typename ExtremeTrack<T>::I;
+  constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
   const size_t n = v.size(), block_points = kBlockVectors * lanes;
-  FirstAttainer<D> scan;
-  scan.ox = hn::Set(d, static_cast<T>(raw.origin.x));
-  scan.oy = hn::Set(d, static_cast<T>(raw.origin.y));
-  scan.oz = hn::Set(d, static_cast<T>(raw.origin.z));
+  const T ox = static_cast<T>(raw.origin.x), oy = static_cast<T>(raw.origin.y), oz = static_cast<T>(raw.origin.z);
   const size_t m = raw.min.size();
   raw.argmin.assign(m, 0);
   raw.argmax.assign(m, 0);
   for (size_t dir = 0; dir < m; ++dir) {
-    scan.ex = hn::Set(d, static_cast<T>(eval[dir].x));
-    scan.ey = hn::Set(d, static_cast<T>(eval[dir].y));
-    scan.ez = hn::Set(d, static_cast<T>(eval[dir].z));
-    scan.axis = axis[dir] != 0;
     for (int side = 0; side < 2; ++side) {
+      const T* run = (side == 0 ? track.run_min : track.run_max).get() + dir * lanes;
+      const I* blk = (side == 0 ? track.blk_min : track.blk_max).get() + dir * lanes;
       T value;
       size_t block;
-      ExtremeTrack<T>::Reduce((side == 0 ? track.run_min : track.run_max).get() + dir * lanes,
-                              (side == 0 ? track.blk_min : track.blk_max).get() + dir * lanes, lanes, side == 0,
-                              &value, &block);
-      const size_t begin = std::min(n, block * block_points), end = std::min(n, begin + block_points);
-      scan.target = hn::Set(d, value);
-      scan.found = false;
-      if (begin < end) StreamPoints(d, internal::SubView(v, begin, end), scan);
-      (side == 0 ? raw.argmin : raw.argmax)[dir] = scan.found ? begin + scan.index : 0;
+      ExtremeTrack<T>::Reduce(run, blk, lanes, side == 0, &value, &block);
+      size_t candidates[kMaxLanes], count = 0;
+      for (size_t l = 0; l < lanes; ++l) {
+        if (run[l] == value && static_cast<size_t>(blk[l]) == block) candidates[count++] = l;
+      }
+      size_t found = 0;
+      bool done = false;
+      for (size_t j = 0; j < kBlockVectors && !done; ++j) {
+        for (size_t c = 0; c < count; ++c) {
+          const size_t k = block * block_points + j * lanes + candidates[c];
+          if (k < n && ProjectScalar<T>(v, k, eval[dir], axis[dir], ox, oy, oz) == value) {
+            found = k, done = true;
+            break;
+          }
+        }
+      }
+      (side == 0 ? raw.argmin : raw.argmax)[dir] = found;
       (side == 0 ? raw.min : raw.max)[dir] = static_cast<double>(value);
     }
   }
@@ -255,7 +254,7 @@ void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::Kdo
     if (vectors % kBlockVectors != 0) sink.Flush(d, vectors / kBlockVectors);
     std::vector<char> axis(kCount);
     for (size_t i = 0; i < kCount; ++i) axis[i] = i < 3;
-    ResolveExtremes(d, v, normals.eval(), axis, track, raw);
+    ResolveExtremes<T>(v, normals.eval(), axis, track, N, raw);
   } else {
     sink.ReduceAll(d, raw, std::make_index_sequence<kCount>());
   }
@@ -327,7 +326,7 @@ void CustomKdop(D d, const PointsView& v, const NormalSet& normals, bool extreme
     box_part.origin = raw.origin;
     box_part.min.resize(m);
     box_part.max.resize(m);
-    ResolveExtremes(d, v, eval, axis, track, box_part);
+    ResolveExtremes<T>(v, eval, axis, track, N, box_part);
     for (int k = 0; k < 3; ++k) raw.box.lo[k] = box_part.min[k], raw.box.hi[k] = box_part.max[k];
     raw.min.assign(box_part.min.begin() + 3, box_part.min.end());
     raw.max.assign(box_part.max.begin() + 3, box_part.max.end());
