@@ -116,6 +116,8 @@ def _thread_count(threads) -> int:
 
 def _normal_set(k, normals):
     """(k for the C++ call, normals array or None), validated."""
+    if normals is None and type(k) is int and k in KDOP_SIZES:  # the common call, without the ABC checks
+        return k, None
     if isinstance(k, bool) or not isinstance(k, numbers.Integral):
         raise TypeError(f"k must be an int, got {k!r}")
     if normals is None:
@@ -140,7 +142,7 @@ def aabb(points, *, target=None, threads=None, nan_policy="raise") -> Aabb:
     """
     array, _ = apply_nan_policy(as_points(points), nan_policy)
     lo, hi = _core.aabb(array, _target_name(target), _thread_count(threads))
-    return Aabb(lo, hi)
+    return Aabb._from_core(lo, hi)
 
 
 def kdop(points, k=26, *, normals=None, target=None, threads=None, nan_policy="raise") -> Kdop:
@@ -163,7 +165,7 @@ def kdop(points, k=26, *, normals=None, target=None, threads=None, nan_policy="r
     unit, lo, hi = _core.kdop(
         array, k_value, directions, _target_name(target), _thread_count(threads)
     )
-    return Kdop(unit, lo, hi)
+    return Kdop._from_core(unit, lo, hi)
 
 
 def kdop_extremes(points, k=26, *, normals=None, target=None, threads=None, nan_policy="raise"):
@@ -182,7 +184,7 @@ def kdop_extremes(points, k=26, *, normals=None, target=None, threads=None, nan_
     )
     if rows is not None:
         argmin, argmax = rows[argmin], rows[argmax]
-    return Kdop(unit, lo, hi), argmin, argmax
+    return Kdop._from_core(unit, lo, hi), argmin, argmax
 
 
 def sphere(points, method="epos26", *, target=None, threads=None, nan_policy="raise") -> Sphere:
@@ -208,7 +210,7 @@ def sphere(points, method="epos26", *, target=None, threads=None, nan_policy="ra
     )
     if rows is not None and support is not None:
         support = rows[np.asarray(support, dtype=np.int64)]
-    return Sphere(center, radius, method, support)
+    return Sphere._from_core(center, radius, method, support)
 
 
 # The batch functions use the helpers above (_target_name, _thread_count,

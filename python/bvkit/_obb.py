@@ -29,7 +29,7 @@ import numpy as np
 from . import _core, _target_name, _thread_count  # __init__.py
 from ._batch import _indices, _offsets
 from ._points import apply_nan_policy, as_points
-from ._volumes import Kdop, _frozen, _short
+from ._volumes import Kdop, _adopted, _frozen, _short
 
 __all__ = ["Obb", "obb", "obb_batch", "OBB_METHODS"]
 
@@ -77,6 +77,13 @@ class Obb:
         self._lo = _frozen(lo, "lo", (3,))
         self._hi = _frozen(hi, "hi", (3,))
         self._method = str(method)
+
+    @classmethod
+    def _from_core(cls, center, axes, half_extents, lo, hi, method: str) -> "Obb":
+        box = object.__new__(cls)
+        box._center, box._axes, box._half = _adopted(center), _adopted(axes), _adopted(half_extents)
+        box._lo, box._hi, box._method = _adopted(lo), _adopted(hi), method
+        return box
 
     @property
     def center(self) -> np.ndarray:
@@ -169,7 +176,7 @@ def obb(points, method="dito26", *, target=None, threads=None, nan_policy="raise
     center, axes, half, lo, hi = _core.obb(
         array, name, _target_name(target), _thread_count(threads)
     )
-    return Obb(center, axes, half, lo, hi, name)
+    return Obb._from_core(center, axes, half, lo, hi, name)
 
 
 def obb_batch(points, offsets, method="dito26", *, indices=None, target=None, threads=None):

@@ -32,6 +32,14 @@ def _frozen(values, name: str, shape: tuple) -> np.ndarray:
     return array
 
 
+def _adopted(array: np.ndarray) -> np.ndarray:
+    """An array the C++ layer has just made (float64, the right shape, held by
+    nobody else), made read-only in place: the results' fast path, no copy and
+    no checks (a few microseconds a call that small inputs notice)."""
+    array.setflags(write=False)
+    return array
+
+
 def _short(values: np.ndarray) -> str:
     return "[" + ", ".join(f"{float(v):.6g}" for v in values) + "]"
 
@@ -49,6 +57,12 @@ class Aabb:
     def __init__(self, lo, hi):
         self._lo = _frozen(lo, "lo", (3,))
         self._hi = _frozen(hi, "hi", (3,))
+
+    @classmethod
+    def _from_core(cls, lo: np.ndarray, hi: np.ndarray) -> "Aabb":
+        box = object.__new__(cls)
+        box._lo, box._hi = _adopted(lo), _adopted(hi)
+        return box
 
     @property
     def lo(self) -> np.ndarray:
@@ -100,6 +114,12 @@ class Kdop:
             raise ValueError("normals is empty")
         self._lo = _frozen(lo, "lo", (m,))
         self._hi = _frozen(hi, "hi", (m,))
+
+    @classmethod
+    def _from_core(cls, normals: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> "Kdop":
+        kdop = object.__new__(cls)
+        kdop._normals, kdop._lo, kdop._hi = _adopted(normals), _adopted(lo), _adopted(hi)
+        return kdop
 
     @property
     def normals(self) -> np.ndarray:
@@ -189,6 +209,14 @@ class Sphere:
         else:
             self._support = np.array(support, dtype=np.int64)
             self._support.setflags(write=False)
+
+    @classmethod
+    def _from_core(cls, center: np.ndarray, radius: float, method: str, support=None) -> "Sphere":
+        if support is not None:  # indices may have been remapped (nan_policy): the checked path
+            return cls(center, radius, method, support)
+        sphere = object.__new__(cls)
+        sphere._center, sphere._radius, sphere._method, sphere._support = _adopted(center), float(radius), method, None
+        return sphere
 
     @property
     def center(self) -> np.ndarray:
