@@ -2,11 +2,12 @@
 // kdop_kernels.cc (foreach_target.h). See kdop_kernels.h for the contract.
 //
 // Plain passes keep one min and one max vector per direction in registers.
-// Passes with extremes track, per lane, the block (kBlockVectors vectors)
-// where the running minimum last strictly improved; afterwards one block per
-// bound is rescanned in scalar to find the earliest point attaining it. This
-// costs a compare and two blends per block instead of per vector, and gives
-// exactly the reference's lowest-index tie rule.
+// Passes with extremes track, per lane, the block (BlockShift: 8 or 32
+// vectors) where the running minimum last strictly improved; afterwards, per
+// bound, the lanes that reached it in its first block are rescanned in
+// scalar to find the earliest point attaining it. This costs a compare and
+// two blends per block instead of per vector, and gives exactly the
+// reference's lowest-index tie rule.
 #if defined(BVKIT_KDOP_KERNELS_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef BVKIT_KDOP_KERNELS_INL_H_
 #undef BVKIT_KDOP_KERNELS_INL_H_
@@ -29,7 +30,12 @@ namespace kernels {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-inline constexpr size_t kBlockVectors = 8;
+/// log2 of the vectors per tracked block. A flush costs about 15 operations
+/// per direction (against ~4 per vector of the pass), so long passes take 32
+/// vectors; the resolve projects up to a block's vectors per bound, a fixed
+/// cost that short passes (in cache, a few microseconds in all) feel, so
+/// they take 8. Measured on the meshes and gaussian sets (issue 3 note).
+inline size_t BlockShift(size_t n) { return n < 16384 ? 3 : 5; }
 
 /// acc + A * q for A in {+-1, +-2}, as an addition or subtraction: IEEE
 /// defines a - b as a + (-b), so this equals the reference's sum exactly.
@@ -72,7 +78,9 @@ struct ExtremeTrack {
   // Aligned: the vector code uses aligned loads and stores on these.
   hwy::AlignedFreeUniquePtr<T[]> run_min, run_max;
   hwy::AlignedFreeUniquePtr<I[]> blk_min, blk_max;
-  ExtremeTrack(size_t m, size_t lanes) {
+  size_t shift = 3;  ///< BlockShift of the pass
+  size_t mask = 7;   ///< vectors per block - 1
+  ExtremeTrack(size_t m, size_t lanes, size_t block_shift) : shift(block_shift), mask((size_t{1} << block_shift) - 1) {
     if (m == 0) return;  // plain passes track nothing
     run_min = hwy::AllocateAligned<T>(m * lanes), run_max = hwy::AllocateAligned<T>(m * lanes);
     blk_min = hwy::AllocateAligned<I>(m * lanes), blk_max = hwy::AllocateAligned<I>(m * lanes);
@@ -130,8 +138,8 @@ HWY_INLINE T ProjectScalar(const PointsView& v, size_t k, const Vec3& e, bool ax
 /// tracking names, per lane, the first block where that lane reached its
 /// extreme; the earliest block over the lanes attaining the bound holds the
 /// answer, and in it only those lanes can attain it (a lane that reached the
-/// bound later, or never, did not there). So only their kBlockVectors
-/// positions are projected, in sequence order (vector, then lane), instead
+/// bound later, or never, did not there). So only their positions in that
+/// block (one per vector) are projected, in sequence order (vector, then lane), instead
 /// of the whole block. (The tail's padding repeats point 0, which then
 /// attains the bound itself in block 0, lane 0, and comes first.)
 template <typename T>
@@ -139,7 +147,8 @@ void ResolveExtremes(const PointsView& v, const std::vector<Vec3>& eval, const s
                      const ExtremeTrack<T>& track, size_t lanes, internal::KdopRaw& raw) {
   using I = typename ExtremeTrack<T>::I;
   constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
-  const size_t n = v.size(), block_points = kBlockVectors * lanes;
+  const size_t block_vectors = track.mask + 1;
+  const size_t n = v.size(), block_points = block_vectors * lanes;
   const T ox = static_cast<T>(raw.origin.x), oy = static_cast<T>(raw.origin.y), oz = static_cast<T>(raw.origin.z);
   const size_t m = raw.min.size();
   raw.argmin.assign(m, 0);
@@ -157,7 +166,7 @@ void ResolveExtremes(const PointsView& v, const std::vector<Vec3>& eval, const s
       }
       size_t found = 0;
       bool done = false;
-      for (size_t j = 0; j < kBlockVectors && !done; ++j) {
+      for (size_t j = 0; j < block_vectors && !done; ++j) {
         for (size_t c = 0; c < count; ++c) {
           const size_t k = block * block_points + j * lanes + candidates[c];
           if (k < n && ProjectScalar<T>(v, k, eval[dir], axis[dir], ox, oy, oz) == value) {
@@ -220,7 +229,7 @@ struct FixedSink {
   HWY_INLINE void Add(D d, V x, V y, V z, size_t vi) {
     Update(d, x, y, z, std::make_index_sequence<kCount>());
     if constexpr (kExtremes) {
-      if (vi % kBlockVectors == kBlockVectors - 1) Flush(d, vi / kBlockVectors);
+      if ((vi & track->mask) == track->mask) Flush(d, vi >> track->shift);
     }
   }
   template <size_t... Dir>
@@ -246,12 +255,12 @@ void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::Kdo
   const T x0 = static_cast<T>(raw.origin.x), y0 = static_cast<T>(raw.origin.y), z0 = static_cast<T>(raw.origin.z);
   raw.min.resize(kCount);
   raw.max.resize(kCount);
-  ExtremeTrack<T> track(kExtremes ? kCount : 0, N);
+  ExtremeTrack<T> track(kExtremes ? kCount : 0, N, BlockShift(v.size()));
   FixedSink<D, kTable, kCount, kExtremes> sink(d, x0, y0, z0, &track);
   const size_t vectors = StreamPoints(d, v, sink);
   *maybe_nonfinite = !hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d)));
   if constexpr (kExtremes) {
-    if (vectors % kBlockVectors != 0) sink.Flush(d, vectors / kBlockVectors);
+    if ((vectors & track.mask) != 0) sink.Flush(d, vectors >> track.shift);
     std::vector<char> axis(kCount);
     for (size_t i = 0; i < kCount; ++i) axis[i] = i < 3;
     ResolveExtremes<T>(v, normals.eval(), axis, track, N, raw);
@@ -281,7 +290,7 @@ void CustomKdop(D d, const PointsView& v, const NormalSet& normals, bool extreme
     axis[i] = internal::IsAxis(eval[i]);
   }
   const T x0 = static_cast<T>(raw.origin.x), y0 = static_cast<T>(raw.origin.y), z0 = static_cast<T>(raw.origin.z);
-  ExtremeTrack<T> track(extremes ? m : 0, N);
+  ExtremeTrack<T> track(extremes ? m : 0, N, BlockShift(v.size()));
   auto mn_mem = hwy::AllocateAligned<T>(m * N), mx_mem = hwy::AllocateAligned<T>(m * N);
   auto reset = [&] {
     std::fill(mn_mem.get(), mn_mem.get() + m * N, std::numeric_limits<T>::infinity());
@@ -309,7 +318,7 @@ void CustomKdop(D d, const PointsView& v, const NormalSet& normals, bool extreme
         hn::Store(hn::Min(hn::Load(d, mn + i * N), p), d, mn + i * N);
         hn::Store(hn::Max(hn::Load(d, mx + i * N), p), d, mx + i * N);
       }
-      if (extremes && vi % kBlockVectors == kBlockVectors - 1) Flush(vi / kBlockVectors);
+      if (extremes && (vi & track->mask) == track->mask) Flush(vi >> track->shift);
     }
     void Flush(size_t block) {
       for (size_t i = 0; i < m; ++i) track->Merge(d, i, hn::Load(d, mn + i * N), hn::Load(d, mx + i * N), block);
@@ -321,7 +330,7 @@ void CustomKdop(D d, const PointsView& v, const NormalSet& normals, bool extreme
   *maybe_nonfinite = !hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d)));
   std::vector<double> all_min(m), all_max(m);
   if (extremes) {
-    if (vectors % kBlockVectors != 0) sink.Flush(vectors / kBlockVectors);
+    if ((vectors & track.mask) != 0) sink.Flush(vectors >> track.shift);
     internal::KdopRaw box_part;
     box_part.origin = raw.origin;
     box_part.min.resize(m);

@@ -177,6 +177,23 @@ TEST(FixedPasses, SizesAroundVectorsAndBlocks) {
   }
 }
 
+TEST(FixedPasses, LongPassBlocks) {
+  // From 16384 points the passes with extremes track blocks of 32 vectors
+  // (BlockShift): sizes around that switch and around a long block's end
+  // (32 vectors of 4, 8 or 16 floats), and a lattice (ties on every extreme
+  // plane, in several blocks) in both orders.
+  const std::vector<float> pool = Floats(Gaussian(16384 + 1100, 22).xyz);
+  for (size_t base : {size_t{16384}, size_t{16384 + 128}, size_t{16384 + 256}, size_t{16384 + 512}}) {
+    for (size_t n : {base - 1, base, base + 1, base + 17}) {
+      const std::vector<float> xyz(pool.begin(), pool.begin() + 3 * n);
+      ExpectRawMatchesReference(PackedView(xyz), "gauss" + std::to_string(n));
+    }
+  }
+  const std::vector<float> lattice = Floats(Lattice(26).xyz);  // 17576 points
+  ExpectRawMatchesReference(PackedView(lattice), "long lattice");
+  ExpectRawMatchesReference(PackedView(Reordered(lattice, 2)), "long lattice reversed");
+}
+
 TEST(FixedPasses, AdversarialOrdersAndTies) {
   // A coherent order (a sorted sphere), its reverse, a shuffle, all equal,
   // a lattice (many points on every extreme plane), and the first point the
