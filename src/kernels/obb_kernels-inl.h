@@ -180,39 +180,25 @@ void KdopBlocks(D d, const PointsView& v, const Vec3& origin, internal::KdopRaw&
 
 // ------------------------------------------------------- attainment scan
 
-/// The kernels' projection on one integer normal e (entries in {0, +-1, +-2},
-/// the first non-zero positive), chosen at run time: ProjectInt's operations
-/// in the same order.
-template <class V>
-HWY_INLINE V ProjectRuntime(const int e[3], V x, V y, V z) {
-  const V q[3] = {x, y, z};
-  V acc = x;
-  bool first = true;
-  for (int c = 0; c < 3; ++c) {
-    if (e[c] == 0) continue;
-    const V t = (e[c] == 2 || e[c] == -2) ? hn::Add(q[c], q[c]) : q[c];
-    acc = first ? t : e[c] > 0 ? hn::Add(acc, t) : hn::Sub(acc, t);
-    first = false;
-  }
-  return acc;
-}
-
-/// Streams the points of a block that may attain `value` along direction e;
-/// keeps the lexicographically smallest point attaining it.
-template <class D>
+/// Streams the points of a block that may attain `value` along direction
+/// Dir (a compile-time normal: the k-DOP kernels' own projection); keeps the
+/// lexicographically smallest point attaining it.
+template <class D, size_t Dir>
 struct AttainSink {
   using T = hn::TFromD<D>;
   using V = hn::Vec<D>;
+  static constexpr IntNormal kE = kNormals98[Dir];
   V ox, oy, oz, target;
-  int e[3];
-  bool axis;
   T value;
   Vec3* best;
   char* found;
 
+  HWY_INLINE V Project(V x, V y, V z) const {
+    if constexpr (Dir < 3) return ProjectInt<kE.x, kE.y, kE.z>(x, y, z);
+    return ProjectInt<kE.x, kE.y, kE.z>(hn::Sub(x, ox), hn::Sub(y, oy), hn::Sub(z, oz));
+  }
   HWY_INLINE void Add(D d, V x, V y, V z, size_t) {
-    const V p = axis ? ProjectRuntime(e, x, y, z)
-                     : ProjectRuntime(e, hn::Sub(x, ox), hn::Sub(y, oy), hn::Sub(z, oz));
+    const V p = Project(x, y, z);
     const auto hit = hn::Eq(p, target);
     if (HWY_LIKELY(hn::AllFalse(d, hit))) return;
     constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
@@ -226,50 +212,60 @@ struct AttainSink {
   }
 };
 
-template <class D, size_t kCount>
-void Attainers(D d, const PointsView& v, const internal::KdopRaw& raw, const ObbBlocks& blocks, Vec3* best,
-               char* found) {
+/// The attaining points of direction Dir's two bounds (Attainers).
+template <class D, size_t kCount, size_t Dir>
+HWY_INLINE void AttainDirection(D d, const PointsView& v, const internal::KdopRaw& raw, const ObbBlocks& blocks,
+                                Vec3* best, char* found) {
   using T = hn::TFromD<D>;
-  for (size_t j = 0; j < 2 * kCount; ++j) found[j] = 0;
-  if (blocks.count == 0) return;
+  constexpr IntNormal e = kNormals98[Dir];
   const T* box = BlockStore<T>(blocks).data();
   const T* sup = box + 6 * blocks.stride;
   const size_t n = v.size(), s = blocks.stride;
-  AttainSink<D> sink;
+  AttainSink<D, Dir> sink;
   sink.ox = hn::Set(d, static_cast<T>(raw.origin.x));
   sink.oy = hn::Set(d, static_cast<T>(raw.origin.y));
   sink.oz = hn::Set(d, static_cast<T>(raw.origin.z));
-  const T ox = static_cast<T>(raw.origin.x), oy = static_cast<T>(raw.origin.y), oz = static_cast<T>(raw.origin.z);
-  for (size_t dir = 0; dir < kCount; ++dir) {
-    const IntNormal& e = kNormals98[dir];
-    sink.e[0] = e.x, sink.e[1] = e.y, sink.e[2] = e.z;
-    sink.axis = dir < 3;
-    for (int side = 0; side < 2; ++side) {
-      const T value = static_cast<T>(side == 0 ? raw.min[dir] : raw.max[dir]);
-      sink.value = value, sink.target = hn::Set(d, value);
-      sink.best = best + 2 * dir + side, sink.found = found + 2 * dir + side;
-      const T* row = sup + (side * kCount + dir) * blocks.super_stride;
-      for (size_t sb = 0; sb < blocks.super_count; ++sb) {
-        if (row[sb] != value) continue;  // the super-block's own extreme: exact
-        const size_t b1 = std::min(blocks.count, (sb + 1) * kObbSuperBlocks);
-        for (size_t b = sb * kObbSuperBlocks; b < b1; ++b) {
-          // The block box's corner in the direction (monotone rounding): an
-          // upper bound of the block's projections (lower for the minimum).
-          const bool hi = side == 1;
-          const T cx = (e.x > 0) == hi ? box[3 * s + b] : box[b];
-          const T cy = (e.y > 0) == hi ? box[4 * s + b] : box[s + b];
-          const T cz = (e.z > 0) == hi ? box[5 * s + b] : box[2 * s + b];
-          const hn::CappedTag<T, 1> d1;
-          const auto f = hn::GetLane(sink.axis ? ProjectRuntime(sink.e, hn::Set(d1, cx), hn::Set(d1, cy), hn::Set(d1, cz))
-                                               : ProjectRuntime(sink.e, hn::Set(d1, T(cx - ox)), hn::Set(d1, T(cy - oy)),
-                                                                hn::Set(d1, T(cz - oz))));
-          if (hi ? f < value : f > value) continue;
-          const size_t begin = b * blocks.block_points, end = std::min(n, begin + blocks.block_points);
-          StreamPoints(d, internal::SubView(v, begin, end), sink);
-        }
+  const hn::CappedTag<T, 1> d1;
+  AttainSink<decltype(d1), Dir> corner;  // the same projection on one lane
+  corner.ox = hn::Set(d1, static_cast<T>(raw.origin.x));
+  corner.oy = hn::Set(d1, static_cast<T>(raw.origin.y));
+  corner.oz = hn::Set(d1, static_cast<T>(raw.origin.z));
+  for (int side = 0; side < 2; ++side) {
+    const T value = static_cast<T>(side == 0 ? raw.min[Dir] : raw.max[Dir]);
+    sink.value = value, sink.target = hn::Set(d, value);
+    sink.best = best + 2 * Dir + side, sink.found = found + 2 * Dir + side;
+    const T* row = sup + (side * kCount + Dir) * blocks.super_stride;
+    const bool hi = side == 1;
+    for (size_t sb = 0; sb < blocks.super_count; ++sb) {
+      if (row[sb] != value) continue;  // the super-block's own extreme: exact
+      const size_t b1 = std::min(blocks.count, (sb + 1) * kObbSuperBlocks);
+      for (size_t b = sb * kObbSuperBlocks; b < b1; ++b) {
+        // The block box's corner in the direction (monotone rounding): an
+        // upper bound of the block's projections (lower for the minimum).
+        const T cx = (e.x > 0) == hi ? box[3 * s + b] : box[b];
+        const T cy = (e.y > 0) == hi ? box[4 * s + b] : box[s + b];
+        const T cz = (e.z > 0) == hi ? box[5 * s + b] : box[2 * s + b];
+        const T f = hn::GetLane(corner.Project(hn::Set(d1, cx), hn::Set(d1, cy), hn::Set(d1, cz)));
+        if (hi ? f < value : f > value) continue;
+        const size_t begin = b * blocks.block_points, end = std::min(n, begin + blocks.block_points);
+        StreamPoints(d, internal::SubView(v, begin, end), sink);
       }
     }
   }
+}
+
+template <class D, size_t kCount, size_t... Dir>
+HWY_INLINE void AttainAll(D d, const PointsView& v, const internal::KdopRaw& raw, const ObbBlocks& blocks,
+                          Vec3* best, char* found, std::index_sequence<Dir...>) {
+  (AttainDirection<D, kCount, Dir>(d, v, raw, blocks, best, found), ...);
+}
+
+template <class D, size_t kCount>
+void Attainers(D d, const PointsView& v, const internal::KdopRaw& raw, const ObbBlocks& blocks, Vec3* best,
+               char* found) {
+  for (size_t j = 0; j < 2 * kCount; ++j) found[j] = 0;
+  if (blocks.count == 0) return;
+  AttainAll<D, kCount>(d, v, raw, blocks, best, found, std::make_index_sequence<kCount>());
 }
 
 /// Calls body(begin, end) for each run of consecutive marked blocks, as
