@@ -22,6 +22,9 @@ PIP_RUNTIME  := trimesh pytest pytest-xdist hypothesis matplotlib tqdm scipy das
 
 .PHONY: setup apt venv install build test test-cpp test-python demo clean test-asan test-tsan test-fuzz
 
+# A step's start time in the log (CI time is budgeted: this is where it goes).
+STAMP = @echo "== $@ $$(date +%T)"
+
 ## setup: system packages, the virtual environment, and bvkit installed into it (idempotent).
 setup: apt venv install
 
@@ -41,23 +44,28 @@ venv: $(VENV)/.deps-stamp
 
 ## install: build the extension with scikit-build-core (incremental build dir) into the venv.
 install: venv
+	$(STAMP)
 	$(PY) -m pip install -q --no-build-isolation --no-deps .
 
 ## build: the C++ library, tests and benchmarks.
 build: apt
+	$(STAMP)
 	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 	cmake --build $(BUILD) -j $(JOBS)
 
 test-cpp: build
+	$(STAMP)
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 # Two workers (pytest-xdist): most tests are single-threaded numpy and
 # hypothesis work, so this halves a step that took two minutes of CI.
 test-python: setup
+	$(STAMP)
 	cd tests/python && ../../$(PY) -m pytest -q -n $(JOBS)
 
 ## test: everything, C++ then Python, then the sanitizer and fuzzing runs.
 test: setup test-cpp test-python test-asan test-tsan test-fuzz
+	$(STAMP) done
 
 # Sanitizer builds (cmake/Sanitizers.cmake), each in its own dir, GCC, -O1, only
 # the test binaries they run: build/asan (ASan + UBSan), build/tsan (TSan; oneTBB
@@ -73,6 +81,7 @@ TSAN_TESTS := parallel_test batch_test
 FUZZ_SECONDS ?= 45
 
 test-asan: apt
+	$(STAMP)
 	cmake -S . -B build/asan $(SAN_CMAKE) -DBVKIT_SANITIZE=address,undefined >/dev/null
 	cmake --build build/asan -j $(JOBS) --target $(ASAN_TESTS)
 	@# JOBS binaries at a time (each mostly single-threaded), each into its own
@@ -83,6 +92,7 @@ test-asan: apt
 	   else echo "asan: {} FAILED"; cat build/asan/logs/{}.log; exit 255; fi'
 
 test-tsan: apt
+	$(STAMP)
 	cmake -S . -B build/tsan $(SAN_CMAKE) -DBVKIT_SANITIZE=thread >/dev/null
 	cmake --build build/tsan -j $(JOBS) --target $(TSAN_TESTS)
 	@for t in $(TSAN_TESTS); do echo "tsan: $$t"; \
@@ -101,6 +111,7 @@ $(FUZZ_BIN): tests/fuzz/fuzz_bvkit.cc build
 
 ## test-fuzz: libFuzzer for FUZZ_SECONDS over tests/fuzz/corpus (new inputs go to build/fuzz/corpus).
 test-fuzz: $(FUZZ_BIN)
+	$(STAMP)
 	@mkdir -p build/fuzz/corpus
 	$(FUZZ_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=60 -rss_limit_mb=4096 \
 	  -print_final_stats=1 -artifact_prefix=build/fuzz/ build/fuzz/corpus tests/fuzz/corpus
