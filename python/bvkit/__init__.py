@@ -116,7 +116,8 @@ def _thread_count(threads) -> int:
 
 def _normal_set(k, normals):
     """(k for the C++ call, normals array or None), validated."""
-    if normals is None and type(k) is int and k in KDOP_SIZES:  # the common call, without the ABC checks
+    # The common call first, without the numbers.Integral (ABC) check.
+    if normals is None and type(k) is int and k in KDOP_SIZES:
         return k, None
     if isinstance(k, bool) or not isinstance(k, numbers.Integral):
         raise TypeError(f"k must be an int, got {k!r}")

@@ -79,7 +79,7 @@ class Obb:
         self._method = str(method)
 
     @classmethod
-    def _from_core(cls, center, axes, half_extents, lo, hi, method: str) -> "Obb":
+    def _from_core(cls, center, axes, half_extents, lo, hi, method: str) -> Obb:
         box = object.__new__(cls)
         box._center, box._axes, box._half = _adopted(center), _adopted(axes), _adopted(half_extents)
         box._lo, box._hi, box._method = _adopted(lo), _adopted(hi), method

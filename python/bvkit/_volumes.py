@@ -59,7 +59,7 @@ class Aabb:
         self._hi = _frozen(hi, "hi", (3,))
 
     @classmethod
-    def _from_core(cls, lo: np.ndarray, hi: np.ndarray) -> "Aabb":
+    def _from_core(cls, lo: np.ndarray, hi: np.ndarray) -> Aabb:
         box = object.__new__(cls)
         box._lo, box._hi = _adopted(lo), _adopted(hi)
         return box
@@ -116,7 +116,7 @@ class Kdop:
         self._hi = _frozen(hi, "hi", (m,))
 
     @classmethod
-    def _from_core(cls, normals: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> "Kdop":
+    def _from_core(cls, normals: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> Kdop:
         kdop = object.__new__(cls)
         kdop._normals, kdop._lo, kdop._hi = _adopted(normals), _adopted(lo), _adopted(hi)
         return kdop
@@ -211,11 +211,12 @@ class Sphere:
             self._support.setflags(write=False)
 
     @classmethod
-    def _from_core(cls, center: np.ndarray, radius: float, method: str, support=None) -> "Sphere":
+    def _from_core(cls, center: np.ndarray, radius: float, method: str, support=None) -> Sphere:
         if support is not None:  # indices may have been remapped (nan_policy): the checked path
             return cls(center, radius, method, support)
         sphere = object.__new__(cls)
-        sphere._center, sphere._radius, sphere._method, sphere._support = _adopted(center), float(radius), method, None
+        sphere._center, sphere._radius = _adopted(center), float(radius)
+        sphere._method, sphere._support = method, None
         return sphere
 
     @property

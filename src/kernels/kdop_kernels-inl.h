@@ -139,9 +139,9 @@ HWY_INLINE T ProjectScalar(const PointsView& v, size_t k, const Vec3& e, bool ax
 /// extreme; the earliest block over the lanes attaining the bound holds the
 /// answer, and in it only those lanes can attain it (a lane that reached the
 /// bound later, or never, did not there). So only their positions in that
-/// block (one per vector) are projected, in sequence order (vector, then lane), instead
-/// of the whole block. (The tail's padding repeats point 0, which then
-/// attains the bound itself in block 0, lane 0, and comes first.)
+/// block (one per vector) are projected, in sequence order (vector, then
+/// lane), instead of the whole block. (The tail's padding repeats point 0,
+/// which then attains the bound itself in block 0, lane 0, and comes first.)
 template <typename T>
 void ResolveExtremes(const PointsView& v, const std::vector<Vec3>& eval, const std::vector<char>& axis,
                      const ExtremeTrack<T>& track, size_t lanes, internal::KdopRaw& raw) {
