@@ -70,7 +70,8 @@ test: setup test-cpp test-python test-asan test-tsan test-fuzz
 # Sanitizer builds (cmake/Sanitizers.cmake), each in its own dir, GCC, -O1, only
 # the test binaries they run: build/asan (ASan + UBSan), build/tsan (TSan; oneTBB
 # is not instrumented, tests/sanitizers/tsan.supp says what that leaves checked).
-SAN_CMAKE  := -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+# -g1: line tables (sanitizer reports keep file:line) without full debug info.
+SAN_CMAKE  := -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
               -DBVKIT_BUILD_BENCH=OFF
 # parallel_test and targets_test (86 s together under ASan) are left out of ASan
 # for CI time: parallel_test runs in the plain and TSan builds, targets_test in

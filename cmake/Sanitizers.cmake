@@ -40,19 +40,17 @@ endif()
 
 if(BVKIT_SANITIZE)
   # Instrumented builds of the Highway kernels cost minutes per file and
-  # target, and `make test` builds two of them within the CI budget. ASan
-  # (memory errors depend on the width: tails, overlapping last vectors)
-  # keeps the narrowest and the widest x86 targets (sse4, 4 lanes; avx512,
-  # 16 lanes) and leaves out avx2, the same source at 8 lanes. TSan checks
-  # the threading around the kernels, which is the same for every target:
-  # sse4 only (the kernels' static target on x86, see CMakeLists.txt, so the
-  # one that costs no extra compile). The plain build and its tests keep
-  # every target.
-  if(BVKIT_SANITIZE MATCHES "thread")
-    set(BVKIT_SANITIZER_DISABLED_TARGETS "|HWY_AVX2|HWY_AVX3")
-  else()
-    set(BVKIT_SANITIZER_DISABLED_TARGETS "|HWY_AVX2")
-  endif()
+  # target, and `make test` builds two of them within the CI budget: both
+  # build sse4 only, the kernels' static target on x86 (CMakeLists.txt), so
+  # the one that costs no extra compile; every test then runs its kernels.
+  # Until stop 12, ASan also kept avx512 (16 lanes, the widest tails), but
+  # its build had grown to 9 of CI's 20 minutes (batch_kernels.cc alone
+  # 209 s, measured in a clean clone). The vector loops load only whole
+  # vectors and every tail goes through the same lane-generic padding code,
+  # which ASan checks at 4 lanes; the plain build and its tests keep every
+  # target, bit for bit against the reference. TSan checks the threading
+  # around the kernels, which is the same for every target.
+  set(BVKIT_SANITIZER_DISABLED_TARGETS "|HWY_AVX2|HWY_AVX3")
 endif()
 
 if(BVKIT_SANITIZE MATCHES "undefined")
