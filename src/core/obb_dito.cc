@@ -83,13 +83,15 @@ struct Cloud {
   size_t n = 0;
 
   Vec3 operator[](size_t i) const { return Vec3(x[i], y[i], z[i]); }
+  /// Dot(a, point i), Dot's order of operations.
+  double Along(const Vec3& a, size_t i) const { return a.x * x[i] + a.y * y[i] + a.z * z[i]; }
 
   /// hi - lo of Dot(a, p) over the points, Dot's order of operations: the
   /// projections in one loop (vectorised), then the min and max (exact, so
   /// any order gives the same extent).
   double Extent(const Vec3& a) const {
     double t[kMaxPoints];
-    for (size_t i = 0; i < n; ++i) t[i] = a.x * x[i] + a.y * y[i] + a.z * z[i];
+    for (size_t i = 0; i < n; ++i) t[i] = Along(a, i);
     double lo = t[0], hi = t[0];
     for (size_t i = 1; i < n; ++i) lo = t[i] < lo ? t[i] : lo, hi = t[i] > hi ? t[i] : hi;
     return hi - lo;
@@ -146,11 +148,8 @@ size_t Hull(Point2* p, size_t n, Point2* h) {
 /// distance (the hull lies to its left).
 bool BestAbout(const Vec3& u, const Cloud& pts, Frame& out) {
   const Frame base = FrameAround(u);
-  const Vec3 &s = base[1], &t = base[2];
   Point2 q[kMaxPoints], h[2 * kMaxPoints];
-  for (size_t i = 0; i < pts.n; ++i) {
-    q[i] = {s.x * pts.x[i] + s.y * pts.y[i] + s.z * pts.z[i], t.x * pts.x[i] + t.y * pts.y[i] + t.z * pts.z[i]};
-  }
+  for (size_t i = 0; i < pts.n; ++i) q[i] = {pts.Along(base[1], i), pts.Along(base[2], i)};
   const size_t hn = Hull(q, pts.n, h);
   if (hn < 2) return false;
   const auto next = [hn](size_t j) { return j + 1 < hn ? j + 1 : 0; };

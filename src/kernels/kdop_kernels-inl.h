@@ -78,8 +78,8 @@ struct ExtremeTrack {
   // Aligned: the vector code uses aligned loads and stores on these.
   hwy::AlignedFreeUniquePtr<T[]> run_min, run_max;
   hwy::AlignedFreeUniquePtr<I[]> blk_min, blk_max;
-  size_t shift = 3;  ///< BlockShift of the pass
-  size_t mask = 7;   ///< vectors per block - 1
+  size_t shift;  ///< BlockShift of the pass
+  size_t mask;   ///< vectors per block - 1, kept for the per-vector test
   ExtremeTrack(size_t m, size_t lanes, size_t block_shift) : shift(block_shift), mask((size_t{1} << block_shift) - 1) {
     if (m == 0) return;  // plain passes track nothing
     run_min = hwy::AllocateAligned<T>(m * lanes), run_max = hwy::AllocateAligned<T>(m * lanes);
@@ -89,6 +89,11 @@ struct ExtremeTrack {
       blk_min[i] = blk_max[i] = 0;
     }
   }
+
+  size_t BlockVectors() const { return mask + 1; }
+  /// The block holding vector vi, and whether vi is its last vector.
+  size_t BlockOf(size_t vi) const { return vi >> shift; }
+  bool EndsBlock(size_t vi) const { return (vi & mask) == mask; }
 
   template <class D>
   HWY_INLINE void Merge(D d, size_t dir, hn::Vec<D> bmin, hn::Vec<D> bmax, size_t block) {
@@ -147,7 +152,7 @@ void ResolveExtremes(const PointsView& v, const std::vector<Vec3>& eval, const s
                      const ExtremeTrack<T>& track, size_t lanes, internal::KdopRaw& raw) {
   using I = typename ExtremeTrack<T>::I;
   constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
-  const size_t block_vectors = track.mask + 1;
+  const size_t block_vectors = track.BlockVectors();
   const size_t n = v.size(), block_points = block_vectors * lanes;
   const T ox = static_cast<T>(raw.origin.x), oy = static_cast<T>(raw.origin.y), oz = static_cast<T>(raw.origin.z);
   const size_t m = raw.min.size();
@@ -229,7 +234,7 @@ struct FixedSink {
   HWY_INLINE void Add(D d, V x, V y, V z, size_t vi) {
     Update(d, x, y, z, std::make_index_sequence<kCount>());
     if constexpr (kExtremes) {
-      if ((vi & track->mask) == track->mask) Flush(d, vi >> track->shift);
+      if (track->EndsBlock(vi)) Flush(d, track->BlockOf(vi));
     }
   }
   template <size_t... Dir>
@@ -260,7 +265,7 @@ void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::Kdo
   const size_t vectors = StreamPoints(d, v, sink);
   *maybe_nonfinite = !hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d)));
   if constexpr (kExtremes) {
-    if ((vectors & track.mask) != 0) sink.Flush(d, vectors >> track.shift);
+    if (vectors % track.BlockVectors() != 0) sink.Flush(d, track.BlockOf(vectors));
     std::vector<char> axis(kCount);
     for (size_t i = 0; i < kCount; ++i) axis[i] = i < 3;
     ResolveExtremes<T>(v, normals.eval(), axis, track, N, raw);
@@ -318,7 +323,7 @@ void CustomKdop(D d, const PointsView& v, const NormalSet& normals, bool extreme
         hn::Store(hn::Min(hn::Load(d, mn + i * N), p), d, mn + i * N);
         hn::Store(hn::Max(hn::Load(d, mx + i * N), p), d, mx + i * N);
       }
-      if (extremes && (vi & track->mask) == track->mask) Flush(vi >> track->shift);
+      if (extremes && track->EndsBlock(vi)) Flush(track->BlockOf(vi));
     }
     void Flush(size_t block) {
       for (size_t i = 0; i < m; ++i) track->Merge(d, i, hn::Load(d, mn + i * N), hn::Load(d, mx + i * N), block);
@@ -330,7 +335,7 @@ void CustomKdop(D d, const PointsView& v, const NormalSet& normals, bool extreme
   *maybe_nonfinite = !hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d)));
   std::vector<double> all_min(m), all_max(m);
   if (extremes) {
-    if ((vectors & track.mask) != 0) sink.Flush(vectors >> track.shift);
+    if (vectors % track.BlockVectors() != 0) sink.Flush(track.BlockOf(vectors));
     internal::KdopRaw box_part;
     box_part.origin = raw.origin;
     box_part.min.resize(m);
