@@ -18,7 +18,9 @@ APT_PACKAGES := build-essential cmake ninja-build pkg-config libhwy-dev libtbb-d
                 libgtest-dev libbenchmark-dev libgmp-dev python3-dev python3-venv \
                 clang libclang-rt-14-dev ccache
 PIP_BUILD    := pip scikit-build-core nanobind numpy
-PIP_RUNTIME  := trimesh pytest pytest-xdist hypothesis matplotlib tqdm scipy dask distributed zarr
+# hypothesis pinned: the property tests are derandomized (strategies.py), and
+# only a fixed version generates the same examples in every run and on CI.
+PIP_RUNTIME  := trimesh pytest pytest-xdist hypothesis==6.170.40 matplotlib tqdm scipy dask distributed zarr
 
 .PHONY: setup apt venv install build test test-cpp test-python demo clean test-asan test-tsan test-fuzz
 
