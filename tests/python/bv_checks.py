@@ -150,8 +150,17 @@ def assert_sphere_contains_exactly(sphere, points, sample: int = 200) -> int:
     return len(undecided)
 
 
-def assert_minimum_sphere(sphere, points) -> None:
-    """The optimality conditions: 1-4 support points on the sphere, the center in their hull."""
+def assert_minimum_sphere(sphere, points, center_rounding: float = 0.0) -> None:
+    """The optimality conditions: 1-4 support points on the sphere, the center in their hull.
+
+    center_rounding: how far the returned center may lie from the true one
+    because it was rounded to doubles elsewhere (a caller that moved the points
+    to a local frame passes the spacing of the global center's coordinates:
+    two points 0.8 apart at 1e7 have a center that no double holds within
+    1e-9 of their spread). It widens each tolerance by what such a shift can
+    change: distances and the hull residual by the shift, lambda by the shift
+    over the support's diameter.
+    """
     p = np.asarray(points, dtype=np.float64)
     support = sphere.support
     assert support is not None and support.dtype == np.int64
@@ -160,14 +169,17 @@ def assert_minimum_sphere(sphere, points) -> None:
     s = p[support]
     r = sphere.radius
     scale = max(float(np.abs(p).max()), 1e-300)
+    shift = 4 * center_rounding  # |center error| <= sqrt(3)/2 spacing; the radius rounds up by as much
     distances = np.linalg.norm(s - sphere.center, axis=1)
-    assert np.all(np.abs(distances - r) <= 1e-9 * scale), (distances, r)
+    assert np.all(np.abs(distances - r) <= 1e-9 * scale + shift), (distances, r)
     # center = sum(lambda_i s_i), sum(lambda) = 1, lambda >= 0 (a convex combination)
     a = np.vstack([s.T, np.ones(len(s))])
     b = np.append(sphere.center, 1.0)
     lam, *_ = np.linalg.lstsq(a, b, rcond=None)
-    assert np.allclose(a @ lam, b, atol=1e-9 * scale + 1e-12), (lam, s, sphere.center)
-    assert np.all(lam >= -1e-7), f"center not in the hull of its support: lambda={lam}"
+    assert np.allclose(a @ lam, b, atol=1e-9 * scale + 1e-12 + shift), (lam, s, sphere.center)
+    diameter = max(float(np.linalg.norm(s[:, None] - s[None, :], axis=2).max()), 1e-300)
+    lam_slack = 1e-7 + shift / diameter
+    assert np.all(lam >= -lam_slack), f"center not in the hull of its support: lambda={lam}"
 
 
 def assert_exact_radius_smallest(

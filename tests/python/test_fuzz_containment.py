@@ -114,7 +114,9 @@ def _run_case(category, points, layout):
         # in a local frame: lstsq on coordinates 1e7 from the origin loses the digits it needs
         origin = points[0].astype(np.float64)
         local = SimpleNamespace(center=exact.center - origin, radius=exact.radius, support=exact.support)
-        assert_minimum_sphere(local, points.astype(np.float64) - origin)
+        # the center was rounded at the points' global scale, not the local one
+        center_rounding = float(np.spacing(np.abs(exact.center)).max())
+        assert_minimum_sphere(local, points.astype(np.float64) - origin, center_rounding)
     COUNTS[category] += 1
 
 
