@@ -153,6 +153,7 @@ struct BatchKdop {
       const PointsView sub = internal::SubView(v, begin, begin + n);
       StreamPoints(d, sub, sink);
     }
+    sink.Finish(d);
     *status = hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d))) ? kBatchOk : kBatchNonFinite;
     ReduceInto(d, sink, mn, mx, stride);
   }
@@ -190,6 +191,7 @@ struct BatchKdop {
     for (size_t k = 0; k < steps; ++k) {
       sink.Add(d, hn::Load(d, bx + k * N), hn::Load(d, by + k * N), hn::Load(d, bz + k * N), k);
     }
+    sink.Finish(d);
     HWY_ALIGN T tmn[kCount * kMaxLanes];
     HWY_ALIGN T tmx[kCount * kMaxLanes];
     HWY_ALIGN T probe[kMaxLanes];

@@ -193,6 +193,16 @@ HWY_INLINE hn::Vec<D> NonFiniteProbe(D /*d*/, hn::Vec<D> s) {
 
 // ---------------------------------------------------------------- fixed sets
 
+/// Accumulators a group of FixedSink may keep in registers, on targets with
+/// 16 vector registers (SSE4, AVX2); 0 elsewhere (no grouping).
+inline constexpr size_t kRegisterAccumulators =
+    (HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_SSE4 || HWY_TARGET == HWY_SSSE3) ? 8 : 0;
+
+/// Vectors buffered between the grouped passes of FixedSink (a block's end
+/// in a pass with extremes drains earlier): each group's loop then ends,
+/// with its mispredicted exit, once per this many vectors.
+inline constexpr size_t kGroupedVectors = 32;
+
 template <class D, const IntNormal* kTable, size_t kCount, bool kExtremes>
 struct FixedSink {
   using T = hn::TFromD<D>;
@@ -200,10 +210,27 @@ struct FixedSink {
   // The (1, 1, 1) corner projection involves every coordinate: it doubles as
   // the NaN/inf probe where the set has it.
   static constexpr bool kHasCorner = kCount > 3 && kTable[3].x == 1 && kTable[3].y == 1 && kTable[3].z == 1;
+  // Grouped (the 98-DOP on 16-register targets): Add buffers the points, and
+  // each group of directions then runs over the buffer with its accumulators
+  // in registers. Each lane still sees the same points in the same order, so
+  // the bounds are those of one pass. Measured on AVX2 (Zen 3, interleaved
+  // runs): 98-DOP 0.79-0.96x the time of one pass, SSE4 0.81-0.94x; but the
+  // 14- and 26-DOP 1.03-1.40x: their spills cost less than the groups'
+  // reloads and repeated p - o subtractions (the pass is bound by the FP
+  // ports, not by the spill stores).
+  static constexpr bool kGrouped = kRegisterAccumulators != 0 && kCount > 16;
+  static constexpr size_t kGroups =
+      kGrouped ? (2 * kCount + kRegisterAccumulators - 1) / kRegisterAccumulators : 1;
+  static constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
+  static constexpr size_t kBuffer = kGrouped ? kGroupedVectors * kMaxLanes : 1;
 
   V ox, oy, oz, probe;
   V mn[kCount], mx[kCount];
   ExtremeTrack<T>* track;
+  size_t buffered = 0;
+  HWY_ALIGN T bx[kBuffer];
+  HWY_ALIGN T by[kBuffer];
+  HWY_ALIGN T bz[kBuffer];
 
   FixedSink(D d, T x0, T y0, T z0, ExtremeTrack<T>* t)
       : ox(hn::Set(d, x0)), oy(hn::Set(d, y0)), oz(hn::Set(d, z0)), probe(hn::Zero(d)), track(t) {
@@ -231,8 +258,60 @@ struct FixedSink {
       probe = hn::Add(probe, NonFiniteProbe(d, hn::Add(hn::Add(x, y), z)));
     }
   }
+  /// Directions [kBegin, kBegin + sizeof...(I)) over the buffered vectors,
+  /// their accumulators (and the probe, in the group that computes it) in
+  /// locals for the loop.
+  template <size_t kBegin, size_t... I>
+  HWY_INLINE void GroupPass(D d, std::index_sequence<I...>) {
+    constexpr size_t kSize = sizeof...(I);
+    constexpr bool kProbeCorner = kHasCorner && kBegin <= 3 && 3 < kBegin + kSize;
+    constexpr bool kProbeSum = !kHasCorner && kBegin == 0;
+    const size_t N = hn::Lanes(d);
+    V lmn[kSize] = {mn[kBegin + I]...};
+    V lmx[kSize] = {mx[kBegin + I]...};
+    V pr = probe;
+    for (size_t j = 0; j < buffered; ++j) {
+      const V x = hn::Load(d, bx + j * N), y = hn::Load(d, by + j * N), z = hn::Load(d, bz + j * N);
+      const V qx = hn::Sub(x, ox), qy = hn::Sub(y, oy), qz = hn::Sub(z, oz);
+      const V p[kSize] = {
+          (kBegin + I < 3
+               ? ProjectInt<kTable[kBegin + I].x, kTable[kBegin + I].y, kTable[kBegin + I].z>(x, y, z)
+               : ProjectInt<kTable[kBegin + I].x, kTable[kBegin + I].y, kTable[kBegin + I].z>(qx, qy, qz))...};
+      ((lmn[I] = hn::Min(lmn[I], p[I]), lmx[I] = hn::Max(lmx[I], p[I])), ...);
+      if constexpr (kProbeCorner) pr = hn::Add(pr, NonFiniteProbe(d, p[3 - kBegin]));
+      if constexpr (kProbeSum) pr = hn::Add(pr, NonFiniteProbe(d, hn::Add(hn::Add(x, y), z)));
+    }
+    ((mn[kBegin + I] = lmn[I], mx[kBegin + I] = lmx[I]), ...);
+    probe = pr;
+  }
+  template <size_t... G>
+  HWY_INLINE void DrainGroups(D d, std::index_sequence<G...>) {
+    (GroupPass<G * kCount / kGroups>(
+         d, std::make_index_sequence<(G + 1) * kCount / kGroups - G * kCount / kGroups>()),
+     ...);
+  }
+  /// Runs the buffered vectors through every group (grouped sinks only).
+  /// Out of line, with the count in memory: inlined into the streaming loop,
+  /// GCC unrolled the groups' loops over the 8 vectors and spilled again.
+  HWY_NOINLINE void DrainBuffer(D d) {
+    DrainGroups(d, std::make_index_sequence<kGroups>());
+    buffered = 0;
+  }
+  HWY_INLINE void Drain(D d) {
+    if constexpr (kGrouped) {
+      if (buffered != 0) DrainBuffer(d);
+    }
+  }
+  /// Completes mn, mx and probe: call once after the last Add.
+  HWY_INLINE void Finish(D d) { Drain(d); }
   HWY_INLINE void Add(D d, V x, V y, V z, size_t vi) {
-    Update(d, x, y, z, std::make_index_sequence<kCount>());
+    if constexpr (kGrouped) {
+      const size_t N = hn::Lanes(d);
+      hn::Store(x, d, bx + buffered * N), hn::Store(y, d, by + buffered * N), hn::Store(z, d, bz + buffered * N);
+      if (++buffered == kGroupedVectors) Drain(d);
+    } else {
+      Update(d, x, y, z, std::make_index_sequence<kCount>());
+    }
     if constexpr (kExtremes) {
       if (track->EndsBlock(vi)) Flush(d, track->BlockOf(vi));
     }
@@ -242,6 +321,7 @@ struct FixedSink {
     (track->Merge(d, Dir, mn[Dir], mx[Dir], block), ...);
   }
   HWY_INLINE void Flush(D d, size_t block) {
+    Drain(d);
     MergeAll(d, block, std::make_index_sequence<kCount>());
     Reset(d);
   }
@@ -263,6 +343,7 @@ void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::Kdo
   ExtremeTrack<T> track(kExtremes ? kCount : 0, N, BlockShift(v.size()));
   FixedSink<D, kTable, kCount, kExtremes> sink(d, x0, y0, z0, &track);
   const size_t vectors = StreamPoints(d, v, sink);
+  sink.Finish(d);
   *maybe_nonfinite = !hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d)));
   if constexpr (kExtremes) {
     if (vectors % track.BlockVectors() != 0) sink.Flush(d, track.BlockOf(vectors));
