@@ -3,7 +3,7 @@
 
 Usage:
     scripts/perf_table.py [BENCH] [--reps N] [--min-time S] [--quick | --full]
-                          [--filter REGEX] [--out PATH] [--json PATH] [--from-json PATH ...]
+                          [--filter REGEX] [--interleave] [--out PATH] [--json PATH] [--from-json PATH ...]
 
 BENCH is the bvkit_bench binary; without it the script looks in build/bench/bench/,
 build/cpp/bench/ and build/dev/bench/. Build it with
@@ -97,11 +97,13 @@ def find_bench(explicit):
     sys.exit("bvkit_bench not found: pass its path, or build it (see --help)")
 
 
-def run_bench(bench, flt, reps, min_time):
+def run_bench(bench, flt, reps, min_time, interleave=False):
     cmd = [bench, "--benchmark_filter=" + flt, "--benchmark_format=json",
            "--benchmark_repetitions=%d" % reps, "--benchmark_min_time=%g" % min_time]
     if reps > 1:
         cmd.append("--benchmark_report_aggregates_only=true")
+    if interleave:
+        cmd.append("--benchmark_enable_random_interleaving=true")
     print("+ " + " ".join(shlex.quote(c) for c in cmd), file=sys.stderr, flush=True)
     out = subprocess.run(cmd, check=True, stdout=subprocess.PIPE, universal_newlines=True).stdout
     return json.loads(out)
@@ -271,10 +273,11 @@ def render(res, context, args, cmdline, wall, meta):
         noise = (" Spread of the repetitions (coefficient of variation of ns/point): median %.1f%%, "
                  "90th percentile %.1f%%." % (100 * cvs[len(cvs) // 2], 100 * cvs[int(0.9 * (len(cvs) - 1))]))
     L.append("- **Method:** one thread (`Options.threads = 1`), median of %d repetitions "
-             "(min time %gs each) of Google Benchmark's CPU time, in **ns per point**; "
+             "(min time %gs each%s) of Google Benchmark's CPU time, in **ns per point**; "
              "%d benchmarks%s. The machine is shared (other engineers compile on it): "
              "treat absolute times as rough, ratios as what matters.%s" % (
-                 reps, args.min_time, len(res), "" if wall is None else ", %.0f s of wall time" % wall,
+                 reps, args.min_time, ", randomly interleaved" if getattr(args, "interleave", False) else "",
+                 len(res), "" if wall is None else ", %.0f s of wall time" % wall,
                  noise))
     L.append("- **Targets:** `seq` = the scalar reference functions called directly "
              "(`bvkit::reference::*`, the paper's Seq: no validation, no finishing of the k-DOP, "
@@ -467,6 +470,8 @@ def main():
     mode.add_argument("--full", action="store_true", help="every registered benchmark (long)")
     ap.add_argument("--filter", action="append",
                     help="benchmark_filter regex instead of the mode's (repeatable)")
+    ap.add_argument("--interleave", action="store_true",
+                    help="random interleaving of repetitions (for a machine whose speed drifts)")
     ap.add_argument("--out", default=os.path.join(REPO, "docs", "performance.md"))
     ap.add_argument("--json", help="also save the raw benchmark JSON (and the run's commit) here")
     ap.add_argument("--from-json", action="append",
@@ -480,6 +485,8 @@ def main():
         cmdline += " --reps %d" % args.reps
     if args.min_time != 0.01:
         cmdline += " --min-time %g" % args.min_time
+    if args.interleave:
+        cmdline += " --interleave"
     for f in args.filter or []:
         cmdline += " --filter " + shlex.quote(f)
 
@@ -499,7 +506,7 @@ def main():
         bench = find_bench(args.bench)
         meta = provenance(bench)
         for flt in args.filter or selections(modename, list_targets(bench)):
-            docs.append(run_bench(bench, flt, args.reps, args.min_time))
+            docs.append(run_bench(bench, flt, args.reps, args.min_time, args.interleave))
     wall = (datetime.datetime.now() - start).total_seconds()
     if args.json and not args.from_json:
         meta["wall"] = wall
