@@ -20,14 +20,17 @@ struct AabbSink {
     lo[0] = hn::Min(lo[0], x), hi[0] = hn::Max(hi[0], x);
     lo[1] = hn::Min(lo[1], y), hi[1] = hn::Max(hi[1], y);
     lo[2] = hn::Min(lo[2], z), hi[2] = hn::Max(hi[2], z);
-    probe = hn::Add(probe, NonFiniteProbe(d, hn::Add(hn::Add(x, y), z)));
+    probe = hn::Or(probe, NonFiniteProbe(d, hn::Add(hn::Add(x, y), z)));  // as PackedAabb's
   }
 };
 
 /// Packed xyz without deinterleaving: min/max of the raw loads. Lane l of the
 /// j-th load of a triple holds coordinate (j * N + l) % 3 of some point, for
 /// every triple, so the per-lane bounds sort into x, y, z at the end. Exact,
-/// like every min/max; the NaN probe is the same sum as elsewhere.
+/// like every min/max; the NaN probe is the same s - s as elsewhere, but
+/// gathered with a bitwise Or (+0 has no bits set, NaN keeps its exponent):
+/// an Add chain (latency 3) bounded this loop, whose min/max chains have
+/// latency 1.
 template <class D>
 void PackedAabb(D d, const hn::TFromD<D>* p, size_t vectors, hn::TFromD<D>* lo, hn::TFromD<D>* hi, bool* bad) {
   using T = hn::TFromD<D>;
@@ -44,7 +47,7 @@ void PackedAabb(D d, const hn::TFromD<D>* p, size_t vectors, hn::TFromD<D>* lo, 
     lo0 = hn::Min(lo0, a), hi0 = hn::Max(hi0, a);
     lo1 = hn::Min(lo1, b), hi1 = hn::Max(hi1, b);
     lo2 = hn::Min(lo2, c), hi2 = hn::Max(hi2, c);
-    probe = hn::Add(probe, NonFiniteProbe(d, hn::Add(hn::Add(a, b), c)));
+    probe = hn::Or(probe, NonFiniteProbe(d, hn::Add(hn::Add(a, b), c)));
   }
   *bad = !hn::AllTrue(d, hn::Eq(probe, hn::Zero(d)));
   constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
