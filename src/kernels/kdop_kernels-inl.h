@@ -15,6 +15,7 @@
 #define BVKIT_KDOP_KERNELS_INL_H_
 #endif
 
+#include <algorithm>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -213,14 +214,14 @@ struct FixedSink {
   // Grouped (the 98-DOP on 16-register targets): Add buffers the points, and
   // each group of directions then runs over the buffer with its accumulators
   // in registers. Each lane still sees the same points in the same order, so
-  // the bounds are those of one pass. Measured on AVX2 (Zen 3, interleaved
-  // runs): 98-DOP 0.79-0.96x the time of one pass, SSE4 0.81-0.94x; but the
-  // 14- and 26-DOP 1.03-1.40x: their spills cost less than the groups'
-  // reloads and repeated p - o subtractions (the pass is bound by the FP
-  // ports, not by the spill stores).
+  // the bounds are those of one pass. Measured on Zen 3 (interleaved A/B):
+  // the 98-DOP takes 0.87-0.95x the time of one pass on AVX2, 0.88-1.00x on
+  // SSE4; grouping the 14- and 26-DOP made them 1.02-1.6x slower: their
+  // spills cost less than the groups' reloads and repeated p - o (that pass
+  // is bound by the FP ports, not by the spill stores).
   static constexpr bool kGrouped = kRegisterAccumulators != 0 && kCount > 16;
   static constexpr size_t kGroups =
-      kGrouped ? (2 * kCount + kRegisterAccumulators - 1) / kRegisterAccumulators : 1;
+      kGrouped ? (2 * kCount + kRegisterAccumulators - 1) / std::max<size_t>(kRegisterAccumulators, 1) : 1;
   static constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
   static constexpr size_t kBuffer = kGrouped ? kGroupedVectors * kMaxLanes : 1;
 
@@ -246,11 +247,16 @@ struct FixedSink {
      ...);
   }
   HWY_INLINE void Reset(D d) { ResetAll(d, std::make_index_sequence<kCount>()); }
+  /// Direction Dir's projection: axes of the raw point, the rest of q = p - o.
+  template <size_t Dir>
+  static HWY_INLINE V Project(V x, V y, V z, V qx, V qy, V qz) {
+    if constexpr (Dir < 3) return ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(x, y, z);
+    else return ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(qx, qy, qz);
+  }
   template <size_t... Dir>
   HWY_INLINE void Update(D d, V x, V y, V z, std::index_sequence<Dir...>) {
     const V qx = hn::Sub(x, ox), qy = hn::Sub(y, oy), qz = hn::Sub(z, oz);
-    const V p[kCount] = {(Dir < 3 ? ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(x, y, z)
-                                  : ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(qx, qy, qz))...};
+    const V p[kCount] = {Project<Dir>(x, y, z, qx, qy, qz)...};
     ((mn[Dir] = hn::Min(mn[Dir], p[Dir]), mx[Dir] = hn::Max(mx[Dir], p[Dir])), ...);
     if constexpr (kHasCorner) {
       probe = hn::Add(probe, NonFiniteProbe(d, p[3]));
@@ -273,10 +279,7 @@ struct FixedSink {
     for (size_t j = 0; j < buffered; ++j) {
       const V x = hn::Load(d, bx + j * N), y = hn::Load(d, by + j * N), z = hn::Load(d, bz + j * N);
       const V qx = hn::Sub(x, ox), qy = hn::Sub(y, oy), qz = hn::Sub(z, oz);
-      const V p[kSize] = {
-          (kBegin + I < 3
-               ? ProjectInt<kTable[kBegin + I].x, kTable[kBegin + I].y, kTable[kBegin + I].z>(x, y, z)
-               : ProjectInt<kTable[kBegin + I].x, kTable[kBegin + I].y, kTable[kBegin + I].z>(qx, qy, qz))...};
+      const V p[kSize] = {Project<kBegin + I>(x, y, z, qx, qy, qz)...};
       ((lmn[I] = hn::Min(lmn[I], p[I]), lmx[I] = hn::Max(lmx[I], p[I])), ...);
       if constexpr (kProbeCorner) pr = hn::Add(pr, NonFiniteProbe(d, p[3 - kBegin]));
       if constexpr (kProbeSum) pr = hn::Add(pr, NonFiniteProbe(d, hn::Add(hn::Add(x, y), z)));
@@ -292,7 +295,7 @@ struct FixedSink {
   }
   /// Runs the buffered vectors through every group (grouped sinks only).
   /// Out of line, with the count in memory: inlined into the streaming loop,
-  /// GCC unrolled the groups' loops over the 8 vectors and spilled again.
+  /// GCC unrolled the groups' loops over the whole buffer and spilled again.
   HWY_NOINLINE void DrainBuffer(D d) {
     DrainGroups(d, std::make_index_sequence<kGroups>());
     buffered = 0;
