@@ -5,8 +5,12 @@
 //   Dot(u, p) = Dot(u, o) + Dot(e, p - o) / s + Dot(u - e / s, p - o).
 // The kernel's value f of Dot(e, p - o) errs by at most gamma_4(uT) |e|_1 A,
 // with A = max |p_c - o_c| (the subtraction p - o and two additions round),
-// and |Dot(u - e/s, p - o)| <= |u - e/s|_1 A. Each bound below is padded once
-// more for the double arithmetic that evaluates it.
+// and |Dot(u - e/s, p - o)| <= |u - e/s|_1 A. Both are per-direction
+// constants times A (FinishPlan::slack_per_reach, rounded up). f / s is
+// computed as f * RN(1/s): two roundings, |error| <= (2u + u^2) |f / s|, which
+// the final pad covers with the sum's own rounding (4u of the terms' sizes,
+// where 2u + u^2 + u would do). Each bound is padded once more for the double
+// arithmetic that evaluates it.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -56,12 +60,13 @@ FinishPlan MakeFinishPlan(const NormalSet& normals, ScalarType type) {
       out.axis_negative = e_axis[out.axis_component] < 0;
       continue;
     }
-    out.length = normals.eval_length()[d];
-    const double s = out.length;
+    const double s = normals.eval_length()[d];
+    out.inverse_length = 1.0 / s;
     const double e_l1 = std::fabs(e.x) + std::fabs(e.y) + std::fabs(e.z);
     const double drift = std::fabs(u.x - e.x / s) + std::fabs(u.y - e.y / s) + std::fabs(u.z - e.z / s);
-    out.rounding_per_reach = gamma4 * e_l1;
-    out.drift_per_reach = drift + 8 * kUnitRoundoff;
+    // Each PadUp turns a rounded non-negative sum, product or quotient into
+    // an upper bound of the exact one.
+    out.slack_per_reach = PadUp(PadUp(gamma4 * e_l1 / s) + PadUp(drift + 8 * kUnitRoundoff));
   }
   return plan;
 }
@@ -95,7 +100,7 @@ void FinishKdopInto(const KdopRaw& raw, const FinishPlan& plan, double* out_lo, 
       continue;
     }
     const Vec3& u = dir.unit;
-    const double s = dir.length;
+    const double inv_s = dir.inverse_length;
     const double u_dot_o = Dot(u, raw.origin);
     const double u_dot_o_err = 4 * kUnitRoundoff *
         (std::fabs(u.x * raw.origin.x) + std::fabs(u.y * raw.origin.y) + std::fabs(u.z * raw.origin.z));
@@ -109,13 +114,13 @@ void FinishKdopInto(const KdopRaw& raw, const FinishPlan& plan, double* out_lo, 
     const double tiny_t = one_point ? 0.0
                           : plan.type == ScalarType::kFloat32 ? double(std::numeric_limits<float>::denorm_min())
                                                               : kTiny;
-    const double slack = PadUp(PadUp(dir.rounding_per_reach * reach) / s) + PadUp(dir.drift_per_reach * reach) +
-                         PadUp(u_dot_o_err) + 8 * tiny_t;
-    const double lo = u_dot_o + raw.min[d] / s;
-    const double hi = u_dot_o + raw.max[d] / s;
-    // The two sums above round once each, relative to their terms' size.
-    const double lo_pad = 2 * kUnitRoundoff * (std::fabs(u_dot_o) + std::fabs(raw.min[d] / s));
-    const double hi_pad = 2 * kUnitRoundoff * (std::fabs(u_dot_o) + std::fabs(raw.max[d] / s));
+    const double slack = PadUp(dir.slack_per_reach * reach) + PadUp(u_dot_o_err) + 8 * tiny_t;
+    const double min_s = raw.min[d] * inv_s, max_s = raw.max[d] * inv_s;
+    const double lo = u_dot_o + min_s;
+    const double hi = u_dot_o + max_s;
+    // The quotients' two roundings and the sums' one, relative to the terms' size.
+    const double lo_pad = 4 * kUnitRoundoff * (std::fabs(u_dot_o) + std::fabs(min_s));
+    const double hi_pad = 4 * kUnitRoundoff * (std::fabs(u_dot_o) + std::fabs(max_s));
     out_lo[d] = PadDown(lo - PadUp(slack + lo_pad)) + 0.0;
     out_hi[d] = PadUp(hi + PadUp(slack + hi_pad)) + 0.0;
     if (raw.scale_exp != 0) {  // exact, or +-inf on overflow
@@ -133,8 +138,8 @@ void FinishKdopInto(const KdopRaw& raw, const FinishPlan& plan, double* out_lo, 
 // The batched finish: the same arithmetic on one object per lane
 // (kernels/finish_kernels.cc), or, for target 0, the definition itself object
 // by object. Batches finish many small objects, for which the per-object
-// cost above (3 divisions and about 40 other operations per non-axis
-// direction, latency-bound) was as large as the pass over their points.
+// cost above (about 30 operations per non-axis direction, latency-bound;
+// once 3 divisions more) was as large as the pass over their points.
 void FinishKdopBatch(const FinishPlan& plan, const KdopRawColumns& raws, double* lo, double* hi, size_t row_stride,
                      int64_t hwy_target) {
   if (raws.count == 0) return;

@@ -66,17 +66,17 @@ void FinishKdopInto(const KdopRaw& raw, const NormalSet& normals, ScalarType typ
 
 /// The per-direction constants of the finishing step, which depend only on
 /// the normal set and the precision: a batch computes them once instead of
-/// once per object (divisions by the normals' lengths dominated the cost of
-/// finishing a small object).
+/// once per object, and the finish itself then divides nothing (the three
+/// divisions by the normal's length per slab dominated the cost of finishing
+/// a small object).
 struct FinishPlan {
   struct Direction {
     bool axis = false;
     int axis_component = 0;
     bool axis_negative = false;
     Vec3 unit;
-    double length = 1.0;              // s
-    double rounding_per_reach = 0.0;  // gamma_4(uT) |e|_1
-    double drift_per_reach = 0.0;     // |u - e/s|_1 + 8u
+    double inverse_length = 1.0;  // RN(1 / s)
+    double slack_per_reach = 0.0;  // >= gamma_4(uT) |e|_1 / s + |u - e/s|_1 + 8u
   };
   ScalarType type = ScalarType::kFloat64;
   std::vector<Direction> directions;

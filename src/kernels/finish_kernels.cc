@@ -63,7 +63,6 @@ void FinishColumnsImpl(const internal::FinishPlan& plan, const internal::KdopRaw
                                                         : internal::kTiny;
   const V zero = hn::Zero(d);
   const V four_u = hn::Set(d, 4 * internal::kUnitRoundoff);
-  const V two_u = hn::Set(d, 2 * internal::kUnitRoundoff);
   const V eight_tiny = hn::Set(d, 8 * tiny);
   const V max_double = hn::Set(d, std::numeric_limits<double>::max());
   const V min_double = hn::Set(d, -std::numeric_limits<double>::max());
@@ -105,21 +104,19 @@ void FinishColumnsImpl(const internal::FinishPlan& plan, const internal::KdopRaw
         hi = hn::Add(mx, zero);
       } else {
         const V ux = hn::Set(d, dir.unit.x), uy = hn::Set(d, dir.unit.y), uz = hn::Set(d, dir.unit.z);
-        const V s = hn::Set(d, dir.length);
+        const V inv_s = hn::Set(d, dir.inverse_length);
         const V px = hn::Mul(ux, o[0]), py = hn::Mul(uy, o[1]), pz = hn::Mul(uz, o[2]);
         const V u_dot_o = hn::Add(hn::Add(px, py), pz);
         const V u_dot_o_err = hn::Mul(four_u, hn::Add(hn::Add(hn::Abs(px), hn::Abs(py)), hn::Abs(pz)));
-        const V slack = hn::Add(
-            hn::Add(hn::Add(FinPadUp(d, hn::Div(FinPadUp(d, hn::Mul(hn::Set(d, dir.rounding_per_reach), reach)), s)),
-                            FinPadUp(d, hn::Mul(hn::Set(d, dir.drift_per_reach), reach))),
-                    FinPadUp(d, u_dot_o_err)),
-            tiny8);
-        const V mn_s = hn::Div(mn, s), mx_s = hn::Div(mx, s);
+        const V slack = hn::Add(hn::Add(FinPadUp(d, hn::Mul(hn::Set(d, dir.slack_per_reach), reach)),
+                                        FinPadUp(d, u_dot_o_err)),
+                                tiny8);
+        const V mn_s = hn::Mul(mn, inv_s), mx_s = hn::Mul(mx, inv_s);
         const V l = hn::Add(u_dot_o, mn_s);
         const V h = hn::Add(u_dot_o, mx_s);
         const V abs_udo = hn::Abs(u_dot_o);
-        const V lo_pad = hn::Mul(two_u, hn::Add(abs_udo, hn::Abs(mn_s)));
-        const V hi_pad = hn::Mul(two_u, hn::Add(abs_udo, hn::Abs(mx_s)));
+        const V lo_pad = hn::Mul(four_u, hn::Add(abs_udo, hn::Abs(mn_s)));
+        const V hi_pad = hn::Mul(four_u, hn::Add(abs_udo, hn::Abs(mx_s)));
         lo = hn::Add(FinPadDown(d, hn::Sub(l, FinPadUp(d, hn::Add(slack, lo_pad)))), zero);
         hi = hn::Add(FinPadUp(d, hn::Add(h, FinPadUp(d, hn::Add(slack, hi_pad)))), zero);
         lo = StdMin(lo, max_double);
