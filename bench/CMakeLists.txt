@@ -44,6 +44,9 @@ if(TARGET bvkit_testing)
   target_link_libraries(thread_ratios PRIVATE bvkit::bvkit bvkit_testing)
 endif()
 
-# Threaded calls with oneTBB's worker asleep against back to back (docs/parallel.md).
-add_executable(thread_wakeup thread_wakeup.cc)
-target_link_libraries(thread_wakeup PRIVATE bvkit::bvkit)
+# Threaded calls with oneTBB's worker asleep against back to back (docs/parallel.md);
+# the gaussian sets of the test utilities.
+if(TARGET bvkit_testing)
+  add_executable(thread_wakeup thread_wakeup.cc)
+  target_link_libraries(thread_wakeup PRIVATE bvkit::bvkit bvkit_testing)
+endif()

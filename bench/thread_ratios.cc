@@ -13,11 +13,10 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <functional>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "algorithm_calls.h"
 #include "bvkit/bvkit.h"
 #include "testing/meshes.h"
 #include "testing/point_sets.h"
@@ -25,22 +24,15 @@
 
 namespace {
 
+using bvkit::bench::AlgorithmCall;
 using bvkit::bench::Interleaved;
 using bvkit::bench::Pair;
-volatile double g_sink;
-
-std::function<void()> Call(const std::string& algo, const bvkit::PointsView& v, const bvkit::Options& o) {
-  if (algo == "aabb") return [=] { g_sink = bvkit::ComputeAabb(v, o).hi.x; };
-  if (algo == "kdop26") return [=] { g_sink = bvkit::ComputeKdop(v, bvkit::NormalSet::Fixed(26), o).hi[0]; };
-  if (algo == "epos26") return [=] { g_sink = bvkit::ComputeSphere(v, bvkit::SphereMethod::kEpos26, o).radius; };
-  return [=] { g_sink = bvkit::ComputeSphere(v, bvkit::SphereMethod::kExact, o).radius; };
-}
 
 void Rows(const std::string& name, const bvkit::PointsView& v, const std::string& target, int pairs) {
   for (const char* algo : {"aabb", "kdop26", "epos26", "exact"}) {
     const bvkit::Options one{target, 1}, two{target, 2}, automatic{target, 0};
-    const Pair p2 = Interleaved(Call(algo, v, one), Call(algo, v, two), pairs);
-    const Pair pa = Interleaved(Call(algo, v, one), Call(algo, v, automatic), pairs);
+    const Pair p2 = Interleaved(AlgorithmCall(algo, v, one), AlgorithmCall(algo, v, two), pairs);
+    const Pair pa = Interleaved(AlgorithmCall(algo, v, one), AlgorithmCall(algo, v, automatic), pairs);
     std::printf("| %s | %zu | %s | %.4f | %.4f | %.4f | %.2fx | %.3fx |\n", name.c_str(), v.size(), algo, p2.a * 1e3,
                 p2.b * 1e3, pa.b * 1e3, p2.ratio, pa.ratio);
     std::fflush(stdout);
@@ -52,12 +44,7 @@ void Rows(const std::string& name, const bvkit::PointsView& v, const std::string
 int main(int argc, char** argv) {
   const int pairs = argc > 1 ? std::atoi(argv[1]) : 41;
   const std::string target = argc > 2 ? argv[2] : "";
-  std::vector<size_t> sizes = {1000000, 10000000};
-  if (argc > 3) {
-    sizes.clear();
-    std::stringstream list(argv[3]);
-    for (std::string item; std::getline(list, item, ',');) sizes.push_back(std::stoul(item));
-  }
+  const std::vector<size_t> sizes = bvkit::bench::SizesArgument(argc > 3 ? argv[3] : nullptr);
   std::printf("target %s; median of %d interleaved pairs; ratios are 1-thread time / other time\n\n",
               target.empty() ? "(best)" : target.c_str(), pairs);
   std::printf("| data | points | algorithm | 1 thread ms | 2 threads ms | auto ms | 2 vs 1 | auto vs 1 |\n");

@@ -15,23 +15,22 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
-#include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "algorithm_calls.h"
 #include "bvkit/bvkit.h"
+#include "testing/point_sets.h"
 #include "timing.h"
 
 namespace {
 
 using bvkit::bench::Clock;
 using bvkit::bench::Median;
-volatile double g_sink;
 
-double Seconds(const std::function<void(int)>& call, int threads) {
+double Seconds(const std::function<void()>& call) {
   const auto a = Clock::now();
-  call(threads);
+  call();
   return std::chrono::duration<double>(Clock::now() - a).count();
 }
 
@@ -39,42 +38,28 @@ double Seconds(const std::function<void(int)>& call, int threads) {
 
 int main(int argc, char** argv) {
   const int rounds = argc > 1 ? std::atoi(argv[1]) : 31;
-  std::vector<size_t> sizes = {1000000, 10000000};
-  if (argc > 2) {
-    sizes.clear();
-    std::stringstream list(argv[2]);
-    for (std::string item; std::getline(list, item, ',');) sizes.push_back(std::stoul(item));
-  }
+  const std::vector<size_t> sizes = bvkit::bench::SizesArgument(argc > 2 ? argv[2] : nullptr);
   std::printf("thread_wakeup: %d rounds, best target; median ms per call; ratios are 1-thread time / 2-thread time\n\n",
               rounds);
   std::printf("| points | algorithm | 1 thread | 2 threads, first | 2 threads, warm | first vs 1 | warm vs 1 |\n");
   std::printf("|---:|---|---:|---:|---:|---:|---:|\n");
   for (size_t n : sizes) {
-    std::vector<float> xyz(3 * n);
-    std::mt19937 rng(7);
-    std::normal_distribution<float> gauss;
-    for (float& v : xyz) v = gauss(rng);
+    const std::vector<float> xyz = bvkit::testing::ToFloat32(bvkit::testing::Gaussian(n).xyz);
     const bvkit::PointsView view = bvkit::PointsView::Interleaved(xyz.data(), n);
-    const bvkit::NormalSet normals = bvkit::NormalSet::Fixed(26);
     for (const char* algo : {"kdop26", "epos26", "exact"}) {
-      const std::string a = algo;
-      const std::function<void(int)> call = [&](int threads) {
-        bvkit::Options o;
-        o.threads = threads;
-        if (a == "kdop26") g_sink = bvkit::ComputeKdop(view, normals, o).hi[0];
-        if (a == "epos26") g_sink = bvkit::ComputeSphere(view, bvkit::SphereMethod::kEpos26, o).radius;
-        if (a == "exact") g_sink = bvkit::ComputeSphere(view, bvkit::SphereMethod::kExact, o).radius;
-      };
-      call(1), call(2);  // warm up
-      std::vector<double> one, first, warm;
+      const bvkit::Options one{"", 1}, two{"", 2};
+      const std::function<void()> single = bvkit::bench::AlgorithmCall(algo, view, one);
+      const std::function<void()> pair = bvkit::bench::AlgorithmCall(algo, view, two);
+      single(), pair();  // warm up
+      std::vector<double> t1, first, warm;
       for (int r = 0; r < rounds; ++r) {
-        for (int k = 0; k < 2; ++k) one.push_back(Seconds(call, 1));
-        first.push_back(Seconds(call, 2));
-        for (int k = 0; k < 4; ++k) warm.push_back(Seconds(call, 2));
+        for (int k = 0; k < 2; ++k) t1.push_back(Seconds(single));
+        first.push_back(Seconds(pair));
+        for (int k = 0; k < 4; ++k) warm.push_back(Seconds(pair));
       }
-      const double t1 = Median(one), tf = Median(first), tw = Median(warm);
-      std::printf("| %zu | %s | %.3f | %.3f | %.3f | %.2fx | %.2fx |\n", n, algo, 1e3 * t1, 1e3 * tf, 1e3 * tw,
-                  t1 / tf, t1 / tw);
+      const double m1 = Median(t1), mf = Median(first), mw = Median(warm);
+      std::printf("| %zu | %s | %.3f | %.3f | %.3f | %.2fx | %.2fx |\n", n, algo, 1e3 * m1, 1e3 * mf, 1e3 * mw,
+                  m1 / mf, m1 / mw);
     }
   }
   return 0;

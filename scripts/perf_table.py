@@ -276,7 +276,7 @@ def render(res, context, args, cmdline, wall, meta):
              "(min time %gs each%s) of Google Benchmark's CPU time, in **ns per point**; "
              "%d benchmarks%s. The machine is shared (other engineers compile on it): "
              "treat absolute times as rough, ratios as what matters.%s" % (
-                 reps, args.min_time, ", randomly interleaved" if getattr(args, "interleave", False) else "",
+                 reps, args.min_time, ", randomly interleaved" if args.interleave else "",
                  len(res), "" if wall is None else ", %.0f s of wall time" % wall,
                  noise))
     L.append("- **Targets:** `seq` = the scalar reference functions called directly "
