@@ -71,13 +71,10 @@ namespace internal {
 
 Sphere BuildSphere(const PointsView& points, SphereMethod method, const Exec& exec) {
   if (method == SphereMethod::kExact) return CoreSetMinimumSphere(points, exec).sphere;
-  Sphere s;
-  if (method == SphereMethod::kRitter) {
-    s = internal::RitterInitialSphere(points, internal::KdopPass(points, NormalSet::FixedRef(6), true, exec));
-  } else {
-    s = internal::EposInitialSphere(points, internal::KdopPass(points, NormalSet::FixedRef(EposK(method)), true, exec));
-  }
-  internal::GrowthPassExec(points, s.center, s.radius, exec);
+  const bool ritter = method == SphereMethod::kRitter;
+  const KdopRaw raw = internal::KdopPass(points, NormalSet::FixedRef(ritter ? 6 : EposK(method)), true, exec);
+  Sphere s = ritter ? internal::RitterInitialSphere(points, raw) : internal::EposInitialSphere(points, raw);
+  internal::GrowthPassExec(points, s.center, s.radius, exec, raw.lane_boxes);
   return s;
 }
 

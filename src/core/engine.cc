@@ -29,6 +29,10 @@ KdopRaw KdopChunk(const PointsView& v, const NormalSet& normals, bool extremes, 
 /// arrive in order, so on ties the earlier chunk's position stays.
 void MergeRaw(KdopRaw& acc, const KdopRaw& part, size_t offset) {
   acc.box.Merge(part.box);
+  for (const LaneBoxes& boxes : part.lane_boxes) {
+    acc.lane_boxes.push_back(boxes);
+    acc.lane_boxes.back().begin += offset;
+  }
   for (size_t d = 0; d < acc.min.size(); ++d) {
     if (part.min[d] < acc.min[d]) {
       acc.min[d] = part.min[d];
@@ -51,6 +55,17 @@ KdopRaw WideIfNeeded(KdopRaw raw, const PointsView& points, const NormalSet& nor
                                                points.type == ScalarType::kFloat64 ? 8 : 0);
   wide.exact_box = raw.box;
   return wide;
+}
+
+/// Whether `boxes` cover [0, n) in order, part c starting at c * chunk_size
+/// when chunk_size is not 0.
+bool BoxesCover(const std::vector<LaneBoxes>& boxes, size_t n, size_t chunk_size) {
+  size_t at = 0;
+  for (size_t c = 0; c < boxes.size(); ++c) {
+    if (boxes[c].begin != at || (chunk_size != 0 && at != c * chunk_size)) return false;
+    at += boxes[c].points;
+  }
+  return !boxes.empty() && at == n;
 }
 
 }  // namespace
@@ -101,13 +116,21 @@ Aabb AabbPass(const PointsView& points, const Exec& exec) {
   return box;
 }
 
-void GrowthPassExec(const PointsView& points, Vec3& center, double& radius, const Exec& exec) {
+void GrowthPassExec(const PointsView& points, Vec3& center, double& radius, const Exec& exec,
+                    const std::vector<LaneBoxes>& boxes) {
   const size_t n = points.size();
   const ChunkPlan plan = PlanChunks(n, exec.threads, kSerialBelowSphere);
   if (plan.chunks <= 1) {
     if (exec.target.scalar) return GrowthPass(points, center, radius);
-    return kernels::GrowthPass(points, center, radius, exec.target.hwy_target);
+    if (!BoxesCover(boxes, n, 0)) return kernels::GrowthPass(points, center, radius, exec.target.hwy_target);
+    // The parts in order: the same updates as one pass over all points.
+    for (const LaneBoxes& part : boxes) {
+      kernels::GrowthPass(SubView(points, part.begin, part.begin + part.points), center, radius,
+                          exec.target.hwy_target, &part);
+    }
+    return;
   }
+  const bool chunk_boxes = boxes.size() == plan.chunks && BoxesCover(boxes, n, plan.chunk_size);
   const double inside2 = CertainlyInsideSquared(radius);
   const double threshold2 = GrowthCollectSquared(radius);
   std::vector<std::vector<size_t>> outside(plan.chunks);
@@ -115,7 +138,8 @@ void GrowthPassExec(const PointsView& points, Vec3& center, double& radius, cons
   RunChunks(plan, n, [&](size_t c, size_t begin, size_t end) {
     const PointsView sub = SubView(points, begin, end);
     outside[c] = exec.target.scalar ? kernels::CollectOutsideScalar(sub, c0, threshold2)
-                                    : kernels::CollectOutside(sub, c0, threshold2, exec.target.hwy_target);
+                                    : kernels::CollectOutside(sub, c0, threshold2, exec.target.hwy_target,
+                                                              chunk_boxes ? &boxes[c] : nullptr);
     for (size_t& k : outside[c]) k += begin;
   });
   double inside2_now = inside2;
@@ -130,17 +154,28 @@ void GrowthPassExec(const PointsView& points, Vec3& center, double& radius, cons
 }
 
 kernels::FarPoints FarPointsPass(const PointsView& points, const Vec3& center, double r, double tolerance,
-                                 size_t keep, const Exec& exec) {
+                                 size_t keep, const Exec& exec, const std::vector<LaneBoxes>& boxes) {
   const size_t n = points.size();
   const ChunkPlan plan = PlanChunks(n, exec.threads, kSerialBelowSphere);
-  std::vector<kernels::FarPoints> parts(plan.chunks);
-  RunChunks(plan, n, [&](size_t c, size_t begin, size_t end) {
+  const auto find = [&](size_t begin, size_t end, const LaneBoxes* part_boxes) {
     const PointsView sub = SubView(points, begin, end);
-    parts[c] = exec.target.scalar ? kernels::FindFarPointsScalar(sub, center, r, tolerance, keep)
-                                  : kernels::FindFarPoints(sub, center, r, tolerance, keep, exec.target.hwy_target);
-    for (size_t& k : parts[c].violators) k += begin;
-  });
-  if (plan.chunks == 1) return std::move(parts[0]);
+    kernels::FarPoints found =
+        exec.target.scalar ? kernels::FindFarPointsScalar(sub, center, r, tolerance, keep)
+                           : kernels::FindFarPoints(sub, center, r, tolerance, keep, exec.target.hwy_target, part_boxes);
+    for (size_t& k : found.violators) k += begin;
+    return found;
+  };
+  std::vector<kernels::FarPoints> parts;
+  if (plan.chunks <= 1 && !exec.target.scalar && BoxesCover(boxes, n, 0)) {
+    for (const LaneBoxes& part : boxes) parts.push_back(find(part.begin, part.begin + part.points, &part));
+  } else {
+    const bool chunk_boxes = boxes.size() == plan.chunks && BoxesCover(boxes, n, plan.chunk_size);
+    parts.resize(plan.chunks);
+    RunChunks(plan, n, [&](size_t c, size_t begin, size_t end) {
+      parts[c] = find(begin, end, chunk_boxes ? &boxes[c] : nullptr);
+    });
+  }
+  if (parts.size() == 1) return std::move(parts[0]);
   kernels::FarPoints out;
   struct Entry {
     double dist;

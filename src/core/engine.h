@@ -36,11 +36,15 @@ Aabb AabbPass(const PointsView& points, const Exec& exec);
 /// threads: the points outside the initial sphere (by a margin) are collected
 /// in parallel, in order, and the same sequential updates run over them; every
 /// point left out is inside every later sphere, so the result is identical.
-void GrowthPassExec(const PointsView& points, Vec3& center, double& radius, const Exec& exec);
+/// `boxes`: the lane boxes of the extremes pass over the same points
+/// (KdopRaw::lane_boxes, possibly empty), so that the blocks the filter
+/// clears are not read, on one thread or several.
+void GrowthPassExec(const PointsView& points, Vec3& center, double& radius, const Exec& exec,
+                    const std::vector<LaneBoxes>& boxes = {});
 
 /// One distance pass of the exact solver (kernels::FindFarPoints), merged
 /// over chunks in a fixed order.
 kernels::FarPoints FarPointsPass(const PointsView& points, const Vec3& center, double r, double tolerance,
-                                 size_t keep, const Exec& exec);
+                                 size_t keep, const Exec& exec, const std::vector<LaneBoxes>& boxes = {});
 
 }  // namespace bvkit::internal

@@ -30,7 +30,8 @@ MinimumSphere CoreSetMinimumSphere(const PointsView& points, const Exec& exec) {
     const CandidateSphere solved = SolveCandidates(pts);
     const Vec3 center = solved.sphere.center;
     const double r = solved.sphere.radius;
-    const kernels::FarPoints far = FarPointsPass(points, center, r, kCoreSetTolerance, kCoreSetAddPerRound, exec);
+    const kernels::FarPoints far = FarPointsPass(points, center, r, kCoreSetTolerance, kCoreSetAddPerRound, exec,
+                                                   raw.lane_boxes);
     if (far.violator_count == 0) {
       MinimumSphere result;
       result.sphere.center = center;

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "bvkit/aabb.h"
@@ -32,6 +33,24 @@ inline Vec3 EvalInPrecision(const Vec3& e, ScalarType type) {
           static_cast<double>(static_cast<float>(e.z))};
 }
 
+/// What a pass with extremes on a fixed set records for a growth pass on the
+/// same target (SIMD only): per box block (box_vectors consecutive vectors
+/// of `lanes` points, as the streaming loops form them), six vectors: the
+/// per-lane exact minima of x, y, z, then the maxima. A growth pass then
+/// skips every box block whose lane boxes' far corners all pass its vector
+/// filter, unread (kernels::GrowthPass): a bound of what the filter would
+/// compute for each of the block's points, so the pass is unchanged.
+struct LaneBoxes {
+  size_t begin = 0;   ///< sequence position of the pass's first point
+  size_t points = 0;  ///< points of the pass
+  size_t lanes = 0, box_vectors = 0;
+  int64_t target = 0;  ///< the Highway target that recorded them
+  size_t values = 0;   ///< 6 * lanes per box block
+  /// float32 or float64 input (shared: a KdopRaw stays cheap to copy).
+  std::shared_ptr<const float[]> f;
+  std::shared_ptr<const double[]> d;
+};
+
 struct KdopRaw {
   /// Per direction: min and max of Dot(eval, q) computed in the input
   /// precision, where q = p for axis directions and q = p - origin (rounded in
@@ -42,6 +61,9 @@ struct KdopRaw {
   std::vector<size_t> argmin, argmax;
   /// The exact box of the points (needed for the error bound).
   Aabb box;
+  /// Passes with extremes on a fixed set, SIMD targets: one LaneBoxes per
+  /// chunk, in order (empty when not recorded).
+  std::vector<LaneBoxes> lane_boxes;
   /// The local origin: the view's first point.
   Vec3 origin;
   /// Set by the wide fallback (reference::ComputeKdopRawWide) for input

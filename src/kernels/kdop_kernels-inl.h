@@ -7,7 +7,11 @@
 // bound, the lanes that reached it in its first block are rescanned in
 // scalar to find the earliest point attaining it. This costs a compare and
 // two blends per block instead of per vector, and gives exactly the
-// reference's lowest-index tie rule.
+// reference's lowest-index tie rule. Fixed sets track the axes otherwise:
+// every 2^kBoxShift vectors their accumulators, the box block's per-lane
+// exact boxes, are stored as they are (six vector stores; KdopRaw::lane_boxes,
+// which let a growth or far-point pass skip the blocks its filter clears),
+// and the axes' extremes are then resolved from those boxes.
 #if defined(BVKIT_KDOP_KERNELS_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef BVKIT_KDOP_KERNELS_INL_H_
 #undef BVKIT_KDOP_KERNELS_INL_H_
@@ -37,6 +41,13 @@ namespace hn = hwy::HWY_NAMESPACE;
 /// cost that short passes (in cache, a few microseconds in all) feel, so
 /// they take 8. Measured on the meshes and gaussian sets (issue 3 note).
 inline size_t BlockShift(size_t n) { return n < 16384 ? 3 : 5; }
+
+/// Vectors per box block of a fixed-set pass with extremes (64 float points
+/// on AVX2): measured with numpy on the shared meshes and gaussian sets,
+/// 64-point boxes lie inside the final EPOS-26 sphere 2-7 times as often as
+/// 256-point ones (hand 76 % against 43 %, the 1M gaussian set 92 % against
+/// 41 %); the boxes take a quarter of the input's size again.
+inline constexpr size_t kBoxShift = 3;
 
 /// acc + A * q for A in {+-1, +-2}, as an addition or subtraction: IEEE
 /// defines a - b as a + (-b), so this equals the reference's sum exactly.
@@ -91,7 +102,33 @@ struct ExtremeTrack {
     }
   }
 
+  /// The lane boxes (fixed sets; internal::LaneBoxes): 6 vectors per box
+  /// block.
+  std::shared_ptr<T[]> boxes;  // not zeroed: every entry is stored once
+  size_t box_values = 0, box_shift = 0, box_mask = 0;
+
   size_t BlockVectors() const { return mask + 1; }
+  /// Records box blocks of 2^shift vectors for a pass over n points.
+  void RecordBoxes(size_t n, size_t lanes, size_t shift) {
+    box_shift = shift, box_mask = (size_t{1} << shift) - 1;
+    const size_t box_points = lanes << shift;
+    box_values = 6 * lanes * ((n + box_points - 1) / box_points);
+    if (box_values == 0) return;  // no points (Highway allocates no empty arrays)
+    hwy::AlignedFreeUniquePtr<T[]> storage = hwy::AllocateAligned<T>(box_values);
+    boxes = std::shared_ptr<T[]>(storage.release(), hwy::AlignedFreer());
+  }
+  size_t BoxVectors() const { return box_mask + 1; }
+  size_t BoxOf(size_t vi) const { return vi >> box_shift; }
+  template <class D>
+  HWY_INLINE void StoreBox(D d, size_t box, hn::Vec<D> lx, hn::Vec<D> ly, hn::Vec<D> lz, hn::Vec<D> hx,
+                           hn::Vec<D> hy, hn::Vec<D> hz) {
+    const size_t N = hn::Lanes(d);
+    T* HWY_RESTRICT b = boxes.get() + 6 * N * box;
+    // Plain stores: non-temporal ones were 2-9 % slower on every size up to
+    // 10M points (Zen 3), the growth pass reads the boxes soon after.
+    hn::Store(lx, d, b), hn::Store(ly, d, b + N), hn::Store(lz, d, b + 2 * N);
+    hn::Store(hx, d, b + 3 * N), hn::Store(hy, d, b + 4 * N), hn::Store(hz, d, b + 5 * N);
+  }
   /// The block holding vector vi, and whether vi is its last vector.
   size_t BlockOf(size_t vi) const { return vi >> shift; }
   bool EndsBlock(size_t vi) const { return (vi & mask) == mask; }
@@ -148,9 +185,11 @@ HWY_INLINE T ProjectScalar(const PointsView& v, size_t k, const Vec3& e, bool ax
 /// block (one per vector) are projected, in sequence order (vector, then
 /// lane), instead of the whole block. (The tail's padding repeats point 0,
 /// which then attains the bound itself in block 0, lane 0, and comes first.)
+/// Directions before `first_dir` are left to the caller (fixed sets: the
+/// axes, ResolveAxesFromBoxes).
 template <typename T>
 void ResolveExtremes(const PointsView& v, const std::vector<Vec3>& eval, const std::vector<char>& axis,
-                     const ExtremeTrack<T>& track, size_t lanes, internal::KdopRaw& raw) {
+                     const ExtremeTrack<T>& track, size_t lanes, internal::KdopRaw& raw, size_t first_dir = 0) {
   using I = typename ExtremeTrack<T>::I;
   constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
   const size_t block_vectors = track.BlockVectors();
@@ -159,7 +198,7 @@ void ResolveExtremes(const PointsView& v, const std::vector<Vec3>& eval, const s
   const size_t m = raw.min.size();
   raw.argmin.assign(m, 0);
   raw.argmax.assign(m, 0);
-  for (size_t dir = 0; dir < m; ++dir) {
+  for (size_t dir = first_dir; dir < m; ++dir) {
     for (int side = 0; side < 2; ++side) {
       const T* run = (side == 0 ? track.run_min : track.run_max).get() + dir * lanes;
       const I* blk = (side == 0 ? track.blk_min : track.blk_max).get() + dir * lanes;
@@ -187,6 +226,49 @@ void ResolveExtremes(const PointsView& v, const std::vector<Vec3>& eval, const s
   }
 }
 
+/// The axes' extremes (directions 0, 1, 2) from the lane boxes: the bound is
+/// the extreme over every box block's lanes, and the earliest box block
+/// with a lane attaining it holds the earliest point attaining it (a lane's
+/// bound is attained by one of its points; the tail's padding repeats point
+/// 0, in block 0), which a scan of that block then finds.
+template <class D>
+void ResolveAxesFromBoxes(D d, const PointsView& v, const ExtremeTrack<hn::TFromD<D>>& track,
+                          internal::KdopRaw& raw) {
+  using T = hn::TFromD<D>;
+  using V = hn::Vec<D>;
+  const size_t N = hn::Lanes(d), n = v.size(), box_points = track.BoxVectors() * N;
+  const size_t count = track.box_values / (6 * N);
+  const T* boxes = track.boxes.get();
+  if (count == 0) {  // no points: the empty bounds, as the tracking gives them
+    for (int a = 0; a < 3; ++a) raw.min[a] = std::numeric_limits<double>::infinity(), raw.max[a] = -raw.min[a];
+    return;
+  }
+  // One sweep for the six bounds (lo x, y, z, hi x, y, z: a box block's layout).
+  V run[6];
+  for (size_t j = 0; j < 6; ++j) run[j] = hn::LoadU(d, boxes + j * N);
+  for (size_t box = 1; box < count; ++box) {
+    const T* b = boxes + 6 * N * box;
+    for (size_t j = 0; j < 3; ++j) run[j] = hn::Min(run[j], hn::LoadU(d, b + j * N));
+    for (size_t j = 3; j < 6; ++j) run[j] = hn::Max(run[j], hn::LoadU(d, b + j * N));
+  }
+  for (size_t j = 0; j < 6; ++j) {
+    const int a = static_cast<int>(j % 3);
+    const T value = hn::GetLane(j < 3 ? hn::MinOfLanes(d, run[j]) : hn::MaxOfLanes(d, run[j]));
+    const V wanted = hn::Set(d, value);
+    size_t box = 0;
+    while (box < count && hn::AllFalse(d, hn::Eq(hn::LoadU(d, boxes + 6 * N * box + j * N), wanted))) ++box;
+    size_t found = 0;
+    for (size_t k = box * box_points, end = std::min(n, k + box_points); box < count && k < end; ++k) {
+      if (LoadScalar<T>(v.base[a], v.BufferIndex(k), v.stride) == value) {
+        found = k;
+        break;
+      }
+    }
+    (j < 3 ? raw.argmin : raw.argmax)[a] = found;
+    (j < 3 ? raw.min : raw.max)[a] = static_cast<double>(value);
+  }
+}
+
 template <class D>
 HWY_INLINE hn::Vec<D> NonFiniteProbe(D /*d*/, hn::Vec<D> s) {
   return hn::Sub(s, s);  // 0 for finite s, NaN for NaN or +-inf
@@ -210,6 +292,7 @@ struct FixedSink {
   using V = hn::Vec<D>;
   // The (1, 1, 1) corner projection involves every coordinate: it doubles as
   // the NaN/inf probe where the set has it.
+  static_assert(kTable[0].x == 1 && kTable[1].y == 1 && kTable[2].z == 1, "axes first: FlushBox reads the box");
   static constexpr bool kHasCorner = kCount > 3 && kTable[3].x == 1 && kTable[3].y == 1 && kTable[3].z == 1;
   // Grouped (the 98-DOP on 16-register targets): Add buffers the points, and
   // each group of directions then runs over the buffer with its accumulators
@@ -247,6 +330,15 @@ struct FixedSink {
      ...);
   }
   HWY_INLINE void Reset(D d) { ResetAll(d, std::make_index_sequence<kCount>()); }
+  /// Directions [kFrom, kTo) only: Flush resets the non-axis ones, FlushBox
+  /// the axes.
+  template <size_t kFrom, size_t kTo, size_t... Dir>
+  HWY_INLINE void ResetRange(D d, std::index_sequence<Dir...>) {
+    ((Dir >= kFrom && Dir < kTo ? (mn[Dir] = hn::Set(d, std::numeric_limits<T>::infinity()),
+                                   mx[Dir] = hn::Set(d, -std::numeric_limits<T>::infinity()))
+                                : mn[Dir]),
+     ...);
+  }
   /// Direction Dir's projection: axes of the raw point, the rest of q = p - o.
   template <size_t Dir>
   static HWY_INLINE V Project(V x, V y, V z, V qx, V qy, V qz) {
@@ -316,17 +408,39 @@ struct FixedSink {
       Update(d, x, y, z, std::make_index_sequence<kCount>());
     }
     if constexpr (kExtremes) {
-      if (track->EndsBlock(vi)) Flush(d, track->BlockOf(vi));
+      // Box blocks (kBoxShift) divide tracking blocks; grouped sinks box whole
+      // tracking blocks, so that their buffer still drains once per block.
+      constexpr size_t kBoxMask = (size_t{1} << kBoxShift) - 1;
+      if constexpr (!kGrouped) {
+        if ((vi & kBoxMask) == kBoxMask) {
+          FlushBox(d, vi >> kBoxShift);
+          if (track->EndsBlock(vi)) Flush(d, track->BlockOf(vi));
+        }
+      } else if (track->EndsBlock(vi)) {
+        FlushBox(d, track->BlockOf(vi));
+        Flush(d, track->BlockOf(vi));
+      }
     }
+  }
+  template <size_t Dir>
+  HWY_INLINE void MergeOne(D d, size_t block) {
+    if constexpr (Dir >= 3) track->Merge(d, Dir, mn[Dir], mx[Dir], block);  // the axes go to the boxes
   }
   template <size_t... Dir>
   HWY_INLINE void MergeAll(D d, size_t block, std::index_sequence<Dir...>) {
-    (track->Merge(d, Dir, mn[Dir], mx[Dir], block), ...);
+    (MergeOne<Dir>(d, block), ...);
   }
+  /// Ends tracking block `block` (every direction but the axes).
   HWY_INLINE void Flush(D d, size_t block) {
     Drain(d);
     MergeAll(d, block, std::make_index_sequence<kCount>());
-    Reset(d);
+    ResetRange<3, kCount>(d, std::make_index_sequence<kCount>());
+  }
+  /// Ends box block `box`: the axes' accumulators hold its box.
+  HWY_INLINE void FlushBox(D d, size_t box) {
+    Drain(d);
+    track->StoreBox(d, box, mn[0], mn[1], mn[2], mx[0], mx[1], mx[2]);
+    ResetRange<0, 3>(d, std::make_index_sequence<kCount>());
   }
   template <size_t... Dir>
   HWY_INLINE void ReduceAll(D d, internal::KdopRaw& raw, std::index_sequence<Dir...>) {
@@ -344,15 +458,24 @@ void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::Kdo
   raw.min.resize(kCount);
   raw.max.resize(kCount);
   ExtremeTrack<T> track(kExtremes ? kCount : 0, N, BlockShift(v.size()));
-  FixedSink<D, kTable, kCount, kExtremes> sink(d, x0, y0, z0, &track);
+  using Sink = FixedSink<D, kTable, kCount, kExtremes>;
+  if constexpr (kExtremes) track.RecordBoxes(v.size(), N, Sink::kGrouped ? track.shift : kBoxShift);
+  Sink sink(d, x0, y0, z0, &track);
   const size_t vectors = StreamPoints(d, v, sink);
   sink.Finish(d);
   *maybe_nonfinite = !hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d)));
   if constexpr (kExtremes) {
+    if (vectors % track.BoxVectors() != 0) sink.FlushBox(d, track.BoxOf(vectors));
     if (vectors % track.BlockVectors() != 0) sink.Flush(d, track.BlockOf(vectors));
     std::vector<char> axis(kCount);
     for (size_t i = 0; i < kCount; ++i) axis[i] = i < 3;
-    ResolveExtremes<T>(v, normals.eval(), axis, track, N, raw);
+    ResolveExtremes<T>(v, normals.eval(), axis, track, N, raw, 3);
+    ResolveAxesFromBoxes(d, v, track, raw);
+    internal::LaneBoxes boxes;
+    boxes.points = v.size(), boxes.lanes = N, boxes.box_vectors = track.BoxVectors(), boxes.target = HWY_TARGET;
+    boxes.values = track.box_values;
+    if constexpr (sizeof(T) == 4) boxes.f = std::move(track.boxes); else boxes.d = std::move(track.boxes);
+    raw.lane_boxes.push_back(std::move(boxes));
   } else {
     sink.ReduceAll(d, raw, std::make_index_sequence<kCount>());
   }

@@ -14,6 +14,7 @@
 #include "hwy/highway.h"
 #include "kernels/far_points.h"
 #include "kernels/stream-inl.h"
+#include "parallel/chunks.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace bvkit {
@@ -62,6 +63,80 @@ HWY_INLINE hn::Vec<D> SquaredDistance(D d, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D
   return hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
 }
 
+/// The recorded lane boxes of v in this target's type, or null when they
+/// were not recorded for exactly this view on this target.
+template <class D>
+HWY_INLINE const hn::TFromD<D>* UsableLaneBoxes(D d, const PointsView& v, const internal::LaneBoxes* boxes) {
+  using T = hn::TFromD<D>;
+  if (boxes == nullptr || boxes->target != HWY_TARGET || boxes->lanes != hn::Lanes(d) || boxes->points != v.size() ||
+      boxes->box_vectors == 0) {
+    return nullptr;
+  }
+  const size_t box_points = boxes->lanes * boxes->box_vectors;
+  if (boxes->values != 6 * boxes->lanes * ((v.size() + box_points - 1) / box_points)) return nullptr;
+  if constexpr (sizeof(T) == 4) {
+    return boxes->f.get();
+  } else {
+    return boxes->d.get();
+  }
+}
+
+/// Whether the filter (cx, cy, cz, threshold) certainly clears every point of
+/// a box block, from its six lane-box vectors b: per lane, the far corner's
+/// per-axis reach max(|lo - c|, |hi - c|), squared and summed as
+/// SquaredDistance does. Rounding is monotone, so for every point of the lane
+/// |fl(p - c)| <= that reach on each axis and its own squared distance is at
+/// most this one: the filter would clear each of the block's vectors.
+template <class D>
+HWY_INLINE bool LaneBoxesInside(D d, const hn::TFromD<D>* b, hn::Vec<D> cx, hn::Vec<D> cy, hn::Vec<D> cz,
+                                hn::Vec<D> threshold) {
+  const size_t N = hn::Lanes(d);
+  const auto reach = [&](size_t a, hn::Vec<D> c) {
+    return hn::Max(hn::Abs(hn::Sub(hn::LoadU(d, b + a * N), c)), hn::Abs(hn::Sub(hn::LoadU(d, b + (3 + a) * N), c)));
+  };
+  const hn::Vec<D> zero = hn::Zero(d);
+  const auto d2 = SquaredDistance(d, reach(0, cx), reach(1, cy), reach(2, cz), zero, zero, zero);
+  return hn::AllTrue(d, hn::Le(d2, threshold));
+}
+
+/// StreamPoints over v, except the box blocks whose lane boxes the sink's
+/// filter (its cx, cy, cz, threshold, read before each block) clears:
+/// exactly the sink.Add calls that do anything, in order. Each run of
+/// blocks that may not be cleared streams in one call; vector indices are
+/// those of the whole view.
+template <class D, class Sink>
+void StreamUnlessCleared(D d, const PointsView& v, const internal::LaneBoxes* boxes, Sink& sink) {
+  using T = hn::TFromD<D>;
+  const T* b = UsableLaneBoxes(d, v, boxes);
+  if (b == nullptr) {
+    StreamPoints(d, v, sink);
+    return;
+  }
+  const size_t N = hn::Lanes(d), box_vectors = boxes->box_vectors, box_points = box_vectors * N;
+  const size_t n = v.size(), count = (n + box_points - 1) / box_points;
+  struct Shifted {
+    Sink& sink;
+    size_t offset;
+    HWY_INLINE void Add(D d, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D> z, size_t vi) {
+      sink.Add(d, x, y, z, vi + offset);
+    }
+  };
+  const auto cleared = [&](size_t s) {
+    return LaneBoxesInside(d, b + 6 * N * s, sink.cx, sink.cy, sink.cz, sink.threshold);
+  };
+  for (size_t s = 0; s < count;) {
+    if (cleared(s)) {
+      ++s;
+      continue;
+    }
+    size_t e = s + 1;
+    while (e < count && !cleared(e)) ++e;  // the sphere may grow meanwhile: block e is tested again
+    Shifted shifted{sink, s * box_vectors};
+    StreamPoints(d, internal::SubView(v, s * box_points, std::min(n, e * box_points)), shifted);
+    s = e;
+  }
+}
+
 template <class D>
 struct GrowthSink {
   using T = hn::TFromD<D>;
@@ -98,11 +173,11 @@ struct GrowthSink {
   }
 };
 
-void GrowthPassImpl(const PointsView& v, Vec3* center, double* radius) {
+void GrowthPassImpl(const PointsView& v, const internal::LaneBoxes* boxes, Vec3* center, double* radius) {
   auto run = [&](auto tag) {
     const hn::ScalableTag<decltype(tag)> d;
     GrowthSink<decltype(d)> sink(d, v, *center, *radius);
-    StreamPoints(d, v, sink);
+    StreamUnlessCleared(d, v, boxes, sink);
   };
   if (v.type == ScalarType::kFloat32) return run(float{});
   return run(double{});
@@ -112,7 +187,8 @@ void GrowthPassImpl(const PointsView& v, Vec3* center, double* radius) {
 /// visit(k, p) for every point of each vector the filter did not clear, in
 /// order. The two filtered passes below differ only in `visit`.
 template <class Visit>
-void FilteredPass(const PointsView& v, const Vec3& center, double inside2, Visit&& visit) {
+void FilteredPass(const PointsView& v, const internal::LaneBoxes* boxes, const Vec3& center, double inside2,
+                  Visit&& visit) {
   auto run = [&](auto tag) {
     using T = decltype(tag);
     const hn::ScalableTag<T> d;
@@ -131,21 +207,22 @@ void FilteredPass(const PointsView& v, const Vec3& center, double inside2, Visit
         for (size_t k = vi * N; k < end; ++k) visit(k, internal::PointAt(v, k));
       }
     } sink{v, visit, v.size(), hn::Set(d, f.cx), hn::Set(d, f.cy), hn::Set(d, f.cz), hn::Set(d, f.threshold)};
-    StreamPoints(d, v, sink);
+    StreamUnlessCleared(d, v, boxes, sink);
   };
   if (v.type == ScalarType::kFloat32) return run(float{});
   return run(double{});
 }
 
-void FindFarPointsImpl(const PointsView& v, const Vec3* center, double r, double tolerance, size_t keep,
-                       FarPoints* out) {
+void FindFarPointsImpl(const PointsView& v, const internal::LaneBoxes* boxes, const Vec3* center, double r,
+                       double tolerance, size_t keep, FarPoints* out) {
   FarPointsCollector collect(*center, r, tolerance, keep);
-  FilteredPass(v, *center, collect.inside_squared(), [&](size_t k, const Vec3& p) { collect.Visit(k, p); });
+  FilteredPass(v, boxes, *center, collect.inside_squared(), [&](size_t k, const Vec3& p) { collect.Visit(k, p); });
   *out = collect.Finish();
 }
 
-void CollectOutsideImpl(const PointsView& v, const Vec3* center, double threshold2, std::vector<size_t>* out) {
-  FilteredPass(v, *center, threshold2, [&](size_t k, const Vec3& p) {
+void CollectOutsideImpl(const PointsView& v, const internal::LaneBoxes* boxes, const Vec3* center, double threshold2,
+                        std::vector<size_t>* out) {
+  FilteredPass(v, boxes, *center, threshold2, [&](size_t k, const Vec3& p) {
     if (OutsideSquared(p, *center, threshold2)) out->push_back(k);
   });
 }

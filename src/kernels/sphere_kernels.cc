@@ -16,9 +16,10 @@ HWY_EXPORT(GrowthPassImpl);
 HWY_EXPORT(FindFarPointsImpl);
 HWY_EXPORT(CollectOutsideImpl);
 
-std::vector<size_t> CollectOutside(const PointsView& points, const Vec3& center, double threshold2, int64_t target) {
+std::vector<size_t> CollectOutside(const PointsView& points, const Vec3& center, double threshold2, int64_t target,
+                                   const internal::LaneBoxes* boxes) {
   std::vector<size_t> out;
-  BVKIT_DISPATCH(CollectOutsideImpl, target)(points, &center, threshold2, &out);
+  BVKIT_DISPATCH(CollectOutsideImpl, target)(points, boxes, &center, threshold2, &out);
   return out;
 }
 
@@ -30,14 +31,15 @@ std::vector<size_t> CollectOutsideScalar(const PointsView& points, const Vec3& c
   return out;
 }
 
-void GrowthPass(const PointsView& points, Vec3& center, double& radius, int64_t target) {
-  BVKIT_DISPATCH(GrowthPassImpl, target)(points, &center, &radius);
+void GrowthPass(const PointsView& points, Vec3& center, double& radius, int64_t target,
+                const internal::LaneBoxes* boxes) {
+  BVKIT_DISPATCH(GrowthPassImpl, target)(points, boxes, &center, &radius);
 }
 
 FarPoints FindFarPoints(const PointsView& points, const Vec3& center, double r, double tolerance, size_t keep,
-                        int64_t target) {
+                        int64_t target, const internal::LaneBoxes* boxes) {
   FarPoints out;
-  BVKIT_DISPATCH(FindFarPointsImpl, target)(points, &center, r, tolerance, keep, &out);
+  BVKIT_DISPATCH(FindFarPointsImpl, target)(points, boxes, &center, r, tolerance, keep, &out);
   return out;
 }
 

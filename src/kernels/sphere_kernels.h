@@ -14,12 +14,16 @@
 
 #include "bvkit/points.h"
 #include "bvkit/sphere.h"
+#include "core/kdop_raw.h"
 
 namespace bvkit::kernels {
 
 /// The growth pass over every point in order, on `target`: the same result as
 /// internal::GrowthPass.
-void GrowthPass(const PointsView& points, Vec3& center, double& radius, int64_t target);
+/// `boxes` (the lane boxes an extremes pass recorded for exactly these points
+/// on `target`, or null): the box blocks its filter clears are not read.
+void GrowthPass(const PointsView& points, Vec3& center, double& radius, int64_t target,
+                const internal::LaneBoxes* boxes = nullptr);
 
 /// One pass of the exact solver: classifies every point against (center, r).
 struct FarPoints {
@@ -32,13 +36,15 @@ struct FarPoints {
   /// within r (0 if none): the radius that makes the sphere contain them all.
   double max_upper_distance = 0.0;
 };
+/// `boxes` as for GrowthPass.
 FarPoints FindFarPoints(const PointsView& points, const Vec3& center, double r, double tolerance, size_t keep,
-                        int64_t target);
+                        int64_t target, const internal::LaneBoxes* boxes = nullptr);
 
 /// Sequence positions, in order, of the points whose squared distance to
 /// `center` (computed in double as the reference does) exceeds `threshold2`:
-/// the candidates of a parallel growth pass.
-std::vector<size_t> CollectOutside(const PointsView& points, const Vec3& center, double threshold2, int64_t target);
+/// the candidates of a parallel growth pass. `boxes` as for GrowthPass.
+std::vector<size_t> CollectOutside(const PointsView& points, const Vec3& center, double threshold2, int64_t target,
+                                   const internal::LaneBoxes* boxes = nullptr);
 std::vector<size_t> CollectOutsideScalar(const PointsView& points, const Vec3& center, double threshold2);
 
 /// Scalar version of FindFarPoints, with identical results (the oracle for the
