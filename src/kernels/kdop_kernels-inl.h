@@ -42,12 +42,15 @@ namespace hn = hwy::HWY_NAMESPACE;
 /// they take 8. Measured on the meshes and gaussian sets (issue 3 note).
 inline size_t BlockShift(size_t n) { return n < 16384 ? 3 : 5; }
 
-/// Vectors per box block of a fixed-set pass with extremes (64 float points
-/// on AVX2): measured with numpy on the shared meshes and gaussian sets,
-/// 64-point boxes lie inside the final EPOS-26 sphere 2-7 times as often as
-/// 256-point ones (hand 76 % against 43 %, the 1M gaussian set 92 % against
-/// 41 %); the boxes take a quarter of the input's size again.
-inline constexpr size_t kBoxShift = 3;
+/// Vectors per box block of a fixed-set pass with extremes, 2^kBoxShift (128
+/// float points on AVX2); the boxes take an eighth of the input's size
+/// again. Against 8 vectors (interleaved A/B, Zen 3, AVX2): the extremes
+/// pass alone 0.92-0.99x the time (0.69x at 10M points, where the stores go
+/// to memory); EPOS-26 0.68-0.95x from 100k gaussian points and on horse and
+/// bunny, Ritter 0.67-0.88x there, 0.96-1.09x (noise level) on the small
+/// sets: the halved stores cost more than the points the larger boxes no
+/// longer clear.
+inline constexpr size_t kBoxShift = 4;
 
 /// acc + A * q for A in {+-1, +-2}, as an addition or subtraction: IEEE
 /// defines a - b as a + (-b), so this equals the reference's sum exactly.
@@ -408,14 +411,13 @@ struct FixedSink {
       Update(d, x, y, z, std::make_index_sequence<kCount>());
     }
     if constexpr (kExtremes) {
-      // Box blocks (kBoxShift) divide tracking blocks; grouped sinks box whole
-      // tracking blocks, so that their buffer still drains once per block.
+      // Box blocks and tracking blocks end independently (either may be the
+      // longer); grouped sinks box whole tracking blocks, so that their
+      // buffer still drains once per block.
       constexpr size_t kBoxMask = (size_t{1} << kBoxShift) - 1;
       if constexpr (!kGrouped) {
-        if ((vi & kBoxMask) == kBoxMask) {
-          FlushBox(d, vi >> kBoxShift);
-          if (track->EndsBlock(vi)) Flush(d, track->BlockOf(vi));
-        }
+        if ((vi & kBoxMask) == kBoxMask) FlushBox(d, vi >> kBoxShift);
+        if (track->EndsBlock(vi)) Flush(d, track->BlockOf(vi));
       } else if (track->EndsBlock(vi)) {
         FlushBox(d, track->BlockOf(vi));
         Flush(d, track->BlockOf(vi));
