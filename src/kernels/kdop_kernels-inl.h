@@ -86,7 +86,8 @@ HWY_INLINE V ProjectInt(V x, V y, V z) {
 }
 
 /// Running per-lane bounds and the block of their last strict improvement,
-/// kept in memory (touched once per block).
+/// kept in memory (touched once per block), for directions [first, m): fixed
+/// sets resolve their axes (0, 1, 2) from the lane boxes instead.
 template <typename T>
 struct ExtremeTrack {
   using I = hwy::MakeSigned<T>;
@@ -95,11 +96,15 @@ struct ExtremeTrack {
   hwy::AlignedFreeUniquePtr<I[]> blk_min, blk_max;
   size_t shift;  ///< BlockShift of the pass
   size_t mask;   ///< vectors per block - 1, kept for the per-vector test
-  ExtremeTrack(size_t m, size_t lanes, size_t block_shift) : shift(block_shift), mask((size_t{1} << block_shift) - 1) {
-    if (m == 0) return;  // plain passes track nothing
-    run_min = hwy::AllocateAligned<T>(m * lanes), run_max = hwy::AllocateAligned<T>(m * lanes);
-    blk_min = hwy::AllocateAligned<I>(m * lanes), blk_max = hwy::AllocateAligned<I>(m * lanes);
-    for (size_t i = 0; i < m * lanes; ++i) {
+  size_t first;  ///< the first tracked direction
+  size_t end;    ///< one past the last
+  ExtremeTrack(size_t m, size_t lanes, size_t block_shift, size_t first_tracked = 0)
+      : shift(block_shift), mask((size_t{1} << block_shift) - 1), first(first_tracked), end(m) {
+    if (m <= first) return;  // plain passes (and the 6-DOP's axes) track nothing
+    const size_t count = (m - first) * lanes;
+    run_min = hwy::AllocateAligned<T>(count), run_max = hwy::AllocateAligned<T>(count);
+    blk_min = hwy::AllocateAligned<I>(count), blk_max = hwy::AllocateAligned<I>(count);
+    for (size_t i = 0; i < count; ++i) {
       run_min[i] = std::numeric_limits<T>::infinity(), run_max[i] = -std::numeric_limits<T>::infinity();
       blk_min[i] = blk_max[i] = 0;
     }
@@ -140,10 +145,11 @@ struct ExtremeTrack {
   HWY_INLINE void Merge(D d, size_t dir, hn::Vec<D> bmin, hn::Vec<D> bmax, size_t block) {
     const hn::RebindToSigned<D> di;
     const size_t N = hn::Lanes(d);
-    T* rmin = run_min.get() + dir * N;
-    T* rmax = run_max.get() + dir * N;
-    I* kmin = blk_min.get() + dir * N;
-    I* kmax = blk_max.get() + dir * N;
+    const size_t at = (dir - first) * N;
+    T* rmin = run_min.get() + at;
+    T* rmax = run_max.get() + at;
+    I* kmin = blk_min.get() + at;
+    I* kmax = blk_max.get() + at;
     const auto vb = hn::Set(di, static_cast<I>(block));
     const auto rn = hn::Load(d, rmin);
     const auto lt = hn::Lt(bmin, rn);
@@ -188,11 +194,11 @@ HWY_INLINE T ProjectScalar(const PointsView& v, size_t k, const Vec3& e, bool ax
 /// block (one per vector) are projected, in sequence order (vector, then
 /// lane), instead of the whole block. (The tail's padding repeats point 0,
 /// which then attains the bound itself in block 0, lane 0, and comes first.)
-/// Directions before `first_dir` are left to the caller (fixed sets: the
-/// axes, ResolveAxesFromBoxes).
+/// Only the tracked directions are resolved (fixed sets: the axes are left
+/// to ResolveAxesFromBoxes).
 template <typename T>
 void ResolveExtremes(const PointsView& v, const std::vector<Vec3>& eval, const std::vector<char>& axis,
-                     const ExtremeTrack<T>& track, size_t lanes, internal::KdopRaw& raw, size_t first_dir = 0) {
+                     const ExtremeTrack<T>& track, size_t lanes, internal::KdopRaw& raw) {
   using I = typename ExtremeTrack<T>::I;
   constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
   const size_t block_vectors = track.BlockVectors();
@@ -201,10 +207,10 @@ void ResolveExtremes(const PointsView& v, const std::vector<Vec3>& eval, const s
   const size_t m = raw.min.size();
   raw.argmin.assign(m, 0);
   raw.argmax.assign(m, 0);
-  for (size_t dir = first_dir; dir < m; ++dir) {
+  for (size_t dir = track.first; dir < track.end; ++dir) {
     for (int side = 0; side < 2; ++side) {
-      const T* run = (side == 0 ? track.run_min : track.run_max).get() + dir * lanes;
-      const I* blk = (side == 0 ? track.blk_min : track.blk_max).get() + dir * lanes;
+      const T* run = (side == 0 ? track.run_min : track.run_max).get() + (dir - track.first) * lanes;
+      const I* blk = (side == 0 ? track.blk_min : track.blk_max).get() + (dir - track.first) * lanes;
       T value;
       size_t block;
       ExtremeTrack<T>::Reduce(run, blk, lanes, side == 0, &value, &block);
@@ -459,7 +465,7 @@ void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::Kdo
   const T x0 = static_cast<T>(raw.origin.x), y0 = static_cast<T>(raw.origin.y), z0 = static_cast<T>(raw.origin.z);
   raw.min.resize(kCount);
   raw.max.resize(kCount);
-  ExtremeTrack<T> track(kExtremes ? kCount : 0, N, BlockShift(v.size()));
+  ExtremeTrack<T> track(kExtremes ? kCount : 0, N, BlockShift(v.size()), 3);
   using Sink = FixedSink<D, kTable, kCount, kExtremes>;
   if constexpr (kExtremes) track.RecordBoxes(v.size(), N, Sink::kGrouped ? track.shift : kBoxShift);
   Sink sink(d, x0, y0, z0, &track);
@@ -471,7 +477,7 @@ void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::Kdo
     if (vectors % track.BlockVectors() != 0) sink.Flush(d, track.BlockOf(vectors));
     std::vector<char> axis(kCount);
     for (size_t i = 0; i < kCount; ++i) axis[i] = i < 3;
-    ResolveExtremes<T>(v, normals.eval(), axis, track, N, raw, 3);
+    ResolveExtremes<T>(v, normals.eval(), axis, track, N, raw);
     ResolveAxesFromBoxes(d, v, track, raw);
     internal::LaneBoxes boxes;
     boxes.points = v.size(), boxes.lanes = N, boxes.box_vectors = track.BoxVectors(), boxes.target = HWY_TARGET;
