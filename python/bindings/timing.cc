@@ -26,12 +26,22 @@ namespace {
 /// Keeps the optimiser from dropping a call whose result is otherwise unused.
 volatile double g_sink = 0.0;
 
+/// The ObbMethod of an "obb:METHOD" kind, or false for another kind.
+bool ObbKind(const std::string& kind, ObbMethod* method) {
+  if (kind.rfind("obb:", 0) != 0) return false;
+  *method = ParseObbMethod(kind.substr(4));  // a bad name throws InputError
+  return true;
+}
+
 /// One call of the volume named `kind`: "aabb", "kdopK" (K in 6, 14, 18, 26,
-/// 98) or a sphere method ("ritter", "epos6", ..., "exact"). Returns a value
-/// of the result, for g_sink.
+/// 98), a sphere method ("ritter", "epos6", ..., "exact") or an oriented box
+/// ("obb:dito26", "obb:dito14", "obb:pca", "obb:aabb"). Returns a value of the
+/// result, for g_sink.
 double ComputeOnce(const PointsView& view, const std::string& kind, const NormalSet* normals,
                    const Options& options) {
   if (kind == "aabb") return ComputeAabb(view, options).hi.x;
+  ObbMethod method;
+  if (ObbKind(kind, &method)) return ComputeObb(view, method, options).half_extents.x;
   if (normals != nullptr) return ComputeKdop(view, *normals, options).hi.front();
   if (kind == "exact") return ComputeMinimumSphere(view, options).sphere.radius;
   return ComputeSphere(view, ParseSphereMethod(kind), options).radius;
@@ -69,6 +79,12 @@ DoubleArray TimeVolume(const PointsArray& points, const std::string& kind,
     }
     normals = NormalSet::Fixed(k);  // throws InputError for a k without a fixed set
     kdop_normals = &normals;
+  } else if (ObbMethod method; ObbKind(kind, &method)) {
+    // The oriented boxes have no scalar reference of their own ("scalar" is
+    // their passes on Highway's scalar fallback, through the public API).
+    if (seq) {
+      throw InputError("volume kind '" + kind + "' has no 'seq' reference; use target 'scalar' or a SIMD one");
+    }
   } else if (kind != "aabb") {
     ParseSphereMethod(kind);  // a bad name throws here, before any timing
   }
@@ -98,7 +114,7 @@ void RegisterTiming(nb::module_& m) {
   m.def("time_volume", &TimeVolume, nb::arg("points"), nb::arg("kind"), nb::arg("target") = "",
         nb::arg("threads") = 0, nb::arg("reps") = 20, nb::arg("warmup") = 1,
         "Seconds per call (float64 array of length reps) of the volume `kind` (\"aabb\",\n"
-        "\"kdop6\" .. \"kdop98\", or a sphere method) on an (n, 3) array: `warmup` untimed\n"
+        "\"kdop6\" .. \"kdop98\", a sphere method, or \"obb:METHOD\") on an (n, 3) array: `warmup` untimed\n"
         "calls, then `reps` timed ones (steady_clock, GIL released), through the public API;\n"
         "target \"seq\" calls the scalar reference functions directly (no validation).");
 }

@@ -19,6 +19,11 @@ paper's figure and the ratio bvkit / paper. A mesh whose counts differ from the
 paper's Table 1 is a substitute (marked *): its ratios compare different point
 sets of similar size.
 
+After the paper's tables, an OBB table (not in the paper): every method of
+``bvkit.obb`` on each mesh, timed the same way on the best target, one
+thread, beside the 26-DOP's time of Table 2, with each box's volume over the
+axis-aligned box's (docs/obb.md has the comparison with the minimal box).
+
 ``--peers`` adds what Python users have today, timed in this process with a
 Python loop (perf_counter; one warm-up, then up to `reps` runs, fewer when a
 run is slow): numpy min/max, a numpy 26-DOP (``P @ N.T`` then min/max),
@@ -46,6 +51,8 @@ SCHEMA = "bvkit.bench/1"
 TABLE2_KINDS = ("aabb", "kdop14", "kdop26")
 TABLE3_KINDS = ("epos6", "epos14", "epos26", "ritter")
 TABLE4_KINDS = ("exact", "epos6", "epos14", "epos26", "epos98", "ritter")
+#: The oriented boxes' methods, in the OBB table's order (the trivial one last).
+OBB_TABLE_METHODS = ("dito26", "dito14", "pca", "aabb")
 #: Seconds of peer timing per (mesh, tool) after the warm-up, at most.
 PEER_BUDGET_S = 0.5
 
@@ -189,7 +196,7 @@ def _machine() -> dict:
 
 def plan(shapes, targets, threads_list, peers) -> int:
     """The number of measurements run() makes (for the progress bar)."""
-    per = len(targets) * (len(TABLE2_KINDS) + len(TABLE3_KINDS)) + 1 + len(threads_list)
+    per = len(targets) * (len(TABLE2_KINDS) + len(TABLE3_KINDS)) + 2 + len(threads_list)
     return len(shapes) * (per + (4 if peers else 0))
 
 
@@ -198,7 +205,7 @@ def run(shapes, targets, threads_list, reps, warmup, peers=False, progress=None)
     start = time.perf_counter()
     step = progress.update if progress is not None else (lambda n=1: None)
     best = targets[-1]
-    timings, radii, peer_rows = [], [], []
+    timings, radii, obb_rows, peer_rows = [], [], [], []
 
     def record(table, shape, kind, target, threads):
         if progress is not None:
@@ -231,6 +238,17 @@ def run(shapes, targets, threads_list, reps, warmup, peers=False, progress=None)
                           "radius": bvkit.sphere(scaled, method).radius})  # fmt: skip
         step()
 
+        box_target = "scalar" if best == "seq" else best  # the boxes have no "seq" reference
+        for method in OBB_TABLE_METHODS:
+            if progress is not None:
+                progress.set_description(f"{shape.name} obb:{method} {box_target}")
+            row = {"mesh": shape.name, "method": method, "target": box_target, "threads": 1}
+            row.update(_time(shape.points, f"obb:{method}", box_target, 1, reps, warmup))
+            volume = bvkit.obb(shape.points, method, target=box_target, threads=1).volume
+            row["volume"] = float(volume)
+            obb_rows.append(row)
+        step()
+
         if peers:
             for tool, operation, kind, call in _peer_calls(shape.points):
                 if progress is not None:
@@ -261,6 +279,7 @@ def run(shapes, targets, threads_list, reps, warmup, peers=False, progress=None)
         ],
         "timings": timings,
         "radii": radii,
+        "obb": obb_rows,
         "peers": peer_rows,
         "wall_s": time.perf_counter() - start,
     }
@@ -396,6 +415,29 @@ def table5(doc) -> str:
     return note + "\n\n" + _md(header, rows, 2)
 
 
+def obb_table(doc) -> str:
+    best = doc["obb"][0]["target"]
+    kdop = _lookup(doc)
+    rows = []
+    for m in doc["meshes"]:
+        by_method = {r["method"]: r for r in doc["obb"] if r["mesh"] == m["name"]}
+        aabb = by_method.get("aabb")
+        for method in OBB_TABLE_METHODS:
+            r = by_method.get(method)
+            if r is None:
+                continue
+            k26 = kdop.get((2, m["name"], "kdop26", r["target"], 1))
+            vs_aabb = r["volume"] / aabb["volume"] if aabb and aabb["volume"] > 0 else None
+            rows.append([_label(m), method, _ms(r["median_ms"]), _x(_ratio(r["median_ms"], k26)),
+                         f"{r['volume']:.6g}", "—" if vs_aabb is None else f"{vs_aabb:.3f}"])  # fmt: skip
+    note = (
+        f"OBB (not in the paper): bvkit.obb on {best}, one thread, median ms of "
+        f"{doc['settings']['reps']} reps; vs 26-DOP = time / Table 2's 26-DOP on {best}; "
+        "volume / AABB = the box's volume over the axis-aligned box's (below 1 is tighter)"
+    )
+    return note + "\n\n" + _md(["mesh", "method", "ms", "vs 26-DOP", "volume", "volume / AABB"], rows, 2)
+
+
 def peers_table(doc) -> str:
     label = {m["name"]: _label(m) for m in doc["meshes"]}
     rows = [[label[r["mesh"]], f"{r['tool']} {r['operation']}", _kinds.parse(r["kind"]).label,
@@ -430,6 +472,8 @@ def markdown(doc, source="") -> str:
              _speed_table(doc, 2, TABLE2_KINDS, _paper.TABLE2, "Table 2: AABB and k-DOPs"),
              _speed_table(doc, 3, TABLE3_KINDS, _paper.TABLE3, "Table 3: spheres"),
              table4(doc), table5(doc)]  # fmt: skip
+    if doc.get("obb"):
+        parts.append(obb_table(doc))
     if doc["peers"]:
         parts.append(peers_table(doc))
     parts.append(f"wall time {doc['wall_s']:.1f} s")
@@ -441,7 +485,8 @@ CSV_COLUMNS = ["table", "mesh", "kind", "target", "threads", "reps", "median_ms"
 
 
 def as_csv(doc) -> str:
-    """Every measurement as one row: tables 2, 3 and 5 (times), 4 (value = radius), peers."""
+    """Every measurement as one row: tables 2, 3 and 5 (times), 4 (value = radius), obb (times,
+    value = volume), peers."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(CSV_COLUMNS)
@@ -450,6 +495,9 @@ def as_csv(doc) -> str:
                          t["median_ms"], t["min_ms"], t["max_ms"], t["mean_ms"], ""])  # fmt: skip
     for r in doc["radii"]:
         writer.writerow([4, r["mesh"], r["method"], "", "", "", "", "", "", "", r["radius"]])
+    for o in doc.get("obb", []):
+        writer.writerow(["obb", o["mesh"], f"obb:{o['method']}", o["target"], o["threads"], o["reps"],
+                         o["median_ms"], o["min_ms"], o["max_ms"], o["mean_ms"], o["volume"]])  # fmt: skip
     for p in doc["peers"]:
         writer.writerow(["peers", p["mesh"], f"{p['tool']}:{p['operation']}", "", 1, p["reps"],
                          p["median_ms"], p["min_ms"], p["max_ms"], p["mean_ms"], p["ratio"]])  # fmt: skip

@@ -51,7 +51,7 @@ def obb_kind(method: str) -> _kinds.Kind:
         ),
         wireframe=lambda box: [_box(box)[[i, j]] for i, j in _kinds._BOX_EDGES],
         mesh=lambda box: (_box(box), _kinds._BOX_TRIANGLES.copy()),
-        timer=None,
+        timer=f"obb:{method}",  # bvkit._core.time_volume's C++ loop
     )
 
 

@@ -15,7 +15,8 @@ import sys
 import time
 
 _KINDS_HELP = ("aabb, kdop6, kdop14, kdop18, kdop26, kdop98, ritter, epos6, epos14, epos26, "
-               "epos98, exact (also kdop:26, sphere:epos26)")  # fmt: skip
+               "epos98, exact, obb (oriented box: obb:dito26, obb:dito14, obb:pca, obb:aabb) "
+               "(also kdop:26, sphere:epos26)")  # fmt: skip
 
 
 class _Parser(argparse.ArgumentParser):

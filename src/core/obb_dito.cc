@@ -20,7 +20,9 @@
 // so the two best distinct refined frames both go to the final pass, which
 // measures them on all points at once and keeps the smaller volume
 // (obb_finish.cc); DiTO's own best frame competes only when fewer than two
-// refined frames exist (degenerate sets).
+// refined frames exist (degenerate sets). The axis-aligned frame competes
+// too, at no cost (its slabs are pass 1's exact box), so no DiTO box is
+// larger than the AABB.
 //
 // Degenerate sets fall back to what exists: one distinct point -> the axes;
 // collinear -> a frame around the line; coplanar -> the base triangle's
@@ -357,14 +359,19 @@ std::vector<Frame> DitoFrames(const std::vector<Vec3>& input) {
   // points. DiTO's own frame competes only when fewer than two exist.
   StableSort(refined, refined_count, [](const Scored& a, const Scored& b) { return a.area < b.area; });
   std::vector<Frame> out;
-  out.reserve(2);
-  auto add = [&](const Frame& frame) {
+  out.reserve(3);
+  auto add = [&](const Frame& frame, size_t most) {
     bool same = false;
     for (const Frame& o : out) same = same || SameAxes(o, frame);
-    if (!same && out.size() < 2) out.push_back(frame);
+    if (!same && out.size() < most) out.push_back(frame);
   };
-  for (size_t r = 0; r < refined_count; ++r) add(refined[r].frame);
-  add(dito);
+  for (size_t r = 0; r < refined_count; ++r) add(refined[r].frame, 2);
+  add(dito, 2);
+  // The axis-aligned frame last (it wins only when strictly smaller): its
+  // slabs are the exact box of pass 1, so the final pass measures it for
+  // free, and the box is never larger than the AABB (frog, where the two
+  // refined frames are 3 % larger, and gaussian blobs, up to 9 %).
+  add(Frame{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}, 3);
   return out;
 }
 

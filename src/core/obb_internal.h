@@ -49,7 +49,8 @@ ExtremalPoints FindExtremalPoints(const PointsView& points, int k, const Exec& e
 /// the first in a fixed order, so equal inputs give equal frames), the
 /// calipers refinement about the axes of the 8 best, and the two best
 /// distinct refined frames by area (DiTO's best frame when fewer exist;
-/// obb_dito.cc). One or two frames, for FinishObb to choose from.
+/// obb_dito.cc), then the axis-aligned frame. One to three frames, for
+/// FinishObb to choose from.
 std::vector<Frame> DitoFrames(const std::vector<Vec3>& pts);
 
 /// The eigenvectors of a symmetric 3 x 3 matrix (cyclic Jacobi), largest

@@ -180,32 +180,69 @@ void KdopBlocks(D d, const PointsView& v, const Vec3& origin, internal::KdopRaw&
 
 // ------------------------------------------------------- attainment scan
 
+/// The lexicographic order of ObbLexLess (x, then y, then z; -0 before +0)
+/// as a signed integer order per coordinate: the float's bits, all but the
+/// sign flipped for negatives (a total order of the non-NaN floats).
+template <class D>
+HWY_INLINE hn::Vec<hn::RebindToSigned<D>> LexKey(D, hn::Vec<D> v) {
+  using T = hn::TFromD<D>;
+  using TI = hwy::MakeSigned<T>;
+  const hn::RebindToSigned<D> di;
+  const auto bits = hn::BitCast(di, v);
+  const auto magnitude = hn::Set(di, static_cast<TI>(~(TI{1} << (8 * sizeof(T) - 1))));
+  return hn::Xor(bits, hn::And(hn::ShiftRight<8 * sizeof(T) - 1>(bits), magnitude));
+}
+
+/// Per lane: whether (x, y, z) comes before (bx, by, bz) in ObbLexLess's order.
+template <class D>
+HWY_INLINE hn::Mask<D> LexLessLanes(D d, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D> z, hn::Vec<D> bx,
+                                    hn::Vec<D> by, hn::Vec<D> bz) {
+  const auto kx = LexKey(d, x), ky = LexKey(d, y), kz = LexKey(d, z);
+  const auto bkx = LexKey(d, bx), bky = LexKey(d, by), bkz = LexKey(d, bz);
+  const auto less = hn::Or(hn::Lt(kx, bkx), hn::And(hn::Eq(kx, bkx), hn::Or(hn::Lt(ky, bky),
+                                                                           hn::And(hn::Eq(ky, bky), hn::Lt(kz, bkz)))));
+  return hn::RebindMask(d, less);
+}
+
 /// Streams the points of a block that may attain `value` along direction
-/// Dir (a compile-time normal: the k-DOP kernels' own projection); keeps the
-/// lexicographically smallest point attaining it.
+/// Dir (a compile-time normal: the k-DOP kernels' own projection); keeps per
+/// lane the lexicographically smallest point attaining it, in registers, so
+/// that sets with many ties (points on an axis-aligned face all attain that
+/// axis's bound) cost a compare and three blends per vector, not a scalar
+/// loop. Finish folds the lanes into *best.
 template <class D, size_t Dir>
 struct AttainSink {
   using T = hn::TFromD<D>;
   using V = hn::Vec<D>;
   static constexpr IntNormal kE = kNormals98[Dir];
   V ox, oy, oz, target;
-  T value;
-  Vec3* best;
-  char* found;
+  V bx, by, bz;       // per lane: the smallest attaining point so far
+  hn::Mask<D> seen;  // per lane: whether there is one
 
   HWY_INLINE V Project(V x, V y, V z) const {
     if constexpr (Dir < 3) return ProjectInt<kE.x, kE.y, kE.z>(x, y, z);
     return ProjectInt<kE.x, kE.y, kE.z>(hn::Sub(x, ox), hn::Sub(y, oy), hn::Sub(z, oz));
   }
+  HWY_INLINE void Start(D d, T value) {
+    target = hn::Set(d, value);
+    bx = by = bz = hn::Zero(d);
+    seen = hn::FirstN(d, 0);
+  }
   HWY_INLINE void Add(D d, V x, V y, V z, size_t) {
-    const V p = Project(x, y, z);
-    const auto hit = hn::Eq(p, target);
+    const auto hit = hn::Eq(Project(x, y, z), target);
     if (HWY_LIKELY(hn::AllFalse(d, hit))) return;
+    const auto take = hn::Or(hn::AndNot(seen, hit), hn::And(hit, LexLessLanes(d, x, y, z, bx, by, bz)));
+    bx = hn::IfThenElse(take, x, bx), by = hn::IfThenElse(take, y, by), bz = hn::IfThenElse(take, z, bz);
+    seen = hn::Or(seen, hit);
+  }
+  /// The smallest of the lanes' points into *best (if before it, or none yet).
+  HWY_INLINE void Finish(D d, Vec3* best, char* found) const {
     constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
-    HWY_ALIGN T px[kMaxLanes], py[kMaxLanes], pz[kMaxLanes], pp[kMaxLanes];
-    hn::Store(x, d, px), hn::Store(y, d, py), hn::Store(z, d, pz), hn::Store(p, d, pp);
+    HWY_ALIGN T px[kMaxLanes], py[kMaxLanes], pz[kMaxLanes], pm[kMaxLanes];
+    hn::Store(bx, d, px), hn::Store(by, d, py), hn::Store(bz, d, pz);
+    hn::Store(hn::VecFromMask(d, seen), d, pm);
     for (size_t l = 0; l < hn::Lanes(d); ++l) {
-      if (pp[l] != value) continue;
+      if (pm[l] == T(0)) continue;
       const Vec3 q(px[l], py[l], pz[l]);
       if (!*found || ObbLexLess(q, *best)) *best = q, *found = 1;
     }
@@ -232,8 +269,7 @@ HWY_INLINE void AttainDirection(D d, const PointsView& v, const internal::KdopRa
   corner.oz = hn::Set(d1, static_cast<T>(raw.origin.z));
   for (int side = 0; side < 2; ++side) {
     const T value = static_cast<T>(side == 0 ? raw.min[Dir] : raw.max[Dir]);
-    sink.value = value, sink.target = hn::Set(d, value);
-    sink.best = best + 2 * Dir + side, sink.found = found + 2 * Dir + side;
+    sink.Start(d, value);
     const T* row = sup + (side * kCount + Dir) * blocks.super_stride;
     const bool hi = side == 1;
     for (size_t sb = 0; sb < blocks.super_count; ++sb) {
@@ -251,6 +287,7 @@ HWY_INLINE void AttainDirection(D d, const PointsView& v, const internal::KdopRa
         StreamPoints(d, internal::SubView(v, begin, end), sink);
       }
     }
+    sink.Finish(d, best + 2 * Dir + side, found + 2 * Dir + side);
   }
 }
 
@@ -286,6 +323,57 @@ HWY_INLINE void ForEachRun(const std::vector<char>& visit, size_t block_points, 
 
 // -------------------------------------------------------------- final pass
 
+/// The terms of the final pass's expression ((a qx + b qy) + c qz) at a
+/// vector of block boxes' corners (q: the boxes' lo x, y, z, hi x, y, z,
+/// relative to the origin): for each coordinate the larger (up) and the
+/// smaller (dn) of its term at the box's two bounds, chosen by the
+/// coefficient's sign. Rounding is monotone, so the expression over these
+/// terms bounds the same expression at every point of the box, and at
+/// every point of one face.
+template <class D>
+struct CornerTerms {
+  using V = hn::Vec<D>;
+  V up[3], dn[3];
+  template <typename T>
+  HWY_INLINE CornerTerms(D d, T a, T b, T c, const V* q) {
+    const T e[3] = {a, b, c};
+    for (int k = 0; k < 3; ++k) {
+      const V s = hn::Set(d, e[k]);
+      up[k] = hn::Mul(s, e[k] >= 0 ? q[3 + k] : q[k]);
+      dn[k] = hn::Mul(s, e[k] >= 0 ? q[k] : q[3 + k]);
+    }
+  }
+  static HWY_INLINE V Sum(V x, V y, V z) { return hn::Add(hn::Add(x, y), z); }
+  /// Upper and lower bounds of every point's projection.
+  HWY_INLINE V Max() const { return Sum(up[0], up[1], up[2]); }
+  HWY_INLINE V Min() const { return Sum(dn[0], dn[1], dn[2]); }
+  /// At most the largest projection a point of the box attains: the best
+  /// over the three faces at the upper bound of their coordinate of the
+  /// face's least projection.
+  HWY_INLINE V FaceLowerBoundOfMax() const {
+    return hn::Max(hn::Max(Sum(up[0], dn[1], dn[2]), Sum(dn[0], up[1], dn[2])), Sum(dn[0], dn[1], up[2]));
+  }
+  /// At least the smallest projection a point of the box attains.
+  HWY_INLINE V FaceUpperBoundOfMin() const {
+    return hn::Min(hn::Min(Sum(dn[0], up[1], up[2]), Sum(up[0], dn[1], up[2])), Sum(up[0], up[1], dn[2]));
+  }
+};
+
+/// Calls body(q) for each vector of blocks (q: their boxes' six bounds,
+/// relative to the origin), in order; lanes past the last block repeat
+/// block 0 (the stride's padding).
+template <class D, class Body>
+HWY_INLINE void ForEachBlockVector(D d, const hn::TFromD<D>* box, const ObbBlocks& blocks, hn::Vec<D> ox,
+                                   hn::Vec<D> oy, hn::Vec<D> oz, Body&& body) {
+  const size_t s = blocks.stride;
+  for (size_t b = 0; b < blocks.count; b += hn::Lanes(d)) {
+    const hn::Vec<D> q[6] = {hn::Sub(hn::LoadU(d, box + b), ox),         hn::Sub(hn::LoadU(d, box + s + b), oy),
+                             hn::Sub(hn::LoadU(d, box + 2 * s + b), oz), hn::Sub(hn::LoadU(d, box + 3 * s + b), ox),
+                             hn::Sub(hn::LoadU(d, box + 4 * s + b), oy), hn::Sub(hn::LoadU(d, box + 5 * s + b), oz)};
+    body(q);
+  }
+}
+
 template <class D, size_t kCount>
 struct AxesSink {
   using T = hn::TFromD<D>;
@@ -308,7 +396,7 @@ void AxesPassK(D d, const PointsView& v, const Vec3* eval, size_t count, const V
                const ObbBlocks& blocks, double* lo, double* hi) {
   using T = hn::TFromD<D>;
   using V = hn::Vec<D>;
-  const size_t N = hn::Lanes(d), s = blocks.stride;
+  const size_t N = hn::Lanes(d);
   T ea[kCount], eb[kCount], ec[kCount], slo[kCount], shi[kCount];
   for (size_t i = 0; i < kCount; ++i) {
     const size_t j = i < count ? i : 0;  // padding: repeats of the first direction
@@ -317,27 +405,42 @@ void AxesPassK(D d, const PointsView& v, const Vec3* eval, size_t count, const V
   }
   const V ox = hn::Set(d, static_cast<T>(origin.x)), oy = hn::Set(d, static_cast<T>(origin.y)),
           oz = hn::Set(d, static_cast<T>(origin.z));
+  const T* box = BlockStore<T>(blocks).data();
+  // Each face of a block's box holds a point of the block, so a face's
+  // least projection (its corner's, by monotone rounding) is at most the
+  // projection some point attains: the largest such value over all blocks
+  // is a lower bound of the maximum, and likewise for the minimum. Raising
+  // the seeds to these bounds before the filter leaves to stream almost
+  // only the blocks that hold the extremes (docs/obb.md).
+  V face_hi[kCount], face_lo[kCount];
+  for (size_t i = 0; i < kCount; ++i) face_hi[i] = hn::Set(d, shi[i]), face_lo[i] = hn::Set(d, slo[i]);
+  ForEachBlockVector(d, box, blocks, ox, oy, oz, [&](const V* q) {
+    for (size_t i = 0; i < count; ++i) {
+      const CornerTerms<D> t(d, ea[i], eb[i], ec[i], q);
+      face_hi[i] = hn::Max(face_hi[i], t.FaceLowerBoundOfMax());
+      face_lo[i] = hn::Min(face_lo[i], t.FaceUpperBoundOfMin());
+    }
+  });
+  for (size_t i = 0; i < count; ++i) {
+    shi[i] = hn::GetLane(hn::MaxOfLanes(d, face_hi[i]));
+    slo[i] = hn::GetLane(hn::MinOfLanes(d, face_lo[i]));
+  }
   // The blocks to visit: those whose box projects outside [lo, hi] somewhere.
   std::vector<char> visit(blocks.count, 0);
-  const T* box = BlockStore<T>(blocks).data();
   HWY_ALIGN T flags[HWY_MAX_BYTES / sizeof(T)];
-  for (size_t b = 0; b < blocks.count; b += N) {
-    const V qlx = hn::Sub(hn::LoadU(d, box + b), ox), qly = hn::Sub(hn::LoadU(d, box + s + b), oy),
-            qlz = hn::Sub(hn::LoadU(d, box + 2 * s + b), oz);
-    const V qhx = hn::Sub(hn::LoadU(d, box + 3 * s + b), ox), qhy = hn::Sub(hn::LoadU(d, box + 4 * s + b), oy),
-            qhz = hn::Sub(hn::LoadU(d, box + 5 * s + b), oz);
+  size_t b = 0;
+  ForEachBlockVector(d, box, blocks, ox, oy, oz, [&](const V* q) {
     auto out = hn::FirstN(d, 0);
     for (size_t i = 0; i < count; ++i) {
-      const V a = hn::Set(d, ea[i]), bb = hn::Set(d, eb[i]), c = hn::Set(d, ec[i]);
-      const bool pa = ea[i] >= 0, pb = eb[i] >= 0, pc = ec[i] >= 0;
-      const V fmax = hn::Add(hn::Add(hn::Mul(a, pa ? qhx : qlx), hn::Mul(bb, pb ? qhy : qly)), hn::Mul(c, pc ? qhz : qlz));
-      const V fmin = hn::Add(hn::Add(hn::Mul(a, pa ? qlx : qhx), hn::Mul(bb, pb ? qly : qhy)), hn::Mul(c, pc ? qlz : qhz));
-      out = hn::Or(out, hn::Or(hn::Gt(fmax, hn::Set(d, shi[i])), hn::Lt(fmin, hn::Set(d, slo[i]))));
+      const CornerTerms<D> t(d, ea[i], eb[i], ec[i], q);
+      out = hn::Or(out, hn::Or(hn::Gt(t.Max(), hn::Set(d, shi[i])), hn::Lt(t.Min(), hn::Set(d, slo[i]))));
     }
-    if (hn::AllFalse(d, out)) continue;
-    hn::Store(hn::VecFromMask(d, out), d, flags);
-    for (size_t l = 0; l < N && b + l < blocks.count; ++l) visit[b + l] = flags[l] != T(0);
-  }
+    if (!hn::AllFalse(d, out)) {
+      hn::Store(hn::VecFromMask(d, out), d, flags);
+      for (size_t l = 0; l < N && b + l < blocks.count; ++l) visit[b + l] = flags[l] != T(0);
+    }
+    b += N;
+  });
   AxesSink<D, kCount> sink;
   sink.ox = ox, sink.oy = oy, sink.oz = oz;
   for (size_t i = 0; i < kCount; ++i) {

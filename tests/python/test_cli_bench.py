@@ -44,8 +44,10 @@ def test_time_volume_runs_in_cpp():
         "epos26",
         "epos98",
         "exact",
+        "obb:dito26",
+        "obb:pca",
     ):
-        for target in ("seq", "scalar", bvkit.targets()[-1]):
+        for target in ("scalar", bvkit.targets()[-1]) + (() if kind.startswith("obb") else ("seq",)):
             seconds = _core.time_volume(points, kind, target, 1, 4, 1)
             assert seconds.shape == (4,) and seconds.dtype == np.float64
             assert np.all(seconds > 0) and np.all(seconds < 1.0)
@@ -59,6 +61,10 @@ def test_time_volume_runs_in_cpp():
         _core.time_volume(points, "kdop7", "", 0, 1, 0)
     with pytest.raises(ValueError, match="unknown sphere method"):
         _core.time_volume(points, "obb", "", 0, 1, 0)
+    with pytest.raises(ValueError, match="unknown obb method 'nope'"):
+        _core.time_volume(points, "obb:nope", "", 0, 1, 0)
+    with pytest.raises(ValueError, match="no 'seq' reference"):
+        _core.time_volume(points, "obb:dito26", "seq", 0, 1, 0)
     with pytest.raises(ValueError, match="target"):
         _core.time_volume(points, "aabb", "nope", 0, 1, 0)
 
@@ -122,6 +128,28 @@ def test_table4_radii_are_normalised(doc, folder):
             assert radii[(name, method)]["radius"] >= exact * (1 - 1e-12)
 
 
+def test_obb_rows(doc, folder):
+    """Every method on every mesh, timed on the best target; each volume is at least the convex
+    hull's (no box holding the points is smaller) and the axis-aligned one is numpy's box."""
+    import trimesh
+
+    best = doc["settings"]["targets"][-1]
+    rows = {(r["mesh"], r["method"]): r for r in doc["obb"]}
+    assert set(rows) == {(m, k) for m in ("horse", "pebble") for k in _bench.OBB_TABLE_METHODS}
+    assert len(doc["obb"]) == len(rows)
+    for name, path in (("horse", folder / "horse.ply"), ("pebble", folder / "pebble.obj")):
+        mesh = trimesh.load(path, process=False)
+        p64 = np.asarray(mesh.vertices).astype(np.float32).astype(np.float64)
+        hull = trimesh.Trimesh(p64, process=False).convex_hull.volume
+        for method in _bench.OBB_TABLE_METHODS:
+            r = rows[(name, method)]
+            assert r["target"] == best and r["threads"] == 1 and r["reps"] == 3
+            assert 0 < r["min_ms"] <= r["median_ms"] <= r["max_ms"]
+            assert r["volume"] >= hull * (1 - 1e-9), (name, method)
+        box = float(np.prod(p64.max(axis=0) - p64.min(axis=0)))
+        assert rows[(name, "aabb")]["volume"] == pytest.approx(box, rel=1e-9)
+
+
 def test_peers(doc):
     tools = {(r["mesh"], r["tool"], r["kind"]) for r in doc["peers"]}
     for mesh in ("horse", "pebble"):
@@ -137,6 +165,9 @@ def test_markdown_tables(folder, capsys):
     for title in ("Table 1:", "Table 2:", "Table 3:", "Table 4:", "Table 5:"):
         assert title in text
     assert "Peers" not in text and "wall time" in text
+    assert "OBB (not in the paper)" in text
+    for method in _bench.OBB_TABLE_METHODS:
+        assert f"| horse* | {method} |" in text and f"| pebble | {method} |" in text
     # the substitute is marked and the paper's figures and ratios stand beside ours
     assert "| horse* | 162 | 320 | 48485 | 96966 | substitute |" in text
     assert f"| paper | {_paper.TABLE2['horse']['kdop26'][0]:.3f} |" in text
@@ -166,6 +197,9 @@ def test_csv(folder, capsys):
     assert list(rows[0]) == _bench.CSV_COLUMNS
     assert {r["target"] for r in rows if r["table"] == "2"} == {"seq", "sse4"}
     assert sum(r["table"] == "4" for r in rows) == 2 * len(_bench.TABLE4_KINDS)
+    obb = [r for r in rows if r["table"] == "obb"]
+    assert len(obb) == 2 * len(_bench.OBB_TABLE_METHODS) and {r["target"] for r in obb} == {"sse4"}
+    assert all(float(r["value"]) > 0 and float(r["median_ms"]) > 0 for r in obb)
     assert all(float(r["median_ms"]) > 0 for r in rows if r["table"] in ("2", "3", "5"))
 
 

@@ -118,6 +118,27 @@ def test_degenerate_extents():
     assert flat.half_extents[2] < 1e-13 and abs(flat.axes[2][2]) == 1.0
 
 
+@pytest.mark.parametrize("method", ["dito14", "dito26"])
+def test_dito_never_larger_than_the_aabb(method, rng, dtype):
+    """DiTO's final pass also measures the axis-aligned frame, so its box is never larger than
+    the AABB (numpy's box here), even where the frames fitted to ~26 extremal points are poor:
+    anisotropic gaussian blobs (DiTO-26's refined frames were 9 % larger than the AABB on the
+    demo's blob), points on the faces of an axis-aligned box, and plain clouds."""
+    size = np.array([2.0, 1.0, 0.5])
+    faces = rng.uniform(size=(5000, 3)) * size
+    axis, side = rng.integers(0, 3, 5000), rng.integers(0, 2, 5000)
+    faces[np.arange(5000), axis] = side * size[axis]
+    blob = rng.normal(size=(25_000, 3)) * (1.0, 0.6, 0.35)
+    blob *= 1.0 + 0.15 * rng.standard_normal((25_000, 1))
+    for points in (blob, faces, rng.normal(size=(2000, 3)), rng.uniform(size=(3000, 3)) * (5, 1, 1)):
+        points = points.astype(dtype)
+        p64 = points.astype(np.float64)
+        aabb = float(np.prod(p64.max(axis=0) - p64.min(axis=0)))
+        box = bvkit.obb(points, method)
+        assert box.volume <= aabb * (1 + 1e-12)
+        assert box.contains(points).all()
+
+
 def test_rotated_box_is_recovered():
     c, s = np.cos(0.4), np.sin(0.4)
     rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
@@ -240,7 +261,10 @@ def test_meshes(name):
             assert_valid_obb(box, points)
             if method in ORDER_FREE:
                 assert bvkit.obb(points[perm], method).to_dict() == box.to_dict()
-        assert bvkit.obb(points, "dito26").volume <= 1.3 * bvkit.obb(points, "aabb").volume
+        p64 = points.astype(np.float64)
+        aabb = float(np.prod(p64.max(axis=0) - p64.min(axis=0)))  # numpy's box
+        for method in ("dito14", "dito26"):
+            assert bvkit.obb(points, method).volume <= aabb * (1 + 1e-12), method
 
 
 # ------------------------------------------------------------------ the CLI kinds
