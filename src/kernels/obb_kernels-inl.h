@@ -447,8 +447,11 @@ void AxesPassK(D d, const PointsView& v, const Vec3* eval, size_t count, const V
     sink.a[i] = hn::Set(d, ea[i]), sink.b[i] = hn::Set(d, eb[i]), sink.c[i] = hn::Set(d, ec[i]);
     sink.mn[i] = hn::Set(d, slo[i]), sink.mx[i] = hn::Set(d, shi[i]);
   }
-  ForEachRun(visit, blocks.block_points, v.size(),
-             [&](size_t begin, size_t end) { StreamPoints(d, internal::SubView(v, begin, end), sink); });
+  ForEachRun(visit, blocks.block_points, v.size(), [&](size_t begin, size_t end) {
+    AxesSink<D, kCount> run = sink;  // a local the compiler keeps in registers
+    StreamPoints(d, internal::SubView(v, begin, end), run);
+    sink = run;
+  });
   for (size_t i = 0; i < count; ++i) {
     lo[i] = hn::GetLane(hn::MinOfLanes(d, sink.mn[i]));
     hi[i] = hn::GetLane(hn::MaxOfLanes(d, sink.mx[i]));
