@@ -164,9 +164,13 @@ bool BestAbout(const Vec3& u, const Cloud& pts, Frame& out) {
   for (size_t i = 0; i < hn; ++i) {
     const Point2& a = h[i];
     const Point2& b = h[next(i)];
-    const double len = std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y));  // scaled: no overflow
-    if (!(len > 0.0)) continue;
-    const Point2 e{(b.x - a.x) / len, (b.y - a.y) / len};
+    // The edge unnormalised: its projections scale by |e|, which changes no
+    // comparison, and the area by |e|^2, divided out below, so no square root
+    // or division sits on the pointers' dependency chain (it did: about a
+    // quarter of the search's time).
+    const Point2 e{b.x - a.x, b.y - a.y};
+    const double len2 = e.x * e.x + e.y * e.y;  // scaled coordinates: no overflow
+    if (!(len2 > 0.0)) continue;
     if (!any) {  // the first edge: a full scan places the pointers
       for (size_t j = 1; j < hn; ++j) {
         if (along(e, j) > along(e, k_max)) k_max = j;
@@ -179,7 +183,7 @@ bool BestAbout(const Vec3& u, const Cloud& pts, Frame& out) {
       for (size_t step = 0; step < hn && left(e, next(k_far)) >= left(e, k_far); ++step) k_far = next(k_far);
     }
     const double lo1 = std::min(left(e, i), left(e, next(i)));
-    const double area = (along(e, k_max) - along(e, k_min)) * (left(e, k_far) - lo1);
+    const double area = (along(e, k_max) - along(e, k_min)) * (left(e, k_far) - lo1) / len2;
     if (!any || area < best) best = area, dir = e, any = true;
   }
   if (!any) return false;
