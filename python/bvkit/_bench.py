@@ -435,7 +435,8 @@ def obb_table(doc) -> str:
         f"{doc['settings']['reps']} reps; vs 26-DOP = time / Table 2's 26-DOP on {best}; "
         "volume / AABB = the box's volume over the axis-aligned box's (below 1 is tighter)"
     )
-    return note + "\n\n" + _md(["mesh", "method", "ms", "vs 26-DOP", "volume", "volume / AABB"], rows, 2)
+    header = ["mesh", "method", "ms", "vs 26-DOP", "volume", "volume / AABB"]
+    return note + "\n\n" + _md(header, rows, 2)
 
 
 def peers_table(doc) -> str:

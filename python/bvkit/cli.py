@@ -81,7 +81,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--format", choices=("table", "json", "csv"), default="table")
     _target_options(p)
 
-    p = _sub(commands, "bench", "the paper's benchmark suite (Tables 1-5) on this machine",
+    p = _sub(commands, "bench", "the paper's benchmark suite (Tables 1-5) and an OBB table here",
              "bvkit bench --meshes ../shared/meshes --peers --format json --out bench.json")  # fmt: skip
     p.add_argument(
         "--meshes",

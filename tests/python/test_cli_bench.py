@@ -47,7 +47,8 @@ def test_time_volume_runs_in_cpp():
         "obb:dito26",
         "obb:pca",
     ):
-        for target in ("scalar", bvkit.targets()[-1]) + (() if kind.startswith("obb") else ("seq",)):
+        seq = () if kind.startswith("obb") else ("seq",)  # the boxes have no "seq" reference
+        for target in ("scalar", bvkit.targets()[-1]) + seq:
             seconds = _core.time_volume(points, kind, target, 1, 4, 1)
             assert seconds.shape == (4,) and seconds.dtype == np.float64
             assert np.all(seconds > 0) and np.all(seconds < 1.0)

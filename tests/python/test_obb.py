@@ -130,7 +130,8 @@ def test_dito_never_larger_than_the_aabb(method, rng, dtype):
     faces[np.arange(5000), axis] = side * size[axis]
     blob = rng.normal(size=(25_000, 3)) * (1.0, 0.6, 0.35)
     blob *= 1.0 + 0.15 * rng.standard_normal((25_000, 1))
-    for points in (blob, faces, rng.normal(size=(2000, 3)), rng.uniform(size=(3000, 3)) * (5, 1, 1)):
+    clouds = (rng.normal(size=(2000, 3)), rng.uniform(size=(3000, 3)) * (5, 1, 1))
+    for points in (blob, faces) + clouds:
         points = points.astype(dtype)
         p64 = points.astype(np.float64)
         aabb = float(np.prod(p64.max(axis=0) - p64.min(axis=0)))
