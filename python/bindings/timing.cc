@@ -114,8 +114,9 @@ void RegisterTiming(nb::module_& m) {
   m.def("time_volume", &TimeVolume, nb::arg("points"), nb::arg("kind"), nb::arg("target") = "",
         nb::arg("threads") = 0, nb::arg("reps") = 20, nb::arg("warmup") = 1,
         "Seconds per call (float64 array of length reps) of the volume `kind` (\"aabb\",\n"
-        "\"kdop6\" .. \"kdop98\", a sphere method, or \"obb:METHOD\") on an (n, 3) array: `warmup` untimed\n"
-        "calls, then `reps` timed ones (steady_clock, GIL released), through the public API;\n"
+        "\"kdop6\" .. \"kdop98\", a sphere method, or \"obb:METHOD\") on an (n, 3) array:\n"
+        "`warmup` untimed calls, then `reps` timed ones (steady_clock, GIL released), through\n"
+        "the public API;\n"
         "target \"seq\" calls the scalar reference functions directly (no validation).");
 }
 
