@@ -137,7 +137,8 @@ size_t Hull(Point2* p, size_t n, Point2* h) {
 
 /// The frame (u, d, u x d) whose rotation about the unit axis u gives the
 /// smallest-area 2-D box of pts projected on the plane normal to u (the
-/// optimum has a side along a hull edge); false if the projection is a point.
+/// optimum has a side along a hull edge), and that box's sides (along d,
+/// then across); false if the projection is a point.
 /// Rotating calipers: as the edge turns counter-clockwise, the vertices of
 /// largest and smallest projection along it and of largest distance from it
 /// advance counter-clockwise too, so three pointers visit the hull about
@@ -148,7 +149,7 @@ size_t Hull(Point2* p, size_t n, Point2* h) {
 /// an ulp short, which only ranks frames, the final pass measures them) and
 /// at most h steps per edge. The edge's own endpoints give the smallest
 /// distance (the hull lies to its left).
-bool BestAbout(const Vec3& u, const Cloud& pts, Frame& out) {
+bool BestAbout(const Vec3& u, const Cloud& pts, Frame& out, double extents[2]) {
   const Frame base = FrameAround(u);
   Point2 q[kMaxPoints], h[2 * kMaxPoints];
   for (size_t i = 0; i < pts.n; ++i) q[i] = {pts.Along(base[1], i), pts.Along(base[2], i)};
@@ -157,7 +158,7 @@ bool BestAbout(const Vec3& u, const Cloud& pts, Frame& out) {
   const auto next = [hn](size_t j) { return j + 1 < hn ? j + 1 : 0; };
   const auto along = [&h](const Point2& e, size_t j) { return e.x * h[j].x + e.y * h[j].y; };
   const auto left = [&h](const Point2& e, size_t j) { return e.x * h[j].y - e.y * h[j].x; };
-  double best = 0.0;
+  double best = 0.0, best_along = 0.0, best_left = 0.0, best_len2 = 1.0;
   Point2 dir{1, 0};
   bool any = false;
   size_t k_max = 0, k_min = 0, k_far = 0;
@@ -183,10 +184,16 @@ bool BestAbout(const Vec3& u, const Cloud& pts, Frame& out) {
       for (size_t step = 0; step < hn && left(e, next(k_far)) >= left(e, k_far); ++step) k_far = next(k_far);
     }
     const double lo1 = std::min(left(e, i), left(e, next(i)));
-    const double area = (along(e, k_max) - along(e, k_min)) * (left(e, k_far) - lo1) / len2;
-    if (!any || area < best) best = area, dir = e, any = true;
+    const double width = along(e, k_max) - along(e, k_min), height = left(e, k_far) - lo1;
+    const double area = width * height / len2;
+    if (!any || area < best) {
+      best = area, dir = e, any = true;
+      best_along = width, best_left = height, best_len2 = len2;
+    }
   }
   if (!any) return false;
+  const double len = std::sqrt(best_len2);
+  extents[0] = best_along / len, extents[1] = best_left / len;
   const Vec3 d = Normalized(base[1] * dir.x + base[2] * dir.y);
   const Vec3 v = Normalized(d - u * Dot(d, u));
   out = {u, v, Cross(u, v)};
@@ -351,9 +358,11 @@ std::vector<Frame> DitoFrames(const std::vector<Vec3>& input) {
       for (size_t w = 0; w < axis_count; ++w) seen = seen || std::fabs(Dot(u, axes[w])) > 1.0 - 1e-12;
       if (seen) continue;
       axes[axis_count++] = u;
-      if (!BestAbout(u, pts, f)) continue;
-      // f[0] is u itself: its extent is the candidate's.
-      const double ext[3] = {search.extents[ci][a], pts.Extent(f[1]), pts.Extent(f[2])};
+      double sides[2];
+      if (!BestAbout(u, pts, f, sides)) continue;
+      // f[0] is u itself: its extent is the candidate's; the other two are
+      // the 2-D box's sides (the hull's extremes are the points' extremes).
+      const double ext[3] = {search.extents[ci][a], sides[0], sides[1]};
       refined[refined_count++] = {BoxArea(ext), f};
     }
   }
