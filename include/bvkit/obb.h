@@ -58,8 +58,8 @@ const char* ObbMethodName(ObbMethod method);
 /// the 14- or 26-DOP: the candidate frames of the ditetrahedron they span,
 /// scored by surface area on the extremal points, and a rotating-calipers
 /// refinement about the best candidates' axes (the two best refined frames
-/// measured on all points in the one final pass, the smaller volume kept).
-/// kPca: the
+/// and the axis-aligned one measured on all points in the one final pass,
+/// the smallest volume kept: never larger than the AABB). kPca: the
 /// eigenvectors of the points' covariance (as DirectXMath and Open3D), for
 /// comparison. kAabb: the axis-aligned box (identity axes, exact slabs).
 ///

@@ -2,9 +2,11 @@
 
 Methods (bvkit.OBB_METHODS):
   "dito26", "dito14": DiTO (Larsson and Kallberg, 2011) on the extremal
-    points of the 26- or 14-DOP: the ditetrahedron's candidate frames, the
-    one with the smallest surface area on the extremal points, then one pass
-    over all points along its axes. The default.
+    points of the 26- or 14-DOP: the ditetrahedron's candidate frames scored
+    by surface area on the extremal points, a rotating-calipers refinement
+    about the best ones' axes, then one pass over all points measuring the
+    two best refined frames and the axis-aligned one; the smallest box is
+    kept, so it is never larger than the AABB. The default.
   "pca": the eigenvectors of the points' covariance (as DirectXMath and
     Open3D), for comparison; usually looser.
   "aabb": the axis-aligned box, as an Obb.
@@ -166,8 +168,11 @@ def obb(points, method="dito26", *, target=None, threads=None, nan_policy="raise
     Guarantee: every point lies in the box exactly, in both forms (slabs and
     center/axes/half_extents), with the stored float64 values; the same bits
     for every target and thread count; for "dito14", "dito26" and "aabb" the
-    same box for any order of the points. Cost: DiTO three k-DOP passes,
-    O(n k); "pca" two passes and a covariance pass in double; "aabb" one.
+    same box for any order of the points; a DiTO box is never larger than
+    the AABB. Cost: DiTO two passes, O(n k) (the k-DOP, a scan of the few
+    blocks holding its extremes, then the frames' axes, skipping blocks that
+    cannot widen them); "pca" two passes and a covariance pass in double;
+    "aabb" one.
     nan_policy: as for bvkit.aabb ("raise", or "omit" to drop rows with a NaN
     or infinite coordinate first).
     """
