@@ -298,6 +298,17 @@ inline constexpr size_t kRegisterAccumulators =
     : (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL)                        ? 26
                                                                                     : 0;
 
+/// Whether a pass over kCount directions folds each projection into its
+/// bounds as soon as it is computed, instead of computing all projections
+/// first: with 3 kCount vectors live (projections and bounds) beyond even
+/// AVX-512's 32 registers, GCC spilled bounds on every vector. Measured on
+/// Zen 4 (interleaved A/B, gaussian 4k-1M, tiger, hand): the 26-DOP
+/// 0.82-0.86x the time on AVX-512, its pass with extremes 0.70-0.87x,
+/// EPOS-26 0.70-0.94x, AVX2 within noise; OBB pass 1 (BlocksSink) alike;
+/// the 14-DOP folded was 1.06-1.17x slower on both, so smaller sets keep the
+/// plain order.
+inline constexpr bool FoldProjections(size_t directions) { return 3 * directions > 32; }
+
 /// Vectors buffered between the grouped passes of FixedSink (a block's end
 /// in a pass with extremes drains earlier): each group's loop then ends,
 /// with its mispredicted exit, once per this many vectors.
@@ -324,6 +335,7 @@ struct FixedSink {
       kGrouped ? (2 * kCount + kRegisterAccumulators - 1) / std::max<size_t>(kRegisterAccumulators, 1) : 1;
   static constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
   static constexpr size_t kBuffer = kGrouped ? kGroupedVectors * kMaxLanes : 1;
+  static constexpr bool kFoldProjections = FoldProjections(kCount);
 
   V ox, oy, oz, probe;
   V mn[kCount], mx[kCount];
@@ -362,16 +374,25 @@ struct FixedSink {
     if constexpr (Dir < 3) return ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(x, y, z);
     else return ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(qx, qy, qz);
   }
+  /// One direction's projection folded into its bounds at once, so that it
+  /// dies there (kFoldProjections).
+  template <size_t Dir>
+  HWY_INLINE void UpdateOne(D d, V x, V y, V z, V qx, V qy, V qz) {
+    const V p = Project<Dir>(x, y, z, qx, qy, qz);
+    mn[Dir] = hn::Min(mn[Dir], p), mx[Dir] = hn::Max(mx[Dir], p);
+    if constexpr (kHasCorner && Dir == 3) probe = hn::Add(probe, NonFiniteProbe(d, p));
+  }
   template <size_t... Dir>
   HWY_INLINE void Update(D d, V x, V y, V z, std::index_sequence<Dir...>) {
     const V qx = hn::Sub(x, ox), qy = hn::Sub(y, oy), qz = hn::Sub(z, oz);
-    const V p[kCount] = {Project<Dir>(x, y, z, qx, qy, qz)...};
-    ((mn[Dir] = hn::Min(mn[Dir], p[Dir]), mx[Dir] = hn::Max(mx[Dir], p[Dir])), ...);
-    if constexpr (kHasCorner) {
-      probe = hn::Add(probe, NonFiniteProbe(d, p[3]));
+    if constexpr (kFoldProjections) {
+      (UpdateOne<Dir>(d, x, y, z, qx, qy, qz), ...);
     } else {
-      probe = hn::Add(probe, NonFiniteProbe(d, hn::Add(hn::Add(x, y), z)));
+      const V p[kCount] = {Project<Dir>(x, y, z, qx, qy, qz)...};
+      ((mn[Dir] = hn::Min(mn[Dir], p[Dir]), mx[Dir] = hn::Max(mx[Dir], p[Dir])), ...);
+      if constexpr (kHasCorner) probe = hn::Add(probe, NonFiniteProbe(d, p[3]));
     }
+    if constexpr (!kHasCorner) probe = hn::Add(probe, NonFiniteProbe(d, hn::Add(hn::Add(x, y), z)));
   }
   /// Directions [kBegin, kBegin + sizeof...(I)) over the buffered vectors,
   /// their accumulators (and the probe, in the group that computes it) in

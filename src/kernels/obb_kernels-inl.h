@@ -74,13 +74,29 @@ struct BlocksSink {
                    : mn[Dir]),
      ...);
   }
+  template <size_t Dir>
+  static HWY_INLINE V Project(V x, V y, V z, V qx, V qy, V qz) {
+    if constexpr (Dir < 3) return ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(x, y, z);
+    else return ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(qx, qy, qz);
+  }
+  template <size_t Dir>
+  HWY_INLINE void UpdateOne(D d, V x, V y, V z, V qx, V qy, V qz) {
+    const V p = Project<Dir>(x, y, z, qx, qy, qz);
+    mn[Dir] = hn::Min(mn[Dir], p), mx[Dir] = hn::Max(mx[Dir], p);
+    if constexpr (Dir == 3) probe = hn::Add(probe, NonFiniteProbe(d, p));  // (1, 1, 1): every coordinate
+  }
+  /// FixedSink's two orders (FoldProjections): each projection folded into
+  /// its bounds at once for the 26-DOP, all projections first otherwise.
   template <size_t... Dir>
   HWY_INLINE void Update(D d, V x, V y, V z, std::index_sequence<Dir...>) {
     const V qx = hn::Sub(x, ox), qy = hn::Sub(y, oy), qz = hn::Sub(z, oz);
-    const V p[kCount] = {(Dir < 3 ? ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(x, y, z)
-                                  : ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(qx, qy, qz))...};
-    ((mn[Dir] = hn::Min(mn[Dir], p[Dir]), mx[Dir] = hn::Max(mx[Dir], p[Dir])), ...);
-    probe = hn::Add(probe, NonFiniteProbe(d, p[3]));  // (1, 1, 1): every coordinate
+    if constexpr (FoldProjections(kCount)) {
+      (UpdateOne<Dir>(d, x, y, z, qx, qy, qz), ...);
+    } else {
+      const V p[kCount] = {Project<Dir>(x, y, z, qx, qy, qz)...};
+      ((mn[Dir] = hn::Min(mn[Dir], p[Dir]), mx[Dir] = hn::Max(mx[Dir], p[Dir])), ...);
+      probe = hn::Add(probe, NonFiniteProbe(d, p[3]));
+    }
   }
   HWY_INLINE void Add(D d, V x, V y, V z, size_t vi) {
     Update(d, x, y, z, std::make_index_sequence<kCount>());
@@ -382,11 +398,21 @@ struct AxesSink {
   V a[kCount], b[kCount], c[kCount];
   V mn[kCount], mx[kCount];
 
+  template <size_t Dir>
+  HWY_INLINE void AddOne(V qx, V qy, V qz) {
+    const V p = hn::Add(hn::Add(hn::Mul(a[Dir], qx), hn::Mul(b[Dir], qy)), hn::Mul(c[Dir], qz));
+    mn[Dir] = hn::Min(mn[Dir], p), mx[Dir] = hn::Max(mx[Dir], p);
+  }
+  /// Each projection folded into its bounds at once (as FixedSink does for
+  /// the 26-DOP, FoldProjections; the coefficients take 3 kCount registers
+  /// more here, so every count folds). Against all projections first
+  /// (obb_speed, alternating runs, Zen 4): DiTO-26 0.84-0.93x the time and
+  /// DiTO-14 0.86-0.93x on AVX-512, about the same on AVX2, within noise on
+  /// SSE4.
   template <size_t... Dir>
   HWY_INLINE void Add(D, V x, V y, V z, std::index_sequence<Dir...>) {
     const V qx = hn::Sub(x, ox), qy = hn::Sub(y, oy), qz = hn::Sub(z, oz);
-    const V p[kCount] = {hn::Add(hn::Add(hn::Mul(a[Dir], qx), hn::Mul(b[Dir], qy)), hn::Mul(c[Dir], qz))...};
-    ((mn[Dir] = hn::Min(mn[Dir], p[Dir]), mx[Dir] = hn::Max(mx[Dir], p[Dir])), ...);
+    (AddOne<Dir>(qx, qy, qz), ...);
   }
   HWY_INLINE void Add(D d, V x, V y, V z, size_t) { Add(d, x, y, z, std::make_index_sequence<kCount>()); }
 };
