@@ -309,6 +309,36 @@ inline constexpr size_t kRegisterAccumulators =
 /// plain order.
 inline constexpr bool FoldProjections(size_t directions) { return 3 * directions > 32; }
 
+/// Direction Dir of kTable: the raw point's coordinate for the axes, the
+/// projection of q = p - o for the rest (the reference's ProjectInt).
+template <const IntNormal* kTable, size_t Dir, class V>
+HWY_INLINE V ProjectFixed(V x, V y, V z, V qx, V qy, V qz) {
+  if constexpr (Dir < 3) return ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(x, y, z);
+  else return ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(qx, qy, qz);
+}
+template <const IntNormal* kTable, bool kCornerProbe, size_t Dir, class D, class V>
+HWY_INLINE void FoldBound(D d, V x, V y, V z, V qx, V qy, V qz, V* mn, V* mx, V& probe) {
+  const V p = ProjectFixed<kTable, Dir>(x, y, z, qx, qy, qz);
+  mn[Dir] = hn::Min(mn[Dir], p), mx[Dir] = hn::Max(mx[Dir], p);
+  if constexpr (kCornerProbe && Dir == 3) probe = hn::Add(probe, NonFiniteProbe(d, p));
+}
+/// One vector of points into the bounds mn/mx of every direction Dir, in the
+/// order FoldProjections picks; with kCornerProbe, direction 3 (the (1, 1, 1)
+/// corner, which involves every coordinate) also feeds the NaN/inf probe.
+/// mn and mx are a sink's arrays, indexed only by constants, so that they
+/// stay in registers.
+template <const IntNormal* kTable, bool kCornerProbe, class D, class V, size_t... Dir>
+HWY_INLINE void UpdateBounds(D d, V x, V y, V z, V qx, V qy, V qz, V* mn, V* mx, V& probe,
+                             std::index_sequence<Dir...>) {
+  if constexpr (FoldProjections(sizeof...(Dir))) {
+    (FoldBound<kTable, kCornerProbe, Dir>(d, x, y, z, qx, qy, qz, mn, mx, probe), ...);
+  } else {
+    const V p[sizeof...(Dir)] = {ProjectFixed<kTable, Dir>(x, y, z, qx, qy, qz)...};
+    ((mn[Dir] = hn::Min(mn[Dir], p[Dir]), mx[Dir] = hn::Max(mx[Dir], p[Dir])), ...);
+    if constexpr (kCornerProbe) probe = hn::Add(probe, NonFiniteProbe(d, p[3]));
+  }
+}
+
 /// Vectors buffered between the grouped passes of FixedSink (a block's end
 /// in a pass with extremes drains earlier): each group's loop then ends,
 /// with its mispredicted exit, once per this many vectors.
@@ -335,7 +365,6 @@ struct FixedSink {
       kGrouped ? (2 * kCount + kRegisterAccumulators - 1) / std::max<size_t>(kRegisterAccumulators, 1) : 1;
   static constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
   static constexpr size_t kBuffer = kGrouped ? kGroupedVectors * kMaxLanes : 1;
-  static constexpr bool kFoldProjections = FoldProjections(kCount);
 
   V ox, oy, oz, probe;
   V mn[kCount], mx[kCount];
@@ -368,30 +397,10 @@ struct FixedSink {
                                 : mn[Dir]),
      ...);
   }
-  /// Direction Dir's projection: axes of the raw point, the rest of q = p - o.
-  template <size_t Dir>
-  static HWY_INLINE V Project(V x, V y, V z, V qx, V qy, V qz) {
-    if constexpr (Dir < 3) return ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(x, y, z);
-    else return ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(qx, qy, qz);
-  }
-  /// One direction's projection folded into its bounds at once, so that it
-  /// dies there (kFoldProjections).
-  template <size_t Dir>
-  HWY_INLINE void UpdateOne(D d, V x, V y, V z, V qx, V qy, V qz) {
-    const V p = Project<Dir>(x, y, z, qx, qy, qz);
-    mn[Dir] = hn::Min(mn[Dir], p), mx[Dir] = hn::Max(mx[Dir], p);
-    if constexpr (kHasCorner && Dir == 3) probe = hn::Add(probe, NonFiniteProbe(d, p));
-  }
   template <size_t... Dir>
-  HWY_INLINE void Update(D d, V x, V y, V z, std::index_sequence<Dir...>) {
+  HWY_INLINE void Update(D d, V x, V y, V z, std::index_sequence<Dir...> dirs) {
     const V qx = hn::Sub(x, ox), qy = hn::Sub(y, oy), qz = hn::Sub(z, oz);
-    if constexpr (kFoldProjections) {
-      (UpdateOne<Dir>(d, x, y, z, qx, qy, qz), ...);
-    } else {
-      const V p[kCount] = {Project<Dir>(x, y, z, qx, qy, qz)...};
-      ((mn[Dir] = hn::Min(mn[Dir], p[Dir]), mx[Dir] = hn::Max(mx[Dir], p[Dir])), ...);
-      if constexpr (kHasCorner) probe = hn::Add(probe, NonFiniteProbe(d, p[3]));
-    }
+    UpdateBounds<kTable, kHasCorner>(d, x, y, z, qx, qy, qz, mn, mx, probe, dirs);
     if constexpr (!kHasCorner) probe = hn::Add(probe, NonFiniteProbe(d, hn::Add(hn::Add(x, y), z)));
   }
   /// Directions [kBegin, kBegin + sizeof...(I)) over the buffered vectors,
@@ -409,7 +418,7 @@ struct FixedSink {
     for (size_t j = 0; j < buffered; ++j) {
       const V x = hn::Load(d, bx + j * N), y = hn::Load(d, by + j * N), z = hn::Load(d, bz + j * N);
       const V qx = hn::Sub(x, ox), qy = hn::Sub(y, oy), qz = hn::Sub(z, oz);
-      const V p[kSize] = {Project<kBegin + I>(x, y, z, qx, qy, qz)...};
+      const V p[kSize] = {ProjectFixed<kTable, kBegin + I>(x, y, z, qx, qy, qz)...};
       ((lmn[I] = hn::Min(lmn[I], p[I]), lmx[I] = hn::Max(lmx[I], p[I])), ...);
       if constexpr (kProbeCorner) pr = hn::Add(pr, NonFiniteProbe(d, p[3 - kBegin]));
       if constexpr (kProbeSum) pr = hn::Add(pr, NonFiniteProbe(d, hn::Add(hn::Add(x, y), z)));

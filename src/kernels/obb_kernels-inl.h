@@ -74,29 +74,10 @@ struct BlocksSink {
                    : mn[Dir]),
      ...);
   }
-  template <size_t Dir>
-  static HWY_INLINE V Project(V x, V y, V z, V qx, V qy, V qz) {
-    if constexpr (Dir < 3) return ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(x, y, z);
-    else return ProjectInt<kTable[Dir].x, kTable[Dir].y, kTable[Dir].z>(qx, qy, qz);
-  }
-  template <size_t Dir>
-  HWY_INLINE void UpdateOne(D d, V x, V y, V z, V qx, V qy, V qz) {
-    const V p = Project<Dir>(x, y, z, qx, qy, qz);
-    mn[Dir] = hn::Min(mn[Dir], p), mx[Dir] = hn::Max(mx[Dir], p);
-    if constexpr (Dir == 3) probe = hn::Add(probe, NonFiniteProbe(d, p));  // (1, 1, 1): every coordinate
-  }
-  /// FixedSink's two orders (FoldProjections): each projection folded into
-  /// its bounds at once for the 26-DOP, all projections first otherwise.
   template <size_t... Dir>
-  HWY_INLINE void Update(D d, V x, V y, V z, std::index_sequence<Dir...>) {
+  HWY_INLINE void Update(D d, V x, V y, V z, std::index_sequence<Dir...> dirs) {
     const V qx = hn::Sub(x, ox), qy = hn::Sub(y, oy), qz = hn::Sub(z, oz);
-    if constexpr (FoldProjections(kCount)) {
-      (UpdateOne<Dir>(d, x, y, z, qx, qy, qz), ...);
-    } else {
-      const V p[kCount] = {Project<Dir>(x, y, z, qx, qy, qz)...};
-      ((mn[Dir] = hn::Min(mn[Dir], p[Dir]), mx[Dir] = hn::Max(mx[Dir], p[Dir])), ...);
-      probe = hn::Add(probe, NonFiniteProbe(d, p[3]));
-    }
+    UpdateBounds<kTable, true>(d, x, y, z, qx, qy, qz, mn, mx, probe, dirs);  // kNormals98: (1, 1, 1) is 3
   }
   HWY_INLINE void Add(D d, V x, V y, V z, size_t vi) {
     Update(d, x, y, z, std::make_index_sequence<kCount>());
