@@ -13,8 +13,10 @@
 // arithmetic that evaluates it.
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include "core/kdop_raw.h"
 #include "core/rounding.h"
@@ -71,8 +73,37 @@ FinishPlan MakeFinishPlan(const NormalSet& normals, ScalarType type) {
   return plan;
 }
 
+namespace {
+
+/// A fixed set's plan for each input precision, built once (thread-safe
+/// static initialisation): a fixed set has the same directions however the
+/// caller obtained it, and building the plan per call (an allocation and a
+/// division per direction) took 4 % of a 3,600-point 26-DOP on AVX-512.
+const FinishPlan& FixedFinishPlan(int k, ScalarType type) {
+  static constexpr int kFixed[] = {6, 14, 18, 26, 98};
+  static const std::vector<FinishPlan> plans = [] {
+    std::vector<FinishPlan> all;
+    for (int fixed : kFixed) {
+      for (ScalarType t : {ScalarType::kFloat32, ScalarType::kFloat64}) {
+        all.push_back(MakeFinishPlan(NormalSet::FixedRef(fixed), t));
+      }
+    }
+    return all;
+  }();
+  const size_t i = static_cast<size_t>(std::find(std::begin(kFixed), std::end(kFixed), k) - std::begin(kFixed));
+  if (i == std::size(kFixed)) throw std::logic_error("bvkit: no fixed normal set with this k");  // cannot happen
+  return plans[2 * i + (type == ScalarType::kFloat64 ? 1 : 0)];
+}
+
+}  // namespace
+
 void FinishKdopInto(const KdopRaw& raw, const NormalSet& normals, ScalarType type, double* out_lo, double* out_hi) {
-  FinishKdopInto(raw, MakeFinishPlan(normals, raw.in_double ? ScalarType::kFloat64 : type), out_lo, out_hi);
+  const ScalarType precision = raw.in_double ? ScalarType::kFloat64 : type;
+  if (normals.is_fixed()) {
+    FinishKdopInto(raw, FixedFinishPlan(normals.fixed_k(), precision), out_lo, out_hi);
+  } else {
+    FinishKdopInto(raw, MakeFinishPlan(normals, precision), out_lo, out_hi);
+  }
 }
 
 void FinishKdopInto(const KdopRaw& raw, const FinishPlan& plan, double* out_lo, double* out_hi) {
