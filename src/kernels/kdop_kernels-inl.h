@@ -288,9 +288,10 @@ HWY_INLINE hn::Vec<D> NonFiniteProbe(D /*d*/, hn::Vec<D> s) {
 /// Accumulators a group of FixedSink may keep in registers: 8 on targets
 /// with 16 vector registers (SSE4, AVX2), 26 on AVX-512 (32), where only the
 /// 98-DOP groups (kGrouped): in one pass its 98 accumulators spilled on
-/// every vector, and 4 groups of 12-13 directions took 0.31-0.40x the time
-/// on Zen 4 (AVX-512, interleaved A/B on gaussian sets of 4k-1M points and
-/// frog, tiger, hand; 7 groups of 7: 0.35-0.44x, 5 of 10: 0.34-0.43x).
+/// every vector, and 4 groups of 12-13 directions took 0.31-0.44x the time
+/// on Zen 4 (AVX-512, two interleaved A/B runs on gaussian sets of 4k-1M
+/// points and frog, tiger, hand; 7 groups of 7: 0.35-0.44x, 5 of 10:
+/// 0.34-0.43x).
 /// Grouping the 18- and 26-DOP there as well was 1.2-2.1x slower and within
 /// noise respectively, so it stays off.
 inline constexpr size_t kRegisterAccumulators =
@@ -354,8 +355,8 @@ struct FixedSink {
   static constexpr bool kHasCorner = kCount > 3 && kTable[3].x == 1 && kTable[3].y == 1 && kTable[3].z == 1;
   // Grouped (the 98-DOP on SSE4, AVX2 and AVX-512): Add buffers the points,
   // and each group of directions then runs over the buffer with its
-  // accumulators in registers. Each lane still sees the same points in the same order, so
-  // the bounds are those of one pass. Measured on Zen 3 (interleaved A/B):
+  // accumulators in registers. Each lane still sees the same points in the
+  // same order, so the bounds are those of one pass. Measured on Zen 3 (interleaved A/B):
   // the 98-DOP takes 0.87-0.95x the time of one pass on AVX2, 0.88-1.00x on
   // SSE4; grouping the 14- and 26-DOP made them 1.02-1.6x slower: their
   // spills cost less than the groups' reloads and repeated p - o (that pass
