@@ -44,6 +44,9 @@ inline constexpr IntNormal kNormals18[9] = {{1, 0, 0}, {0, 1, 0},  {0, 0, 1},
                                             {1, 1, 0}, {1, -1, 0}, {1, 0, 1},
                                             {1, 0, -1}, {0, 1, 1}, {0, 1, -1}};
 
+/// The k of every fixed set (those FixedSetForK knows), smallest first.
+inline constexpr int kFixedSetKs[] = {6, 14, 18, 26, 98};
+
 /// The fixed sets by k: 6, 14, 18, 26, 98. Returns nullptr-table for others.
 constexpr FixedNormalSet FixedSetForK(int k) {
   switch (k) {

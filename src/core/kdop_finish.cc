@@ -80,18 +80,18 @@ namespace {
 /// caller obtained it, and building the plan per call (an allocation and a
 /// division per direction) took 4 % of a 3,600-point 26-DOP on AVX-512.
 const FinishPlan& FixedFinishPlan(int k, ScalarType type) {
-  static constexpr int kFixed[] = {6, 14, 18, 26, 98};
   static const std::vector<FinishPlan> plans = [] {
     std::vector<FinishPlan> all;
-    for (int fixed : kFixed) {
+    for (int fixed : kFixedSetKs) {
       for (ScalarType t : {ScalarType::kFloat32, ScalarType::kFloat64}) {
         all.push_back(MakeFinishPlan(NormalSet::FixedRef(fixed), t));
       }
     }
     return all;
   }();
-  const size_t i = static_cast<size_t>(std::find(std::begin(kFixed), std::end(kFixed), k) - std::begin(kFixed));
-  if (i == std::size(kFixed)) throw std::logic_error("bvkit: no fixed normal set with this k");  // cannot happen
+  const size_t i =
+      static_cast<size_t>(std::find(std::begin(kFixedSetKs), std::end(kFixedSetKs), k) - std::begin(kFixedSetKs));
+  if (i == std::size(kFixedSetKs)) throw std::logic_error("bvkit: no fixed normal set with this k");  // cannot happen
   return plans[2 * i + (type == ScalarType::kFloat64 ? 1 : 0)];
 }
 

@@ -1,6 +1,7 @@
 // NormalSet construction: the fixed integer tables, or a caller's directions.
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "bvkit/errors.h"
 #include "bvkit/kdop.h"
@@ -29,7 +30,11 @@ NormalSet NormalSet::Build(int k) {
 const NormalSet& NormalSet::FixedRef(int k) {
   // Built once (thread-safe static initialisation): the long double
   // arithmetic and the allocations cost more than a small input's pass.
-  static const NormalSet sets[] = {Build(6), Build(14), Build(18), Build(26), Build(98)};
+  static const std::vector<NormalSet> sets = [] {
+    std::vector<NormalSet> all;
+    for (int fixed : kFixedSetKs) all.push_back(Build(fixed));
+    return all;
+  }();
   for (const NormalSet& set : sets) {
     if (set.fixed_k_ == k) return set;
   }

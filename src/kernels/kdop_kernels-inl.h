@@ -356,11 +356,12 @@ struct FixedSink {
   // Grouped (the 98-DOP on SSE4, AVX2 and AVX-512): Add buffers the points,
   // and each group of directions then runs over the buffer with its
   // accumulators in registers. Each lane still sees the same points in the
-  // same order, so the bounds are those of one pass. Measured on Zen 3 (interleaved A/B):
-  // the 98-DOP takes 0.87-0.95x the time of one pass on AVX2, 0.88-1.00x on
-  // SSE4; grouping the 14- and 26-DOP made them 1.02-1.6x slower: their
-  // spills cost less than the groups' reloads and repeated p - o (that pass
-  // is bound by the FP ports, not by the spill stores).
+  // same order, so the bounds are those of one pass. Measured on Zen 3
+  // (interleaved A/B): the 98-DOP takes 0.87-0.95x the time of one pass on
+  // AVX2, 0.88-1.00x on SSE4; grouping the 14- and 26-DOP made them
+  // 1.02-1.6x slower: their spills cost less than the groups' reloads and
+  // repeated p - o (that pass is bound by the FP ports, not by the spill
+  // stores). AVX-512: kRegisterAccumulators.
   static constexpr bool kGrouped = kRegisterAccumulators != 0 && kCount > 16;
   static constexpr size_t kGroups =
       kGrouped ? (2 * kCount + kRegisterAccumulators - 1) / std::max<size_t>(kRegisterAccumulators, 1) : 1;
