@@ -20,35 +20,49 @@ struct AabbSink {
     lo[0] = hn::Min(lo[0], x), hi[0] = hn::Max(hi[0], x);
     lo[1] = hn::Min(lo[1], y), hi[1] = hn::Max(hi[1], y);
     lo[2] = hn::Min(lo[2], z), hi[2] = hn::Max(hi[2], z);
-    probe = hn::Or(probe, NonFiniteProbe(d, hn::Add(hn::Add(x, y), z)));  // as PackedAabb's
+    probe = AddNonFiniteProbe(d, probe, hn::Add(hn::Add(x, y), z));
   }
 };
 
 /// Packed xyz without deinterleaving: min/max of the raw loads. Lane l of the
 /// j-th load of a triple holds coordinate (j * N + l) % 3 of some point, for
 /// every triple, so the per-lane bounds sort into x, y, z at the end. Exact,
-/// like every min/max; the NaN probe is the same s - s as elsewhere, but
-/// gathered with a bitwise Or (+0 has no bits set, NaN keeps its exponent):
-/// an Add chain (latency 3) bounded this loop, whose min/max chains have
-/// latency 1.
+/// like every min/max.
+///
+/// The loop is bound by its vector operations, so the NaN/inf probe is the
+/// cheapest exact one per target. With native FMA, one x * 0 + probe per load
+/// (0 for finite x, NaN for NaN or +-inf, and NaN stays): the FMA pipes are
+/// idle here, and the probe's three chains hide the FMA's latency (AVX-512
+/// 0.70-0.93x the time of the sum probe, AVX2 0.70-0.97x, interleaved on
+/// Zen 4). Without (SSE4, where MulAdd is two operations): s - s of the sum
+/// s = a + b + c, gathered with a bitwise Or (+0 has no bits set, NaN keeps
+/// its exponent).
 template <class D>
 void PackedAabb(D d, const hn::TFromD<D>* p, size_t vectors, hn::TFromD<D>* lo, hn::TFromD<D>* hi, bool* bad) {
   using T = hn::TFromD<D>;
   const size_t N = hn::Lanes(d);
   auto lo0 = hn::Set(d, std::numeric_limits<T>::infinity()), lo1 = lo0, lo2 = lo0;
   auto hi0 = hn::Set(d, -std::numeric_limits<T>::infinity()), hi1 = hi0, hi2 = hi0;
-  auto probe = hn::Zero(d);
+  const auto zero = hn::Zero(d);
+  auto probe0 = zero, probe1 = zero, probe2 = zero;
+  // No software prefetch: the hardware prefetcher keeps up with this light
+  // loop, and the three prefetches a step cost load slots (without them
+  // 0.73-0.84x the time at 1M and 10M points, the same in cache).
   for (size_t j = 0; j < vectors; ++j, p += 3 * N) {
-    // Past L2 this keeps enough misses in flight to read near the streaming
-    // sum's rate, which has 8 independent loads per iteration where this
-    // loop has 3 (stream-inl.h).
-    PrefetchAhead(p, 3 * N * sizeof(T));
-    const auto a = hn::LoadU(d, p), b = hn::LoadU(d, p + N), c = hn::LoadU(d, p + 2 * N);
+    auto a = hn::LoadU(d, p), b = hn::LoadU(d, p + N), c = hn::LoadU(d, p + 2 * N);
+    KeepInRegister(a), KeepInRegister(b), KeepInRegister(c);
     lo0 = hn::Min(lo0, a), hi0 = hn::Max(hi0, a);
     lo1 = hn::Min(lo1, b), hi1 = hn::Max(hi1, b);
     lo2 = hn::Min(lo2, c), hi2 = hn::Max(hi2, c);
-    probe = hn::Or(probe, NonFiniteProbe(d, hn::Add(hn::Add(a, b), c)));
+#if HWY_NATIVE_FMA
+    probe0 = hn::MulAdd(a, zero, probe0);
+    probe1 = hn::MulAdd(b, zero, probe1);
+    probe2 = hn::MulAdd(c, zero, probe2);
+#else
+    probe0 = hn::Or(probe0, NonFiniteProbe(d, hn::Add(hn::Add(a, b), c)));
+#endif
   }
+  const auto probe = hn::Or(hn::Or(probe0, probe1), probe2);
   *bad = !hn::AllTrue(d, hn::Eq(probe, hn::Zero(d)));
   constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
   HWY_ALIGN T l[3 * kMaxLanes], h[3 * kMaxLanes];

@@ -283,6 +283,18 @@ HWY_INLINE hn::Vec<D> NonFiniteProbe(D /*d*/, hn::Vec<D> s) {
   return hn::Sub(s, s);  // 0 for finite s, NaN for NaN or +-inf
 }
 
+/// probe + (0 for finite s, NaN for NaN or +-inf): probe stays 0 while every
+/// s is finite, and NaN once one is not. One FMA (s * 0 + probe) where FMA is
+/// native, else s - s and an add.
+template <class D>
+HWY_INLINE hn::Vec<D> AddNonFiniteProbe(D d, hn::Vec<D> probe, hn::Vec<D> s) {
+#if HWY_NATIVE_FMA
+  return hn::MulAdd(s, hn::Zero(d), probe);
+#else
+  return hn::Add(probe, NonFiniteProbe(d, s));
+#endif
+}
+
 // ---------------------------------------------------------------- fixed sets
 
 /// Accumulators a group of FixedSink may keep in registers: 8 on targets
@@ -321,7 +333,7 @@ template <const IntNormal* kTable, bool kCornerProbe, size_t Dir, class D, class
 HWY_INLINE void FoldBound(D d, V x, V y, V z, V qx, V qy, V qz, V* mn, V* mx, V& probe) {
   const V p = ProjectFixed<kTable, Dir>(x, y, z, qx, qy, qz);
   mn[Dir] = hn::Min(mn[Dir], p), mx[Dir] = hn::Max(mx[Dir], p);
-  if constexpr (kCornerProbe && Dir == 3) probe = hn::Add(probe, NonFiniteProbe(d, p));
+  if constexpr (kCornerProbe && Dir == 3) probe = AddNonFiniteProbe(d, probe, p);
 }
 /// One vector of points into the bounds mn/mx of every direction Dir, in the
 /// order FoldProjections picks; with kCornerProbe, direction 3 (the (1, 1, 1)
@@ -336,7 +348,7 @@ HWY_INLINE void UpdateBounds(D d, V x, V y, V z, V qx, V qy, V qz, V* mn, V* mx,
   } else {
     const V p[sizeof...(Dir)] = {ProjectFixed<kTable, Dir>(x, y, z, qx, qy, qz)...};
     ((mn[Dir] = hn::Min(mn[Dir], p[Dir]), mx[Dir] = hn::Max(mx[Dir], p[Dir])), ...);
-    if constexpr (kCornerProbe) probe = hn::Add(probe, NonFiniteProbe(d, p[3]));
+    if constexpr (kCornerProbe) probe = AddNonFiniteProbe(d, probe, p[3]);
   }
 }
 
@@ -403,7 +415,7 @@ struct FixedSink {
   HWY_INLINE void Update(D d, V x, V y, V z, std::index_sequence<Dir...> dirs) {
     const V qx = hn::Sub(x, ox), qy = hn::Sub(y, oy), qz = hn::Sub(z, oz);
     UpdateBounds<kTable, kHasCorner>(d, x, y, z, qx, qy, qz, mn, mx, probe, dirs);
-    if constexpr (!kHasCorner) probe = hn::Add(probe, NonFiniteProbe(d, hn::Add(hn::Add(x, y), z)));
+    if constexpr (!kHasCorner) probe = AddNonFiniteProbe(d, probe, hn::Add(hn::Add(x, y), z));
   }
   /// Directions [kBegin, kBegin + sizeof...(I)) over the buffered vectors,
   /// their accumulators (and the probe, in the group that computes it) in
@@ -422,8 +434,8 @@ struct FixedSink {
       const V qx = hn::Sub(x, ox), qy = hn::Sub(y, oy), qz = hn::Sub(z, oz);
       const V p[kSize] = {ProjectFixed<kTable, kBegin + I>(x, y, z, qx, qy, qz)...};
       ((lmn[I] = hn::Min(lmn[I], p[I]), lmx[I] = hn::Max(lmx[I], p[I])), ...);
-      if constexpr (kProbeCorner) pr = hn::Add(pr, NonFiniteProbe(d, p[3 - kBegin]));
-      if constexpr (kProbeSum) pr = hn::Add(pr, NonFiniteProbe(d, hn::Add(hn::Add(x, y), z)));
+      if constexpr (kProbeCorner) pr = AddNonFiniteProbe(d, pr, p[3 - kBegin]);
+      if constexpr (kProbeSum) pr = AddNonFiniteProbe(d, pr, hn::Add(hn::Add(x, y), z));
     }
     ((mn[kBegin + I] = lmn[I], mx[kBegin + I] = lmx[I]), ...);
     probe = pr;
@@ -570,7 +582,7 @@ void CustomKdop(D d, const PointsView& v, const NormalSet& normals, bool extreme
     decltype(reset)& reset_fn;
     HWY_INLINE void Add(D, V x, V y, V z, size_t vi) {
       const V qx = hn::Sub(x, ox), qy = hn::Sub(y, oy), qz = hn::Sub(z, oz);
-      probe = hn::Add(probe, NonFiniteProbe(d, hn::Add(hn::Add(x, y), z)));
+      probe = AddNonFiniteProbe(d, probe, hn::Add(hn::Add(x, y), z));
       for (size_t i = 0; i < m; ++i) {
         const V px = axis[i] ? x : qx, py = axis[i] ? y : qy, pz = axis[i] ? z : qz;
         const V p = hn::Add(hn::Add(hn::Mul(hn::Set(d, a[i]), px), hn::Mul(hn::Set(d, b[i]), py)),

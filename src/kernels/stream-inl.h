@@ -110,6 +110,18 @@ inline constexpr XyzPermutes<int64_t, 8> kXyzPermutes64{};
 }  // namespace detail
 #endif
 
+/// Pins a loaded vector to a register. GCC otherwise folds each use of a
+/// load into its own memory operand: PackedAabb's three loads became nine on
+/// AVX-512, and Zen 4 retires one 64-byte load a cycle.
+template <class V>
+HWY_INLINE void KeepInRegister(V& v) {
+#if HWY_ARCH_X86 && HWY_TARGET != HWY_EMU128 && HWY_TARGET != HWY_SCALAR && defined(__GNUC__)
+  asm("" : "+v"(v.raw));
+#else
+  (void)v;
+#endif
+}
+
 /// Deinterleaves N packed xyz points. On AVX-512 two two-register permutes per
 /// coordinate (six per vector) replace Highway 1.0.3's generic byte-shuffle
 /// LoadInterleaved3 (about twenty operations, all on the shuffle port), which
@@ -120,7 +132,8 @@ HWY_INLINE void LoadXyz(D d, const hn::TFromD<D>* HWY_RESTRICT p, hn::Vec<D>& x,
 #if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
   using T = hn::TFromD<D>;
   if constexpr (sizeof(hn::Vec<D>) == 64) {
-    const hn::Vec<D> a = hn::LoadU(d, p), b = hn::LoadU(d, p + hn::Lanes(d)), c = hn::LoadU(d, p + 2 * hn::Lanes(d));
+    hn::Vec<D> a = hn::LoadU(d, p), b = hn::LoadU(d, p + hn::Lanes(d)), c = hn::LoadU(d, p + 2 * hn::Lanes(d));
+    KeepInRegister(a), KeepInRegister(b), KeepInRegister(c);
     hn::Vec<D>* out[3] = {&x, &y, &z};
     for (int k = 0; k < 3; ++k) {
       if constexpr (sizeof(T) == 4) {
