@@ -248,6 +248,7 @@ void ResolveAxesFromBoxes(D d, const PointsView& v, const ExtremeTrack<hn::TFrom
   const size_t N = hn::Lanes(d), n = v.size(), box_points = track.BoxVectors() * N;
   const size_t count = track.box_values / (6 * N);
   const T* boxes = track.boxes.get();
+  constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
   if (count == 0) {  // no points: the empty bounds, as the tracking gives them
     for (int a = 0; a < 3; ++a) raw.min[a] = std::numeric_limits<double>::infinity(), raw.max[a] = -raw.min[a];
     return;
@@ -265,12 +266,28 @@ void ResolveAxesFromBoxes(D d, const PointsView& v, const ExtremeTrack<hn::TFrom
     const T value = hn::GetLane(j < 3 ? hn::MinOfLanes(d, run[j]) : hn::MaxOfLanes(d, run[j]));
     const V wanted = hn::Set(d, value);
     size_t box = 0;
-    while (box < count && hn::AllFalse(d, hn::Eq(hn::LoadU(d, boxes + 6 * N * box + j * N), wanted))) ++box;
+    auto hit = hn::FirstN(d, 0);
+    for (; box < count; ++box) {
+      hit = hn::Eq(hn::LoadU(d, boxes + 6 * N * box + j * N), wanted);
+      if (!hn::AllFalse(d, hit)) break;
+    }
+    // Only the lanes whose box attains the bound hold points attaining it:
+    // their positions in the block (one per vector), in sequence order.
+    HWY_ALIGN T hit_lanes[kMaxLanes];
+    hn::Store(hn::VecFromMask(d, hit), d, hit_lanes);
+    size_t candidates[kMaxLanes], hits = 0;
+    for (size_t l = 0; l < N; ++l) {
+      if (hit_lanes[l] != T(0)) candidates[hits++] = l;
+    }
     size_t found = 0;
-    for (size_t k = box * box_points, end = std::min(n, k + box_points); box < count && k < end; ++k) {
-      if (LoadScalar<T>(v.base[a], v.BufferIndex(k), v.stride) == value) {
-        found = k;
-        break;
+    bool done = false;
+    for (size_t k0 = box * box_points; box < count && !done && k0 < std::min(n, (box + 1) * box_points); k0 += N) {
+      for (size_t c = 0; c < hits; ++c) {
+        const size_t k = k0 + candidates[c];
+        if (k < n && LoadScalar<T>(v.base[a], v.BufferIndex(k), v.stride) == value) {
+          found = k, done = true;
+          break;
+        }
       }
     }
     (j < 3 ? raw.argmin : raw.argmax)[a] = found;
