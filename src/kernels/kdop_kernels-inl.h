@@ -281,7 +281,9 @@ void ResolveAxesFromBoxes(D d, const PointsView& v, const ExtremeTrack<hn::TFrom
     }
     size_t found = 0;
     bool done = false;
-    for (size_t k0 = box * box_points; box < count && !done && k0 < std::min(n, (box + 1) * box_points); k0 += N) {
+    // (No box attains it only for NaN input, which the probe rejects: then
+    // box == count and the block starts past the points.)
+    for (size_t k0 = box * box_points, end = std::min(n, k0 + box_points); !done && k0 < end; k0 += N) {
       for (size_t c = 0; c < hits; ++c) {
         const size_t k = k0 + candidates[c];
         if (k < n && LoadScalar<T>(v.base[a], v.BufferIndex(k), v.stride) == value) {

@@ -111,8 +111,9 @@ inline constexpr XyzPermutes<int64_t, 8> kXyzPermutes64{};
 #endif
 
 /// Pins a loaded vector to a register. GCC otherwise folds each use of a
-/// load into its own memory operand: PackedAabb's three loads became nine on
-/// AVX-512, and Zen 4 retires one 64-byte load a cycle.
+/// load into its own memory operand, or loads it again for each destructive
+/// permute: on AVX-512 PackedAabb's three loads a step became nine and
+/// LoadXyz's seven, where Zen 4 retires one 64-byte load a cycle.
 template <class V>
 HWY_INLINE void KeepInRegister(V& v) {
 #if HWY_ARCH_X86 && HWY_TARGET != HWY_EMU128 && HWY_TARGET != HWY_SCALAR && defined(__GNUC__)
