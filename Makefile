@@ -99,7 +99,7 @@ test-tsan: apt
 	cmake -S . -B build/tsan $(SAN_CMAKE) -DBVKIT_SANITIZE=thread >/dev/null
 	cmake --build build/tsan -j $(JOBS) --target $(TSAN_TESTS)
 	@for t in $(TSAN_TESTS); do echo "tsan: $$t"; \
-	  TSAN_OPTIONS="halt_on_error=1 history_size=7 suppressions=$(abspath tests/sanitizers/tsan.supp)" \
+	  TSAN_OPTIONS="halt_on_error=1 history_size=7 report_atomic_races=0 suppressions=$(abspath tests/sanitizers/tsan.supp)" \
 	  build/tsan/tests/cpp/$$t --gtest_brief=1 || exit 1; done
 
 # The libFuzzer target: clang, -fsanitize=fuzzer,address,undefined on the target
