@@ -3,7 +3,6 @@
 #define HWY_TARGET_INCLUDE "kernels/aabb_kernels.cc"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 
-#include "hwy/cache_control.h"
 #include "kernels/kdop_kernels-inl.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -55,9 +54,9 @@ void PackedAabb(D d, const hn::TFromD<D>* p, size_t vectors, hn::TFromD<D>* lo, 
     lo1 = hn::Min(lo1, b), hi1 = hn::Max(hi1, b);
     lo2 = hn::Min(lo2, c), hi2 = hn::Max(hi2, c);
 #if HWY_NATIVE_FMA
-    probe0 = hn::MulAdd(a, zero, probe0);
-    probe1 = hn::MulAdd(b, zero, probe1);
-    probe2 = hn::MulAdd(c, zero, probe2);
+    probe0 = AddNonFiniteProbe(d, probe0, a);
+    probe1 = AddNonFiniteProbe(d, probe1, b);
+    probe2 = AddNonFiniteProbe(d, probe2, c);
 #else
     probe0 = hn::Or(probe0, NonFiniteProbe(d, hn::Add(hn::Add(a, b), c)));
 #endif

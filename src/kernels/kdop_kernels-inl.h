@@ -186,6 +186,22 @@ HWY_INLINE T ProjectScalar(const PointsView& v, size_t k, const Vec3& e, bool ax
   return (static_cast<T>(e.x) * x + static_cast<T>(e.y) * y) + static_cast<T>(e.z) * z;
 }
 
+/// The earliest sequence position attaining a bound in a block of `vectors`
+/// vectors of `lanes` points from `begin`, looking only at the candidate
+/// lanes (ascending): sequence order is vector, then lane. Positions from n
+/// on (the tail's padding) are skipped; 0 when none attains it.
+template <class Attains>
+HWY_INLINE size_t EarliestInBlock(size_t begin, size_t vectors, size_t lanes, const size_t* candidates,
+                                  size_t count, size_t n, const Attains& attains) {
+  for (size_t j = 0; j < vectors; ++j) {
+    for (size_t c = 0; c < count; ++c) {
+      const size_t k = begin + j * lanes + candidates[c];
+      if (k < n && attains(k)) return k;
+    }
+  }
+  return 0;
+}
+
 /// Finds, per direction, the earliest point attaining each bound. The
 /// tracking names, per lane, the first block where that lane reached its
 /// extreme; the earliest block over the lanes attaining the bound holds the
@@ -218,17 +234,10 @@ void ResolveExtremes(const PointsView& v, const std::vector<Vec3>& eval, const s
       for (size_t l = 0; l < lanes; ++l) {
         if (run[l] == value && static_cast<size_t>(blk[l]) == block) candidates[count++] = l;
       }
-      size_t found = 0;
-      bool done = false;
-      for (size_t j = 0; j < block_vectors && !done; ++j) {
-        for (size_t c = 0; c < count; ++c) {
-          const size_t k = block * block_points + j * lanes + candidates[c];
-          if (k < n && ProjectScalar<T>(v, k, eval[dir], axis[dir], ox, oy, oz) == value) {
-            found = k, done = true;
-            break;
-          }
-        }
-      }
+      const size_t found = EarliestInBlock(block * block_points, block_vectors, lanes, candidates, count, n,
+                                           [&](size_t k) {
+                                             return ProjectScalar<T>(v, k, eval[dir], axis[dir], ox, oy, oz) == value;
+                                           });
       (side == 0 ? raw.argmin : raw.argmax)[dir] = found;
       (side == 0 ? raw.min : raw.max)[dir] = static_cast<double>(value);
     }
@@ -279,19 +288,11 @@ void ResolveAxesFromBoxes(D d, const PointsView& v, const ExtremeTrack<hn::TFrom
     for (size_t l = 0; l < N; ++l) {
       if (hit_lanes[l] != T(0)) candidates[hits++] = l;
     }
-    size_t found = 0;
-    bool done = false;
     // (No box attains it only for NaN input, which the probe rejects: then
     // box == count and the block starts past the points.)
-    for (size_t k0 = box * box_points, end = std::min(n, k0 + box_points); !done && k0 < end; k0 += N) {
-      for (size_t c = 0; c < hits; ++c) {
-        const size_t k = k0 + candidates[c];
-        if (k < n && LoadScalar<T>(v.base[a], v.BufferIndex(k), v.stride) == value) {
-          found = k, done = true;
-          break;
-        }
-      }
-    }
+    const size_t found = EarliestInBlock(box * box_points, track.BoxVectors(), N, candidates, hits, n, [&](size_t k) {
+      return LoadScalar<T>(v.base[a], v.BufferIndex(k), v.stride) == value;
+    });
     (j < 3 ? raw.argmin : raw.argmax)[a] = found;
     (j < 3 ? raw.min : raw.max)[a] = static_cast<double>(value);
   }
