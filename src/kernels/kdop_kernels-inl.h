@@ -2,12 +2,16 @@
 // kdop_kernels.cc (foreach_target.h). See kdop_kernels.h for the contract.
 //
 // Plain passes keep one min and one max vector per direction in registers.
-// Passes with extremes track, per lane, the block (BlockShift: 8 or 32
-// vectors) where the running minimum last strictly improved; afterwards, per
-// bound, the lanes that reached it in its first block are rescanned in
-// scalar to find the earliest point attaining it. This costs a compare and
-// two blends per block instead of per vector, and gives exactly the
-// reference's lowest-index tie rule. Fixed sets track the axes otherwise:
+// Passes with extremes find, per bound, the first block (BlockShift: 8 or
+// 32 vectors) where a lane reached it; afterwards only the lanes that reached
+// it there are rescanned in scalar to find the earliest point attaining it,
+// which gives exactly the reference's lowest-index tie rule. Fixed sets that
+// keep their accumulators in registers store them after every block (prefix
+// bounds: one store per bound a block), and the first block reaching a bound
+// is then found by binary search; grouped and custom sets merge each block
+// into per-lane running bounds and the block of their last strict
+// improvement (a compare and two blends per bound a block). Fixed sets track
+// the axes otherwise:
 // every 2^kBoxShift vectors their accumulators, the box block's per-lane
 // exact boxes, are stored as they are (six vector stores; KdopRaw::lane_boxes,
 // which let a growth or far-point pass skip the blocks its filter clears),
@@ -35,12 +39,18 @@ namespace kernels {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-/// log2 of the vectors per tracked block. A flush costs about 15 operations
+/// log2 of the vectors per tracked block. A merge costs about 15 operations
 /// per direction (against ~4 per vector of the pass), so long passes take 32
 /// vectors; the resolve projects up to a block's vectors per bound, a fixed
 /// cost that short passes (in cache, a few microseconds in all) feel, so
 /// they take 8. Measured on the meshes and gaussian sets (issue 3 note).
 inline size_t BlockShift(size_t n) { return n < 16384 ? 3 : 5; }
+
+/// log2 of the vectors per prefix-bounds block: BlockShift's, and 128
+/// vectors from 512k points. The records take 2 vectors per direction a
+/// block: for the 26-DOP a fifth of the input's size again at 32 vectors, a
+/// twentieth at 128, which keeps the stores of passes out of cache small.
+inline size_t PrefixShift(size_t n) { return n < (size_t{1} << 19) ? BlockShift(n) : 7; }
 
 /// Vectors per box block of a fixed-set pass with extremes, 2^kBoxShift (128
 /// float points on AVX2); the boxes take an eighth of the input's size
@@ -86,8 +96,9 @@ HWY_INLINE V ProjectInt(V x, V y, V z) {
 }
 
 /// Running per-lane bounds and the block of their last strict improvement,
-/// kept in memory (touched once per block), for directions [first, m): fixed
-/// sets resolve their axes (0, 1, 2) from the lane boxes instead.
+/// kept in memory (touched once per block), for directions [first, m), or
+/// (RecordPrefix) every block's prefix bounds: fixed sets resolve their axes
+/// (0, 1, 2) from the lane boxes instead.
 template <typename T>
 struct ExtremeTrack {
   using I = hwy::MakeSigned<T>;
@@ -116,6 +127,29 @@ struct ExtremeTrack {
   size_t box_values = 0, box_shift = 0, box_mask = 0;
 
   size_t BlockVectors() const { return mask + 1; }
+
+  /// Prefix bounds (fixed sets whose accumulators stay in registers): after
+  /// each block, the running lane bounds of every direction in [first, end),
+  /// min then max, `2 (end - first)` vectors a block.
+  hwy::AlignedFreeUniquePtr<T[]> prefix;
+  size_t prefix_blocks = 0;
+  /// Switches a track built with m == 0 to prefix bounds for directions
+  /// [first_tracked, m) over n points.
+  void RecordPrefix(size_t n, size_t lanes, size_t first_tracked, size_t m) {
+    first = first_tracked, end = m;
+    prefix_blocks = ((n + lanes - 1) / lanes + mask) >> shift;
+    if (prefix_blocks != 0 && PrefixSlots() != 0) {
+      prefix = hwy::AllocateAligned<T>(prefix_blocks * PrefixSlots() * lanes);
+    }
+  }
+  size_t PrefixSlots() const { return 2 * (end - first); }
+  template <class D>
+  HWY_INLINE void StorePrefix(D d, size_t dir, hn::Vec<D> mn, hn::Vec<D> mx, size_t block) {
+    const size_t N = hn::Lanes(d);
+    T* HWY_RESTRICT r = prefix.get() + (block * PrefixSlots() + 2 * (dir - first)) * N;
+    hn::Store(mn, d, r), hn::Store(mx, d, r + N);
+  }
+
   /// Records box blocks of 2^shift vectors for a pass over n points.
   void RecordBoxes(size_t n, size_t lanes, size_t shift) {
     box_shift = shift, box_mask = (size_t{1} << shift) - 1;
@@ -176,15 +210,21 @@ struct ExtremeTrack {
 
 /// The scalar projection of sequence point k: ((e.x qx + e.y qy) + e.z qz),
 /// the custom sets' expression and, since products by 0, +-1 and +-2 are
-/// exact, the fixed sets' value too.
+/// exact, the fixed sets' value too. `e` holds the coefficients in T
+/// (Coefficients: converted once per bound, not per point).
 template <typename T>
-HWY_INLINE T ProjectScalar(const PointsView& v, size_t k, const Vec3& e, bool axis, T ox, T oy, T oz) {
+HWY_INLINE T ProjectScalar(const PointsView& v, size_t k, const T (&e)[3], bool axis, T ox, T oy, T oz) {
   const size_t i = v.BufferIndex(k);
   T x = LoadScalar<T>(v.base[0], i, v.stride), y = LoadScalar<T>(v.base[1], i, v.stride),
     z = LoadScalar<T>(v.base[2], i, v.stride);
   if (!axis) x = x - ox, y = y - oy, z = z - oz;
-  return (static_cast<T>(e.x) * x + static_cast<T>(e.y) * y) + static_cast<T>(e.z) * z;
+  return (e[0] * x + e[1] * y) + e[2] * z;
 }
+template <typename T>
+struct Coefficients {
+  T e[3];
+  explicit Coefficients(const Vec3& v) : e{static_cast<T>(v.x), static_cast<T>(v.y), static_cast<T>(v.z)} {}
+};
 
 /// The earliest sequence position attaining a bound in a block of `vectors`
 /// vectors of `lanes` points from `begin`, looking only at the candidate
@@ -200,6 +240,19 @@ HWY_INLINE size_t EarliestInBlock(size_t begin, size_t vectors, size_t lanes, co
     }
   }
   return 0;
+}
+
+/// The lanes set in `hit`, ascending, into `candidates`; returns their count.
+template <class D>
+HWY_INLINE size_t CandidateLanes(D d, hn::Mask<D> hit, size_t* candidates) {
+  using T = hn::TFromD<D>;
+  HWY_ALIGN T hit_lanes[HWY_MAX_BYTES / sizeof(T)];
+  hn::Store(hn::VecFromMask(d, hit), d, hit_lanes);
+  size_t count = 0;
+  for (size_t l = 0; l < hn::Lanes(d); ++l) {
+    if (hit_lanes[l] != T(0)) candidates[count++] = l;
+  }
+  return count;
 }
 
 /// Finds, per direction, the earliest point attaining each bound. The
@@ -234,9 +287,10 @@ void ResolveExtremes(const PointsView& v, const std::vector<Vec3>& eval, const s
       for (size_t l = 0; l < lanes; ++l) {
         if (run[l] == value && static_cast<size_t>(blk[l]) == block) candidates[count++] = l;
       }
+      const Coefficients<T> c(eval[dir]);
       const size_t found = EarliestInBlock(block * block_points, block_vectors, lanes, candidates, count, n,
                                            [&](size_t k) {
-                                             return ProjectScalar<T>(v, k, eval[dir], axis[dir], ox, oy, oz) == value;
+                                             return ProjectScalar<T>(v, k, c.e, axis[dir], ox, oy, oz) == value;
                                            });
       (side == 0 ? raw.argmin : raw.argmax)[dir] = found;
       (side == 0 ? raw.min : raw.max)[dir] = static_cast<double>(value);
@@ -282,12 +336,8 @@ void ResolveAxesFromBoxes(D d, const PointsView& v, const ExtremeTrack<hn::TFrom
     }
     // Only the lanes whose box attains the bound hold points attaining it:
     // their positions in the block (one per vector), in sequence order.
-    HWY_ALIGN T hit_lanes[kMaxLanes];
-    hn::Store(hn::VecFromMask(d, hit), d, hit_lanes);
-    size_t candidates[kMaxLanes], hits = 0;
-    for (size_t l = 0; l < N; ++l) {
-      if (hit_lanes[l] != T(0)) candidates[hits++] = l;
-    }
+    size_t candidates[kMaxLanes];
+    const size_t hits = CandidateLanes(d, hit, candidates);
     // (No box attains it only for NaN input, which the probe rejects: then
     // box == count and the block starts past the points.)
     const size_t found = EarliestInBlock(box * box_points, track.BoxVectors(), N, candidates, hits, n, [&](size_t k) {
@@ -295,6 +345,51 @@ void ResolveAxesFromBoxes(D d, const PointsView& v, const ExtremeTrack<hn::TFrom
     });
     (j < 3 ? raw.argmin : raw.argmax)[a] = found;
     (j < 3 ? raw.min : raw.max)[a] = static_cast<double>(value);
+  }
+}
+
+/// The tracked directions' bounds and earliest points from prefix bounds.
+/// The last block's record holds each bound's lanes. A lane's record, once
+/// equal to the bound, stays equal (its running extreme cannot pass the
+/// bound), so the first block where a lane reaches it is found by binary
+/// search; in that block only the lanes that reach it there can hold the
+/// earliest point attaining it (EarliestInBlock).
+template <class D>
+void ResolvePrefix(D d, const PointsView& v, const std::vector<Vec3>& eval, const ExtremeTrack<hn::TFromD<D>>& track,
+                   internal::KdopRaw& raw) {
+  using T = hn::TFromD<D>;
+  constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
+  const size_t N = hn::Lanes(d), n = v.size(), blocks = track.prefix_blocks, slots = track.PrefixSlots();
+  const size_t block_vectors = track.BlockVectors();
+  const T ox = static_cast<T>(raw.origin.x), oy = static_cast<T>(raw.origin.y), oz = static_cast<T>(raw.origin.z);
+  raw.argmin.assign(raw.min.size(), 0);
+  raw.argmax.assign(raw.max.size(), 0);
+  for (size_t slot = 0; slot < slots; ++slot) {
+    const size_t dir = track.first + slot / 2;
+    const bool is_min = slot % 2 == 0;
+    T value = is_min ? std::numeric_limits<T>::infinity() : -std::numeric_limits<T>::infinity();
+    size_t found = 0;  // no points: the empty bound, position 0
+    if (blocks != 0) {
+      const auto record = [&](size_t b) { return hn::Load(d, track.prefix.get() + (b * slots + slot) * N); };
+      value = hn::GetLane(is_min ? hn::MinOfLanes(d, record(blocks - 1)) : hn::MaxOfLanes(d, record(blocks - 1)));
+      const hn::Vec<D> wanted = hn::Set(d, value);
+      // The first block reaching it is in [first, first + len): halve the
+      // range without a branch on the data (a selected add, a fixed count).
+      size_t first = 0;
+      for (size_t len = blocks; len > 1;) {
+        const size_t half = len / 2;
+        first += hn::AllFalse(d, hn::Eq(record(first + half - 1), wanted)) ? half : 0;
+        len -= half;
+      }
+      size_t candidates[kMaxLanes];
+      const size_t count = CandidateLanes(d, hn::Eq(record(first), wanted), candidates);
+      const Coefficients<T> c(eval[dir]);
+      found = EarliestInBlock(first * block_vectors * N, block_vectors, N, candidates, count, n, [&](size_t k) {
+        return ProjectScalar<T>(v, k, c.e, false, ox, oy, oz) == value;
+      });
+    }
+    (is_min ? raw.argmin : raw.argmax)[dir] = found;
+    (is_min ? raw.min : raw.max)[dir] = static_cast<double>(value);
   }
 }
 
@@ -510,11 +605,21 @@ struct FixedSink {
   HWY_INLINE void MergeAll(D d, size_t block, std::index_sequence<Dir...>) {
     (MergeOne<Dir>(d, block), ...);
   }
-  /// Ends tracking block `block` (every direction but the axes).
+  template <size_t... Dir>
+  HWY_INLINE void StorePrefixAll(D d, size_t block, std::index_sequence<Dir...>) {
+    ((Dir >= 3 ? track->StorePrefix(d, Dir, mn[Dir], mx[Dir], block) : void()), ...);
+  }
+  /// Ends tracking block `block` (every direction but the axes): grouped
+  /// sinks merge it into the running bounds, the others store their prefix
+  /// bounds and carry on.
   HWY_INLINE void Flush(D d, size_t block) {
     Drain(d);
-    MergeAll(d, block, std::make_index_sequence<kCount>());
-    ResetRange<3, kCount>(d, std::make_index_sequence<kCount>());
+    if constexpr (kGrouped) {
+      MergeAll(d, block, std::make_index_sequence<kCount>());
+      ResetRange<3, kCount>(d, std::make_index_sequence<kCount>());
+    } else {
+      StorePrefixAll(d, block, std::make_index_sequence<kCount>());
+    }
   }
   /// Ends box block `box`: the axes' accumulators hold its box.
   HWY_INLINE void FlushBox(D d, size_t box) {
@@ -537,8 +642,11 @@ void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::Kdo
   const T x0 = static_cast<T>(raw.origin.x), y0 = static_cast<T>(raw.origin.y), z0 = static_cast<T>(raw.origin.z);
   raw.min.resize(kCount);
   raw.max.resize(kCount);
-  ExtremeTrack<T> track(kExtremes ? kCount : 0, N, BlockShift(v.size()), 3);
   using Sink = FixedSink<D, kTable, kCount, kExtremes>;
+  constexpr bool kPrefix = kExtremes && !Sink::kGrouped;
+  ExtremeTrack<T> track(kExtremes && !kPrefix ? kCount : 0, N,
+                        kPrefix ? PrefixShift(v.size()) : BlockShift(v.size()), 3);
+  if constexpr (kPrefix) track.RecordPrefix(v.size(), N, 3, kCount);
   if constexpr (kExtremes) track.RecordBoxes(v.size(), N, Sink::kGrouped ? track.shift : kBoxShift);
   Sink sink(d, x0, y0, z0, &track);
   const size_t vectors = StreamPoints(d, v, sink);
@@ -547,9 +655,13 @@ void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::Kdo
   if constexpr (kExtremes) {
     if (vectors % track.BoxVectors() != 0) sink.FlushBox(d, track.BoxOf(vectors));
     if (vectors % track.BlockVectors() != 0) sink.Flush(d, track.BlockOf(vectors));
-    std::vector<char> axis(kCount);
-    for (size_t i = 0; i < kCount; ++i) axis[i] = i < 3;
-    ResolveExtremes<T>(v, normals.eval(), axis, track, N, raw);
+    if constexpr (kPrefix) {
+      ResolvePrefix(d, v, normals.eval(), track, raw);
+    } else {
+      std::vector<char> axis(kCount);
+      for (size_t i = 0; i < kCount; ++i) axis[i] = i < 3;
+      ResolveExtremes<T>(v, normals.eval(), axis, track, N, raw);
+    }
     ResolveAxesFromBoxes(d, v, track, raw);
     internal::LaneBoxes boxes;
     boxes.points = v.size(), boxes.lanes = N, boxes.box_vectors = track.BoxVectors(), boxes.target = HWY_TARGET;
