@@ -467,6 +467,24 @@ HWY_INLINE void UpdateBounds(D d, V x, V y, V z, V qx, V qy, V qz, V* mn, V* mx,
   }
 }
 
+template <const IntNormal* kTable, bool kCornerProbe, size_t Dir, class D, class V>
+HWY_INLINE void FoldBoundPair(D d, const V (&a)[6], const V (&b)[6], V* mn, V* mx, V& probe) {
+  const V pa = ProjectFixed<kTable, Dir>(a[0], a[1], a[2], a[3], a[4], a[5]);
+  const V pb = ProjectFixed<kTable, Dir>(b[0], b[1], b[2], b[3], b[4], b[5]);
+  mn[Dir] = hn::Min(mn[Dir], hn::Min(pa, pb)), mx[Dir] = hn::Max(mx[Dir], hn::Max(pa, pb));
+  if constexpr (kCornerProbe && Dir == 3) probe = AddNonFiniteProbe(d, AddNonFiniteProbe(d, probe, pa), pb);
+}
+/// Two vectors of points (x, y, z, then q = p - o, each) into the bounds with
+/// one update of each bound, min(bound, min(pa, pb)): the bounds of two
+/// UpdateBounds (min and max are exact, so their order changes no value; the
+/// sign of a zero bound, which it can change, the finish normalises), with
+/// half the bound updates where the bounds live on the stack (kPairedVectors).
+template <const IntNormal* kTable, bool kCornerProbe, class D, class V, size_t... Dir>
+HWY_INLINE void UpdateBoundsPair(D d, const V (&a)[6], const V (&b)[6], V* mn, V* mx, V& probe,
+                                 std::index_sequence<Dir...>) {
+  (FoldBoundPair<kTable, kCornerProbe, Dir>(d, a, b, mn, mx, probe), ...);
+}
+
 /// Vectors buffered between the grouped passes of FixedSink (a block's end
 /// in a pass with extremes drains earlier): each group's loop then ends,
 /// with its mispredicted exit, once per this many vectors.
@@ -494,6 +512,15 @@ struct FixedSink {
       kGrouped ? (2 * kCount + kRegisterAccumulators - 1) / std::max<size_t>(kRegisterAccumulators, 1) : 1;
   static constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
   static constexpr size_t kBuffer = kGrouped ? kGroupedVectors * kMaxLanes : 1;
+  // Paired (StreamPoints<true>) on AVX2: with 16 vector registers most of
+  // the 2 kCount bounds of the 14-, 18- and 26-DOP live on the stack, each
+  // update a load, an operation and a store, and a pair of vectors updates
+  // each bound once. Measured on Zen 4 (AVX2 target, minimum of 60-80
+  // interleaved runs, g4k, g100k, tiger, hand): 26-DOP 0.89-0.92x the time,
+  // 18-DOP 0.77-0.89x, 14-DOP 0.94-0.99x, the pass with extremes 0.88-0.94x,
+  // EPOS-26 0.72-0.95x; 0.88-0.93x the instructions (callgrind). On SSE4 it
+  // saved 3-5 % of the instructions and no time (within noise), so it is off.
+  static constexpr bool kPaired = !kGrouped && kCount > 3 && HWY_TARGET == HWY_AVX2;
 
   V ox, oy, oz, probe;
   V mn[kCount], mx[kCount];
@@ -575,6 +602,18 @@ struct FixedSink {
   }
   /// Completes mn, mx and probe: call once after the last Add.
   HWY_INLINE void Finish(D d) { Drain(d); }
+  HWY_INLINE void AddPair(D d, V x0, V y0, V z0, V x1, V y1, V z1, size_t vi) {
+    const V a[6] = {x0, y0, z0, hn::Sub(x0, ox), hn::Sub(y0, oy), hn::Sub(z0, oz)};
+    const V b[6] = {x1, y1, z1, hn::Sub(x1, ox), hn::Sub(y1, oy), hn::Sub(z1, oz)};
+    UpdateBoundsPair<kTable, kHasCorner>(d, a, b, mn, mx, probe, std::make_index_sequence<kCount>());
+    if constexpr (!kHasCorner) {
+      probe = AddNonFiniteProbe(d, probe, hn::Add(hn::Add(x0, y0), z0));
+      probe = AddNonFiniteProbe(d, probe, hn::Add(hn::Add(x1, y1), z1));
+    }
+    // Blocks hold an even number of vectors and pairs start at even ones,
+    // so a block can end only at the second.
+    if constexpr (kExtremes) EndVector(d, vi + 1);
+  }
   HWY_INLINE void Add(D d, V x, V y, V z, size_t vi) {
     if constexpr (kGrouped) {
       const size_t N = hn::Lanes(d);
@@ -583,18 +622,20 @@ struct FixedSink {
     } else {
       Update(d, x, y, z, std::make_index_sequence<kCount>());
     }
-    if constexpr (kExtremes) {
-      // Box blocks and tracking blocks end independently (either may be the
-      // longer); grouped sinks box whole tracking blocks, so that their
-      // buffer still drains once per block.
-      constexpr size_t kBoxMask = (size_t{1} << kBoxShift) - 1;
-      if constexpr (!kGrouped) {
-        if ((vi & kBoxMask) == kBoxMask) FlushBox(d, vi >> kBoxShift);
-        if (track->EndsBlock(vi)) Flush(d, track->BlockOf(vi));
-      } else if (track->EndsBlock(vi)) {
-        FlushBox(d, track->BlockOf(vi));
-        Flush(d, track->BlockOf(vi));
-      }
+    if constexpr (kExtremes) EndVector(d, vi);
+  }
+  /// The block bookkeeping after vector vi (passes with extremes).
+  HWY_INLINE void EndVector(D d, size_t vi) {
+    // Box blocks and tracking blocks end independently (either may be the
+    // longer); grouped sinks box whole tracking blocks, so that their buffer
+    // still drains once per block.
+    constexpr size_t kBoxMask = (size_t{1} << kBoxShift) - 1;
+    if constexpr (!kGrouped) {
+      if ((vi & kBoxMask) == kBoxMask) FlushBox(d, vi >> kBoxShift);
+      if (track->EndsBlock(vi)) Flush(d, track->BlockOf(vi));
+    } else if (track->EndsBlock(vi)) {
+      FlushBox(d, track->BlockOf(vi));
+      Flush(d, track->BlockOf(vi));
     }
   }
   template <size_t Dir>
@@ -649,7 +690,7 @@ void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::Kdo
   if constexpr (kPrefix) track.RecordPrefix(v.size(), N, 3, kCount);
   if constexpr (kExtremes) track.RecordBoxes(v.size(), N, Sink::kGrouped ? track.shift : kBoxShift);
   Sink sink(d, x0, y0, z0, &track);
-  const size_t vectors = StreamPoints(d, v, sink);
+  const size_t vectors = StreamPoints<Sink::kPaired>(d, v, sink);
   sink.Finish(d);
   *maybe_nonfinite = !hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d)));
   if constexpr (kExtremes) {

@@ -171,8 +171,11 @@ HWY_INLINE void PrefetchAhead(const T* p, size_t bytes) {
 }
 
 /// Calls sink.Add(d, x, y, z, vector_index) for every vector of points, in
-/// order, then returns the number of vectors.
-template <class D, class Sink>
+/// order, then returns the number of vectors. With kPairs, every even-indexed
+/// vector and the one after it come together instead, as sink.AddPair(d, x0,
+/// y0, z0, x1, y1, z1, vector_index of the first); Add takes what is left (an
+/// odd vector of a chunk, the tail).
+template <bool kPairs = false, class D, class Sink>
 HWY_INLINE size_t StreamPoints(D d, const PointsView& v, Sink& sink) {
   using T = hn::TFromD<D>;
   const size_t N = hn::Lanes(d);
@@ -186,6 +189,15 @@ HWY_INLINE size_t StreamPoints(D d, const PointsView& v, Sink& sink) {
   switch (DetectLayout<T>(v)) {
     case Layout::kPacked: {
       const T* p = static_cast<const T*>(v.base[0]);
+      if constexpr (kPairs) {
+        for (; vi + 2 <= full; vi += 2) {
+          hn::Vec<D> x0, y0, z0, x1, y1, z1;
+          PrefetchAhead(p + 3 * N * vi, 6 * N * sizeof(T));
+          LoadXyz(d, p + 3 * N * vi, x0, y0, z0);
+          LoadXyz(d, p + 3 * N * (vi + 1), x1, y1, z1);
+          sink.AddPair(d, x0, y0, z0, x1, y1, z1, vi);
+        }
+      }
       for (; vi < full; ++vi) {
         hn::Vec<D> x, y, z;
         PrefetchAhead(p + 3 * N * vi, 3 * N * sizeof(T));
@@ -198,6 +210,15 @@ HWY_INLINE size_t StreamPoints(D d, const PointsView& v, Sink& sink) {
       const T* px = static_cast<const T*>(v.base[0]);
       const T* py = static_cast<const T*>(v.base[1]);
       const T* pz = static_cast<const T*>(v.base[2]);
+      if constexpr (kPairs) {
+        for (; vi + 2 <= full; vi += 2) {
+          PrefetchAhead(px + N * vi, 2 * N * sizeof(T)), PrefetchAhead(py + N * vi, 2 * N * sizeof(T));
+          PrefetchAhead(pz + N * vi, 2 * N * sizeof(T));
+          sink.AddPair(d, hn::LoadU(d, px + N * vi), hn::LoadU(d, py + N * vi), hn::LoadU(d, pz + N * vi),
+                       hn::LoadU(d, px + N * (vi + 1)), hn::LoadU(d, py + N * (vi + 1)),
+                       hn::LoadU(d, pz + N * (vi + 1)), vi);
+        }
+      }
       for (; vi < full; ++vi) {
         PrefetchAhead(px + N * vi, N * sizeof(T)), PrefetchAhead(py + N * vi, N * sizeof(T));
         PrefetchAhead(pz + N * vi, N * sizeof(T));
@@ -209,7 +230,15 @@ HWY_INLINE size_t StreamPoints(D d, const PointsView& v, Sink& sink) {
       while (vi < full) {
         const size_t chunk = std::min(kSwizzleVectors, full - vi);
         Swizzle(v, vi * N, chunk * N, chunk * N, bx, by, bz);
-        for (size_t j = 0; j < chunk; ++j) {
+        size_t j = 0;
+        if constexpr (kPairs) {
+          for (; j + 2 <= chunk; j += 2) {
+            sink.AddPair(d, hn::Load(d, bx + j * N), hn::Load(d, by + j * N), hn::Load(d, bz + j * N),
+                         hn::Load(d, bx + (j + 1) * N), hn::Load(d, by + (j + 1) * N), hn::Load(d, bz + (j + 1) * N),
+                         vi + j);
+          }
+        }
+        for (; j < chunk; ++j) {
           sink.Add(d, hn::Load(d, bx + j * N), hn::Load(d, by + j * N), hn::Load(d, bz + j * N), vi + j);
         }
         vi += chunk;
