@@ -519,7 +519,9 @@ struct FixedSink {
   // interleaved runs, g4k, g100k, tiger, hand): 26-DOP 0.89-0.92x the time,
   // 18-DOP 0.77-0.89x, 14-DOP 0.94-0.99x, the pass with extremes 0.88-0.94x,
   // EPOS-26 0.72-0.95x; 0.88-0.93x the instructions (callgrind). On SSE4 it
-  // saved 3-5 % of the instructions and no time (within noise), so it is off.
+  // saved 3-5 % of the instructions and no time (within noise), and on
+  // AVX-512, whose 32 registers hold the bounds, the 26-DOP took 1.17-1.20x
+  // the time (its 14-DOP 0.97-1.05x): off on both.
   static constexpr bool kPaired = !kGrouped && kCount > 3 && HWY_TARGET == HWY_AVX2;
 
   V ox, oy, oz, probe;
