@@ -157,8 +157,14 @@ struct GrowthSink {
   HWY_INLINE void Add(D d, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D> z, size_t vi) {
     const auto d2 = SquaredDistance(d, x, y, z, cx, cy, cz);
     if (HWY_LIKELY(hn::AllTrue(d, hn::Le(d2, threshold)))) return;
-    // Some lane may need the sphere to grow: run the reference's pass over
-    // this vector's points, in order (the sphere changes between them).
+    Rescan(d, vi);
+  }
+  /// Some lane may need the sphere to grow: runs the reference's pass over
+  /// vector vi's points, in order (the sphere changes between them). Out of
+  /// line: inlined, its calls clobbered every vector register, so GCC kept
+  /// the deinterleave's six permutation vectors on the stack and reloaded
+  /// them for every vector the filter clears (most of them).
+  HWY_NOINLINE void Rescan(D d, size_t vi) {
     const size_t N = hn::Lanes(d);
     const size_t end = std::min(n, (vi + 1) * N);
     double inside2 = internal::CertainlyInsideSquared(r);
@@ -202,9 +208,12 @@ void FilteredPass(const PointsView& v, const internal::LaneBoxes* boxes, const V
       HWY_INLINE void Add(D d, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D> z, size_t vi) {
         const auto d2 = SquaredDistance(d, x, y, z, cx, cy, cz);
         if (HWY_LIKELY(hn::AllTrue(d, hn::Le(d2, threshold)))) return;
-        const size_t N = hn::Lanes(d);
-        const size_t end = std::min(n, (vi + 1) * N);
-        for (size_t k = vi * N; k < end; ++k) visit(k, internal::PointAt(v, k));
+        VisitVector(hn::Lanes(d), vi);
+      }
+      /// Out of line, as GrowthSink::Rescan.
+      HWY_NOINLINE void VisitVector(size_t lanes, size_t vi) {
+        const size_t end = std::min(n, (vi + 1) * lanes);
+        for (size_t k = vi * lanes; k < end; ++k) visit(k, internal::PointAt(v, k));
       }
     } sink{v, visit, v.size(), hn::Set(d, f.cx), hn::Set(d, f.cy), hn::Set(d, f.cz), hn::Set(d, f.threshold)};
     StreamUnlessCleared(d, v, boxes, sink);
