@@ -354,6 +354,13 @@ void ResolveAxesFromBoxes(D d, const PointsView& v, const ExtremeTrack<hn::TFrom
 /// bound), so the first block where a lane reaches it is found by binary
 /// search; in that block only the lanes that reach it there can hold the
 /// earliest point attaining it (EarliestInBlock).
+/// Up to this many blocks ResolvePrefix scans for a bound's first block
+/// instead of bisecting. Measured on Zen 4 (AVX-512, the pass with extremes,
+/// minimum of 28 interleaved runs): 0.87-0.89x the time on g4k, frog and
+/// chair, 0.95-0.98x on tiger and g30k; 256 changed nothing on 70-262
+/// blocks (bunny, golfball, g100k, hand).
+inline constexpr size_t kLinearBlocks = 64;
+
 template <class D>
 void ResolvePrefix(D d, const PointsView& v, const std::vector<Vec3>& eval, const ExtremeTrack<hn::TFromD<D>>& track,
                    internal::KdopRaw& raw) {
@@ -373,13 +380,20 @@ void ResolvePrefix(D d, const PointsView& v, const std::vector<Vec3>& eval, cons
       const auto record = [&](size_t b) { return hn::Load(d, track.prefix.get() + (b * slots + slot) * N); };
       value = hn::GetLane(is_min ? hn::MinOfLanes(d, record(blocks - 1)) : hn::MaxOfLanes(d, record(blocks - 1)));
       const hn::Vec<D> wanted = hn::Set(d, value);
-      // The first block reaching it is in [first, first + len): halve the
-      // range without a branch on the data (a selected add, a fixed count).
       size_t first = 0;
-      for (size_t len = blocks; len > 1;) {
-        const size_t half = len / 2;
-        first += hn::AllFalse(d, hn::Eq(record(first + half - 1), wanted)) ? half : 0;
-        len -= half;
+      if (blocks <= kLinearBlocks) {
+        // Independent loads and one mispredicted exit, where each step of
+        // the binary search below waits for the load before it. (Bounded:
+        // a NaN bound, which the probe rejects later, equals no record.)
+        while (first + 1 < blocks && hn::AllFalse(d, hn::Eq(record(first), wanted))) ++first;
+      } else {
+        // The first block reaching it is in [first, first + len): halve the
+        // range without a branch on the data (a selected add, a fixed count).
+        for (size_t len = blocks; len > 1;) {
+          const size_t half = len / 2;
+          first += hn::AllFalse(d, hn::Eq(record(first + half - 1), wanted)) ? half : 0;
+          len -= half;
+        }
       }
       size_t candidates[kMaxLanes];
       const size_t count = CandidateLanes(d, hn::Eq(record(first), wanted), candidates);
