@@ -2,20 +2,20 @@
 // kdop_kernels.cc (foreach_target.h). See kdop_kernels.h for the contract.
 //
 // Plain passes keep one min and one max vector per direction in registers.
-// Passes with extremes find, per bound, the first block (BlockShift: 8 or
-// 32 vectors) where a lane reached it; afterwards only the lanes that reached
-// it there are rescanned in scalar to find the earliest point attaining it,
-// which gives exactly the reference's lowest-index tie rule. Fixed sets that
-// keep their accumulators in registers store them after every block (prefix
+// Passes with extremes find, per bound, the first block (BlockShift: 8 or 32
+// vectors) where a lane reached it; afterwards only the lanes that reached it
+// there are rescanned in scalar to find the earliest point attaining it, which
+// gives exactly the reference's lowest-index tie rule. Fixed sets that keep
+// their accumulators in registers store them after every block (prefix
 // bounds: one store per bound a block), and the first block reaching a bound
-// is then found by binary search; grouped and custom sets merge each block
-// into per-lane running bounds and the block of their last strict
-// improvement (a compare and two blends per bound a block). Fixed sets track
-// the axes otherwise:
-// every 2^kBoxShift vectors their accumulators, the box block's per-lane
-// exact boxes, are stored as they are (six vector stores; KdopRaw::lane_boxes,
-// which let a growth or far-point pass skip the blocks its filter clears),
-// and the axes' extremes are then resolved from those boxes.
+// is then found by a scan (a binary search beyond kLinearBlocks); grouped and
+// custom sets merge each block into per-lane running bounds and the block of
+// their last strict improvement (a compare and two blends per bound a block).
+// Fixed sets track the axes otherwise: every 2^kBoxShift vectors their
+// accumulators, the box block's per-lane exact boxes, are stored as they are
+// (six vector stores; KdopRaw::lane_boxes, which let a growth or far-point
+// pass skip the blocks its filter clears), and the axes' extremes are then
+// resolved from those boxes.
 #if defined(BVKIT_KDOP_KERNELS_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef BVKIT_KDOP_KERNELS_INL_H_
 #undef BVKIT_KDOP_KERNELS_INL_H_
@@ -348,12 +348,6 @@ void ResolveAxesFromBoxes(D d, const PointsView& v, const ExtremeTrack<hn::TFrom
   }
 }
 
-/// The tracked directions' bounds and earliest points from prefix bounds.
-/// The last block's record holds each bound's lanes. A lane's record, once
-/// equal to the bound, stays equal (its running extreme cannot pass the
-/// bound), so the first block where a lane reaches it is found by binary
-/// search; in that block only the lanes that reach it there can hold the
-/// earliest point attaining it (EarliestInBlock).
 /// Up to this many blocks ResolvePrefix scans for a bound's first block
 /// instead of bisecting. Measured on Zen 4 (AVX-512, the pass with extremes,
 /// minimum of 28 interleaved runs): 0.87-0.89x the time on g4k, frog and
@@ -361,6 +355,12 @@ void ResolveAxesFromBoxes(D d, const PointsView& v, const ExtremeTrack<hn::TFrom
 /// blocks (bunny, golfball, g100k, hand).
 inline constexpr size_t kLinearBlocks = 64;
 
+/// The tracked directions' bounds and earliest points from prefix bounds.
+/// The last block's record holds each bound's lanes. A lane's record, once
+/// equal to the bound, stays equal (its running extreme cannot pass the
+/// bound), so the first block where a lane reaches it is found by a scan or
+/// a binary search; in that block only the lanes that reach it there can
+/// hold the earliest point attaining it (EarliestInBlock).
 template <class D>
 void ResolvePrefix(D d, const PointsView& v, const std::vector<Vec3>& eval, const ExtremeTrack<hn::TFromD<D>>& track,
                    internal::KdopRaw& raw) {
@@ -492,7 +492,7 @@ HWY_INLINE void FoldBoundPair(D d, const V (&a)[6], const V (&b)[6], V* mn, V* m
 /// one update of each bound, min(bound, min(pa, pb)): the bounds of two
 /// UpdateBounds (min and max are exact, so their order changes no value; the
 /// sign of a zero bound, which it can change, the finish normalises), with
-/// half the bound updates where the bounds live on the stack (kPairedVectors).
+/// half the bound updates where the bounds live on the stack (FixedSink::kPaired).
 template <const IntNormal* kTable, bool kCornerProbe, class D, class V, size_t... Dir>
 HWY_INLINE void UpdateBoundsPair(D d, const V (&a)[6], const V (&b)[6], V* mn, V* mx, V& probe,
                                  std::index_sequence<Dir...>) {
