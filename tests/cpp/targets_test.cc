@@ -194,6 +194,25 @@ TEST(FixedPasses, LongPassBlocks) {
   ExpectRawMatchesReference(PackedView(Reordered(lattice, 2)), "long lattice reversed");
 }
 
+TEST(FixedPasses, PrefixBlocksFromHalfAMillionPoints) {
+  // From 2^19 points the fixed sets' prefix bounds take blocks of 128 vectors
+  // (PrefixShift), past the block count up to which ResolvePrefix scans
+  // (kLinearBlocks), so the first block reaching a bound is bisected: sizes
+  // around that switch, and far extremes planted late with an earlier tie
+  // (the earlier one must win) and inside a block.
+  const size_t half_million = size_t{1} << 19;
+  const std::vector<float> pool = Floats(Gaussian(half_million + 2100, 31).xyz);
+  for (size_t n : {half_million - 1, half_million + 2049}) {
+    std::vector<float> xyz(pool.begin(), pool.begin() + 3 * n);
+    ExpectRawMatchesReference(PackedView(xyz), "gauss" + std::to_string(n));
+    const auto plant = [&](size_t i, float x, float y, float z) {
+      xyz[3 * i] = x, xyz[3 * i + 1] = y, xyz[3 * i + 2] = z;
+    };
+    plant(300001, 60, -60, 60), plant(n - 1, 60, -60, 60), plant(n / 2 + 5, -60, 60, -60);
+    ExpectRawMatchesReference(PackedView(xyz), "planted " + std::to_string(n));
+  }
+}
+
 TEST(FixedPasses, AdversarialOrdersAndTies) {
   // A coherent order (a sorted sphere), its reverse, a shuffle, all equal,
   // a lattice (many points on every extreme plane), and the first point the
