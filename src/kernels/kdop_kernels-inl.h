@@ -133,10 +133,10 @@ struct ExtremeTrack {
   /// min then max, `2 (end - first)` vectors a block.
   hwy::AlignedFreeUniquePtr<T[]> prefix;
   size_t prefix_blocks = 0;
-  /// Switches a track built with m == 0 to prefix bounds for directions
-  /// [first_tracked, m) over n points.
-  void RecordPrefix(size_t n, size_t lanes, size_t first_tracked, size_t m) {
-    first = first_tracked, end = m;
+  /// Switches a track built with m == 0 (no running bounds) to prefix bounds
+  /// for directions [first, m) over n points.
+  void RecordPrefix(size_t n, size_t lanes, size_t m) {
+    end = m;
     prefix_blocks = ((n + lanes - 1) / lanes + mask) >> shift;
     if (prefix_blocks != 0 && PrefixSlots() != 0) {
       prefix = hwy::AllocateAligned<T>(prefix_blocks * PrefixSlots() * lanes);
@@ -703,7 +703,7 @@ void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::Kdo
   constexpr bool kPrefix = kExtremes && !Sink::kGrouped;
   ExtremeTrack<T> track(kExtremes && !kPrefix ? kCount : 0, N,
                         kPrefix ? PrefixShift(v.size()) : BlockShift(v.size()), 3);
-  if constexpr (kPrefix) track.RecordPrefix(v.size(), N, 3, kCount);
+  if constexpr (kPrefix) track.RecordPrefix(v.size(), N, kCount);
   if constexpr (kExtremes) track.RecordBoxes(v.size(), N, Sink::kGrouped ? track.shift : kBoxShift);
   Sink sink(d, x0, y0, z0, &track);
   const size_t vectors = StreamPoints<Sink::kPaired>(d, v, sink);
