@@ -122,36 +122,74 @@ struct BatchKdop {
       origin[2 * stride] = static_cast<double>(z0);
     }
     Sink sink(d, x0, y0, z0, nullptr);
+    // Whole vectors, then, when n is not a multiple of N, the last N points
+    // again as one more vector. Paired sinks (as the single call's
+    // StreamPoints<true>) take them two at a time, the last pair possibly
+    // ending with that overlapping vector.
     const size_t full = n / N;
+    const bool tail = full * N < n;
     if constexpr (kLayout == Layout::kPacked) {
       const T* p = static_cast<const T*>(v.base[0]) + 3 * begin;
-      for (size_t vi = 0; vi < full; ++vi) {
-        V x, y, z;
-        PrefetchAhead(p + 3 * N * vi, 3 * N * sizeof(T));
-        LoadXyz(d, p + 3 * N * vi, x, y, z);
-        sink.Add(d, x, y, z, vi);
+      size_t vi = 0;
+      V xa, ya, za, xb, yb, zb;
+      if constexpr (Sink::kPaired) {
+        for (; vi + 2 <= full; vi += 2) {
+          PrefetchAhead(p + 3 * N * vi, 6 * N * sizeof(T));
+          LoadXyz(d, p + 3 * N * vi, xa, ya, za);
+          LoadXyz(d, p + 3 * N * (vi + 1), xb, yb, zb);
+          sink.AddPair(d, xa, ya, za, xb, yb, zb, vi);
+        }
+        if (vi < full && tail) {
+          LoadXyz(d, p + 3 * N * vi, xa, ya, za);
+          LoadXyz(d, p + 3 * (n - N), xb, yb, zb);
+          sink.AddPair(d, xa, ya, za, xb, yb, zb, vi);
+          vi += 2;
+        }
       }
-      if (full * N < n) {
-        V x, y, z;
-        LoadXyz(d, p + 3 * (n - N), x, y, z);
-        sink.Add(d, x, y, z, full);
+      for (; vi < full; ++vi) {
+        PrefetchAhead(p + 3 * N * vi, 3 * N * sizeof(T));
+        LoadXyz(d, p + 3 * N * vi, xa, ya, za);
+        sink.Add(d, xa, ya, za, vi);
+      }
+      if (tail && vi == full) {
+        LoadXyz(d, p + 3 * (n - N), xa, ya, za);
+        sink.Add(d, xa, ya, za, full);
       }
     } else if constexpr (kLayout == Layout::kSoa) {
       const T* px = static_cast<const T*>(v.base[0]) + begin;
       const T* py = static_cast<const T*>(v.base[1]) + begin;
       const T* pz = static_cast<const T*>(v.base[2]) + begin;
-      for (size_t vi = 0; vi < full; ++vi) {
+      const auto load = [&](size_t at, V& x, V& y, V& z) {
+        x = hn::LoadU(d, px + at), y = hn::LoadU(d, py + at), z = hn::LoadU(d, pz + at);
+      };
+      size_t vi = 0;
+      V xa, ya, za, xb, yb, zb;
+      if constexpr (Sink::kPaired) {
+        for (; vi + 2 <= full; vi += 2) {
+          PrefetchAhead(px + N * vi, 2 * N * sizeof(T)), PrefetchAhead(py + N * vi, 2 * N * sizeof(T));
+          PrefetchAhead(pz + N * vi, 2 * N * sizeof(T));
+          load(N * vi, xa, ya, za), load(N * (vi + 1), xb, yb, zb);
+          sink.AddPair(d, xa, ya, za, xb, yb, zb, vi);
+        }
+        if (vi < full && tail) {
+          load(N * vi, xa, ya, za), load(n - N, xb, yb, zb);
+          sink.AddPair(d, xa, ya, za, xb, yb, zb, vi);
+          vi += 2;
+        }
+      }
+      for (; vi < full; ++vi) {
         PrefetchAhead(px + N * vi, N * sizeof(T)), PrefetchAhead(py + N * vi, N * sizeof(T));
         PrefetchAhead(pz + N * vi, N * sizeof(T));
-        sink.Add(d, hn::LoadU(d, px + N * vi), hn::LoadU(d, py + N * vi), hn::LoadU(d, pz + N * vi), vi);
+        load(N * vi, xa, ya, za);
+        sink.Add(d, xa, ya, za, vi);
       }
-      if (full * N < n) {
-        const size_t last = n - N;
-        sink.Add(d, hn::LoadU(d, px + last), hn::LoadU(d, py + last), hn::LoadU(d, pz + last), full);
+      if (tail && vi == full) {
+        load(n - N, xa, ya, za);
+        sink.Add(d, xa, ya, za, full);
       }
     } else {
       const PointsView sub = internal::SubView(v, begin, begin + n);
-      StreamPoints(d, sub, sink);
+      StreamPoints<Sink::kPaired>(d, sub, sink);
     }
     sink.Finish(d);
     *status = hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d))) ? kBatchOk : kBatchNonFinite;
