@@ -40,6 +40,7 @@
 #include "core/min_sphere_solver.h"
 
 #include "core/rounding.h"
+#include "core/small_buffer.h"
 
 #include <algorithm>
 #include <array>
@@ -249,6 +250,34 @@ SupportKey KeyOf(const Ball& ball) {
   return key;
 }
 
+/// The support sets of the rounds so far. Most solves take a few rounds, so
+/// the first kInline live on the stack (a heap buffer reserved for all
+/// MaxPivotRounds was most of the allocations of a small solve).
+class SeenSupports {
+ public:
+  bool Contains(const SupportKey& key) const {
+    const size_t inline_count = std::min(count_, kInline);
+    for (size_t i = 0; i < inline_count; ++i) {
+      if (inline_[i] == key) return true;
+    }
+    return std::find(more_.begin(), more_.end(), key) != more_.end();
+  }
+  void Add(const SupportKey& key) {
+    if (count_ < kInline) {
+      inline_[count_] = key;
+    } else {
+      more_.push_back(key);
+    }
+    ++count_;
+  }
+
+ private:
+  static constexpr size_t kInline = 16;
+  std::array<SupportKey, kInline> inline_;
+  std::vector<SupportKey> more_;
+  size_t count_ = 0;
+};
+
 class PivotSolver {
  public:
   PivotSolver(const Vec3* points, size_t n, const Frame& frame)
@@ -267,8 +296,7 @@ class PivotSolver {
     if (frame_.all_equal) return ball_;
 
     const size_t max_rounds = MaxPivotRounds(n_);
-    std::vector<SupportKey> seen;  // the support of every round's ball
-    seen.reserve(max_rounds);
+    SeenSupports seen;  // the support of every round's ball
     // Every other point lies outside the first ball, so any may be the first
     // pivot; the frame's pass already found the farthest, which saves a scan.
     PivotRound(frame_.farthest);
@@ -294,8 +322,8 @@ class PivotSolver {
       // about the square of the pivot's relative excess, below double
       // resolution for an excess of 1e-9, while the center still moves.)
       const SupportKey key = KeyOf(ball_);
-      if (*rounds == max_rounds || std::find(seen.begin(), seen.end(), key) != seen.end()) break;
-      seen.push_back(key);
+      if (*rounds == max_rounds || seen.Contains(key)) break;
+      seen.Add(key);
       PivotRound(farthest);
       ++*rounds;
     }
@@ -464,7 +492,7 @@ SolvedSphere SolveMinimumSphereGlobal(const Vec3* points, size_t n) {
   if (n == 0) return SolvedSphere();
   const int e = SafeScaleExponent(points, n);  // 0 unless near the double maximum
   const Vec3 origin = Scaled(points[0], -e);
-  std::vector<Vec3> local(n);
+  SmallBuffer<Vec3, 98> local(n);  // EPOS's extremes stay on the stack
   for (size_t i = 0; i < n; ++i) local[i] = Scaled(points[i], -e) - origin;
   SolvedSphere solved = SolveMinimumSphere(local.data(), n);
   // Add in the scaled frame, then scale back: |center - points[0]| may exceed

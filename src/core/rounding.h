@@ -18,6 +18,11 @@ inline constexpr double kFloatUnitRoundoff = 0x1p-24;
 /// The absolute error floor of double arithmetic near zero (gradual underflow).
 inline constexpr double kTiny = std::numeric_limits<double>::denorm_min();
 
+/// std::fmax's value (a NaN argument is ignored; NaN only when both are),
+/// inline: without -ffast-math GCC calls libm's fmax, a call per use in
+/// loops over points.
+inline double MaxIgnoringNaN(double a, double b) { return (a > b || b != b) ? a : b; }
+
 /// A value >= x rounded up by a relative margin of 2^-50 (> 8u) plus the
 /// subnormal floor: covers any bound derived with a few rounded operations.
 inline double PadUp(double x) { return x + std::fabs(x) * 0x1p-50 + 4 * kTiny; }
@@ -28,7 +33,7 @@ inline double PadDown(double x) { return x - std::fabs(x) * 0x1p-50 - 4 * kTiny;
 /// finite doubles.
 inline double UpperDistance(const Vec3& p, const Vec3& c) {
   double dx = p.x - c.x, dy = p.y - c.y, dz = p.z - c.z;
-  double m = std::fmax(std::fabs(dx), std::fmax(std::fabs(dy), std::fabs(dz)));
+  double m = MaxIgnoringNaN(std::fabs(dx), MaxIgnoringNaN(std::fabs(dy), std::fabs(dz)));
   if (std::isinf(m) && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(c.x) &&
       std::isfinite(c.y) && std::isfinite(c.z)) {
     // A difference of finite values overflowed: halve both (exact, but for
@@ -61,7 +66,9 @@ inline double UpperDistance(const Vec3& p, const Vec3& c) {
 /// differences and squares far from overflow (0 for all ordinary data).
 inline int SafeScaleExponent(const Vec3* pts, size_t n) {
   double m = 0.0;
-  for (size_t i = 0; i < n; ++i) m = std::fmax(m, std::fmax(std::fabs(pts[i].x), std::fmax(std::fabs(pts[i].y), std::fabs(pts[i].z))));
+  for (size_t i = 0; i < n; ++i) {
+    m = MaxIgnoringNaN(m, MaxIgnoringNaN(std::fabs(pts[i].x), MaxIgnoringNaN(std::fabs(pts[i].y), std::fabs(pts[i].z))));
+  }
   return m > 0x1p1000 ? 24 : 0;
 }
 inline Vec3 Scaled(const Vec3& p, int e) {

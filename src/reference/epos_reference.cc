@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "core/min_sphere_solver.h"
+#include "core/small_buffer.h"
 #include "core/sphere_growth.h"
 #include "reference/reference.h"
 
@@ -11,15 +12,17 @@ namespace bvkit::internal {
 
 // Shared with the fast paths: the initial sphere from the extremal points.
 Sphere EposInitialSphere(const PointsView& points, const KdopRaw& raw) {
-  std::vector<size_t> ids(raw.argmin);
-  ids.insert(ids.end(), raw.argmax.begin(), raw.argmax.end());
+  // On the stack up to the 98-DOP's 98 extremes: this runs once per call.
+  SmallBuffer<size_t, 98> ids(raw.argmin.size() + raw.argmax.size());
+  std::copy(raw.argmin.begin(), raw.argmin.end(), ids.begin());
+  std::copy(raw.argmax.begin(), raw.argmax.end(), ids.begin() + raw.argmin.size());
   std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  std::vector<Vec3> pts(ids.size());
-  for (size_t i = 0; i < ids.size(); ++i) pts[i] = PointAt(points, ids[i]);
+  const size_t m = static_cast<size_t>(std::unique(ids.begin(), ids.end()) - ids.begin());
+  SmallBuffer<Vec3, 98> pts(m);
+  for (size_t i = 0; i < m; ++i) pts[i] = PointAt(points, ids[i]);
   Sphere s;
-  s.center = SolveMinimumSphereGlobal(pts.data(), pts.size()).center;
-  s.radius = EnclosingRadius(s.center, pts.data(), pts.size(), 0.0);
+  s.center = SolveMinimumSphereGlobal(pts.data(), m).center;
+  s.radius = EnclosingRadius(s.center, pts.data(), m, 0.0);
   return s;
 }
 
