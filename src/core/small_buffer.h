@@ -26,6 +26,7 @@ class SmallBuffer {
   const T& operator[](size_t i) const { return data()[i]; }
   T* begin() { return data(); }
   T* end() { return data() + size_; }
+
  private:
   size_t size_;
   T inline_[kInline];

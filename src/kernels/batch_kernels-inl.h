@@ -21,6 +21,7 @@
 #endif
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <type_traits>
 #include <utility>
@@ -70,43 +71,57 @@ struct BatchKdop {
   using V = hn::Vec<D>;
   using Sink = FixedSink<D, kTable, kCount, false>;
 
+  /// One level of a transposing tree: ConcatEven / ConcatOdd pair lanes 2i
+  /// and 2i + 1 of two vectors at once, so each level halves the vectors
+  /// and the lanes per accumulator (lane order inside an accumulator does
+  /// not matter to min and max). Exact: only min and max of the same values
+  /// (which of two equal zeros survives is not kept: the finish makes zeros
+  /// canonical).
+  template <bool kMin, size_t K, size_t... I>
+  static HWY_INLINE std::array<V, K / 2> Halve(D d, const std::array<V, K>& v, std::index_sequence<I...>) {
+    const auto pair = [d](V lo, V hi) {
+      const V even = hn::ConcatEven(d, hi, lo), odd = hn::ConcatOdd(d, hi, lo);
+      return kMin ? hn::Min(even, odd) : hn::Max(even, odd);
+    };
+    return {{pair(v[2 * I], v[2 * I + 1])...}};
+  }
   /// Lane j of the result: the minimum (kMin) or maximum over all lanes of
-  /// v[j], for the N vectors v[0, N) (overwritten). A transposing tree:
-  /// ConcatEven / ConcatOdd pair lanes 2i and 2i+1 of two vectors at once,
-  /// so each level halves the vectors and the lanes per accumulator (lane
-  /// order inside an accumulator does not matter to min and max): N - 1
-  /// pair steps of three operations, where a MinOfLanes per accumulator
-  /// costs two per level for each one. Exact: only min and max of the same
-  /// values (which of two equal zeros survives is not kept: the finish makes
-  /// zeros canonical).
-  template <bool kMin>
-  static HWY_INLINE V TransposeReduce(D d, V* v) {
-    for (size_t width = hn::Lanes(d); width > 1; width /= 2) {
-      for (size_t i = 0; i < width / 2; ++i) {
-        const V even = hn::ConcatEven(d, v[2 * i + 1], v[2 * i]), odd = hn::ConcatOdd(d, v[2 * i + 1], v[2 * i]);
-        v[i] = kMin ? hn::Min(even, odd) : hn::Max(even, odd);
-      }
+  /// v[j], for K = N vectors: K - 1 pair steps of three operations, where a
+  /// MinOfLanes per accumulator costs two per level for each one. All
+  /// indices are compile-time, so the vectors stay in registers (with a
+  /// run-time indexed array GCC kept them on the stack: the reduction was
+  /// about a fifth of a 64..256-point batch's time on AVX2).
+  template <bool kMin, size_t K>
+  static HWY_INLINE V TransposeReduce(D d, const std::array<V, K>& v) {
+    if constexpr (K == 1) {
+      return v[0];
+    } else {
+      return TransposeReduce<kMin, K / 2>(d, Halve<kMin>(d, v, std::make_index_sequence<K / 2>()));
     }
-    return v[0];
   }
 
+  /// Directions [kFirst, kFirst + N) (the last group padded with its first
+  /// direction) reduced into their column entries out[dir * stride].
+  template <bool kMin, size_t kFirst, size_t... J>
+  static HWY_INLINE void ReduceGroup(D d, const V* acc, double* out, size_t stride, std::index_sequence<J...>) {
+    constexpr size_t kInGroup = std::min(sizeof...(J), kCount - kFirst);
+    const std::array<V, sizeof...(J)> group{{acc[kFirst + (J < kInGroup ? J : 0)]...}};
+    HWY_ALIGN T lanes[sizeof...(J)];
+    hn::Store(TransposeReduce<kMin>(d, group), d, lanes);
+    for (size_t j = 0; j < kInGroup; ++j) out[(kFirst + j) * stride] = static_cast<double>(lanes[j]);
+  }
+  template <size_t... G>
+  static HWY_INLINE void ReduceGroups(D d, const Sink& sink, double* mn, double* mx, size_t stride,
+                                      std::index_sequence<G...>) {
+    constexpr size_t N = hn::MaxLanes(D());
+    (ReduceGroup<true, G * N>(d, sink.mn, mn, stride, std::make_index_sequence<N>()), ...);
+    (ReduceGroup<false, G * N>(d, sink.mx, mx, stride, std::make_index_sequence<N>()), ...);
+  }
   /// The object's bounds along every direction into its column entries
-  /// mn[d * stride], mx[d * stride], N directions per transposing reduction
-  /// (the last group padded with its first direction).
+  /// mn[d * stride], mx[d * stride], N directions per transposing reduction.
   static HWY_INLINE void ReduceInto(D d, const Sink& sink, double* mn, double* mx, size_t stride) {
-    constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
-    const size_t N = hn::Lanes(d);
-    V group[kMaxLanes];
-    HWY_ALIGN T lanes[kMaxLanes];
-    for (size_t first = 0; first < kCount; first += N) {
-      const size_t count = std::min(N, kCount - first);
-      for (size_t j = 0; j < N; ++j) group[j] = sink.mn[first + (j < count ? j : 0)];
-      hn::Store(TransposeReduce<true>(d, group), d, lanes);
-      for (size_t j = 0; j < count; ++j) mn[(first + j) * stride] = static_cast<double>(lanes[j]);
-      for (size_t j = 0; j < N; ++j) group[j] = sink.mx[first + (j < count ? j : 0)];
-      hn::Store(TransposeReduce<false>(d, group), d, lanes);
-      for (size_t j = 0; j < count; ++j) mx[(first + j) * stride] = static_cast<double>(lanes[j]);
-    }
+    constexpr size_t N = hn::MaxLanes(D());
+    ReduceGroups(d, sink, mn, mx, stride, std::make_index_sequence<(kCount + N - 1) / N>());
   }
 
   /// One object of n >= N points at sequence positions [begin, begin + n):
