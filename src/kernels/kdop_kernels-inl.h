@@ -350,10 +350,17 @@ void ResolveAxesFromBoxes(D d, const PointsView& v, const ExtremeTrack<hn::TFrom
 
 /// Up to this many blocks ResolvePrefix scans for a bound's first block
 /// instead of bisecting. Measured on Zen 4 (AVX-512, the pass with extremes,
-/// minimum of 28 interleaved runs): 0.87-0.89x the time on g4k, frog and
-/// chair, 0.95-0.98x on tiger and g30k; 256 changed nothing on 70-262
-/// blocks (bunny, golfball, g100k, hand).
-inline constexpr size_t kLinearBlocks = 64;
+/// minimum of 28 interleaved runs), block by block up to 64 blocks:
+/// 0.87-0.89x the time on g4k, frog and chair, 0.95-0.98x on tiger and g30k.
+/// With the coarse step (kScanStride), on Zen 3 (AVX2, 8 interleaved rounds
+/// of 5): 128 blocks took chair (93 blocks) to 0.92-0.97x and tiger (116)
+/// to 0.96-0.98x; 512 changed nothing on 390 (g100k), hand or golfball.
+inline constexpr size_t kLinearBlocks = 128;
+/// The coarse step of ResolvePrefix's scan, before the block-by-block one:
+/// about a third of the iterations. EPOS-26 on AVX2 (Zen 3): 0.95x the
+/// instructions on frog (ResolvePrefix 12.8k -> 8.1k a call); time 0.95-0.96x
+/// for the pass with extremes on g4k and frog, 0.96-0.98x for EPOS-26.
+inline constexpr size_t kScanStride = 8;
 
 /// The tracked directions' bounds and earliest points from prefix bounds.
 /// The last block's record holds each bound's lanes. A lane's record, once
@@ -385,6 +392,12 @@ void ResolvePrefix(D d, const PointsView& v, const std::vector<Vec3>& eval, cons
         // Independent loads and one mispredicted exit, where each step of
         // the binary search below waits for the load before it. (Bounded:
         // a NaN bound, which the probe rejects later, equals no record.)
+        // Every kScanStride-th block first: records only ever reach the
+        // bound and stay there, so a stride whose last block misses it
+        // misses it throughout.
+        while (first + kScanStride < blocks && hn::AllFalse(d, hn::Eq(record(first + kScanStride - 1), wanted))) {
+          first += kScanStride;
+        }
         while (first + 1 < blocks && hn::AllFalse(d, hn::Eq(record(first), wanted))) ++first;
       } else {
         // The first block reaching it is in [first, first + len): halve the
