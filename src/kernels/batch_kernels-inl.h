@@ -124,6 +124,43 @@ struct BatchKdop {
     ReduceGroups(d, sink, mn, mx, stride, std::make_index_sequence<(kCount + N - 1) / N>());
   }
 
+  /// The vectors of one object of n >= N points into the sink: whole
+  /// vectors, then, when n is not a multiple of N, the last N points again
+  /// as one more vector (overlapping). Paired sinks (as the single call's
+  /// StreamPoints<true>) take them two at a time, the last pair possibly
+  /// ending with that overlapping vector. load(at, x, y, z) reads the N
+  /// points from sequence position `at` of the object; prefetch(vi, count)
+  /// covers the loads of its vectors [vi, vi + count).
+  template <class Load, class Prefetch>
+  static HWY_INLINE void StreamAlone(D d, Sink& sink, size_t n, const Load& load, const Prefetch& prefetch) {
+    const size_t N = hn::Lanes(d);
+    const size_t full = n / N;
+    const bool tail = full * N < n;
+    size_t vi = 0;
+    V xa, ya, za, xb, yb, zb;
+    if constexpr (Sink::kPaired) {
+      for (; vi + 2 <= full; vi += 2) {
+        prefetch(vi, 2);
+        load(N * vi, xa, ya, za), load(N * (vi + 1), xb, yb, zb);
+        sink.AddPair(d, xa, ya, za, xb, yb, zb, vi);
+      }
+      if (vi < full && tail) {
+        load(N * vi, xa, ya, za), load(n - N, xb, yb, zb);
+        sink.AddPair(d, xa, ya, za, xb, yb, zb, vi);
+        vi += 2;
+      }
+    }
+    for (; vi < full; ++vi) {
+      prefetch(vi, 1);
+      load(N * vi, xa, ya, za);
+      sink.Add(d, xa, ya, za, vi);
+    }
+    if (tail && vi == full) {
+      load(n - N, xa, ya, za);
+      sink.Add(d, xa, ya, za, full);
+    }
+  }
+
   /// One object of n >= N points at sequence positions [begin, begin + n):
   /// its column entries mn[d * stride], mx[d * stride], origin[c * stride].
   template <Layout kLayout, typename Reader>
@@ -137,71 +174,24 @@ struct BatchKdop {
       origin[2 * stride] = static_cast<double>(z0);
     }
     Sink sink(d, x0, y0, z0, nullptr);
-    // Whole vectors, then, when n is not a multiple of N, the last N points
-    // again as one more vector. Paired sinks (as the single call's
-    // StreamPoints<true>) take them two at a time, the last pair possibly
-    // ending with that overlapping vector.
-    const size_t full = n / N;
-    const bool tail = full * N < n;
     if constexpr (kLayout == Layout::kPacked) {
       const T* p = static_cast<const T*>(v.base[0]) + 3 * begin;
-      size_t vi = 0;
-      V xa, ya, za, xb, yb, zb;
-      if constexpr (Sink::kPaired) {
-        for (; vi + 2 <= full; vi += 2) {
-          PrefetchAhead(p + 3 * N * vi, 6 * N * sizeof(T));
-          LoadXyz(d, p + 3 * N * vi, xa, ya, za);
-          LoadXyz(d, p + 3 * N * (vi + 1), xb, yb, zb);
-          sink.AddPair(d, xa, ya, za, xb, yb, zb, vi);
-        }
-        if (vi < full && tail) {
-          LoadXyz(d, p + 3 * N * vi, xa, ya, za);
-          LoadXyz(d, p + 3 * (n - N), xb, yb, zb);
-          sink.AddPair(d, xa, ya, za, xb, yb, zb, vi);
-          vi += 2;
-        }
-      }
-      for (; vi < full; ++vi) {
-        PrefetchAhead(p + 3 * N * vi, 3 * N * sizeof(T));
-        LoadXyz(d, p + 3 * N * vi, xa, ya, za);
-        sink.Add(d, xa, ya, za, vi);
-      }
-      if (tail && vi == full) {
-        LoadXyz(d, p + 3 * (n - N), xa, ya, za);
-        sink.Add(d, xa, ya, za, full);
-      }
+      StreamAlone(
+          d, sink, n, [&](size_t at, V& x, V& y, V& z) { LoadXyz(d, p + 3 * at, x, y, z); },
+          [&](size_t vi, size_t vectors) { PrefetchAhead(p + 3 * N * vi, 3 * N * vectors * sizeof(T)); });
     } else if constexpr (kLayout == Layout::kSoa) {
       const T* px = static_cast<const T*>(v.base[0]) + begin;
       const T* py = static_cast<const T*>(v.base[1]) + begin;
       const T* pz = static_cast<const T*>(v.base[2]) + begin;
-      const auto load = [&](size_t at, V& x, V& y, V& z) {
-        x = hn::LoadU(d, px + at), y = hn::LoadU(d, py + at), z = hn::LoadU(d, pz + at);
-      };
-      size_t vi = 0;
-      V xa, ya, za, xb, yb, zb;
-      if constexpr (Sink::kPaired) {
-        for (; vi + 2 <= full; vi += 2) {
-          PrefetchAhead(px + N * vi, 2 * N * sizeof(T)), PrefetchAhead(py + N * vi, 2 * N * sizeof(T));
-          PrefetchAhead(pz + N * vi, 2 * N * sizeof(T));
-          load(N * vi, xa, ya, za), load(N * (vi + 1), xb, yb, zb);
-          sink.AddPair(d, xa, ya, za, xb, yb, zb, vi);
-        }
-        if (vi < full && tail) {
-          load(N * vi, xa, ya, za), load(n - N, xb, yb, zb);
-          sink.AddPair(d, xa, ya, za, xb, yb, zb, vi);
-          vi += 2;
-        }
-      }
-      for (; vi < full; ++vi) {
-        PrefetchAhead(px + N * vi, N * sizeof(T)), PrefetchAhead(py + N * vi, N * sizeof(T));
-        PrefetchAhead(pz + N * vi, N * sizeof(T));
-        load(N * vi, xa, ya, za);
-        sink.Add(d, xa, ya, za, vi);
-      }
-      if (tail && vi == full) {
-        load(n - N, xa, ya, za);
-        sink.Add(d, xa, ya, za, full);
-      }
+      StreamAlone(
+          d, sink, n,
+          [&](size_t at, V& x, V& y, V& z) {
+            x = hn::LoadU(d, px + at), y = hn::LoadU(d, py + at), z = hn::LoadU(d, pz + at);
+          },
+          [&](size_t vi, size_t vectors) {
+            PrefetchAhead(px + N * vi, N * vectors * sizeof(T)), PrefetchAhead(py + N * vi, N * vectors * sizeof(T));
+            PrefetchAhead(pz + N * vi, N * vectors * sizeof(T));
+          });
     } else {
       const PointsView sub = internal::SubView(v, begin, begin + n);
       StreamPoints<Sink::kPaired>(d, sub, sink);

@@ -389,7 +389,7 @@ void ResolvePrefix(D d, const PointsView& v, const std::vector<Vec3>& eval, cons
       const hn::Vec<D> wanted = hn::Set(d, value);
       size_t first = 0;
       if (blocks <= kLinearBlocks) {
-        // Independent loads and one mispredicted exit, where each step of
+        // Independent loads and a mispredicted exit per loop, where each step of
         // the binary search below waits for the load before it. (Bounded:
         // a NaN bound, which the probe rejects later, equals no record.)
         // Every kScanStride-th block first: records only ever reach the
