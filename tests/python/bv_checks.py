@@ -185,15 +185,22 @@ def assert_minimum_sphere(sphere, points, center_rounding: float = 0.0) -> None:
 def assert_exact_radius_smallest(
     exact_radius: float, other_radius: float, points, label=""
 ) -> None:
-    """exact <= other, up to the two radii's outward rounding (a few dozen ulps of the spread).
+    """exact <= other, up to the exact radius's documented accuracy.
 
-    Both are true radii rounded up by an error bound; when a heuristic finds the
-    optimal sphere too (tiny or degenerate sets), its rounding can be the
-    smaller one, so a strict comparison would test rounding, not minimality.
+    docs/guarantees.md: the exact radius is minimal to a relative 2^-40 (the
+    core-set rounds' stopping rule) plus the rounding of its center to doubles
+    (half an ulp of the coordinates per axis), and both radii are rounded up by
+    an error bound. A heuristic that lands within those margins of the optimum
+    can be the smaller one, so a strict comparison would test rounding, not
+    minimality. The fuzz sweep found both: near duplicates at 1.0, where the
+    center's rounding doubles a 1.6e-16 radius, and float32 points at FLT_MIN
+    where EPOS-6 came out 3.6e-14 (relative) under the exact sphere.
     """
     p = np.asarray(points, dtype=np.float64)
     spread = float((p.max(axis=0) - p.min(axis=0)).max())
-    slack = 64 * np.finfo(np.float64).eps * max(other_radius, spread)
+    magnitude = float(np.abs(p).max())
+    rounding = 64 * np.finfo(np.float64).eps * max(other_radius, spread, magnitude)
+    slack = max(rounding, 2.0**-40 * other_radius)
     assert exact_radius <= other_radius + slack, (label, exact_radius, other_radius)
 
 

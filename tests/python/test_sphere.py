@@ -49,6 +49,50 @@ def test_exact_radius_is_the_smallest(cloud):
         assert radius <= 1.5 * exact, (method, exact, radius)  # sanity: the heuristics are close
 
 
+# Two sets the fuzz sweep (BVKIT_FUZZ_EXAMPLES=800) found where a heuristic
+# comes out a hair under the exact sphere, within the exact radius's documented
+# accuracy (docs/guarantees.md): 2^-40 relative, plus the center's rounding.
+_ULP = float(np.spacing(1.0))
+_FLT_MIN = float(np.finfo(np.float32).tiny)
+_MARGIN_SETS = {
+    # Near duplicates at 1.0: the true center is no double; rounding it
+    # doubles the exact radius (3.1e-16 against a true 1.6e-16), while
+    # Ritter's center sits on a better double.
+    "near_duplicates_at_one": np.array(
+        [[1.0, 5e-324, 1.0 + _ULP], [1.0 + _ULP, 5e-324, 1.0 + _ULP], [1.0, 0.0, 1.0]]
+    ),
+    # float32 points at FLT_MIN, two of them a float subnormal apart from
+    # others: EPOS-6 lands within 4e-14 (relative) of the optimum, the
+    # exact sphere's stopping rule allows 2^-40.
+    "flt_min_lattice": np.array(
+        [
+            [0.0, 0.0, _FLT_MIN],
+            [0.0, 0.0, 0.0],
+            [0.0, 5.6051939e-45, _FLT_MIN],
+            [0.0, _FLT_MIN, 7.0064923e-45],
+            [0.0, _FLT_MIN, -_FLT_MIN],
+            [0.0, -_FLT_MIN, -_FLT_MIN],
+        ],
+        dtype=np.float32,
+    ),
+}
+
+
+@pytest.mark.parametrize("name", sorted(_MARGIN_SETS))
+def test_exact_radius_within_its_accuracy_of_every_heuristic(name):
+    points = _MARGIN_SETS[name]
+    exact = bvkit.sphere(points, "exact")
+    assert_sphere_contains_exactly(exact, points)
+    spread = float(np.ptp(points.astype(np.float64), axis=0).max())
+    for method in METHODS[:-1]:
+        ball = bvkit.sphere(points, method)
+        assert_sphere_contains_exactly(ball, points)
+        assert_exact_radius_smallest(exact.radius, ball.radius, points, method)
+    # Minimal up to those margins: at most the set's diameter (a crude upper
+    # bound of the minimum radius times 2), so the margins stay margins.
+    assert exact.radius <= spread + 4 * _ULP * float(np.abs(points).max())
+
+
 def test_exact_sphere_of_simple_sets():
     two = bvkit.sphere([[0.0, 0.0, 0.0], [2.0, 0.0, 0.0]], "exact")
     np.testing.assert_allclose(two.center, [1.0, 0.0, 0.0], atol=1e-15)
