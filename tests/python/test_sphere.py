@@ -88,9 +88,10 @@ def test_exact_radius_within_its_accuracy_of_every_heuristic(name):
         ball = bvkit.sphere(points, method)
         assert_sphere_contains_exactly(ball, points)
         assert_exact_radius_smallest(exact.radius, ball.radius, points, method)
-    # Minimal up to those margins: at most the set's diameter (a crude upper
-    # bound of the minimum radius times 2), so the margins stay margins.
-    assert exact.radius <= spread + 4 * _ULP * float(np.abs(points).max())
+    # And not loose beyond them: by Jung's theorem the minimum radius is at most
+    # sqrt(3/8) of the diameter, itself at most sqrt(3) times the largest axis
+    # extent (1.07 x spread), plus the center's rounding.
+    assert exact.radius <= 1.07 * spread + 4 * _ULP * float(np.abs(points).max())
 
 
 def test_exact_sphere_of_simple_sets():
