@@ -192,15 +192,19 @@ def assert_exact_radius_smallest(
     (half an ulp of the coordinates per axis), and both radii are rounded up by
     an error bound. A heuristic that lands within those margins of the optimum
     can be the smaller one, so a strict comparison would test rounding, not
-    minimality. The fuzz sweep found both: near duplicates at 1.0, where the
-    center's rounding doubles a 1.6e-16 radius, and float32 points at FLT_MIN
-    where EPOS-6 came out 3.6e-14 (relative) under the exact sphere.
+    minimality. Among the subnormals the error bounds' absolute terms (4 to 8
+    times the smallest subnormal each, docs/guarantees.md) are the rounding.
+    The fuzz sweeps found all three: near duplicates at 1.0, where the center's
+    rounding doubles a 1.6e-16 radius; float32 points at FLT_MIN, where EPOS-6
+    came out 3.6e-14 (relative) under the exact sphere; and two subnormal
+    points, where Ritter came out one subnormal ulp under it.
     """
     p = np.asarray(points, dtype=np.float64)
     spread = float((p.max(axis=0) - p.min(axis=0)).max())
     magnitude = float(np.abs(p).max())
     rounding = 64 * np.finfo(np.float64).eps * max(other_radius, spread, magnitude)
-    slack = max(rounding, 2.0**-40 * other_radius)
+    subnormal_floor = 32 * float(np.nextafter(0.0, 1.0))
+    slack = max(rounding, 2.0**-40 * other_radius) + subnormal_floor
     assert exact_radius <= other_radius + slack, (label, exact_radius, other_radius)
 
 

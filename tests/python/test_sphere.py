@@ -49,9 +49,10 @@ def test_exact_radius_is_the_smallest(cloud):
         assert radius <= 1.5 * exact, (method, exact, radius)  # sanity: the heuristics are close
 
 
-# Two sets the fuzz sweep (BVKIT_FUZZ_EXAMPLES=800) found where a heuristic
-# comes out a hair under the exact sphere, within the exact radius's documented
-# accuracy (docs/guarantees.md): 2^-40 relative, plus the center's rounding.
+# Sets the fuzz sweeps (BVKIT_FUZZ_EXAMPLES=800 and 2500) found where a
+# heuristic comes out a hair under the exact sphere, within the exact radius's
+# documented accuracy (docs/guarantees.md): 2^-40 relative, plus the center's
+# rounding, plus the error bounds' subnormal floor.
 _ULP = float(np.spacing(1.0))
 _FLT_MIN = float(np.finfo(np.float32).tiny)
 _MARGIN_SETS = {
@@ -75,6 +76,9 @@ _MARGIN_SETS = {
         ],
         dtype=np.float32,
     ),
+    # Two points among the double subnormals: the radii differ by one
+    # subnormal ulp (Ritter 44, exact 45 times 5e-324).
+    "subnormal_pair": np.array([[5e-324, 2.87e-322, 0.0], [0.0, -5e-324, 2.72e-322]]),
 }
 
 
