@@ -63,6 +63,9 @@ add_library(bvkit
   src/core/obb_pca.cc
   src/core/obb_finish.cc
   src/core/passes.cc
+  src/core/partial_bytes.cc
+  src/core/partial_kdop.cc
+  src/core/partial_sphere.cc
   src/parallel/chunks.cc
   $<TARGET_OBJECTS:bvkit_reference>)
 add_library(bvkit::bvkit ALIAS bvkit)

@@ -10,6 +10,7 @@
 #include "bvkit/kdop.h"
 #include "bvkit/normal_sets.h"
 #include "bvkit/obb.h"
+#include "bvkit/partial.h"
 #include "bvkit/points.h"
 #include "bvkit/polytope.h"
 #include "bvkit/sphere.h"

@@ -38,6 +38,7 @@ class NormalSet {
 
  private:
   static NormalSet Build(int k);
+  friend struct PartialAccess;  // restores a custom set from its stored unit normals
 
   std::vector<Vec3> unit_, eval_;
   std::vector<double> eval_length_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/kdop_merge.h"
 #include "core/sphere_growth.h"
 #include "core/validate.h"
 #include "kernels/kdop_kernels.h"
@@ -25,24 +26,24 @@ KdopRaw KdopChunk(const PointsView& v, const NormalSet& normals, bool extremes, 
   return kernels::ComputeKdopRaw(v, normals, extremes, target.hwy_target, origin, maybe_nonfinite);
 }
 
-/// Folds chunk `part` (whose positions start at `offset`) into `acc`. Chunks
-/// arrive in order, so on ties the earlier chunk's position stays.
-void MergeRaw(KdopRaw& acc, const KdopRaw& part, size_t offset) {
+template <class Ref, class Raw>
+Ref BoundsOf(Raw& raw) {
+  Ref ref{raw.min.data(), raw.max.data()};
+  if (!raw.argmin.empty()) ref.argmin = raw.argmin.data(), ref.argmax = raw.argmax.data();
+  return ref;
+}
+
+/// Folds chunk `part` (whose positions start at `offset`) into `acc`, by the
+/// merge KdopPartial uses (ties to the lower position).
+void MergeRaw(KdopRaw& acc, KdopRaw& part, size_t offset) {
   acc.box.Merge(part.box);
   for (const LaneBoxes& boxes : part.lane_boxes) {
     acc.lane_boxes.push_back(boxes);
     acc.lane_boxes.back().begin += offset;
   }
-  for (size_t d = 0; d < acc.min.size(); ++d) {
-    if (part.min[d] < acc.min[d]) {
-      acc.min[d] = part.min[d];
-      if (!acc.argmin.empty()) acc.argmin[d] = part.argmin[d] + offset;
-    }
-    if (part.max[d] > acc.max[d]) {
-      acc.max[d] = part.max[d];
-      if (!acc.argmax.empty()) acc.argmax[d] = part.argmax[d] + offset;
-    }
-  }
+  for (size_t& k : part.argmin) k += offset;
+  for (size_t& k : part.argmax) k += offset;
+  MergeBounds(BoundsOf<BoundsRef>(acc), BoundsOf<ConstBoundsRef>(part), acc.min.size());
 }
 
 /// Redoes the pass wide when its projections could have overflowed the
@@ -76,13 +77,18 @@ KdopRaw KdopPass(const PointsView& points, const NormalSet& normals, bool extrem
 
 KdopRaw KdopPassAt(const PointsView& points, const NormalSet& normals, bool extremes, const Vec3& origin,
                    const Exec& exec) {
+  return WideIfNeeded(KdopPassNarrow(points, normals, extremes, origin, exec), points, normals, extremes, origin);
+}
+
+KdopRaw KdopPassNarrow(const PointsView& points, const NormalSet& normals, bool extremes, const Vec3& origin,
+                       const Exec& exec) {
   const size_t n = points.size();
   const ChunkPlan plan = PlanChunks(n, exec.threads, kSerialBelowKdop);
   if (plan.chunks == 1) {  // no per-chunk bookkeeping: small objects of a batch come here
     bool flag = false;
     KdopRaw raw = KdopChunk(points, normals, extremes, origin, exec.target, &flag);
     if (flag) ValidateFinite(points);
-    return WideIfNeeded(std::move(raw), points, normals, extremes, origin);
+    return raw;
   }
   std::vector<KdopRaw> parts(plan.chunks);
   std::vector<char> flags(plan.chunks, 0);
@@ -94,7 +100,7 @@ KdopRaw KdopPassAt(const PointsView& points, const NormalSet& normals, bool extr
   if (std::find(flags.begin(), flags.end(), 1) != flags.end()) ValidateFinite(points);
   KdopRaw raw = std::move(parts[0]);
   for (size_t c = 1; c < plan.chunks; ++c) MergeRaw(raw, parts[c], c * plan.chunk_size);
-  return WideIfNeeded(std::move(raw), points, normals, extremes, origin);
+  return raw;
 }
 
 Aabb AabbPass(const PointsView& points, const Exec& exec) {

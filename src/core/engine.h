@@ -29,6 +29,11 @@ KdopRaw KdopPass(const PointsView& points, const NormalSet& normals, bool extrem
 KdopRaw KdopPassAt(const PointsView& points, const NormalSet& normals, bool extremes, const Vec3& origin,
                    const Exec& exec);
 
+/// KdopPassAt without the wide redo: the partials (bvkit/partial.h) decide
+/// on the merged box whether every chunk must be made again wide.
+KdopRaw KdopPassNarrow(const PointsView& points, const NormalSet& normals, bool extremes, const Vec3& origin,
+                       const Exec& exec);
+
 /// Exact AABB. Non-finite input throws.
 Aabb AabbPass(const PointsView& points, const Exec& exec);
 

@@ -3,9 +3,9 @@
 #include <algorithm>
 
 #include "core/kdop_raw.h"
+#include "core/partial_access.h"
 #include "core/min_sphere_solver.h"
 #include "core/sphere_growth.h"
-#include "reference/reference.h"
 
 namespace bvkit::internal {
 
@@ -20,28 +20,20 @@ CandidateSphere SolveCandidates(const std::vector<Vec3>& pts) {
 
 MinimumSphere CoreSetMinimumSphere(const PointsView& points, const Exec& exec) {
   const KdopRaw raw = KdopPass(points, NormalSet::FixedRef(26), true, exec);
-  std::vector<size_t> candidates(raw.argmin);
-  candidates.insert(candidates.end(), raw.argmax.begin(), raw.argmax.end());
-  for (int round = 0; round < kMaxCoreSetRounds; ++round) {
-    std::sort(candidates.begin(), candidates.end());
-    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
-    std::vector<Vec3> pts(candidates.size());
-    for (size_t i = 0; i < candidates.size(); ++i) pts[i] = PointAt(points, candidates[i]);
-    const CandidateSphere solved = SolveCandidates(pts);
-    const Vec3 center = solved.sphere.center;
-    const double r = solved.sphere.radius;
-    const kernels::FarPoints far = FarPointsPass(points, center, r, kCoreSetTolerance, kCoreSetAddPerRound, exec,
-                                                   raw.lane_boxes);
-    if (far.violator_count == 0) {
-      MinimumSphere result;
-      result.sphere.center = center;
-      result.sphere.radius = std::max(r, far.max_upper_distance);
-      for (size_t s : solved.support) result.support.push_back(points.BufferIndex(candidates[s]));
-      return result;
-    }
-    candidates.insert(candidates.end(), far.violators.begin(), far.violators.end());
+  std::vector<size_t> ids(raw.argmin);
+  ids.insert(ids.end(), raw.argmax.begin(), raw.argmax.end());
+  // The loop bvkit.dask drives chunk by chunk; here one pass covers all points
+  // and reuses the k-DOP pass's lane boxes.
+  MinimumSphereSearch search = PartialAccess::Search(points, std::move(ids));
+  for (;;) {
+    const Sphere s = search.round_sphere();
+    const kernels::FarPoints far =
+        FarPointsPass(points, s.center, s.radius, kCoreSetTolerance, search.keep(), exec, raw.lane_boxes);
+    if (search.Advance(PartialAccess::FromPass(points, 0, s, search.keep(), far))) break;
   }
-  return reference::ComputeMinimumSphere(points);
+  MinimumSphere result = search.Result();
+  for (size_t& k : result.support) k = points.BufferIndex(k);
+  return result;
 }
 
 }  // namespace bvkit::internal

@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include "bvkit/partial.h"
 #include "bvkit/points.h"
 #include "bvkit/sphere.h"
 #include "core/engine.h"
@@ -13,12 +14,13 @@ namespace bvkit::internal {
 /// every shared mesh): solve exactly (min_sphere_solver.h) on the 26-DOP's
 /// extremal points; while points lie outside by more than 2^-40 relative, add
 /// the 16 farthest and solve again. The last pass also rounds the radius
-/// outward over every point. After kMaxCoreSetRounds it falls back to the
-/// solver over all points, so it always terminates with the right sphere.
+/// outward over every point. After kMaxCoreSetRounds each round adds twice
+/// as many points as the one before, so it always terminates with the right
+/// sphere (MinimumSphereSearch in bvkit/partial.h, shared with bvkit.dask).
 /// The passes run on exec's target and threads with identical results.
 MinimumSphere CoreSetMinimumSphere(const PointsView& points, const Exec& exec);
 
-inline constexpr int kMaxCoreSetRounds = 32;
+inline constexpr int kMaxCoreSetRounds = MinimumSphereSearch::kRoundsBeforeDoubling;
 /// A point counts as outside a round's sphere when farther than r (1 + 2^-40);
 /// each round adds the kCoreSetAddPerRound farthest such points.
 inline constexpr double kCoreSetTolerance = 0x1p-40;

@@ -44,13 +44,13 @@ void ValidateStructure(const PointsView& points, const Options& options) {
 
 void ValidateFinite(const PointsView& points) { ValidateFinite(points, 0, points.size()); }
 
-void ValidateFinite(const PointsView& points, size_t begin, size_t end) {
+void ValidateFinite(const PointsView& points, size_t begin, size_t end, size_t row_offset) {
   // Finite check over the points the algorithms see; the first bad one is named.
   reference::Visit(points, [&](const auto& p) {
     for (size_t k = begin; k < end; ++k) {
       const auto x = p.Get(k, 0), y = p.Get(k, 1), z = p.Get(k, 2);
       if (!std::isfinite((x - x) + (y - y) + (z - z))) {  // NaN iff one is NaN or inf
-        const size_t row = p.BufferIndex(k);
+        const size_t row = p.BufferIndex(k) + row_offset;
         throw InputError("points[" + std::to_string(row) + "] is not finite: " + FormatPoint(x, y, z));
       }
     }

@@ -1,0 +1,90 @@
+#!/usr/bin/env python3
+"""Prints the include graph between the folders of src/ (and include/bvkit as "api").
+
+    python3 scripts/include_graph.py            # edges with include counts, then cycles
+    python3 scripts/include_graph.py --files    # also each include that crosses folders
+
+An edge A -> B counts the #include lines in A's files that name a header of B.
+The layers are meant to point one way; the script lists every cycle it finds
+and exits 1 if there is one, so it can guard the layering in CI.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
+
+
+def folder_of(path: Path) -> str:
+    rel = path.relative_to(ROOT)
+    if rel.parts[0] == "include":
+        return "api"
+    return rel.parts[1] if len(rel.parts) > 2 else "src"
+
+
+def target_folder(name: str) -> str | None:
+    if name.startswith("bvkit/"):
+        return "api"
+    first = name.split("/")[0]
+    return first if (ROOT / "src" / first).is_dir() and "/" in name else None
+
+
+def graph():
+    edges: dict[tuple[str, str], list[str]] = defaultdict(list)
+    files = sorted((ROOT / "src").rglob("*.[ch]*")) + sorted((ROOT / "include").rglob("*.h"))
+    for f in files:
+        src = folder_of(f)
+        for name in INCLUDE.findall(f.read_text(errors="replace")):
+            dst = target_folder(name)
+            if dst and dst != src:
+                edges[(src, dst)].append(f"{f.relative_to(ROOT)} -> {name}")
+    return edges
+
+
+def cycles(edges) -> list[list[str]]:
+    adj = defaultdict(set)
+    for a, b in edges:
+        adj[a].add(b)
+    found, seen = [], set()
+
+    def walk(node, path):
+        for nxt in sorted(adj[node]):
+            if nxt == path[0]:
+                key = frozenset(path)
+                if key not in seen:
+                    seen.add(key)
+                    found.append(path + [nxt])
+            elif nxt not in path and nxt > path[0]:
+                walk(nxt, path + [nxt])
+
+    for start in sorted(adj):
+        walk(start, [start])
+    return found
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--files", action="store_true", help="list each include that crosses folders")
+    args = ap.parse_args()
+    edges = graph()
+    for (a, b), lines in sorted(edges.items()):
+        print(f"{a:>10} -> {b:<10} {len(lines):3d} includes")
+        if args.files:
+            for line in lines:
+                print(f"{'':14}{line}")
+    found = cycles(edges)
+    for c in found:
+        print("cycle: " + " -> ".join(c))
+    if not found:
+        print("no cycles")
+    return 1 if found else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
