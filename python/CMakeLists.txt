@@ -25,12 +25,10 @@ nanobind_add_module(_core NB_STATIC
   bindings/targets.cc
   bindings/batch.cc
   bindings/obb.cc
-  bindings/passes.cc
+  bindings/partials.cc
   bindings/timing.cc)
 # src/ for timing.cc, which times the scalar reference functions directly ("seq").
 target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bindings ${PROJECT_SOURCE_DIR}/src)
-# bindings/passes.cc wraps internal per-chunk passes (src/core/passes.h) for bvkit.dask.
-target_include_directories(_core PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(_core PRIVATE bvkit)
 target_compile_definitions(_core PRIVATE BVKIT_PYTHON_VERSION="${PROJECT_VERSION}")
 

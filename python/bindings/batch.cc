@@ -25,8 +25,6 @@ namespace {
 using OffsetsArray = nb::ndarray<const int64_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
 /// (N,) int64 or uint32 positions into points, read in place (dtype checked below).
 using IndicesArray = nb::ndarray<nb::ro, nb::ndim<1>, nb::device::cpu>;
-/// Directions given by the caller: (d, 3) float64 (the Python layer converts).
-using NormalsArray = nb::ndarray<const double, nb::shape<-1, 3>, nb::device::cpu>;
 
 /// A float64 buffer that becomes a numpy array without a copy.
 class OwnedDoubles {
@@ -93,17 +91,6 @@ nb::tuple AabbBatchOf(const PointsArray& points, const OffsetsArray& offsets,
   }
   const size_t shape[2] = {m, 3};
   return nb::make_tuple(lo.Release(2, shape), hi.Release(2, shape));
-}
-
-/// The fixed set for k, or the caller's directions (k is then ignored).
-NormalSet MakeNormalSet(int k, const std::optional<NormalsArray>& normals) {
-  if (!normals) return NormalSet::Fixed(k);
-  auto v = normals->view();
-  std::vector<Vec3> directions(normals->shape(0));
-  for (size_t i = 0; i < directions.size(); ++i) {
-    directions[i] = Vec3(v(i, 0), v(i, 1), v(i, 2));
-  }
-  return NormalSet::Custom(directions.data(), directions.size());
 }
 
 nb::tuple KdopBatchOf(const PointsArray& points, const OffsetsArray& offsets,

@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,13 @@ using Int64Array = nb::ndarray<nb::numpy, int64_t>;
 /// elements. Throws ValueError on a wrong shape, TypeError on another dtype.
 /// The array must outlive the view (it does: it is the caller's argument).
 PointsView PointsFromArray(const PointsArray& array);
+
+/// Directions given by the caller: (m, 3) float64 (the Python layer converts).
+using NormalsArray = nb::ndarray<const double, nb::shape<-1, 3>, nb::device::cpu>;
+/// The rows of an (m, 3) array as vectors.
+std::vector<Vec3> RowsOf(const NormalsArray& rows);
+/// The fixed set for k, or the caller's directions (k is then ignored).
+NormalSet MakeNormalSet(int k, const std::optional<NormalsArray>& normals);
 
 /// Options from the Python arguments ("" = best target, 0 threads = automatic).
 Options MakeOptions(const std::string& target, int threads);

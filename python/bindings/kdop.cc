@@ -13,24 +13,8 @@ namespace bvkit::python {
 
 namespace {
 
-/// Directions given by the caller: (m, 3) float64 (the Python layer converts).
-using NormalsArray = nb::ndarray<const double, nb::shape<-1, 3>, nb::device::cpu>;
 /// Per-direction bounds: (m,) float64.
 using BoundsArray = nb::ndarray<const double, nb::ndim<1>, nb::device::cpu>;
-
-std::vector<Vec3> RowsOf(const NormalsArray& rows) {
-  auto v = rows.view();
-  std::vector<Vec3> out(rows.shape(0));
-  for (size_t i = 0; i < out.size(); ++i) out[i] = Vec3(v(i, 0), v(i, 1), v(i, 2));
-  return out;
-}
-
-/// The fixed set for k, or the caller's directions (k is then ignored).
-NormalSet MakeNormalSet(int k, const std::optional<NormalsArray>& normals) {
-  if (!normals) return NormalSet::Fixed(k);
-  const std::vector<Vec3> directions = RowsOf(*normals);
-  return NormalSet::Custom(directions.data(), directions.size());
-}
 
 nb::tuple KdopOf(const PointsArray& points, int k, const std::optional<NormalsArray>& normals,
                  const std::string& target, int threads) {

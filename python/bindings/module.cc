@@ -9,7 +9,7 @@ namespace nb = nanobind;
 
 namespace bvkit::python {
 void RegisterBatch(nb::module_& m);  // batch.cc: aabb_batch, kdop_batch, sphere_batch, kdop_normals
-void RegisterPasses(nb::module_& m);  // passes.cc: per-chunk passes for bvkit.dask
+void RegisterPartials(nb::module_& m);  // partials.cc: mergeable partial results for bvkit.dask
 void RegisterTiming(nb::module_& m);  // timing.cc: time_volume (the benchmark's C++ timing loop)
 void RegisterObb(nb::module_& m);  // obb.cc: obb, obb_batch, obb_methods
 }  // namespace bvkit::python
@@ -35,7 +35,7 @@ NB_MODULE(_core, m) {
   bvkit::python::RegisterKdop(m);
   bvkit::python::RegisterSphere(m);
   bvkit::python::RegisterBatch(m);
-  bvkit::python::RegisterPasses(m);
+  bvkit::python::RegisterPartials(m);
   bvkit::python::RegisterTiming(m);
   bvkit::python::RegisterObb(m);
 }

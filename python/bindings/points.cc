@@ -56,6 +56,19 @@ PointsView PointsFromArray(const PointsArray& array) {
   return view;
 }
 
+std::vector<Vec3> RowsOf(const NormalsArray& rows) {
+  auto v = rows.view();
+  std::vector<Vec3> out(rows.shape(0));
+  for (size_t i = 0; i < out.size(); ++i) out[i] = Vec3(v(i, 0), v(i, 1), v(i, 2));
+  return out;
+}
+
+NormalSet MakeNormalSet(int k, const std::optional<NormalsArray>& normals) {
+  if (!normals) return NormalSet::Fixed(k);
+  const std::vector<Vec3> directions = RowsOf(*normals);
+  return NormalSet::Custom(directions.data(), directions.size());
+}
+
 Options MakeOptions(const std::string& target, int threads) {
   Options options;
   options.target = target;

@@ -97,6 +97,16 @@ def test_ten_million_points_on_a_local_cluster(big, dtype):
     assert 2 <= passes <= 4
 
 
+@pytest.mark.parametrize("blocks", [10, 7])
+def test_exact_epos_and_kdop_for_other_chunkings(client, blocks):
+    # The partials merge in any grouping: 10 and 7 chunks give the in-memory bits too.
+    rng = da.random.default_rng(7)
+    n = 2 * 10**6
+    x = (rng.normal(size=(n, 3), chunks=(-(-n // blocks), 3)) * np.array([2.0, 1.0, 0.5])).persist()
+    assert x.numblocks == (blocks, 1)
+    assert_same(x, x.compute(), methods=("epos26", "exact"), ks=(26,))
+
+
 def test_unpersisted_chunks_regenerate_identically(client):
     # Each pass recomputes the chunks on the workers from the seeded generator.
     rng = da.random.default_rng(7)

@@ -13,11 +13,12 @@ chunk spans the three columns), with known chunk sizes, of float32 or float64
 
 Results: the same bvkit types as the in-memory functions, and the same values
 bit for bit as ``bvkit.aabb(np.asarray(x))`` etc. for every chunking: each pass
-runs the C++ engine's own per-chunk arithmetic (bvkit._core.pass_*) and merges
-chunk results exactly, ties going to the lowest global row as in memory
-(docs/distributed.md explains each algorithm). The exact sphere matches too
-unless the in-memory solver exhausts its core-set rounds (never seen on real
-data), where both are still the unique minimum sphere up to rounding.
+makes one partial result per chunk with the C++ engine's own arithmetic
+(bvkit._core.*Partial, include/bvkit/partial.h), the partials merge exactly in
+a tree, ties going to the lowest global row as in memory, and the merged
+partial is finished once, by the in-memory finishing step. The exact sphere
+runs the in-memory core-set loop itself (MinimumSphereSearch), one pass per
+round (docs/distributed.md explains each algorithm).
 
 Scheduling: every pass is one ``dask.compute`` call, so it runs on whatever
 scheduler is active (the threaded default, ``scheduler="processes"``, or a
@@ -25,9 +26,9 @@ scheduler is active (the threaded default, ``scheduler="processes"``, or a
 chunks are read (or generated) once per pass: AABB and k-DOP take one pass,
 EPOS and Ritter two, the exact sphere 1 + its core-set rounds (usually 2 or 3
 in all). Persist the array first (``x.persist()``) to keep it in the workers'
-memory between passes. Chunk results are small numpy tuples; the growth pass
-of EPOS/Ritter runs in one task over the points outside the initial sphere,
-gathered in chunk order (usually a few hundred).
+memory between passes. Chunk results are small picklable partials; the growth
+pass of EPOS/Ritter runs over the points outside the initial sphere, gathered
+in row order (usually a few hundred).
 
 Readers: from_npy_files, from_ply_files and from_zarr build such arrays
 lazily, one chunk per file (or per Zarr chunk), reading nothing up front but
@@ -45,10 +46,10 @@ import numpy as np
 from dask.delayed import Delayed
 from dask.highlevelgraph import HighLevelGraph
 
-from . import _core
-from . import _dask_chunks as _chunks
-from ._dask_readers import from_npy_files, from_ply_files, from_zarr
-from ._volumes import Aabb, Kdop, Sphere
+from .. import _core
+from .._volumes import Aabb, Kdop, Sphere
+from . import _chunks
+from ._readers import from_npy_files, from_ply_files, from_zarr
 
 __all__ = [
     "aabb",
@@ -143,39 +144,19 @@ class _Pass:
         return out
 
 
-def _kdop_raw(chunks: _Chunks, k: int, extremes: bool) -> dict:
-    """The merged raw k-DOP, as KdopPass leaves it (wide redo included). One or two passes."""
+def _kdop_partial(chunks: _Chunks, k: int, extremes: bool):
+    """The merged KdopPartial over every chunk, as the in-memory pass leaves it: one
+    pass, or two for coordinates within 1/16 of the float maximum (the wide redo)."""
     p = _Pass(chunks, f"kdop{k}")
-    merged = p.compute(
-        p.tree(p.map(_chunks.kdop_chunk, p.origin(), k, extremes, False), _chunks.merge_kdop)
-    )
-    exact_lo, exact_hi = merged[_chunks.KD_LO], merged[_chunks.KD_HI]
-    raw = {"parts": merged, "in_double": False, "exact_lo": exact_lo, "exact_hi": exact_hi}
-    if _core.pass_needs_wide(exact_lo, exact_hi, chunks.float32):
-        origin = merged[_chunks.KD_ORIGIN]  # unscaled: the first point
+    origin = p.origin()
+    merged = p.compute(p.tree(p.map(_chunks.kdop_chunk, origin, k, extremes, False), _chunks.merge))
+    if merged.needs_wide:
         p = _Pass(chunks, f"kdop{k}-wide")
+        origin = p.origin()
         merged = p.compute(
-            p.tree(p.map(_chunks.kdop_chunk, origin, k, extremes, True), _chunks.merge_kdop)
+            p.tree(p.map(_chunks.kdop_chunk, origin, k, extremes, True), _chunks.merge)
         )
-        raw.update(parts=merged, in_double=True)
-    return raw
-
-
-def _finish(raw: dict, k: int, float32: bool):
-    p = raw["parts"]
-    return _core.pass_finish_kdop(
-        k,
-        float32,
-        p[_chunks.KD_MIN],
-        p[_chunks.KD_MAX],
-        p[_chunks.KD_LO],
-        p[_chunks.KD_HI],
-        p[_chunks.KD_ORIGIN],
-        raw["in_double"],
-        int(p[_chunks.KD_SCALE]),
-        raw["exact_lo"],
-        raw["exact_hi"],
-    )
+    return merged
 
 
 def aabb(x) -> Aabb:
@@ -185,8 +166,7 @@ def aabb(x) -> Aabb:
     coordinates raise ValueError naming the global row.
     """
     p = _Pass(_Chunks(x, "aabb"), "aabb")
-    lo, hi = p.compute(p.tree(p.map(_chunks.aabb_chunk), _chunks.merge_aabb))
-    return Aabb(lo + 0.0, hi + 0.0)  # + 0.0: one zero, as AabbPass canonicalises
+    return Aabb(*p.compute(p.tree(p.map(_chunks.aabb_chunk), _chunks.merge)).finish())
 
 
 def _check_k(k) -> int:
@@ -207,25 +187,14 @@ def kdop(x, k=26) -> Kdop:
     coordinates near the float maximum, like the in-memory wide redo).
     """
     k = _check_k(k)
-    chunks = _Chunks(x, "kdop")
-    unit, lo, hi = _finish(_kdop_raw(chunks, k, False), k, chunks.float32)
-    return Kdop(unit, lo, hi)
-
-
-def _extremal_points(raw: dict):
-    """Global ids and float64 coordinates of the distinct extremal points, in id order."""
-    p = raw["parts"]
-    ids = np.concatenate([p[_chunks.KD_ARGMIN], p[_chunks.KD_ARGMAX]])
-    pts = np.concatenate([p[_chunks.KD_PMIN], p[_chunks.KD_PMAX]])
-    ids, first = np.unique(ids, return_index=True)
-    return ids, pts[first]
+    return Kdop(*_kdop_partial(_Chunks(x, "kdop"), k, False).finish())
 
 
 def _grown(chunks: _Chunks, center, radius):
     """The growth pass from (center, radius) over every point in order: one pass."""
     p = _Pass(chunks, "growth")
-    candidates = p.tree(p.map(_chunks.growth_candidates, center, radius), _chunks.concat_rows)
-    return p.compute(p.task(_chunks.grow, center, radius, candidates))
+    merged = p.tree(p.map(_chunks.growth_chunk, center, radius), _chunks.merge)
+    return p.compute(merged).finish()
 
 
 def sphere(x, method="epos26") -> Sphere:
@@ -247,12 +216,9 @@ def sphere(x, method="epos26") -> Sphere:
         return minimum_sphere(x)[0]
     chunks = _Chunks(x, "sphere")
     if method == "ritter":
-        p = _kdop_raw(chunks, 6, True)["parts"]
-        six = np.concatenate([p[_chunks.KD_PMIN], p[_chunks.KD_PMAX]])
-        center, radius = _core.pass_ritter_initial(six)
+        center, radius = _kdop_partial(chunks, 6, True).ritter_initial()
     else:
-        _, pts = _extremal_points(_kdop_raw(chunks, _EPOS_K[method], True))
-        center, radius = _core.pass_epos_initial(pts)
+        center, radius = _kdop_partial(chunks, _EPOS_K[method], True).epos_initial()
     center, radius = _grown(chunks, center, radius)
     return Sphere(center, radius, method)
 
@@ -260,46 +226,33 @@ def sphere(x, method="epos26") -> Sphere:
 def minimum_sphere(x, *, max_rounds=None):
     """(Sphere, passes): the minimum enclosing sphere and how many passes over the data it took.
 
-    The in-memory core-set scheme (bvkit.sphere(.., "exact")) spread over
-    chunks: the exact sphere of the 26-DOP's extremal points; then, per
-    round, one distance pass finds the points outside it by more than 2^-40
-    relative, the 16 farthest (lowest index on ties) join the candidates and
-    the candidates are solved again, until no point is outside. The last pass
-    also rounds the radius outward over every point. Same candidates, same
-    solver: the same sphere and support as in memory, bit for bit.
+    The in-memory core-set loop (bvkit.sphere(.., "exact"); the C++
+    MinimumSphereSearch) driven pass by pass: the exact sphere of the 26-DOP's
+    extremal points; then, per round, one distance pass finds the points
+    outside it by more than 2^-40 relative, the 16 farthest (lowest row on
+    ties) join the candidates and the candidates are solved again, until no
+    point is outside. The last pass also rounds the radius outward over every
+    point. The same loop as in memory, so the same sphere and support, bit for
+    bit, for any chunking.
 
     Termination: the candidate set strictly grows every round (violators lie
-    outside the candidates' sphere), so the loop ends. After the in-memory
-    limit of core-set rounds (bvkit._core.core_set_max_rounds, or
-    `max_rounds`), where the in-memory solver switches to solving all points,
-    the number of points added per round doubles each round instead: any
-    candidate count is reached in O(log n) further rounds, the worst case
-    gathering every point onto the client. The result is then still the
-    minimum sphere up to the guarantee's rounding, but its bits may differ
-    from the in-memory fallback's. passes counts the k-DOP pass plus one per
-    round (usually 2 or 3).
+    outside the candidates' sphere). After 32 rounds (or `max_rounds`), the
+    number of points added per round doubles each round, so any candidate
+    count is reached in O(log n) further rounds, the worst case gathering
+    every point onto the client; in memory too. A `max_rounds` other than the
+    default changes the candidates after that round: the same sphere up to
+    the guarantee's rounding, not always the same bits. passes counts the
+    k-DOP pass plus one per round (usually 2 or 3).
     """
     chunks = _Chunks(x, "sphere")
-    limit = _core.core_set_max_rounds if max_rounds is None else int(max_rounds)
-    tolerance = _core.core_set_tolerance
-    keep = _core.core_set_add_per_round
-    ids, pts = _extremal_points(_kdop_raw(chunks, 26, True))
-    passes = 1
-    rounds = 0
-    while True:
-        center, r, support = _core.pass_solve_candidates(pts)
+    if max_rounds is None:
+        search = _core.MinimumSphereSearch(_kdop_partial(chunks, 26, True))
+    else:
+        search = _core.MinimumSphereSearch(_kdop_partial(chunks, 26, True), int(max_rounds))
+    while not search.done:
+        center, radius = search.round_sphere
         p = _Pass(chunks, "far-points")
-        far = p.compute(
-            p.tree(p.map(_chunks.far_chunk, center, r, tolerance, keep), _chunks.merge_far, keep)
-        )
-        passes += 1
-        count, upper, new_ids, _, new_pts = far
-        if count == 0:
-            return Sphere(center, max(r, upper), "exact", ids[support]), passes
-        rounds += 1
-        if rounds >= limit:
-            keep *= 2
-        ids = np.concatenate([ids, new_ids])
-        pts = np.concatenate([pts, new_pts])
-        ids, first = np.unique(ids, return_index=True)
-        pts = pts[first]
+        far = p.tree(p.map(_chunks.far_chunk, center, radius, search.keep), _chunks.merge)
+        search.advance(p.compute(far))
+    center, radius, support = search.result()
+    return Sphere(center, radius, "exact", support), 1 + search.rounds + 1

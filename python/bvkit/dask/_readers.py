@@ -126,7 +126,7 @@ def _ply_coord_dtype(dtype) -> np.dtype:
 
 def _load_ply(path: str, count: int, offset, dtype, out_dtype) -> np.ndarray:
     if dtype is None:
-        from .io import load_points
+        from ..io import load_points
 
         points = np.asarray(load_points(path), dtype=out_dtype)
     else:
