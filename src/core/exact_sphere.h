@@ -9,7 +9,7 @@
 
 namespace bvkit::internal {
 
-/// Exact minimum sphere by core sets (docs/measured-facts: 1 to 3 passes on
+/// Exact minimum sphere by core sets (docs/tuning.md: 1 to 3 passes on
 /// every shared mesh): solve exactly (min_sphere_solver.h) on the 26-DOP's
 /// extremal points; while points lie outside by more than 2^-40 relative, add
 /// the 16 farthest and solve again. The last pass also rounds the radius

@@ -78,7 +78,8 @@ namespace {
 /// A fixed set's plan for each input precision, built once (thread-safe
 /// static initialisation): a fixed set has the same directions however the
 /// caller obtained it, and building the plan per call (an allocation and a
-/// division per direction) took 4 % of a 3,600-point 26-DOP on AVX-512.
+/// division per direction) was a visible part of a small call
+/// (docs/tuning.md).
 const FinishPlan& FixedFinishPlan(int k, ScalarType type) {
   static const std::vector<FinishPlan> plans = [] {
     std::vector<FinishPlan> all;
@@ -169,8 +170,8 @@ void FinishKdopInto(const KdopRaw& raw, const FinishPlan& plan, double* out_lo, 
 // The batched finish: the same arithmetic on one object per lane
 // (kernels/finish_kernels.cc), or, for target 0, the definition itself object
 // by object. Batches finish many small objects, for which the per-object
-// cost above (about 30 operations per non-axis direction, latency-bound;
-// once 3 divisions more) was as large as the pass over their points.
+// cost above (about 30 latency-bound operations per non-axis direction) is
+// as large as the pass over their points.
 void FinishKdopBatch(const FinishPlan& plan, const KdopRawColumns& raws, double* lo, double* hi, size_t row_stride,
                      int64_t hwy_target) {
   if (raws.count == 0) return;

@@ -9,7 +9,7 @@ namespace bvkit::internal {
 /// n elements of T, in the object itself when n <= kInline, else on the
 /// heap. For the small solves that run once per call (EPOS's initial sphere
 /// on the 6 to 98 extremal points), where heap allocations were a visible
-/// part of the cost (about 2 % of an EPOS-26 call on a 3.5k-point mesh).
+/// part of the cost (docs/tuning.md).
 template <typename T, size_t kInline>
 class SmallBuffer {
  public:

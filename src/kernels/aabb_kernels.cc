@@ -31,11 +31,10 @@ struct AabbSink {
 /// The loop is bound by its vector operations, so the NaN/inf probe is the
 /// cheapest exact one per target. With native FMA, one x * 0 + probe per load
 /// (0 for finite x, NaN for NaN or +-inf, and NaN stays): the FMA pipes are
-/// idle here, and the probe's three chains hide the FMA's latency (AVX-512
-/// 0.70-0.93x the time of the sum probe, AVX2 0.70-0.97x, interleaved on
-/// Zen 4). Without (SSE4, where MulAdd is two operations): s - s of the sum
-/// s = a + b + c, gathered with a bitwise Or (+0 has no bits set, NaN keeps
-/// its exponent).
+/// idle here, and the probe's three chains hide the FMA's latency (faster
+/// than the sum probe: docs/tuning.md). Without (SSE4, where MulAdd is two
+/// operations): s - s of the sum s = a + b + c, gathered with a bitwise Or
+/// (+0 has no bits set, NaN keeps its exponent).
 template <class D>
 void PackedAabb(D d, const hn::TFromD<D>* p, size_t vectors, hn::TFromD<D>* lo, hn::TFromD<D>* hi, bool* bad) {
   using T = hn::TFromD<D>;
@@ -45,8 +44,7 @@ void PackedAabb(D d, const hn::TFromD<D>* p, size_t vectors, hn::TFromD<D>* lo, 
   const auto zero = hn::Zero(d);
   auto probe0 = zero, probe1 = zero, probe2 = zero;
   // No software prefetch: the hardware prefetcher keeps up with this light
-  // loop, and the three prefetches a step cost load slots (without them
-  // 0.73-0.84x the time at 1M and 10M points, the same in cache).
+  // loop, and the three prefetches a step cost load slots (docs/tuning.md).
   for (size_t j = 0; j < vectors; ++j, p += 3 * N) {
     auto a = hn::LoadU(d, p), b = hn::LoadU(d, p + N), c = hn::LoadU(d, p + 2 * N);
     KeepInRegister(a), KeepInRegister(b), KeepInRegister(c);
@@ -146,8 +144,8 @@ const char* TargetName(int64_t target) {
 }
 
 std::vector<int64_t> SupportedTargets() {
-  // Computed once: hwy::SupportedTargets() runs CPUID, which costs ~15 us in
-  // a VM, more than a whole small call.
+  // Computed once: hwy::SupportedTargets() runs CPUID, which in a VM costs
+  // more than a whole small call.
   static const std::vector<int64_t> targets = [] {
     std::vector<int64_t> out;
     const int64_t usable = HWY_TARGETS & hwy::SupportedTargets() & ~(HWY_EMU128 | HWY_SCALAR);

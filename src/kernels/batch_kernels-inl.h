@@ -40,8 +40,8 @@ namespace kernels {
 namespace HWY_NAMESPACE {
 
 /// Objects of fewer than this many vectors of points share vectors (one
-/// object per lane). Measured on AVX-512 (bench batch_kdop26 rows): the
-/// per-object reductions cost about as much as two vectors of points.
+/// object per lane): an object's own reductions cost about as much as two
+/// vectors of points (docs/tuning.md).
 inline constexpr size_t kLaneObjectsBelow = 4;
 
 /// Reads sequence point k of a view in T, for one layout.
@@ -89,8 +89,7 @@ struct BatchKdop {
   /// v[j], for K = N vectors: K - 1 pair steps of three operations, where a
   /// MinOfLanes per accumulator costs two per level for each one. All
   /// indices are compile-time, so the vectors stay in registers (with a
-  /// run-time indexed array GCC kept them on the stack: the reduction was
-  /// about a fifth of a 64..256-point batch's time on AVX2).
+  /// run-time indexed array GCC kept them on the stack; docs/tuning.md).
   template <bool kMin, size_t K>
   static HWY_INLINE V TransposeReduce(D d, const std::array<V, K>& v) {
     if constexpr (K == 1) {

@@ -43,7 +43,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 /// per direction (against ~4 per vector of the pass), so long passes take 32
 /// vectors; the resolve projects up to a block's vectors per bound, a fixed
 /// cost that short passes (in cache, a few microseconds in all) feel, so
-/// they take 8. Measured on the meshes and gaussian sets (issue 3 note).
+/// they take 8 (docs/tuning.md).
 inline size_t BlockShift(size_t n) { return n < 16384 ? 3 : 5; }
 
 /// log2 of the vectors per prefix-bounds block: BlockShift's, and 128
@@ -54,12 +54,8 @@ inline size_t PrefixShift(size_t n) { return n < (size_t{1} << 19) ? BlockShift(
 
 /// Vectors per box block of a fixed-set pass with extremes, 2^kBoxShift (128
 /// float points on AVX2); the boxes take an eighth of the input's size
-/// again. Against 8 vectors (interleaved A/B, Zen 3, AVX2): the extremes
-/// pass alone 0.92-0.99x the time (0.69x at 10M points, where the stores go
-/// to memory); EPOS-26 0.68-0.95x from 100k gaussian points and on horse and
-/// bunny, Ritter 0.67-0.88x there, 0.96-1.09x (noise level) on the small
-/// sets: the halved stores cost more than the points the larger boxes no
-/// longer clear.
+/// again. Half of 8 vectors' stores: faster from 100k points, and noise on
+/// small sets, where the larger boxes clear fewer points (docs/tuning.md).
 inline constexpr size_t kBoxShift = 4;
 
 /// acc + A * q for A in {+-1, +-2}, as an addition or subtraction: IEEE
@@ -166,8 +162,8 @@ struct ExtremeTrack {
                            hn::Vec<D> hy, hn::Vec<D> hz) {
     const size_t N = hn::Lanes(d);
     T* HWY_RESTRICT b = boxes.get() + 6 * N * box;
-    // Plain stores: non-temporal ones were 2-9 % slower on every size up to
-    // 10M points (Zen 3), the growth pass reads the boxes soon after.
+    // Plain stores, not non-temporal ones: the growth pass reads the boxes
+    // soon after (docs/tuning.md).
     hn::Store(lx, d, b), hn::Store(ly, d, b + N), hn::Store(lz, d, b + 2 * N);
     hn::Store(hx, d, b + 3 * N), hn::Store(hy, d, b + 4 * N), hn::Store(hz, d, b + 5 * N);
   }
@@ -349,17 +345,12 @@ void ResolveAxesFromBoxes(D d, const PointsView& v, const ExtremeTrack<hn::TFrom
 }
 
 /// Up to this many blocks ResolvePrefix scans for a bound's first block
-/// instead of bisecting. Measured on Zen 4 (AVX-512, the pass with extremes,
-/// minimum of 28 interleaved runs), block by block up to 64 blocks:
-/// 0.87-0.89x the time on g4k, frog and chair, 0.95-0.98x on tiger and g30k.
-/// With the coarse step (kScanStride), on Zen 3 (AVX2, 8 interleaved rounds
-/// of 5): 128 blocks took chair (93 blocks) to 0.92-0.97x and tiger (116)
-/// to 0.96-0.98x; 512 changed nothing on 390 (g100k), hand or golfball.
+/// instead of bisecting: the scan's loads are independent, where each step
+/// of a bisection waits for the load before it. Past 128 blocks a longer
+/// scan gained nothing (docs/tuning.md).
 inline constexpr size_t kLinearBlocks = 128;
 /// The coarse step of ResolvePrefix's scan, before the block-by-block one:
-/// about a third of the iterations. EPOS-26 on AVX2 (Zen 3): 0.95x the
-/// instructions on frog (ResolvePrefix 12.8k -> 8.1k a call); time 0.95-0.96x
-/// for the pass with extremes on g4k and frog, 0.96-0.98x for EPOS-26.
+/// about a third of the iterations (docs/tuning.md).
 inline constexpr size_t kScanStride = 8;
 
 /// The tracked directions' bounds and earliest points from prefix bounds.
@@ -442,12 +433,8 @@ HWY_INLINE hn::Vec<D> AddNonFiniteProbe(D d, hn::Vec<D> probe, hn::Vec<D> s) {
 /// Accumulators a group of FixedSink may keep in registers: 8 on targets
 /// with 16 vector registers (SSE4, AVX2), 26 on AVX-512 (32), where only the
 /// 98-DOP groups (kGrouped): in one pass its 98 accumulators spilled on
-/// every vector, and 4 groups of 12-13 directions took 0.31-0.44x the time
-/// on Zen 4 (AVX-512, two interleaved A/B runs on gaussian sets of 4k-1M
-/// points and frog, tiger, hand; 7 groups of 7: 0.35-0.44x, 5 of 10:
-/// 0.34-0.43x).
-/// Grouping the 18- and 26-DOP there as well was 1.2-2.1x slower and within
-/// noise respectively, so it stays off.
+/// every vector. Grouping the 18- and 26-DOP there as well did not pay
+/// (docs/tuning.md).
 inline constexpr size_t kRegisterAccumulators =
     (HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_SSE4 || HWY_TARGET == HWY_SSSE3) ? 8
     : (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL)                        ? 26
@@ -456,12 +443,8 @@ inline constexpr size_t kRegisterAccumulators =
 /// Whether a pass over kCount directions folds each projection into its
 /// bounds as soon as it is computed, instead of computing all projections
 /// first: with 3 kCount vectors live (projections and bounds) beyond even
-/// AVX-512's 32 registers, GCC spilled bounds on every vector. Measured on
-/// Zen 4 (interleaved A/B, gaussian 4k-1M, tiger, hand): the 26-DOP
-/// 0.82-0.86x the time on AVX-512, its pass with extremes 0.70-0.87x,
-/// EPOS-26 0.70-0.94x, AVX2 within noise; OBB pass 1 (BlocksSink) alike;
-/// the 14-DOP folded was 1.06-1.17x slower on both, so smaller sets keep the
-/// plain order.
+/// AVX-512's 32 registers, GCC spilled bounds on every vector. Smaller sets
+/// keep the plain order, which was faster for them (docs/tuning.md).
 inline constexpr bool FoldProjections(size_t directions) { return 3 * directions > 32; }
 
 /// Direction Dir of kTable: the raw point's coordinate for the axes, the
@@ -528,12 +511,10 @@ struct FixedSink {
   // Grouped (the 98-DOP on SSE4, AVX2 and AVX-512): Add buffers the points,
   // and each group of directions then runs over the buffer with its
   // accumulators in registers. Each lane still sees the same points in the
-  // same order, so the bounds are those of one pass. Measured on Zen 3
-  // (interleaved A/B): the 98-DOP takes 0.87-0.95x the time of one pass on
-  // AVX2, 0.88-1.00x on SSE4; grouping the 14- and 26-DOP made them
-  // 1.02-1.6x slower: their spills cost less than the groups' reloads and
-  // repeated p - o (that pass is bound by the FP ports, not by the spill
-  // stores). AVX-512: kRegisterAccumulators.
+  // same order, so the bounds are those of one pass. Smaller sets stay in
+  // one pass: their spills cost less than the groups' reloads and repeated
+  // p - o (that pass is bound by the FP ports, not by the spill stores;
+  // docs/tuning.md).
   static constexpr bool kGrouped = kRegisterAccumulators != 0 && kCount > 16;
   static constexpr size_t kGroups =
       kGrouped ? (2 * kCount + kRegisterAccumulators - 1) / std::max<size_t>(kRegisterAccumulators, 1) : 1;
@@ -542,13 +523,8 @@ struct FixedSink {
   // Paired (StreamPoints<true>) on AVX2: with 16 vector registers most of
   // the 2 kCount bounds of the 14-, 18- and 26-DOP live on the stack, each
   // update a load, an operation and a store, and a pair of vectors updates
-  // each bound once. Measured on Zen 4 (AVX2 target, minimum of 60-80
-  // interleaved runs, g4k, g100k, tiger, hand): 26-DOP 0.89-0.92x the time,
-  // 18-DOP 0.77-0.89x, 14-DOP 0.94-0.99x, the pass with extremes 0.88-0.94x,
-  // EPOS-26 0.72-0.95x; 0.88-0.93x the instructions (callgrind). On SSE4 it
-  // saved 3-5 % of the instructions and no time (within noise), and on
-  // AVX-512, whose 32 registers hold the bounds, the 26-DOP took 1.17-1.20x
-  // the time (its 14-DOP 0.97-1.05x): off on both.
+  // each bound once. Off on SSE4 (no time saved) and on AVX-512, whose 32
+  // registers hold the bounds (slower there; docs/tuning.md).
   static constexpr bool kPaired = !kGrouped && kCount > 3 && HWY_TARGET == HWY_AVX2;
 
   V ox, oy, oz, probe;

@@ -112,8 +112,8 @@ inline constexpr XyzPermutes<int64_t, 8> kXyzPermutes64{};
 
 /// Pins a loaded vector to a register. GCC otherwise folds each use of a
 /// load into its own memory operand, or loads it again for each destructive
-/// permute: on AVX-512 PackedAabb's three loads a step became nine and
-/// LoadXyz's seven, where Zen 4 retires one 64-byte load a cycle.
+/// permute, which multiplied the loads of PackedAabb and LoadXyz on AVX-512
+/// (docs/tuning.md).
 template <class V>
 HWY_INLINE void KeepInRegister(V& v) {
 #if HWY_ARCH_X86 && HWY_TARGET != HWY_EMU128 && HWY_TARGET != HWY_SCALAR && defined(__GNUC__)
@@ -125,8 +125,7 @@ HWY_INLINE void KeepInRegister(V& v) {
 
 /// Deinterleaves N packed xyz points. On AVX-512 two two-register permutes per
 /// coordinate (six per vector) replace Highway 1.0.3's generic byte-shuffle
-/// LoadInterleaved3 (about twenty operations, all on the shuffle port), which
-/// cost a third of a 26-DOP pass.
+/// LoadInterleaved3 (about twenty operations, all on the shuffle port).
 template <class D>
 HWY_INLINE void LoadXyz(D d, const hn::TFromD<D>* HWY_RESTRICT p, hn::Vec<D>& x, hn::Vec<D>& y,
                         hn::Vec<D>& z) {
@@ -158,8 +157,7 @@ inline constexpr size_t kSwizzleVectors = 32;
 /// How far ahead the streaming loops prefetch. Past the L2 the kernels are
 /// latency-bound without it: a 26-DOP step is ~45 operations, so the core
 /// has too few loads in flight for the hardware prefetcher alone to keep up
-/// (measured, 10M packed float32 points, AVX-512: 26-DOP 2.17 ns/point
-/// against 0.79 at 1M and a streaming sum's 0.83; 0.96 with it).
+/// (docs/tuning.md).
 inline constexpr size_t kPrefetchBytes = 4096;
 
 /// Prefetches the `bytes` (a step's loads, from p) kPrefetchBytes ahead, one

@@ -33,7 +33,7 @@ struct ChunkPlan {
 };
 
 /// Work per point differs by algorithm; `serial_below` is the size under which
-/// one thread wins (measured: bench/, docs/performance.md). threads == 0 is
+/// one thread wins (docs/parallel.md, from bench/). threads == 0 is
 /// automatic (serial below the threshold, else every core); 1 is serial; N > 1
 /// caps the threads and splits any view of at least 2 * kMinChunk points.
 ChunkPlan PlanChunks(size_t n, int threads, size_t serial_below);
