@@ -48,6 +48,7 @@ add_library(bvkit
   src/core/polytope.cc
   src/kernels/kdop_kernels.cc
   src/kernels/aabb_kernels.cc
+  src/kernels/target_list.cc
   src/kernels/kdop_kernels_f32.cc
   src/kernels/kdop_kernels_f64.cc
   src/kernels/sphere_kernels.cc
@@ -86,7 +87,7 @@ endif()
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_property(SOURCE src/kernels/kdop_kernels_f32.cc src/kernels/kdop_kernels_f64.cc
     src/kernels/aabb_kernels.cc src/kernels/sphere_kernels.cc src/kernels/batch_kernels.cc
-    src/kernels/finish_kernels.cc
+    src/kernels/finish_kernels.cc src/kernels/target_list.cc
     APPEND PROPERTY COMPILE_OPTIONS -msse4.2 -mpclmul -maes)
 endif()
 target_compile_definitions(bvkit PRIVATE

@@ -30,7 +30,7 @@
 #include "bvkit/normal_sets.h"
 #include "hwy/highway.h"
 #include "kernels/batch_kernels.h"
-#include "kernels/kdop_kernels-inl.h"
+#include "kernels/fixed_sink-inl.h"
 #include "kernels/stream-inl.h"
 #include "parallel/chunks.h"
 

@@ -1,5 +1,5 @@
-// Dispatch of the k-DOP pass by input precision (the passes themselves are
-// compiled per target in kdop_kernels_f32.cc and kdop_kernels_f64.cc).
+// The k-DOP pass by input precision (each precision's pass is compiled per
+// target in kdop_kernels_f32.cc and kdop_kernels_f64.cc).
 #include "kernels/kdop_kernels.h"
 #include "kernels/kdop_variants.h"
 
@@ -9,9 +9,9 @@ internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& norm
                                  int64_t target, const Vec3& origin, bool* maybe_nonfinite) {
   internal::KdopRaw raw;
   if (points.type == ScalarType::kFloat32) {
-    KdopRawDispatch_f32(points, normals, want_extremes, origin, target, &raw, maybe_nonfinite);
+    KdopRawDispatch<float>(points, normals, want_extremes, origin, target, &raw, maybe_nonfinite);
   } else {
-    KdopRawDispatch_f64(points, normals, want_extremes, origin, target, &raw, maybe_nonfinite);
+    KdopRawDispatch<double>(points, normals, want_extremes, origin, target, &raw, maybe_nonfinite);
   }
   return raw;
 }
