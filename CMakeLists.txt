@@ -64,6 +64,11 @@ add_library(bvkit
   src/core/obb_finish.cc
   src/core/passes.cc
   src/parallel/chunks.cc
+  src/collide/predicates.cc
+  src/collide/fixed_point_sum.cc
+  src/collide/tri_tri.cc
+  src/collide/rigid_motion.cc
+  src/collide/reference_collide.cc
   $<TARGET_OBJECTS:bvkit_reference>)
 add_library(bvkit::bvkit ALIAS bvkit)
 target_compile_options(bvkit PRIVATE ${BVKIT_FP_FLAGS})
