@@ -50,3 +50,8 @@ if(TARGET bvkit_testing)
   add_executable(thread_wakeup thread_wakeup.cc)
   target_link_libraries(thread_wakeup PRIVATE bvkit::bvkit bvkit_testing)
 endif()
+
+# ns per exact triangle-triangle test (docs/collide.md); internal headers from src/.
+add_executable(tri_tri_bench tri_tri_bench.cc)
+target_include_directories(tri_tri_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(tri_tri_bench PRIVATE bvkit::bvkit benchmark::benchmark)

@@ -11,8 +11,8 @@
 // underflow terms, |w|_1 = |wx| + |wy| + |wz|. The computed permanent P~ goes
 // through the same operations, so P <= (P~ + E) / (1 - u)^8. Hence
 //   |D~ - D| <= 8u (1 + 17u) P~ + 1.0001 (2 |w|_1 + 3) 2^-1075,
-// and the bound evaluated below, kOrient3dFactor P~ + (|w|_1 + 2) 2^-1070
-// with kOrient3dFactor = 8u (1 + 64u), stays above it after its own three
+// and the bound evaluated below, kFactor P~ + (|w|_1 + 2) 2^-1070
+// with kFactor = 8u (1 + 64u) (Orient3dPlane, predicates.h), stays above it after its own three
 // roundings. Overflow makes P~ infinite (it dominates every intermediate of
 // D~), so the comparison fails and the exact path decides.
 //
@@ -32,7 +32,7 @@ namespace bvkit::internal {
 namespace {
 
 constexpr double kU = 0x1p-53;
-constexpr double kOrient3dFactor = 8 * kU * (1 + 64 * kU);
+static_assert(Orient3dPlane::kFactor == 8 * kU * (1 + 64 * kU), "the bound derived above");
 constexpr double kOrient2dFactor = 3 * kU * (1 + 64 * kU);
 constexpr double kUnderflowSlack = 0x1p-1070;
 
@@ -93,6 +93,14 @@ bool ExpansionScale(const double* coords, int n, int top, int floor, int* scale)
   return true;
 }
 
+/// *out = p - q when that difference is exact in every coordinate (TwoSum's
+/// error terms zero).
+bool ExactDifference(const Vec3& p, const Vec3& q, Vec3* out) {
+  double err[3];
+  for (int k = 0; k < 3; ++k) TwoSum(p[k], -q[k], &(*out)[k], &err[k]);
+  return err[0] == 0.0 && err[1] == 0.0 && err[2] == 0.0;
+}
+
 /// Sign of the exact sum of the terms, each scaled by 2^scale per factor
 /// (exact: ExpansionScale checked the range), by expansion arithmetic.
 int ExpansionSign(const ProductTerm* terms, int n, int factors, int scale) {
@@ -132,6 +140,17 @@ bool Orient3dExpansion(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
   const double coords[12] = {a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z, d.x, d.y, d.z};
   int scale = 0;
   if (!ExpansionScale(coords, 12, 330, -358, &scale)) return false;
+  // Mesh coordinates usually differ exactly (nearby values): then the 6
+  // triple products of the differences (24 components) replace the 24 of
+  // the raw coordinates (96). The differences' lowest bits are no lower
+  // than the coordinates', and their magnitudes at most twice as large.
+  Vec3 u, v, w;
+  if (ExactDifference(b, a, &u) && ExactDifference(c, a, &v) && ExactDifference(d, a, &w)) {
+    ProductTerm terms[6];
+    Det3Terms(w, u, v, false, terms);
+    *sign = ExpansionSign(terms, 6, 3, scale);
+    return true;
+  }
   ProductTerm terms[kOrient3dTerms];
   Orient3dTerms(a, b, c, d, terms);
   *sign = ExpansionSign(terms, kOrient3dTerms, 3, scale);
@@ -162,21 +181,10 @@ int Orient2dFixedPoint(double ax, double ay, double bx, double by, double cx, do
   return FixedPointSumSign(terms, kOrient2dTerms);
 }
 
-int Orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  const double ux = b.x - a.x, uy = b.y - a.y, uz = b.z - a.z;
-  const double vx = c.x - a.x, vy = c.y - a.y, vz = c.z - a.z;
-  const double wx = d.x - a.x, wy = d.y - a.y, wz = d.z - a.z;
-  const double m_x = uy * vz - uz * vy;
-  const double m_y = uz * vx - ux * vz;
-  const double m_z = ux * vy - uy * vx;
-  const double det = wx * m_x + wy * m_y + wz * m_z;
-  const double awx = std::fabs(wx), awy = std::fabs(wy), awz = std::fabs(wz);
-  const double permanent = awx * (std::fabs(uy * vz) + std::fabs(uz * vy)) +
-                           awy * (std::fabs(uz * vx) + std::fabs(ux * vz)) +
-                           awz * (std::fabs(ux * vy) + std::fabs(uy * vx));
-  const double bound = kOrient3dFactor * permanent + ((awx + awy) + awz + 2.0) * kUnderflowSlack;
-  if (det > bound) return 1;
-  if (-det > bound) return -1;
+int Orient3dExact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  // A repeated point (adjacent mesh triangles share vertices) makes the
+  // determinant exactly zero, without the exact paths.
+  if (d == a || d == b || d == c || a == b || a == c || b == c) return 0;
   int sign = 0;
   if (Orient3dExpansion(a, b, c, d, &sign)) {
     ++tls_fallbacks.expansion;
@@ -194,6 +202,7 @@ int Orient2d(double ax, double ay, double bx, double by, double cx, double cy) {
   const double bound = kOrient2dFactor * (std::fabs(l) + std::fabs(r)) + kUnderflowSlack;
   if (det > bound) return 1;
   if (-det > bound) return -1;
+  if ((ax == bx && ay == by) || (ax == cx && ay == cy) || (bx == cx && by == cy)) return 0;
   int sign = 0;
   if (Orient2dExpansion(ax, ay, bx, by, cx, cy, &sign)) {
     ++tls_fallbacks.expansion;

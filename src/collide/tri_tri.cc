@@ -267,16 +267,16 @@ bool CrossingTrianglesIntersect(const Vec3 p_in[3], const Vec3 q_in[3], const in
 }  // namespace
 
 bool TrianglesIntersect(const Vec3 p[3], const Vec3 q[3]) {
-  const int sq[3] = {Orient3d(p[0], p[1], p[2], q[0]), Orient3d(p[0], p[1], p[2], q[1]),
-                     Orient3d(p[0], p[1], p[2], q[2])};
+  const Orient3dPlane p_plane(p[0], p[1], p[2]);
+  const int sq[3] = {p_plane.Sign(q[0]), p_plane.Sign(q[1]), p_plane.Sign(q[2])};
   if (sq[0] == sq[1] && sq[1] == sq[2]) {
     if (sq[0] != 0) return false;
     // p is degenerate, or q lies in p's plane.
     return HullsIntersect(Classify(p), p, Classify(q), q);
   }
   // p is non-degenerate (a degenerate p has every point on its "plane").
-  const int sp[3] = {Orient3d(q[0], q[1], q[2], p[0]), Orient3d(q[0], q[1], q[2], p[1]),
-                     Orient3d(q[0], q[1], q[2], p[2])};
+  const Orient3dPlane q_plane(q[0], q[1], q[2]);
+  const int sp[3] = {q_plane.Sign(p[0]), q_plane.Sign(p[1]), q_plane.Sign(p[2])};
   if (sp[0] == sp[1] && sp[1] == sp[2]) {
     if (sp[0] != 0) return false;
     // All of p on q's plane while q crosses p's: q is degenerate.
