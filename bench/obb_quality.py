@@ -13,6 +13,12 @@ DiTO-14 against bvkit's own 26-DOP (``bvkit.kdop(p, 26)``), trimesh's
     .venv/bin/python bench/obb_quality.py                  # tables (markdown)
     .venv/bin/python bench/obb_quality.py --json out.json  # also the numbers
     .venv/bin/python bench/obb_quality.py --compute-best   # redo obb_best.json (minutes)
+    .venv/bin/python bench/obb_quality.py --rotations 40   # the rotation study only
+
+The rotation study: each mesh (float64) under ``--rotations`` uniformly random
+rotations (seed ``--seed``), every method on each rotated copy; per mesh the
+largest ratio over the rotations of DiTO-26 to PCA and of DiTO-14 to DiTO-26
+(the same rotated input), and DiTO-26's largest volume over its smallest.
 
 Needs trimesh and scipy (trimesh's box and the hull use scipy); meshes from
 $BVKIT_MESHES (default ../shared/meshes). float32 input, as the meshes ship
@@ -211,6 +217,58 @@ def report(repeats: int, trimesh_repeats: int) -> dict:
     return {"quality": quality, "speed": speed}
 
 
+def rotation_study(count: int, seed: int, methods=("dito26", "dito14", "pca")) -> dict:
+    """Volumes of each method on `count` random rotations of every mesh (float64)."""
+    rng = np.random.default_rng(seed)
+    out = {}
+    for name in MESHES:
+        points = load(name)
+        rotations = _random_rotations(count, rng)
+        volumes = {m: [] for m in methods}
+        for r in rotations:
+            rotated = np.ascontiguousarray(points @ r.T)
+            for m in methods:
+                volumes[m].append(bvkit.obb(rotated, m).volume)
+        out[name] = {m: np.asarray(v) for m, v in volumes.items()}
+    return out
+
+
+def rotation_summary(study: dict) -> dict:
+    summary = {}
+    for name, v in study.items():
+        row = {
+            "dito26_over_pca": float(np.max(v["dito26"] / v["pca"])),
+            "dito14_over_dito26": float(np.max(v["dito14"] / v["dito26"])),
+            "dito26_max_over_min": float(np.max(v["dito26"]) / np.min(v["dito26"])),
+            "dito14_max_over_min": float(np.max(v["dito14"]) / np.min(v["dito14"])),
+        }
+        if "minimal" in v:
+            row["dito26_over_minimal"] = float(np.max(v["dito26"] / v["minimal"]))
+            row["minimal_max_over_min"] = float(np.max(v["minimal"]) / np.min(v["minimal"]))
+        summary[name] = row
+    return summary
+
+
+def print_rotation_table(summary: dict, count: int) -> None:
+    cols = ["dito26_over_pca", "dito14_over_dito26", "dito26_max_over_min", "dito14_max_over_min"]
+    extra = [c for c in ("dito26_over_minimal", "minimal_max_over_min") if c in next(iter(summary.values()))]
+    cols += extra
+    heads = {
+        "dito26_over_pca": "max DiTO-26 / PCA",
+        "dito14_over_dito26": "max DiTO-14 / DiTO-26",
+        "dito26_max_over_min": "DiTO-26 max / min",
+        "dito14_max_over_min": "DiTO-14 max / min",
+        "dito26_over_minimal": "max DiTO-26 / minimal",
+        "minimal_max_over_min": "minimal max / min",
+    }
+    print(f"Rotation study: {count} random rotations per mesh, float64 input\n")
+    print("| mesh | " + " | ".join(heads[c] for c in cols) + " |")
+    print("|---" * (len(cols) + 1) + "|")
+    for name, row in summary.items():
+        print(f"| {name} | " + " | ".join(f"{row[c]:.3f}" for c in cols) + " |")
+    print("| **max** | " + " | ".join(f"{max(r[c] for r in summary.values()):.3f}" for c in cols) + " |")
+
+
 def print_tables(data: dict) -> None:
     q, s = data["quality"], data["speed"]
     cols = METHODS + ["numpy_pca", "trimesh"]
@@ -250,6 +308,7 @@ def main(argv=None) -> int:
     parser.add_argument("--repeats", type=int, default=51)
     parser.add_argument("--trimesh-repeats", type=int, default=5)
     parser.add_argument("--json", type=Path, help="also write the numbers here")
+    parser.add_argument("--rotations", type=int, default=0, help="run the rotation study only, with this many")
     args = parser.parse_args(argv)
     if not meshes_folder().is_dir():
         print(f"meshes not found in {meshes_folder()} (set BVKIT_MESHES)", file=sys.stderr)
@@ -258,6 +317,12 @@ def main(argv=None) -> int:
         BEST.parent.mkdir(parents=True, exist_ok=True)
         result = compute_best(args.grid, args.starts, args.iterations, args.seed)
         BEST.write_text(json.dumps(result, indent=1) + "\n")
+        return 0
+    if args.rotations:
+        summary = rotation_summary(rotation_study(args.rotations, args.seed))
+        print_rotation_table(summary, args.rotations)
+        if args.json:
+            args.json.write_text(json.dumps(summary, indent=1) + "\n")
         return 0
     data = report(args.repeats, args.trimesh_repeats)
     print_tables(data)
