@@ -14,22 +14,20 @@
 // measured from Dot(a_i, c), error-bounded) and R = max r_i:
 //   |t_i| <= r_i + 3 eps R / (1 - 3 eps) =: h_i.
 // So the parallelepiped c + sum t_i a_i, |t_i| <= h_i, holds every point
-// exactly. For float64 axes eps ~ 1e-16, so the padding is ~1e-16 R.
+// exactly. For float64 axes eps ~ 1e-16, so the padding is ~1e-16 R. Each
+// of these bounds is rounded outward by its own error only (obb_rounding.h),
+// so a frame of exact coordinate axes (eps = 0, exact dot products) keeps the
+// slabs' half-widths unpadded.
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
 
 #include "core/obb_internal.h"
-#include "core/rounding.h"
+#include "core/obb_rounding.h"
 
 namespace bvkit::internal {
 namespace {
-
-/// An upper bound of |Dot(a, b) - exact| for a double evaluation.
-double DotError(const Vec3& a, const Vec3& b) {
-  return PadUp(4 * kUnitRoundoff * (std::fabs(a.x * b.x) + std::fabs(a.y * b.y) + std::fabs(a.z * b.z))) + 4 * kTiny;
-}
 
 void Negate(Obb& obb, int i) {
   obb.axes[i] = obb.axes[i] * -1.0;  // exact, and Dot(-a, p) = -Dot(a, p) exactly
@@ -64,26 +62,33 @@ void FrameFormFromSlabs(Obb& obb) {
   const auto& a = obb.axes;
   double mid[3];
   for (int i = 0; i < 3; ++i) mid[i] = 0.5 * obb.lo[i] + 0.5 * obb.hi[i];
-  obb.center = a[0] * mid[0] + a[1] * mid[1] + a[2] * mid[2];
+  obb.center = a[0] * mid[0] + a[1] * mid[1] + a[2] * mid[2];  // any point will do
+  // Every bound below is rounded outward by the operation's own error
+  // (obb_rounding.h): an exact step adds nothing, an inexact one an ulp.
   double r[3], big = 0.0;
   for (int i = 0; i < 3; ++i) {
-    const double ac = Dot(a[i], obb.center);
-    const double reach = std::fmax(obb.hi[i] - ac, ac - obb.lo[i]);  // one rounding each
-    r[i] = PadUp(PadUp(reach) + DotError(a[i], obb.center));
+    double ac_lo, ac_hi;
+    DotBounds(a[i], obb.center, ac_lo, ac_hi);
+    r[i] = std::fmax(SubUp(obb.hi[i], ac_lo), SubUp(ac_hi, obb.lo[i]));
     big = std::fmax(big, r[i]);
   }
-  double eps = 0.0;
+  double eps = 0.0;  // bounds |Dot(a_i, a_j) - delta_ij|
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
-      const double g = Dot(a[i], a[j]) - (i == j ? 1.0 : 0.0);  // the subtraction is exact near 1
-      eps = std::fmax(eps, std::fabs(g) + DotError(a[i], a[j]));
+      double g_lo, g_hi;
+      DotBounds(a[i], a[j], g_lo, g_hi);
+      const double dev = i == j ? std::fmax(SubUp(g_hi, 1.0), SubUp(1.0, g_lo)) : std::fmax(g_hi, -g_lo);
+      eps = std::fmax(eps, dev);
     }
   }
-  eps = PadUp(eps);
-  const double inf = std::numeric_limits<double>::infinity();
   // 1 / (1 - 3 eps) <= 1 + 4 eps for eps <= 1/12; beyond that the axes are no frame.
-  const double pad = eps <= 1.0 / 12 ? PadUp(3 * eps * big * (1 + 4 * eps)) : inf;
-  for (int i = 0; i < 3; ++i) obb.half_extents[i] = PadUp(r[i] + pad);
+  double pad = 0.0;
+  if (eps > 1.0 / 12 || !(eps == eps)) {
+    pad = std::numeric_limits<double>::infinity();
+  } else if (eps > 0.0) {
+    pad = MulUp(MulUp(MulUp(3.0, eps), big), AddUp(1.0, MulUp(4.0, eps)));
+  }
+  for (int i = 0; i < 3; ++i) obb.half_extents[i] = pad > 0.0 ? AddUp(r[i], pad) : r[i];
 }
 
 Obb FinishObb(const PointsView& points, const std::vector<Frame>& frames, const Vec3& origin, const Exec& exec,
