@@ -16,7 +16,8 @@
 // A refinement (ours, not the paper's): for each axis of the 8 best
 // candidates (by area), the rotation about it that minimises the area of
 // the extremal points' 2-D box (rotating calipers over their projected
-// convex hull), O(k log k) per axis. Scoring on about 26 points over-fits,
+// convex hull), O(k log k) per axis; then a descent from the two best
+// refined frames, turning about their other axes in the same way. Scoring on about 26 points over-fits,
 // so the two best distinct refined frames both go to the final pass, which
 // measures them on all points at once and keeps the smaller volume
 // (obb_finish.cc); DiTO's own best frame competes only when fewer than two
@@ -42,6 +43,10 @@ namespace {
 constexpr double kFlat = 1e-12;
 /// How many of DiTO's candidates (the best by area) are refined.
 constexpr size_t kRefined = 8;
+/// The descent after the refinement: from this many of the best refined
+/// frames, at most this many sweeps (docs/tuning.md).
+constexpr size_t kDescentStarts = 2;
+constexpr int kDescentRounds = 2;
 
 Vec3 Normalized(const Vec3& v) {
   const double len = Length(v);
@@ -345,7 +350,7 @@ std::vector<Frame> DitoFrames(const std::vector<Vec3>& input) {
     double area;
     Frame frame;
   };
-  Scored refined[3 * kRefined];
+  Scored refined[3 * kRefined + kDescentStarts];
   size_t refined_count = 0;
   Vec3 axes[3 * kRefined];  // each direction once (frames share edges and normals)
   size_t axis_count = 0;
@@ -366,10 +371,34 @@ std::vector<Frame> DitoFrames(const std::vector<Vec3>& input) {
       refined[refined_count++] = {BoxArea(ext), f};
     }
   }
-  // The two best distinct refined frames (by area on the points, the first
-  // of equals first) go to the final pass: scores on ~26 points rank the
-  // good frames high but not reliably first, so it measures both on all
-  // points. DiTO's own frame competes only when fewer than two exist.
+  StableSort(refined, refined_count, [](const Scored& a, const Scored& b) { return a.area < b.area; });
+  // A short descent from the two best: about the frame's other two axes in
+  // turn, the calipers' best rotation, kept when it lowers the area, for at
+  // most kDescentRounds sweeps. Each refined frame is optimal only about the
+  // one candidate axis it turned about; the best box in a pose where no
+  // candidate axis lies near its axes is reached only by turning about
+  // others (docs/obb.md, "Pose").
+  const size_t starts = std::min<size_t>(refined_count, kDescentStarts);
+  for (size_t s = 0; s < starts; ++s) {
+    Scored cur = refined[s];
+    for (int round = 0; round < kDescentRounds; ++round) {
+      bool lower = false;
+      for (int a = 1; a < 3; ++a) {
+        const Vec3 u = cur.frame[a];
+        double sides[2];
+        if (!BestAbout(u, pts, f, sides)) continue;
+        const double ext[3] = {pts.Extent(u), sides[0], sides[1]};
+        const double area = BoxArea(ext);
+        if (area < cur.area) cur = {area, f}, lower = true;
+      }
+      if (!lower) break;
+    }
+    refined[refined_count++] = cur;
+  }
+  // The two best distinct frames (by area on the points, the first of
+  // equals first) go to the final pass: scores on ~26 points rank the good
+  // frames high but not reliably first, so it measures both on all points.
+  // DiTO's own frame competes only when fewer than two exist.
   StableSort(refined, refined_count, [](const Scored& a, const Scored& b) { return a.area < b.area; });
   std::vector<Frame> out;
   out.reserve(3);
