@@ -62,6 +62,8 @@ add_library(bvkit
   src/core/obb_dito.cc
   src/core/obb_pca.cc
   src/core/obb_finish.cc
+  src/core/obb_minimal.cc
+  src/core/convex_hull.cc
   src/core/passes.cc
   src/parallel/chunks.cc
   $<TARGET_OBJECTS:bvkit_reference>)

@@ -14,6 +14,13 @@ DiTO-14 against bvkit's own 26-DOP (``bvkit.kdop(p, 26)``), trimesh's
     .venv/bin/python bench/obb_quality.py --json out.json  # also the numbers
     .venv/bin/python bench/obb_quality.py --compute-best   # redo obb_best.json (minutes)
     .venv/bin/python bench/obb_quality.py --rotations 40   # the rotation study only
+    .venv/bin/python bench/obb_quality.py --minimal        # "minimal" against the peers
+
+The minimal-box comparison: bvkit's ``minimal`` against trimesh's
+``bounding_box_oriented`` and Open3D's ``get_minimal_oriented_bounding_box``
+(each skipped with a message where it is not installed), volumes and times
+in the same run (float64, one call each, Open3D's once), and every bvkit
+method's volume over ``minimal``'s.
 
 The rotation study: each mesh (float64) under ``--rotations`` uniformly random
 rotations (seed ``--seed``), every method on each rotated copy; per mesh the
@@ -42,7 +49,7 @@ import bvkit
 HERE = Path(__file__).resolve().parent
 BEST = HERE / "data" / "obb_best.json"
 MESHES = ["frog", "chair", "tiger", "bunny", "horse", "golfball", "hand"]
-METHODS = ["dito26", "dito14", "pca", "aabb"]
+METHODS = ["dito26", "dito14", "pca", "aabb"]  # "minimal" has its own study (--minimal)
 
 
 def meshes_folder() -> Path:
@@ -269,6 +276,64 @@ def print_rotation_table(summary: dict, count: int) -> None:
     print("| **max** | " + " | ".join(f"{max(r[c] for r in summary.values()):.3f}" for c in cols) + " |")
 
 
+def open3d_minimal(points: np.ndarray):
+    import open3d as o3d
+
+    cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(points))
+    return cloud.get_minimal_oriented_bounding_box()
+
+
+def minimal_study(repeats: int) -> dict:
+    try:
+        import open3d  # noqa: F401
+
+        have_open3d = True
+    except ImportError:
+        have_open3d = False
+        print("open3d not installed: its minimal box is skipped (pip install open3d)", file=sys.stderr)
+    out = {}
+    for name in MESHES:
+        points = load(name)
+        row = {"n": len(points)}
+        for m in METHODS + ["minimal"]:
+            row[m] = bvkit.obb(points, m).volume
+        row["minimal_ms"] = median_ms(lambda: bvkit.obb(points, "minimal"), repeats)
+        t0 = time.perf_counter()
+        tm = trimesh_box(points)
+        row["trimesh_ms"] = 1e3 * (time.perf_counter() - t0)
+        row["trimesh"] = float(tm.volume)
+        if have_open3d:
+            t0 = time.perf_counter()
+            box = open3d_minimal(points)
+            row["open3d_ms"] = 1e3 * (time.perf_counter() - t0)
+            row["open3d"] = float(box.volume())
+        out[name] = row
+        print(name, json.dumps(row), file=sys.stderr, flush=True)
+    return out
+
+
+def print_minimal_tables(data: dict) -> None:
+    have_open3d = all("open3d" in r for r in data.values())
+    print("Volume / minimal's volume (float64 input; minimal's own volume in the last column)\n")
+    cols = METHODS + ["trimesh"] + (["open3d"] if have_open3d else [])
+    print("| mesh | " + " | ".join(cols) + " | minimal |")
+    print("|---" * (len(cols) + 2) + "|")
+    for name, r in data.items():
+        print(f"| {name} | " + " | ".join(f"{r[c] / r['minimal']:.4f}" for c in cols) + f" | {r['minimal']:.6g} |")
+    print("\nTime, ms (same run; minimal: median; trimesh and Open3D: one call)\n")
+    head = "| mesh | n | minimal | trimesh | trimesh / minimal |"
+    if have_open3d:
+        head += " Open3D | Open3D / minimal |"
+    print(head)
+    print("|---" * (head.count("|") - 1) + "|")
+    for name, r in data.items():
+        line = (f"| {name} | {r['n']} | {r['minimal_ms']:.1f} | {r['trimesh_ms']:.1f} | "
+                f"{r['trimesh_ms'] / r['minimal_ms']:.1f} |")
+        if have_open3d:
+            line += f" {r['open3d_ms']:.1f} | {r['open3d_ms'] / r['minimal_ms']:.1f} |"
+        print(line)
+
+
 def print_tables(data: dict) -> None:
     q, s = data["quality"], data["speed"]
     cols = METHODS + ["numpy_pca", "trimesh"]
@@ -309,6 +374,8 @@ def main(argv=None) -> int:
     parser.add_argument("--trimesh-repeats", type=int, default=5)
     parser.add_argument("--json", type=Path, help="also write the numbers here")
     parser.add_argument("--rotations", type=int, default=0, help="run the rotation study only, with this many")
+    parser.add_argument("--minimal", action="store_true", help="run the minimal-box comparison only")
+    parser.add_argument("--with-minimal", action="store_true", help="the rotation study also runs minimal")
     args = parser.parse_args(argv)
     if not meshes_folder().is_dir():
         print(f"meshes not found in {meshes_folder()} (set BVKIT_MESHES)", file=sys.stderr)
@@ -318,8 +385,15 @@ def main(argv=None) -> int:
         result = compute_best(args.grid, args.starts, args.iterations, args.seed)
         BEST.write_text(json.dumps(result, indent=1) + "\n")
         return 0
+    if args.minimal:
+        data = minimal_study(max(3, args.trimesh_repeats))
+        print_minimal_tables(data)
+        if args.json:
+            args.json.write_text(json.dumps(data, indent=1) + "\n")
+        return 0
     if args.rotations:
-        summary = rotation_summary(rotation_study(args.rotations, args.seed))
+        methods = ("dito26", "dito14", "pca") + (("minimal",) if args.with_minimal else ())
+        summary = rotation_summary(rotation_study(args.rotations, args.seed, methods))
         print_rotation_table(summary, args.rotations)
         if args.json:
             args.json.write_text(json.dumps(summary, indent=1) + "\n")

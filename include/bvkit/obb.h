@@ -45,9 +45,9 @@ struct Obb {
   }
 };
 
-enum class ObbMethod { kDito14, kDito26, kPca, kAabb };
+enum class ObbMethod { kDito14, kDito26, kPca, kAabb, kMinimal };
 
-/// Parses "dito14", "dito26", "pca", "aabb"; throws InputError.
+/// Parses "dito14", "dito26", "pca", "aabb", "minimal"; throws InputError.
 ObbMethod ParseObbMethod(const std::string& name);
 const char* ObbMethodName(ObbMethod method);
 
@@ -62,6 +62,13 @@ const char* ObbMethodName(ObbMethod method);
 /// the smallest volume kept: never larger than the AABB). kPca: the
 /// eigenvectors of the points' covariance (as DirectXMath and Open3D), for
 /// comparison. kAabb: the axis-aligned box (identity axes, exact slabs).
+/// kMinimal: the smallest box over the convex hull's face directions (a
+/// face flush, the minimum-area rectangle across), refined by a descent
+/// over rotations about the frame's axes: never larger than the face-flush
+/// optimum (trimesh's and Open3D's minimal boxes), near the true minimum
+/// (docs/obb.md); O(n log n) for the sort and hull plus O(F^2) for F hull
+/// faces, serial; hulls past 8192 vertices are searched on a grid-snapped
+/// copy (near-minimal then).
 ///
 /// Cost: DiTO O(n k) (one k-DOP pass that also records block boxes, a scan
 /// of the few blocks holding extremes, which makes ties order-free, and the

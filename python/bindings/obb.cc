@@ -84,12 +84,12 @@ void RegisterObb(nb::module_& m) {
   m.def("obb", &ObbOf, nb::arg("points"), nb::arg("method") = "dito26", nb::arg("target") = "",
         nb::arg("threads") = 0,
         "(center (3,), axes (3, 3) rows, half_extents (3,), lo (3,), hi (3,)) of an oriented\n"
-        "bounding box of an (n, 3) array by method dito14, dito26, pca or aabb.");
+        "bounding box of an (n, 3) array by method dito14, dito26, pca, aabb or minimal.");
   m.def("obb_batch", &ObbBatchOf, nb::arg("points"), nb::arg("offsets"), nb::arg("indices") = nb::none(),
         nb::arg("method") = "dito26", nb::arg("target") = "", nb::arg("threads") = 0,
         "(centers (m, 3), axes (m, 3, 3), half_extents (m, 3)) of the boxes of m objects (as\n"
         "aabb_batch). Empty objects: center 0, identity axes, half_extents -1.");
-  m.def("obb_methods", [] { return std::vector<std::string>{"dito14", "dito26", "pca", "aabb"}; },
+  m.def("obb_methods", [] { return std::vector<std::string>{"dito14", "dito26", "pca", "aabb", "minimal"}; },
         "The names accepted as method=.");
 }
 

@@ -10,6 +10,11 @@ Methods (bvkit.OBB_METHODS):
   "pca": the eigenvectors of the points' covariance (as DirectXMath and
     Open3D), for comparison; usually looser.
   "aabb": the axis-aligned box, as an Obb.
+  "minimal": the smallest box over the convex hull's face directions,
+    refined by a descent over rotations about its axes: never larger than
+    trimesh's bounding_box_oriented or Open3D's minimal box, near the exact
+    minimum (docs/obb.md). Serial, O(n log n) plus O(F^2) for F hull faces;
+    much slower than DiTO.
 
 The box is stored two ways, both holding every input point exactly (as real
 numbers, from the stored float64 values): the slabs

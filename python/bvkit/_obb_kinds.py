@@ -1,4 +1,5 @@
-"""The CLI volume kinds of the oriented boxes: "obb:dito26", "obb:dito14", "obb:pca", "obb:aabb".
+"""The CLI volume kinds of the oriented boxes: "obb:dito26", "obb:dito14", "obb:pca", "obb:aabb",
+"obb:minimal".
 
 ``register_obb_kinds()`` adds them to bvkit._kinds (compute, render as a wire
 box, export as a closed 12-triangle box); aliases "obb" (= obb:dito26),
@@ -35,9 +36,13 @@ def obb_kind(method: str) -> _kinds.Kind:
             "hi": box.hi.tolist(),
         }
 
-    label = {"dito26": "DiTO-26", "dito14": "DiTO-14", "pca": "PCA box", "aabb": "AABB (as OBB)"}[
-        method
-    ]
+    label = {
+        "dito26": "DiTO-26",
+        "dito14": "DiTO-14",
+        "pca": "PCA box",
+        "aabb": "AABB (as OBB)",
+        "minimal": "minimal box",
+    }[method]
     return _kinds.Kind(
         name=f"obb:{method}",
         family="obb",
@@ -55,11 +60,11 @@ def obb_kind(method: str) -> _kinds.Kind:
     )
 
 
-_ALIASES = {"dito26": ("obb", "dito26"), "dito14": ("dito14",), "pca": ("pca",), "aabb": ()}
+_ALIASES = {"dito26": ("obb", "dito26"), "dito14": ("dito14",), "pca": ("pca",), "aabb": (), "minimal": ()}
 
 
 def register_obb_kinds() -> None:
-    """Adds the four obb kinds to the CLI registry (once; later calls do nothing)."""
+    """Adds the obb kinds to the CLI registry (once; later calls do nothing)."""
     for method in OBB_METHODS:
         if f"obb:{method}" not in _kinds.KINDS:
             _kinds.register(obb_kind(method), aliases=_ALIASES[method])

@@ -7,6 +7,7 @@
 #include "core/algorithms.h"
 #include "core/batch_objects.h"
 #include "core/obb_internal.h"
+#include "core/sphere_growth.h"
 
 namespace bvkit {
 namespace {
@@ -18,7 +19,8 @@ struct MethodName {
 constexpr MethodName kMethods[] = {{ObbMethod::kDito14, "dito14"},
                                    {ObbMethod::kDito26, "dito26"},
                                    {ObbMethod::kPca, "pca"},
-                                   {ObbMethod::kAabb, "aabb"}};
+                                   {ObbMethod::kAabb, "aabb"},
+                                   {ObbMethod::kMinimal, "minimal"}};
 
 }  // namespace
 
@@ -26,7 +28,7 @@ ObbMethod ParseObbMethod(const std::string& name) {
   for (const auto& m : kMethods) {
     if (name == m.name) return m.method;
   }
-  throw InputError("unknown obb method '" + name + "'; use one of dito14, dito26, pca, aabb");
+  throw InputError("unknown obb method '" + name + "'; use one of dito14, dito26, pca, aabb, minimal");
 }
 
 const char* ObbMethodName(ObbMethod method) {
@@ -41,14 +43,18 @@ namespace internal {
 Obb BuildObb(const PointsView& points, ObbMethod method, const Exec& exec) {
   switch (method) {
     case ObbMethod::kAabb: return ObbFromAabb(AabbPass(points, exec));
-    case ObbMethod::kPca: {
+    case ObbMethod::kPca:
+    case ObbMethod::kMinimal: {
       const Aabb box = AabbPass(points, exec);  // validates, and scales the covariance
       Vec3 origin;
       for (int c = 0; c < 3; ++c) {
         const double mid = 0.5 * box.lo[c] + 0.5 * box.hi[c];
         origin[c] = points.type == ScalarType::kFloat32 ? double(float(mid)) : mid;
       }
-      return FinishObb(points, {PcaFrame(points, origin, box)}, origin, exec);
+      if (method == ObbMethod::kPca) return FinishObb(points, {PcaFrame(points, origin, box)}, origin, exec);
+      std::vector<Vec3> all(points.size());
+      for (size_t k = 0; k < points.size(); ++k) all[k] = PointAt(points, k);
+      return FinishObb(points, MinimalFrames(std::move(all)), origin, exec);
     }
     default: {
       const ExtremalPoints ext = FindExtremalPoints(points, method == ObbMethod::kDito14 ? 14 : 26, exec);

@@ -44,7 +44,7 @@ constexpr double kFlat = 1e-12;
 /// How many of DiTO's candidates (the best by area) are refined.
 constexpr size_t kRefined = 8;
 /// The descent after the refinement: from this many of the best refined
-/// frames, at most this many sweeps (docs/tuning.md).
+/// frames, at most this many sweeps (docs/obb.md, "Pose").
 constexpr size_t kDescentStarts = 2;
 constexpr int kDescentRounds = 2;
 

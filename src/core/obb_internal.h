@@ -2,6 +2,7 @@
 //   obb_pass.cc    order-free extremal points and the final pass (kernels/obb_kernels.h)
 //   obb_dito.cc    DiTO's candidate frames and their selection
 //   obb_pca.cc     the covariance frame
+//   obb_minimal.cc the minimal box's frames (on convex_hull.cc's hull)
 //   obb_finish.cc  the final pass, the axis rule, slabs -> center/half-extents
 //   obb.cc         the public functions and the batch
 #pragma once
@@ -52,6 +53,10 @@ ExtremalPoints FindExtremalPoints(const PointsView& points, int k, const Exec& e
 /// obb_dito.cc), then the axis-aligned frame. One to three frames, for
 /// FinishObb to choose from.
 std::vector<Frame> DitoFrames(const std::vector<Vec3>& pts);
+
+/// The minimal box's frames (obb_minimal.cc) for the points (any order:
+/// they are sorted first): one to three, the best by volume on the hull.
+std::vector<Frame> MinimalFrames(std::vector<Vec3> points);
 
 /// The eigenvectors of a symmetric 3 x 3 matrix (cyclic Jacobi), largest
 /// eigenvalue first, as a right-handed frame; the identity when it is zero.

@@ -23,7 +23,8 @@
 namespace bvkit::testing {
 namespace {
 
-const ObbMethod kMethods[] = {ObbMethod::kDito14, ObbMethod::kDito26, ObbMethod::kPca, ObbMethod::kAabb};
+const ObbMethod kMethods[] = {ObbMethod::kDito14, ObbMethod::kDito26, ObbMethod::kPca, ObbMethod::kAabb,
+                              ObbMethod::kMinimal};
 
 std::string Name(ObbMethod m) { return ObbMethodName(m); }
 
@@ -192,7 +193,7 @@ TEST(Obb, SameBoxForAnyOrderOfThePoints) {
       for (int64_t k : perm) shuffled.insert(shuffled.end(), &set.xyz[3 * k], &set.xyz[3 * k + 3]);
       std::vector<double> reversed;
       for (size_t k = n; k-- > 0;) reversed.insert(reversed.end(), &set.xyz[3 * k], &set.xyz[3 * k + 3]);
-      for (ObbMethod m : {ObbMethod::kDito14, ObbMethod::kDito26, ObbMethod::kAabb}) {
+      for (ObbMethod m : {ObbMethod::kDito14, ObbMethod::kDito26, ObbMethod::kAabb, ObbMethod::kMinimal}) {
         const Obb base = ComputeObb(PackedView(set.xyz), m);
         EXPECT_EQ(ComputeObb(PackedView(shuffled), m), base) << set.name << "/" << Name(m) << " seed " << seed;
         EXPECT_EQ(ComputeObb(PackedView(reversed), m), base) << set.name << "/" << Name(m);

@@ -11,8 +11,8 @@ import pytest
 import bvkit
 from bv_checks import assert_kdop_contains_exactly, meshes_folder, require_meshes
 
-METHODS = ("dito14", "dito26", "pca", "aabb")
-ORDER_FREE = ("dito14", "dito26", "aabb")  # PCA's sums depend on the order in the last bits
+METHODS = ("dito14", "dito26", "pca", "aabb", "minimal")
+ORDER_FREE = ("dito14", "dito26", "aabb", "minimal")  # PCA's sums depend on the order in the last bits
 
 
 def _fraction(x) -> Fraction:
