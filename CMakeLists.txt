@@ -64,6 +64,11 @@ add_library(bvkit
   src/core/obb_finish.cc
   src/core/passes.cc
   src/parallel/chunks.cc
+  src/bvh/bvh.cc
+  src/bvh/bvh_topology.cc
+  src/bvh/bvh_slabs.cc
+  src/bvh/bvh_fitted.cc
+  src/bvh/bvh_bytes.cc
   $<TARGET_OBJECTS:bvkit_reference>)
 add_library(bvkit::bvkit ALIAS bvkit)
 target_compile_options(bvkit PRIVATE ${BVKIT_FP_FLAGS})

@@ -50,3 +50,9 @@ if(TARGET bvkit_testing)
   add_executable(thread_wakeup thread_wakeup.cc)
   target_link_libraries(thread_wakeup PRIVATE bvkit::bvkit bvkit_testing)
 endif()
+
+# BVH build and refit times for every volume type (docs/bvh.md); needs the mesh reader.
+if(TARGET bvkit_testing)
+  add_executable(bvh_build bvh_build.cc)
+  target_link_libraries(bvh_build PRIVATE bvkit::bvkit bvkit_testing)
+endif()

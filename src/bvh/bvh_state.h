@@ -1,0 +1,94 @@
+// What a Bvh holds, and the three steps that make it: the topology
+// (bvh_topology.cc), the node volumes (bvh_slabs.cc for AABB and k-DOP,
+// bvh_fitted.cc for spheres and OBBs), and the byte form (bvh_bytes.cc).
+#pragma once
+
+#include <cstddef>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "bvkit/bvh.h"
+#include "core/engine.h"
+#include "core/kdop_raw.h"
+
+namespace bvkit {
+
+/// The refit workspace: kept so that a refit allocates nothing once warm.
+struct BvhWorkspace {
+  std::vector<float> proj32, raw32;    ///< per-vertex projections and per-node raw rows (float input)
+  std::vector<double> proj64, raw64;   ///< the same in double (float64 input, or the wide mode)
+  std::vector<double> finished_lo, finished_hi;  ///< per-node double bounds before float rounding
+  std::vector<uint32_t> index_scratch;           ///< sphere/OBB trees: a node's vertex list
+};
+
+struct Bvh::State {
+  BvhVolume volume;
+  BvhSplit split = BvhSplit::kSah;
+  size_t leaf_size = 4;
+  bool triangles = true;
+  size_t vertex_count = 0;
+
+  std::vector<BvhNode> nodes;
+  std::vector<uint32_t> primitives;  ///< original indices in tree order
+  std::vector<uint32_t> faces;       ///< 3 corners per primitive in tree order (triangles only)
+
+  NormalSet normals;                 ///< k-DOP trees (the 6-DOP's axes for AABB trees)
+  internal::FinishPlan plan32, plan64;  ///< k-DOP trees: the finish's constants per precision
+  std::vector<Vec3> slab_normals;
+  Vec3 origin;
+  size_t slab_count = 0;
+  std::vector<float> lo, hi;         ///< AABB and k-DOP trees: nodes x slab_count
+  std::vector<Sphere> spheres;
+  std::vector<Obb> obbs;
+
+  BvhWorkspace workspace;
+
+  /// Node i's vertices (buffer indices), duplicates possible: its primitives' corners.
+  template <typename F>
+  void ForEachVertex(size_t node, F&& f) const {
+    const BvhNode& n = nodes[node];
+    if (triangles) {
+      for (size_t k = 3 * size_t(n.first); k < 3 * size_t(n.first + n.count); ++k) f(faces[k]);
+    } else {
+      for (size_t p = n.first; p < n.first + n.count; ++p) f(primitives[p]);
+    }
+  }
+  /// One past the last node of node i's subtree (subtrees are contiguous).
+  size_t SubtreeEnd(size_t i) const {
+    while (!nodes[i].leaf()) i = nodes[i].right;
+    return i + 1;
+  }
+};
+
+namespace bvh_internal {
+
+/// Primitive boxes and centroids for the splits, in float, scaled by a power
+/// of two so that any finite input fits (split decisions only: the volumes
+/// come from the vertices).
+struct SplitInput {
+  size_t count = 0;
+  std::vector<float> lo[3], hi[3], centroid[3];
+};
+
+/// Builds the nodes and the permutation (state.nodes, state.primitives).
+void BuildTopology(const SplitInput& input, BvhSplit split, size_t leaf_size, int threads, Bvh::State& state);
+
+/// Node volumes from `vertices` (validated: finite, vertex_count rows).
+/// `box`: the exact box of all vertices (decides the wide mode, as NeedsWidePass).
+void ComputeSlabVolumes(Bvh::State& state, const PointsView& vertices, const internal::Exec& exec, const Aabb& box);
+void ComputeFittedVolumes(Bvh::State& state, const PointsView& vertices, const Options& options);
+
+/// float value <= x (x finite or infinite), the nearest such.
+inline float RoundDown(double x) {
+  float f = static_cast<float>(x);
+  return static_cast<double>(f) > x ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
+}
+inline float RoundUp(double x) {
+  float f = static_cast<float>(x);
+  return static_cast<double>(f) < x ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+}
+
+}  // namespace bvh_internal
+}  // namespace bvkit

@@ -1,0 +1,445 @@
+// Bvh: structure, exact containment, node volumes equal to a from-scratch
+// computation, determinism over threads and targets, refit, bytes, bad input.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bvkit/bvkit.h"
+#include "core/engine.h"
+#include "core/kdop_raw.h"
+#include "core/target_select.h"
+#include "testing/bvh_meshes.h"
+#include "testing/exact.h"
+#include "testing/meshes.h"
+
+namespace bvkit {
+namespace {
+
+using testing::TriangleMesh;
+
+BvhOptions Opts(const std::string& bv, const std::string& split = "sah", size_t leaf = 4, int threads = 1,
+                const std::string& target = "") {
+  BvhOptions o;
+  o.volume = BvhVolume::Parse(bv);
+  o.split = ParseBvhSplit(split);
+  o.leaf_size = leaf;
+  o.options.threads = threads;
+  o.options.target = target;
+  return o;
+}
+
+PointsView View(const std::vector<double>& xyz) { return PointsView::Interleaved(xyz.data(), xyz.size() / 3); }
+PointsView View(const std::vector<float>& xyz) { return PointsView::Interleaved(xyz.data(), xyz.size() / 3); }
+
+/// Buffer indices of node i's vertices (the corners of its primitives, in tree order).
+std::vector<uint32_t> NodeVertices(const Bvh& t, size_t i) {
+  const BvhNode& n = t.nodes()[i];
+  std::vector<uint32_t> out;
+  for (size_t p = n.first; p < n.first + n.count; ++p) {
+    if (t.triangles()) {
+      for (int c = 0; c < 3; ++c) out.push_back(t.faces()[3 * p + c]);
+    } else {
+      out.push_back(t.primitives()[p]);
+    }
+  }
+  return out;
+}
+
+/// Ranges, children, depth-first order, leaf sizes, the permutation, the faces.
+void ExpectValidStructure(const Bvh& t, const std::vector<uint32_t>* faces) {
+  const auto& nodes = t.nodes();
+  const size_t m = t.primitive_count();
+  ASSERT_FALSE(nodes.empty());
+  EXPECT_EQ(nodes[0].first, 0u);
+  EXPECT_EQ(nodes[0].count, m);
+  std::vector<int> in_leaf(m, 0);
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const BvhNode& n = nodes[i];
+    ASSERT_GT(n.count, 0u) << i;
+    if (n.leaf()) {
+      EXPECT_LE(n.count, t.leaf_size()) << i;
+      for (size_t p = n.first; p < n.first + n.count; ++p) ++in_leaf[p];
+      continue;
+    }
+    EXPECT_GT(n.count, t.leaf_size()) << i;
+    ASSERT_LT(n.right, nodes.size());
+    const BvhNode& l = nodes[i + 1];
+    const BvhNode& r = nodes[n.right];
+    EXPECT_EQ(l.first, n.first) << i;
+    EXPECT_EQ(l.first + l.count, r.first) << i;
+    EXPECT_EQ(l.count + r.count, n.count) << i;
+  }
+  for (size_t p = 0; p < m; ++p) ASSERT_EQ(in_leaf[p], 1) << "position " << p;
+  std::vector<uint32_t> sorted = t.primitives();
+  std::sort(sorted.begin(), sorted.end());
+  for (size_t p = 0; p < m; ++p) ASSERT_EQ(sorted[p], p);
+  if (faces != nullptr) {
+    for (size_t p = 0; p < m; ++p) {
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(t.faces()[3 * p + c], (*faces)[3 * t.primitives()[p] + c]);
+    }
+  }
+}
+
+Kdop ObbSlabs(const Obb& obb) {
+  Kdop k;
+  k.normals.assign(obb.axes.begin(), obb.axes.end());
+  k.lo.assign(obb.lo.begin(), obb.lo.end());
+  k.hi.assign(obb.hi.begin(), obb.hi.end());
+  return k;
+}
+
+/// Every vertex under node i inside node i's volume, exactly (GMP).
+::testing::AssertionResult NodeContains(const Bvh& t, size_t i, const PointsView& v) {
+  for (uint32_t k : NodeVertices(t, i)) {
+    const double x = v.Coord(k, 0), y = v.Coord(k, 1), z = v.Coord(k, 2);
+    bool in = false;
+    switch (t.volume().kind) {
+      case BvhVolume::Kind::kAabb: in = testing::ExactlyInAabb(t.NodeAabb(i), x, y, z); break;
+      case BvhVolume::Kind::kKdop: in = testing::ExactlyInKdop(t.NodeKdop(i), x, y, z); break;
+      case BvhVolume::Kind::kSphere: in = testing::ExactlyInSphere(t.spheres()[i], x, y, z); break;
+      case BvhVolume::Kind::kObb: in = testing::ExactlyInKdop(ObbSlabs(t.obbs()[i]), x, y, z); break;
+    }
+    if (!in) {
+      return ::testing::AssertionFailure() << t.volume().Name() << " node " << i << " misses vertex " << k << " "
+                                           << testing::FormatPoint(x, y, z);
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+/// Node i's stored bounds against the library's own k-DOP pass over node i's
+/// vertices at the tree's origin, finished and rounded to float outward.
+::testing::AssertionResult NodeMatchesScratch(const Bvh& t, size_t i, const PointsView& v) {
+  const std::vector<uint32_t> list = NodeVertices(t, i);
+  const PointsView sub = v.WithIndices(list.data(), list.size());
+  const size_t m = t.slab_count();
+  std::vector<double> lo(m), hi(m);
+  if (t.volume().kind == BvhVolume::Kind::kAabb) {
+    const Aabb box = ComputeAabb(sub);
+    for (int c = 0; c < 3; ++c) lo[c] = box.lo[c], hi[c] = box.hi[c];
+  } else {
+    const NormalSet normals =
+        t.volume().k == 0 ? NormalSet::Custom(t.volume().normals.data(), t.volume().normals.size())
+                          : NormalSet::Fixed(t.volume().k);
+    const internal::Exec exec{internal::ResolveTarget("scalar"), 1};
+    const internal::KdopRaw raw = internal::KdopPassAt(sub, normals, false, t.origin(), exec);
+    internal::FinishKdopInto(raw, normals, v.type, lo.data(), hi.data());
+  }
+  for (size_t d = 0; d < m; ++d) {
+    const float want_lo = [&] {
+      float f = static_cast<float>(lo[d] + 0.0);
+      return double(f) > lo[d] ? std::nextafter(f, -INFINITY) : f;
+    }();
+    const float want_hi = [&] {
+      float f = static_cast<float>(hi[d] + 0.0);
+      return double(f) < hi[d] ? std::nextafter(f, INFINITY) : f;
+    }();
+    const float got_lo = t.slab_lo()[i * m + d], got_hi = t.slab_hi()[i * m + d];
+    if (std::memcmp(&got_lo, &want_lo, 4) != 0 || std::memcmp(&got_hi, &want_hi, 4) != 0) {
+      return ::testing::AssertionFailure() << t.volume().Name() << " node " << i << " slab " << d << ": tree ["
+                                           << got_lo << ", " << got_hi << "], from scratch [" << want_lo << ", "
+                                           << want_hi << "]";
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+/// Nodes to check: all of them when few, else a fixed sample (the root, the
+/// first levels, and every stride-th node).
+std::vector<size_t> Sample(const Bvh& t, size_t all_below = 4000) {
+  std::vector<size_t> out;
+  const size_t n = t.nodes().size();
+  const size_t stride = n < all_below ? 1 : n / 1500;
+  for (size_t i = 0; i < n; ++i) {
+    if (i < 64 || i % stride == 0) out.push_back(i);
+  }
+  return out;
+}
+
+const char* const kSlabVolumes[] = {"aabb", "kdop6", "kdop14", "kdop18", "kdop26", "kdop98"};
+
+TEST(BvhBuild, IcosphereStructureContainmentAndScratchForEveryVolumeAndSplit) {
+  const TriangleMesh mesh = testing::Icosphere(3, 0.2, 7);  // 1280 triangles
+  for (bool f32 : {false, true}) {
+    std::vector<float> xyz32(mesh.xyz.begin(), mesh.xyz.end());
+    const PointsView v = f32 ? View(xyz32) : View(mesh.xyz);
+    for (const char* bv : kSlabVolumes) {
+      for (const char* split : {"sah", "median"}) {
+        for (size_t leaf : {1, 4, 7}) {
+          SCOPED_TRACE(std::string(bv) + " " + split + " leaf " + std::to_string(leaf) + (f32 ? " f32" : " f64"));
+          const Bvh t = Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), Opts(bv, split, leaf));
+          ExpectValidStructure(t, &mesh.faces);
+          for (size_t i = 0; i < t.nodes().size(); ++i) {
+            ASSERT_TRUE(NodeContains(t, i, v));
+            ASSERT_TRUE(NodeMatchesScratch(t, i, v));
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(BvhBuild, MedianFillsEveryLeafButOne) {
+  const TriangleMesh mesh = testing::Icosphere(3, 0.1, 3);
+  for (size_t leaf : {1, 3, 4, 8}) {
+    const Bvh t = Bvh::BuildTriangles(View(mesh.xyz), mesh.faces.data(), mesh.face_count(), Opts("aabb", "median", leaf));
+    size_t partial = 0, leaves = 0;
+    for (const BvhNode& n : t.nodes()) {
+      if (!n.leaf()) continue;
+      ++leaves;
+      partial += n.count != leaf;
+    }
+    EXPECT_LE(partial, 1u) << leaf;
+    EXPECT_EQ(leaves, (mesh.face_count() + leaf - 1) / leaf) << leaf;
+  }
+}
+
+TEST(BvhBuild, SphereAndObbTreesContainTheirVertices) {
+  const TriangleMesh mesh = testing::Icosphere(2, 0.3, 11);  // 320 triangles
+  const PointsView v = View(mesh.xyz);
+  for (const char* bv : {"sphere:ritter", "sphere:epos6", "sphere:epos14", "sphere:epos26", "sphere:exact",
+                         "obb:dito26", "obb:dito14", "obb:pca"}) {
+    SCOPED_TRACE(bv);
+    const Bvh t = Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), Opts(bv, "sah", 4));
+    ExpectValidStructure(t, &mesh.faces);
+    for (size_t i = 0; i < t.nodes().size(); ++i) ASSERT_TRUE(NodeContains(t, i, v));
+    // Each node's volume is the library's single volume of its vertices.
+    for (size_t i : {size_t{0}, t.nodes().size() / 2, t.nodes().size() - 1}) {
+      const std::vector<uint32_t> list = NodeVertices(t, i);
+      const PointsView sub = v.WithIndices(list.data(), list.size());
+      if (t.volume().kind == BvhVolume::Kind::kSphere) {
+        EXPECT_EQ(t.spheres()[i], ComputeSphere(sub, t.volume().sphere));
+      } else {
+        EXPECT_EQ(t.obbs()[i], ComputeObb(sub, t.volume().obb));
+      }
+    }
+  }
+}
+
+TEST(BvhBuild, CustomNormalSet) {
+  const TriangleMesh mesh = testing::Icosphere(2, 0.2, 5);
+  const Vec3 dirs[] = {{1, 0, 0}, {0.3, 1, 0}, {0, 0.2, 1}, {1, 1, 1}, {1, -2, 0.5}};
+  BvhOptions o;
+  o.volume = BvhVolume::Custom(dirs, 5);
+  const PointsView v = View(mesh.xyz);
+  const Bvh t = Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), o);
+  EXPECT_EQ(t.slab_count(), 5u);
+  for (size_t i = 0; i < t.nodes().size(); ++i) {
+    ASSERT_TRUE(NodeContains(t, i, v));
+    ASSERT_TRUE(NodeMatchesScratch(t, i, v));
+  }
+}
+
+TEST(BvhBuild, PointTrees) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<double> xyz(3 * 5000);
+  for (double& x : xyz) x = g(rng);
+  const PointsView v = View(xyz);
+  for (const char* bv : {"aabb", "kdop26", "sphere:epos26", "obb:dito26"}) {
+    for (const char* split : {"sah", "median"}) {
+      SCOPED_TRACE(std::string(bv) + split);
+      const Bvh t = Bvh::BuildPoints(v, Opts(bv, split, 8));
+      ExpectValidStructure(t, nullptr);
+      EXPECT_TRUE(t.faces().empty());
+      for (size_t i : Sample(t)) {
+        ASSERT_TRUE(NodeContains(t, i, v));
+        if (t.slab_count() > 0) ASSERT_TRUE(NodeMatchesScratch(t, i, v));
+      }
+    }
+  }
+}
+
+TEST(BvhBuild, AdversarialVertexSets) {
+  // All one point; collinear; coplanar; duplicates; huge and tiny coordinates.
+  std::vector<std::vector<double>> sets;
+  std::vector<double> same(3 * 64, 0.5);
+  sets.push_back(same);
+  std::vector<double> line, plane, huge, tiny, dup;
+  for (int i = 0; i < 90; ++i) {
+    line.insert(line.end(), {i * 0.1, i * 0.2, -i * 0.3});
+    plane.insert(plane.end(), {std::sin(i) * 3, std::cos(i * 1.7), 2.0});
+    huge.insert(huge.end(), {1e300 * std::sin(i), -1e300 * std::cos(i), 1.7e308 * (i % 2 ? 1 : -1)});
+    tiny.insert(tiny.end(), {1e-310 * i, 5e-324 * (i % 7), -1e-300 * std::cos(i)});
+    dup.insert(dup.end(), {double(i % 3), double(i % 3), 1.0});
+  }
+  for (auto* s : {&line, &plane, &huge, &tiny, &dup}) sets.push_back(*s);
+  for (const auto& xyz : sets) {
+    const size_t n = xyz.size() / 3;
+    std::vector<uint32_t> faces;
+    for (uint32_t j = 0; j + 2 < n; ++j) faces.insert(faces.end(), {j, j + 1, j + 2});
+    const PointsView v = View(xyz);
+    for (const char* bv : {"aabb", "kdop14", "kdop26", "sphere:exact", "obb:dito26"}) {
+      for (const char* split : {"sah", "median"}) {
+        SCOPED_TRACE(std::string(bv) + " " + split + " first point " + testing::FormatPoint(xyz[0], xyz[1], xyz[2]));
+        const Bvh t = Bvh::BuildTriangles(v, faces.data(), faces.size() / 3, Opts(bv, split, 2));
+        ExpectValidStructure(t, &faces);
+        for (size_t i = 0; i < t.nodes().size(); ++i) ASSERT_TRUE(NodeContains(t, i, v));
+      }
+    }
+  }
+}
+
+TEST(BvhBuild, StridedAndPackedFloatBuffersGiveTheSameTree) {
+  const TriangleMesh mesh = testing::Icosphere(3, 0.2, 9);
+  std::vector<float> packed(mesh.xyz.begin(), mesh.xyz.end());
+  std::vector<float> strided(8 * mesh.vertex_count(), -7.0f);  // position, then 5 other floats
+  for (size_t i = 0; i < mesh.vertex_count(); ++i) {
+    for (int c = 0; c < 3; ++c) strided[8 * i + c] = packed[3 * i + c];
+  }
+  std::vector<int64_t> faces64(mesh.faces.begin(), mesh.faces.end());
+  for (const char* bv : {"aabb", "kdop26"}) {
+    const Bvh a = Bvh::BuildTriangles(View(packed), mesh.faces.data(), mesh.face_count(), Opts(bv));
+    const Bvh b = Bvh::BuildTriangles(PointsView::Interleaved(strided.data(), mesh.vertex_count(), 32),
+                                      faces64.data(), mesh.face_count(), Opts(bv));
+    EXPECT_EQ(a.ToBytes(), b.ToBytes()) << bv;
+  }
+}
+
+TEST(BvhBuild, SameBytesForEveryThreadCountAndTarget) {
+  const TriangleMesh mesh = testing::Icosphere(6, 0.3, 1);  // 81,920 triangles: parallel paths run
+  std::vector<float> xyz32(mesh.xyz.begin(), mesh.xyz.end());
+  for (const char* bv : {"aabb", "kdop18", "kdop26", "sphere:epos26"}) {
+    for (const char* split : {"sah", "median"}) {
+      for (bool f32 : {true, false}) {
+        const PointsView v = f32 ? View(xyz32) : View(mesh.xyz);
+        const std::vector<uint8_t> want =
+            Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), Opts(bv, split, 4, 1, "scalar")).ToBytes();
+        for (const std::string& target : internal::AvailableTargetNames()) {
+          for (int threads : {1, 2, 8, 0}) {
+            SCOPED_TRACE(std::string(bv) + " " + split + " " + target + " threads " + std::to_string(threads));
+            const Bvh t = Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), Opts(bv, split, 4, threads, target));
+            ASSERT_EQ(t.ToBytes(), want);
+            if (std::string(bv) == "sphere:epos26") break;  // spheres: one thread count per target is enough time
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(BvhRefit, EqualsEachNodeFromScratchAfterARandomDeformation) {
+  const TriangleMesh mesh = testing::Icosphere(4, 0.1, 2);  // 5,120 triangles
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  for (const char* bv : {"aabb", "kdop14", "kdop26", "sphere:epos26", "obb:dito26"}) {
+    for (bool f32 : {false, true}) {
+      SCOPED_TRACE(std::string(bv) + (f32 ? " f32" : " f64"));
+      Bvh t = Bvh::BuildTriangles(View(mesh.xyz), mesh.faces.data(), mesh.face_count(), Opts(bv, "sah", 4, 2));
+      for (int round = 0; round < 2; ++round) {
+        std::vector<double> moved = mesh.xyz;
+        for (size_t i = 0; i < moved.size(); ++i) moved[i] = moved[i] * (1.5 + round) + u(rng);
+        std::vector<float> moved32(moved.begin(), moved.end());
+        const PointsView v = f32 ? View(moved32) : View(moved);
+        const std::vector<BvhNode> topology = t.nodes();
+        t.Refit(v, Options{"", round == 0 ? 1 : 2});
+        ASSERT_EQ(t.nodes().size(), topology.size());
+        for (size_t i = 0; i < t.nodes().size(); ++i) {
+          ASSERT_EQ(t.nodes()[i].right, topology[i].right);
+          ASSERT_TRUE(NodeContains(t, i, v));
+          if (t.slab_count() > 0) ASSERT_TRUE(NodeMatchesScratch(t, i, v));
+        }
+        // A refit is the same for any thread count.
+        Bvh again = t;
+        again.Refit(v, Options{"scalar", 1});
+        EXPECT_EQ(again.ToBytes(), t.ToBytes());
+      }
+    }
+  }
+}
+
+TEST(BvhRefit, FailedRefitLeavesTheTreeUnchanged) {
+  const TriangleMesh mesh = testing::Icosphere(2, 0.1, 2);
+  Bvh t = Bvh::BuildTriangles(View(mesh.xyz), mesh.faces.data(), mesh.face_count(), Opts("kdop26"));
+  const std::vector<uint8_t> before = t.ToBytes();
+  std::vector<double> fewer(mesh.xyz.begin(), mesh.xyz.end() - 3);
+  EXPECT_THROW(t.Refit(View(fewer)), InputError);
+  std::vector<double> nan = mesh.xyz;
+  nan[3 * 17 + 1] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(t.Refit(View(nan)), InputError);
+  nan[3 * 17 + 1] = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(t.Refit(View(nan)), InputError);
+  EXPECT_THROW(t.Refit(View(mesh.xyz), Options{"no-such-target", 1}), InputError);
+  EXPECT_EQ(t.ToBytes(), before);
+}
+
+TEST(BvhBytes, RoundTripAndRejectsTruncatedCorruptedAndForeignData) {
+  const TriangleMesh mesh = testing::Icosphere(2, 0.1, 4);
+  for (const char* bv : {"aabb", "kdop26", "sphere:exact", "obb:pca"}) {
+    SCOPED_TRACE(bv);
+    const Bvh t = Bvh::BuildTriangles(View(mesh.xyz), mesh.faces.data(), mesh.face_count(), Opts(bv));
+    const std::vector<uint8_t> bytes = t.ToBytes();
+    const Bvh back = Bvh::FromBytes(bytes.data(), bytes.size());
+    EXPECT_EQ(back.ToBytes(), bytes);
+    EXPECT_EQ(back.volume().Name(), t.volume().Name());
+    for (size_t cut = 0; cut < bytes.size(); cut += 1 + cut / 8) {
+      EXPECT_THROW(Bvh::FromBytes(bytes.data(), cut), InputError) << cut;
+    }
+    std::mt19937 rng(3);
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<uint8_t> bad = bytes;
+      bad[rng() % bad.size()] ^= static_cast<uint8_t>(1 + rng() % 255);
+      EXPECT_THROW(Bvh::FromBytes(bad.data(), bad.size()), InputError) << trial;
+    }
+  }
+  const std::string foreign = "ply\nformat binary_little_endian 1.0\n";
+  EXPECT_THROW(Bvh::FromBytes(reinterpret_cast<const uint8_t*>(foreign.data()), foreign.size()), InputError);
+  EXPECT_THROW(Bvh::FromBytes(nullptr, 0), InputError);
+}
+
+TEST(BvhBuild, BadInputThrowsInputError) {
+  const TriangleMesh mesh = testing::Icosphere(1, 0.1, 4);
+  const PointsView v = View(mesh.xyz);
+  std::vector<uint32_t> out_of_range = mesh.faces;
+  out_of_range[5] = static_cast<uint32_t>(mesh.vertex_count());
+  EXPECT_THROW(Bvh::BuildTriangles(v, out_of_range.data(), mesh.face_count()), InputError);
+  std::vector<int64_t> negative(mesh.faces.begin(), mesh.faces.end());
+  negative[4] = -1;
+  EXPECT_THROW(Bvh::BuildTriangles(v, negative.data(), mesh.face_count()), InputError);
+  EXPECT_THROW(Bvh::BuildTriangles(v, mesh.faces.data(), 0), InputError);
+  BvhOptions zero_leaf;
+  zero_leaf.leaf_size = 0;
+  EXPECT_THROW(Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), zero_leaf), InputError);
+  std::vector<double> nan = mesh.xyz;
+  nan[7] = std::nan("");
+  EXPECT_THROW(Bvh::BuildTriangles(View(nan), mesh.faces.data(), mesh.face_count()), InputError);
+  EXPECT_THROW(Bvh::BuildPoints(View(nan)), InputError);
+  EXPECT_THROW(Bvh::BuildPoints(PointsView()), InputError);
+  EXPECT_THROW(BvhVolume::Parse("kdop24"), InputError);
+  EXPECT_THROW(BvhVolume::Parse("sphere:welzl"), InputError);
+  EXPECT_THROW(ParseBvhSplit("sweep"), InputError);
+  EXPECT_THROW(Bvh::BuildPoints(v, Opts("aabb", "sah", 4, 1, "avx9000")), InputError);
+  BvhOptions negative_threads;
+  negative_threads.options.threads = -1;
+  EXPECT_THROW(Bvh::BuildPoints(v, negative_threads), InputError);
+}
+
+class BvhMeshes : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BvhMeshes, SampledContainmentAndScratch) {
+  BVKIT_SKIP_OR_FAIL_IF_NO_MESHES();
+  const TriangleMesh& mesh = testing::LoadTriangleMesh(GetParam());
+  const PointsView v = mesh.float32 ? View(mesh.xyz32) : View(mesh.xyz);
+  for (const char* bv : {"aabb", "kdop26"}) {
+    for (const char* split : {"sah", "median"}) {
+      SCOPED_TRACE(std::string(bv) + " " + split);
+      const Bvh t = Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), Opts(bv, split, 4, 0));
+      ExpectValidStructure(t, &mesh.faces);
+      for (size_t i : Sample(t)) {
+        ASSERT_TRUE(NodeContains(t, i, v));
+        ASSERT_TRUE(NodeMatchesScratch(t, i, v));
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Shared, BvhMeshes, ::testing::ValuesIn(testing::MeshNames()),
+                         [](const auto& info) { return info.param; });
+
+}  // namespace
+}  // namespace bvkit
