@@ -5,6 +5,8 @@
 //
 //   bvh_build [--reps N] [--meshes frog,hand,...|none] [--bv aabb,kdop26,...]
 //             [--splits sah,median] [--threads 1,2] [--no-ico] [--csv]
+#include <time.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -29,6 +31,14 @@ std::vector<std::string> SplitList(const std::string& s) {
     if (!item.empty()) out.push_back(item);
   }
   return out;
+}
+
+/// CPU seconds of the whole process (all threads): on a shared VM the
+/// one-thread figure that the neighbours' load does not inflate.
+double CpuSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 struct Input {
@@ -64,10 +74,10 @@ int main(int argc, char** argv) {
   if (ico) inputs.push_back({"icosphere_1.3M", bvkit::testing::Icosphere(8, 0.02, 1)});
 
   if (csv) {
-    std::printf("mesh,triangles,bv,split,threads,build_ms,refit_ms,bytes_per_triangle,bytes_per_triangle_without_faces,nodes,sah_cost\n");
+    std::printf("mesh,triangles,bv,split,threads,build_ms,build_cpu_ms,refit_ms,bytes_per_triangle,bytes_per_triangle_without_faces,nodes,sah_cost\n");
   } else {
-    std::printf("| mesh | triangles | bv | split | threads | build ms | refit ms | bytes/tri | without faces | nodes | SAH cost |\n");
-    std::printf("|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|\n");
+    std::printf("| mesh | triangles | bv | split | threads | build ms | build CPU ms | refit ms | bytes/tri | without faces | nodes | SAH cost |\n");
+    std::printf("|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   }
   for (Input& in : inputs) {
     bvkit::testing::TriangleMesh& mesh = in.mesh;
@@ -94,9 +104,13 @@ int main(int argc, char** argv) {
           o.split = bvkit::ParseBvhSplit(split);
           o.options.threads = t;
           bvkit::Bvh tree;
+          std::vector<double> cpu;
           const double build = MedianSeconds(r, [&] {
+            const double c0 = CpuSeconds();
             tree = bvkit::Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), o);
+            cpu.push_back(CpuSeconds() - c0);
           });
+          const double build_cpu = bvkit::bench::Median(cpu);
           bvkit::Bvh refit_tree = tree;
           refit_tree.Refit(moved, bvkit::Options{"", t});  // the first refit allocates its workspace
           const double refit = MedianSeconds(r, [&] { refit_tree.Refit(moved, bvkit::Options{"", t}); });
@@ -104,11 +118,11 @@ int main(int argc, char** argv) {
           const double bare = double(tree.TreeBytes() - 4 * tree.faces().size()) / double(mesh.face_count());
           const double sah = tree.slab_count() > 0 ? tree.SahCost() : 0.0;
           if (csv) {
-            std::printf("%s,%zu,%s,%s,%d,%.3f,%.3f,%.1f,%.1f,%zu,%.2f\n", in.name.c_str(), mesh.face_count(), bv.c_str(),
-                        split.c_str(), t, build * 1e3, refit * 1e3, bytes, bare, tree.nodes().size(), sah);
+            std::printf("%s,%zu,%s,%s,%d,%.3f,%.3f,%.3f,%.1f,%.1f,%zu,%.2f\n", in.name.c_str(), mesh.face_count(), bv.c_str(),
+                        split.c_str(), t, build * 1e3, build_cpu * 1e3, refit * 1e3, bytes, bare, tree.nodes().size(), sah);
           } else {
-            std::printf("| %s | %zu | %s | %s | %d | %.2f | %.2f | %.1f | %.1f | %zu | %.2f |\n", in.name.c_str(),
-                        mesh.face_count(), bv.c_str(), split.c_str(), t, build * 1e3, refit * 1e3, bytes, bare,
+            std::printf("| %s | %zu | %s | %s | %d | %.2f | %.2f | %.2f | %.1f | %.1f | %zu | %.2f |\n", in.name.c_str(),
+                        mesh.face_count(), bv.c_str(), split.c_str(), t, build * 1e3, build_cpu * 1e3, refit * 1e3, bytes, bare,
                         tree.nodes().size(), sah);
           }
           std::fflush(stdout);

@@ -26,7 +26,8 @@ nanobind_add_module(_core NB_STATIC
   bindings/batch.cc
   bindings/obb.cc
   bindings/passes.cc
-  bindings/timing.cc)
+  bindings/timing.cc
+  bindings/bvh.cc)
 # src/ for timing.cc, which times the scalar reference functions directly ("seq").
 target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bindings ${PROJECT_SOURCE_DIR}/src)
 # bindings/passes.cc wraps internal per-chunk passes (src/core/passes.h) for bvkit.dask.

@@ -12,6 +12,7 @@ void RegisterBatch(nb::module_& m);  // batch.cc: aabb_batch, kdop_batch, sphere
 void RegisterPasses(nb::module_& m);  // passes.cc: per-chunk passes for bvkit.dask
 void RegisterTiming(nb::module_& m);  // timing.cc: time_volume (the benchmark's C++ timing loop)
 void RegisterObb(nb::module_& m);  // obb.cc: obb, obb_batch, obb_methods
+void RegisterBvh(nb::module_& m);  // bvh.cc: the Bvh class
 }  // namespace bvkit::python
 
 NB_MODULE(_core, m) {
@@ -38,4 +39,5 @@ NB_MODULE(_core, m) {
   bvkit::python::RegisterPasses(m);
   bvkit::python::RegisterTiming(m);
   bvkit::python::RegisterObb(m);
+  bvkit::python::RegisterBvh(m);
 }

@@ -70,6 +70,9 @@ __all__ = [
     "targets",
     "KDOP_SIZES",
     "SPHERE_METHODS",
+    "Bvh",
+    "bvh",
+    "BVH_VOLUMES",
     "__version__",
 ]
 
@@ -218,3 +221,4 @@ def sphere(points, method="epos26", *, target=None, threads=None, nan_policy="ra
 # _normal_set, SPHERE_METHODS), so they are imported once those exist.
 from ._batch import aabb_batch, kdop_batch, kdop_normals, sphere_batch
 from ._obb import OBB_METHODS, Obb, obb, obb_batch  # noqa: E402 (uses the helpers above)
+from ._bvh import BVH_VOLUMES, Bvh, bvh  # noqa: E402 (uses the helpers above)

@@ -123,6 +123,7 @@ SplitInput MakeSplitInput(const PointsView& v, size_t count, const Aabb& box, in
   double m = 0.0;
   for (int c = 0; c < 3; ++c) m = std::max({m, std::fabs(box.lo[c]), std::fabs(box.hi[c])});
   const int scale = m > 0.0 ? std::ilogb(m) : 0;  // coordinates * 2^-scale lie within [-2, 2]
+  const double factor = std::ldexp(1.0, -std::max(-1000, std::min(1000, scale)));
   SplitInput in;
   in.count = count;
   for (int c = 0; c < 3; ++c) in.lo[c].resize(count), in.hi[c].resize(count), in.centroid[c].resize(count);
@@ -139,8 +140,8 @@ SplitInput MakeSplitInput(const PointsView& v, size_t count, const Aabb& box, in
         }
       });
       for (int c = 0; c < 3; ++c) {
-        const float l = static_cast<float>(std::ldexp(lo[c], -scale));
-        const float h = static_cast<float>(std::ldexp(hi[c], -scale));
+        const float l = static_cast<float>(lo[c] * factor);
+        const float h = static_cast<float>(hi[c] * factor);
         in.lo[c][j] = l, in.hi[c][j] = h, in.centroid[c][j] = 0.5f * l + 0.5f * h;
       }
     }

@@ -233,8 +233,11 @@ void FinishBlock(Bvh::State& s, const internal::FinishPlan& plan, const T* raw, 
     cols.origin[c] = fs.origin.data() + c * count;
   }
   internal::FinishKdopBatch(plan, cols, fs.lo.data(), fs.hi.data(), m, hwy_target);
-  for (size_t j = 0; j < count; ++j) {
-    for (size_t d = 0; d < m; ++d) Store(s, b + j, d, fs.lo[j * m + d], fs.hi[j * m + d]);
+  float* out_lo = s.lo.data() + b * m;
+  float* out_hi = s.hi.data() + b * m;
+  for (size_t k = 0; k < count * m; ++k) {
+    out_lo[k] = RoundDown(fs.lo[k] + 0.0);
+    out_hi[k] = RoundUp(fs.hi[k] + 0.0);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -80,15 +81,23 @@ void BuildTopology(const SplitInput& input, BvhSplit split, size_t leaf_size, in
 void ComputeSlabVolumes(Bvh::State& state, const PointsView& vertices, const internal::Exec& exec, const Aabb& box);
 void ComputeFittedVolumes(Bvh::State& state, const PointsView& vertices, const Options& options);
 
-/// float value <= x (x finite or infinite), the nearest such.
+/// The largest float <= x (x finite or infinite, not NaN): the float bound
+/// that still contains everything x bounds. Steps one float down by the bits
+/// (libm's nextafter was a visible cost over every node and slab).
 inline float RoundDown(double x) {
   float f = static_cast<float>(x);
-  return static_cast<double>(f) > x ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
+  if (static_cast<double>(f) <= x) return f;
+  uint32_t b;
+  std::memcpy(&b, &f, 4);
+  if (f == 0.0f) {
+    b = 0x80000001u;  // -denorm_min
+  } else {
+    b += (b >> 31) ? 1 : -1;  // away from zero for negatives, toward zero for positives (inf -> FLT_MAX)
+  }
+  std::memcpy(&f, &b, 4);
+  return f;
 }
-inline float RoundUp(double x) {
-  float f = static_cast<float>(x);
-  return static_cast<double>(f) < x ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
-}
+inline float RoundUp(double x) { return -RoundDown(-x); }
 
 }  // namespace bvh_internal
 }  // namespace bvkit

@@ -65,9 +65,17 @@ struct BinMap {
   }
 };
 
+/// A primitive as the splits move it: its centroid beside its index, so that
+/// nth_element and partition read contiguous memory instead of following
+/// the index into the centroid arrays on every comparison.
+struct Item {
+  float c[3];
+  uint32_t id;
+};
+
 class Builder {
  public:
-  Builder(const SplitInput& in, BvhSplit split, size_t leaf, int threads, uint32_t* perm)
+  Builder(const SplitInput& in, BvhSplit split, size_t leaf, int threads, Item* perm)
       : in_(in), split_(split), leaf_(leaf), threads_(threads), perm_(perm) {}
 
   void Subtree(uint32_t b, uint32_t e, int depth, std::vector<BvhNode>& out, internal::TsanHandoff* handoff) {
@@ -105,9 +113,8 @@ class Builder {
   Box CentroidBounds(uint32_t b, uint32_t e) const {
     Box box;
     for (uint32_t i = b; i < e; ++i) {
-      const uint32_t p = perm_[i];
       for (int c = 0; c < 3; ++c) {
-        const float v = in_.centroid[c][p];
+        const float v = perm_[i].c[c];
         box.lo[c] = std::min(box.lo[c], v), box.hi[c] = std::max(box.hi[c], v);
       }
     }
@@ -133,19 +140,19 @@ class Builder {
     const size_t leaves = (e - b + leaf_ - 1) / leaf_;
     const uint32_t mid = static_cast<uint32_t>(b + (leaves + 1) / 2 * leaf_);
     if (axis < 0) return mid;  // all centroids equal: any split is as good; keep the order
-    const float* key = in_.centroid[axis].data();
-    std::nth_element(perm_ + b, perm_ + mid, perm_ + e,
-                     [key](uint32_t x, uint32_t y) { return key[x] < key[y] || (key[x] == key[y] && x < y); });
+    std::nth_element(perm_ + b, perm_ + mid, perm_ + e, [axis](const Item& x, const Item& y) {
+      return x.c[axis] < y.c[axis] || (x.c[axis] == y.c[axis] && x.id < y.id);
+    });
     return mid;
   }
 
   void BinRange(uint32_t b, uint32_t e, const BinMap& map, Bins& bins) const {
     for (uint32_t i = b; i < e; ++i) {
-      const uint32_t p = perm_[i];
+      const uint32_t p = perm_[i].id;
       Box prim;
       for (int c = 0; c < 3; ++c) prim.lo[c] = in_.lo[c][p], prim.hi[c] = in_.hi[c][p];
       for (int a = 0; a < 3; ++a) {
-        const int k = map.Of(a, in_.centroid[a][p]);
+        const int k = map.Of(a, perm_[i].c[a]);
         ++bins.count[a][k];
         bins.box[a][k].Merge(prim);
       }
@@ -199,9 +206,8 @@ class Builder {
       }
     }
     if (best_axis < 0) return b;
-    const float* key = in_.centroid[best_axis].data();
-    uint32_t* mid = std::partition(perm_ + b, perm_ + e,
-                                   [&](uint32_t p) { return map.Of(best_axis, key[p]) <= best_bin; });
+    Item* mid = std::partition(perm_ + b, perm_ + e,
+                               [&](const Item& p) { return map.Of(best_axis, p.c[best_axis]) <= best_bin; });
     return static_cast<uint32_t>(mid - perm_);
   }
 
@@ -220,18 +226,20 @@ class Builder {
   BvhSplit split_;
   size_t leaf_;
   int threads_;
-  uint32_t* perm_;
+  Item* perm_;
 };
 
 }  // namespace
 
 void BuildTopology(const SplitInput& input, BvhSplit split, size_t leaf_size, int threads, Bvh::State& state) {
   const size_t n = input.count;
-  state.primitives.resize(n);
-  for (size_t i = 0; i < n; ++i) state.primitives[i] = static_cast<uint32_t>(i);
+  std::vector<Item> items(n);
+  for (size_t i = 0; i < n; ++i) {
+    items[i] = {{input.centroid[0][i], input.centroid[1][i], input.centroid[2][i]}, static_cast<uint32_t>(i)};
+  }
   state.nodes.clear();
   state.nodes.reserve(2 * n / leaf_size + 2);
-  Builder builder(input, split, leaf_size, threads, state.primitives.data());
+  Builder builder(input, split, leaf_size, threads, items.data());
   if (!UseThreads(threads, n, 4 * kSerialRangeBelow)) {
     builder.Subtree(0, static_cast<uint32_t>(n), 0, state.nodes, nullptr);
   } else {
@@ -240,6 +248,8 @@ void BuildTopology(const SplitInput& input, BvhSplit split, size_t leaf_size, in
     });
   }
   state.nodes.shrink_to_fit();
+  state.primitives.resize(n);
+  for (size_t i = 0; i < n; ++i) state.primitives[i] = items[i].id;
 }
 
 }  // namespace bvkit::bvh_internal
