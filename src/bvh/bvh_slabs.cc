@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -116,29 +117,50 @@ void Project(const PointsView& v, size_t begin, size_t end, const Frame<T>& f, c
   }
 }
 
+/// 16-byte vectors of T (GCC/Clang vector extension: SSE on x86, NEON on
+/// Arm); rows are whole vectors (the width is a multiple of 8 floats or 4
+/// doubles) and 16-byte aligned. Lane-wise b < a ? b : a is std::min.
+typedef float VecF __attribute__((vector_size(16), may_alias));
+typedef double VecD __attribute__((vector_size(16), may_alias));
+template <typename T>
+using Vec = std::conditional_t<sizeof(T) == 4, VecF, VecD>;
+template <typename V>
+inline V VMin(V a, V b) { return b < a ? b : a; }
+template <typename V>
+inline V VMax(V a, V b) { return a < b ? b : a; }
+
 /// Node i's raw row pair: minima at raw[2 W i], maxima at raw[2 W i + W].
 template <size_t W, typename T>
 void NodeRaw(const Bvh::State& s, size_t i, const T* proj, T* raw, size_t width) {
+  using V = Vec<T>;
+  constexpr size_t kLanes = sizeof(V) / sizeof(T);
   const size_t w = W != 0 ? W : width;
-  T* mn = raw + 2 * w * i;
-  T* mx = mn + w;
+  const size_t vectors = w / kLanes;
+  V* mn = reinterpret_cast<V*>(raw + 2 * w * i);
+  V* mx = mn + vectors;
   const BvhNode& n = s.nodes[i];
   if (!n.leaf()) {
-    const T* l = raw + 2 * w * (i + 1);
-    const T* r = raw + 2 * w * n.right;
-    for (size_t d = 0; d < w; ++d) mn[d] = std::min(l[d], r[d]), mx[d] = std::max(l[w + d], r[w + d]);
+    const V* l = reinterpret_cast<const V*>(raw + 2 * w * (i + 1));
+    const V* r = reinterpret_cast<const V*>(raw + 2 * w * n.right);
+    for (size_t d = 0; d < vectors; ++d) {
+      mn[d] = VMin(l[d], r[d]);
+      mx[d] = VMax(l[vectors + d], r[vectors + d]);
+    }
     return;
   }
-  T lo[W != 0 ? W : 1], hi[W != 0 ? W : 1];
-  T* a = W != 0 ? lo : mn;
-  T* b = W != 0 ? hi : mx;
-  for (size_t d = 0; d < w; ++d) a[d] = std::numeric_limits<T>::infinity(), b[d] = -a[d];
+  constexpr size_t kFixed = W != 0 ? W / kLanes : 1;
+  V lo_local[kFixed], hi_local[kFixed];
+  V* a = W != 0 ? lo_local : mn;
+  V* b = W != 0 ? hi_local : mx;
+  for (size_t d = 0; d < vectors; ++d) {
+    for (size_t k = 0; k < kLanes; ++k) a[d][k] = std::numeric_limits<T>::infinity(), b[d][k] = -a[d][k];
+  }
   s.ForEachVertex(i, [&](uint32_t v) {
-    const T* row = proj + size_t(v) * w;
-    for (size_t d = 0; d < w; ++d) a[d] = std::min(a[d], row[d]), b[d] = std::max(b[d], row[d]);
+    const V* row = reinterpret_cast<const V*>(proj + size_t(v) * w);
+    for (size_t d = 0; d < vectors; ++d) a[d] = VMin(a[d], row[d]), b[d] = VMax(b[d], row[d]);
   });
   if constexpr (W != 0) {
-    for (size_t d = 0; d < w; ++d) mn[d] = a[d], mx[d] = b[d];
+    for (size_t d = 0; d < vectors; ++d) mn[d] = a[d], mx[d] = b[d];
   }
 }
 
@@ -158,7 +180,7 @@ void AllNodeRaws(const Bvh::State& s, int threads, const T* proj, T* raw, size_t
 }
 
 /// Nodes finished per FinishKdopBatch call (columns stay in the L1/L2 cache).
-constexpr size_t kFinishBlock = 256;
+constexpr size_t kFinishBlock = 64;
 
 struct FinishScratch {
   std::vector<double> min, max, box, origin, lo, hi;

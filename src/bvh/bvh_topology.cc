@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "bvh/bvh_parallel.h"
@@ -28,14 +29,22 @@ constexpr size_t kBinChunk = 64 * 1024;
 /// guarantees a logarithmic remaining depth.
 constexpr int kMaxSahDepth = 64;
 
+/// Four floats in one vector register (GCC/Clang vector extension: SSE on
+/// x86, NEON on Arm); lane 3 is unused. Merging boxes is most of binning.
+typedef float V4 __attribute__((vector_size(16)));
+
+inline V4 Min(V4 a, V4 b) { return b < a ? b : a; }
+inline V4 Max(V4 a, V4 b) { return a < b ? b : a; }
+
+/// Trivially constructible (arrays of bins are initialised only as far as
+/// used); Box::Empty() is the empty box.
 struct Box {
-  float lo[3] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
-                 std::numeric_limits<float>::infinity()};
-  float hi[3] = {-std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
-                 -std::numeric_limits<float>::infinity()};
-  void Merge(const Box& o) {
-    for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], o.lo[c]), hi[c] = std::max(hi[c], o.hi[c]);
+  V4 lo, hi;
+  static Box Empty() {
+    constexpr float inf = std::numeric_limits<float>::infinity();
+    return {V4{inf, inf, inf, 0.0f}, V4{-inf, -inf, -inf, 0.0f}};
   }
+  void Merge(const Box& o) { lo = Min(lo, o.lo), hi = Max(hi, o.hi); }
   /// Half the surface area, in double (the cost only compares areas).
   double HalfArea() const {
     if (lo[0] > hi[0]) return 0.0;
@@ -44,9 +53,16 @@ struct Box {
   }
 };
 
+/// Only the first `bins` entries are used, and only those are initialised:
+/// initialising all 32 took more time than binning the many small nodes.
 struct Bins {
-  uint32_t count[3][kMaxBins] = {};
+  uint32_t count[3][kMaxBins];
   Box box[3][kMaxBins];
+  explicit Bins(int bins) {
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < bins; ++b) count[a][b] = 0, box[a][b] = Box::Empty();
+    }
+  }
   void Merge(const Bins& o, int bins) {
     for (int a = 0; a < 3; ++a) {
       for (int b = 0; b < bins; ++b) count[a][b] += o.count[a][b], box[a][b].Merge(o.box[a][b]);
@@ -65,14 +81,27 @@ struct BinMap {
   }
 };
 
-/// A primitive as the splits move it: its centroid beside its index, so that
-/// nth_element and partition read contiguous memory instead of following
-/// the index into the centroid arrays on every comparison.
-struct Item {
+/// A primitive as the splits move it: its centroid beside its index (and,
+/// for SAH, its box), so that selection, binning and partitioning read
+/// contiguous memory instead of following the index on every access.
+struct MedianItem {
   float c[3];
   uint32_t id;
 };
+struct SahItem {
+  float c[3];
+  uint32_t id;
+  Box box;
+};
 
+/// Medians of ranges of at least this many primitives are found by a
+/// histogram of the centroids (min(n, 1024) bins; two branch-free passes) and
+/// nth_element only inside the bin holding the median; nth_element alone
+/// mispredicted about every other comparison.
+constexpr size_t kSelectByHistogramAbove = 48;
+constexpr int kSelectBins = 1024;
+
+template <typename Item>
 class Builder {
  public:
   Builder(const SplitInput& in, BvhSplit split, size_t leaf, int threads, Item* perm)
@@ -111,12 +140,10 @@ class Builder {
   }
 
   Box CentroidBounds(uint32_t b, uint32_t e) const {
-    Box box;
+    Box box = Box::Empty();
     for (uint32_t i = b; i < e; ++i) {
-      for (int c = 0; c < 3; ++c) {
-        const float v = perm_[i].c[c];
-        box.lo[c] = std::min(box.lo[c], v), box.hi[c] = std::max(box.hi[c], v);
-      }
+      const V4 c = {perm_[i].c[0], perm_[i].c[1], perm_[i].c[2], 0.0f};
+      box.lo = Min(box.lo, c), box.hi = Max(box.hi, c);
     }
     return box;
   }
@@ -129,32 +156,76 @@ class Builder {
       const float extent = cb.hi[c] - cb.lo[c];
       if (extent > widest) widest = extent, axis = c;
     }
-    if (split_ == BvhSplit::kSah && axis >= 0 && depth < kMaxSahDepth) {
-      const uint32_t mid = SahSplit(b, e, cb, handoff);
-      if (mid > b && mid < e) return mid;
+    if constexpr (std::is_same_v<Item, SahItem>) {
+      if (axis >= 0 && depth < kMaxSahDepth) {
+        const uint32_t mid = SahSplit(b, e, cb, handoff);
+        if (mid > b && mid < e) return mid;
+      }
     }
-    return MedianSplit(b, e, axis);
+    return MedianSplit(b, e, axis, cb);
   }
 
-  uint32_t MedianSplit(uint32_t b, uint32_t e, int axis) const {
+  /// Splits at a multiple of the leaf size: the primitives before `mid` are
+  /// the smallest by (centroid[axis], index), a set that does not depend on
+  /// how it is found.
+  uint32_t MedianSplit(uint32_t b, uint32_t e, int axis, const Box& cb) const {
     const size_t leaves = (e - b + leaf_ - 1) / leaf_;
     const uint32_t mid = static_cast<uint32_t>(b + (leaves + 1) / 2 * leaf_);
     if (axis < 0) return mid;  // all centroids equal: any split is as good; keep the order
-    std::nth_element(perm_ + b, perm_ + mid, perm_ + e, [axis](const Item& x, const Item& y) {
+    const auto less = [axis](const Item& x, const Item& y) {
       return x.c[axis] < y.c[axis] || (x.c[axis] == y.c[axis] && x.id < y.id);
-    });
+    };
+    const size_t n = e - b;
+    if (n < kSelectByHistogramAbove) {
+      std::nth_element(perm_ + b, perm_ + mid, perm_ + e, less);
+      return mid;
+    }
+    // Bins are monotone in the key, so the median's bin holds it and every
+    // primitive of a lower bin precedes it.
+    const float lo = cb.lo[axis];
+    const int bins = static_cast<int>(std::min<size_t>(kSelectBins, n));
+    const float scale = float(bins) * (1.0f - 0x1p-20f) / (cb.hi[axis] - lo);
+    const auto bin = [&](const Item& it) {
+      const float t = (it.c[axis] - lo) * scale;
+      const int k = t > 0.0f ? static_cast<int>(t) : 0;
+      return std::min(k, bins - 1);
+    };
+    uint32_t hist[kSelectBins];
+    std::fill(hist, hist + bins, 0u);
+    for (uint32_t i = b; i < e; ++i) ++hist[bin(perm_[i])];
+    const size_t rank = mid - b;
+    size_t before = 0;
+    int k = 0;
+    while (before + hist[k] <= rank) before += hist[k++];
+    thread_local std::vector<Item> scratch;
+    if (scratch.size() < n) scratch.resize(n);
+    size_t at[3] = {0, before, before + hist[k]};
+    for (uint32_t i = b; i < e; ++i) {
+      const int kb = bin(perm_[i]);
+      const int region = (kb > k) + (kb >= k);
+      scratch[at[region]++] = perm_[i];
+    }
+    std::copy(scratch.begin(), scratch.begin() + static_cast<ptrdiff_t>(n), perm_ + b);
+    std::nth_element(perm_ + b + before, perm_ + mid, perm_ + b + before + hist[k], less);
     return mid;
   }
 
   void BinRange(uint32_t b, uint32_t e, const BinMap& map, Bins& bins) const {
+    // BinMap::Of for the three axes at once, lane by lane the same operations.
+    typedef int V4i __attribute__((vector_size(16)));
+    const V4 lo = {map.lo[0], map.lo[1], map.lo[2], 0.0f};
+    const V4 scale = {map.scale[0], map.scale[1], map.scale[2], 0.0f};
+    const V4i zero = {0, 0, 0, 0}, last = {map.bins - 1, map.bins - 1, map.bins - 1, 0};
     for (uint32_t i = b; i < e; ++i) {
-      const uint32_t p = perm_[i].id;
-      Box prim;
-      for (int c = 0; c < 3; ++c) prim.lo[c] = in_.lo[c][p], prim.hi[c] = in_.hi[c][p];
+      const Item& it = perm_[i];
+      const V4 c = {it.c[0], it.c[1], it.c[2], 0.0f};
+      const V4 t = (c - lo) * scale;
+      V4i k = __builtin_convertvector(t, V4i);
+      k = k < zero ? zero : k;
+      k = k > last ? last : k;
       for (int a = 0; a < 3; ++a) {
-        const int k = map.Of(a, perm_[i].c[a]);
-        ++bins.count[a][k];
-        bins.box[a][k].Merge(prim);
+        ++bins.count[a][k[a]];
+        bins.box[a][k[a]].Merge(it.box);
       }
     }
   }
@@ -169,10 +240,10 @@ class Builder {
       // Slightly under bins / extent, so that the maximum lands in the last bin.
       map.scale[c] = extent > 0.0f ? float(map.bins) * (1.0f - 0x1p-20f) / extent : 0.0f;
     }
-    Bins bins;
+    Bins bins(map.bins);
     if (handoff != nullptr && n > 2 * kBinChunk) {
       const size_t chunks = (n + kBinChunk - 1) / kBinChunk;
-      std::vector<Bins> parts(chunks);
+      std::vector<Bins> parts(chunks, Bins(map.bins));
       Invoke2ForChunks(*handoff, chunks, [&](size_t c) {
         const uint32_t cb0 = static_cast<uint32_t>(b + c * kBinChunk);
         const uint32_t ce = static_cast<uint32_t>(std::min<size_t>(e, b + (c + 1) * kBinChunk));
@@ -188,14 +259,14 @@ class Builder {
     uint32_t right_count[kMaxBins];
     for (int a = 0; a < 3; ++a) {
       if (map.scale[a] == 0.0f) continue;
-      Box acc;
+      Box acc = Box::Empty();
       uint32_t count = 0;
       for (int k = map.bins - 1; k > 0; --k) {
         acc.Merge(bins.box[a][k]);
         count += bins.count[a][k];
         right_area[k] = acc.HalfArea(), right_count[k] = count;
       }
-      acc = Box();
+      acc = Box::Empty();
       count = 0;
       for (int k = 0; k < map.bins - 1; ++k) {
         acc.Merge(bins.box[a][k]);
@@ -206,9 +277,19 @@ class Builder {
       }
     }
     if (best_axis < 0) return b;
-    Item* mid = std::partition(perm_ + b, perm_ + e,
-                               [&](const Item& p) { return map.Of(best_axis, p.c[best_axis]) <= best_bin; });
-    return static_cast<uint32_t>(mid - perm_);
+    // Out of place, branch-free (std::partition mispredicts half its tests);
+    // the counts are known from the bins.
+    uint32_t left = 0;
+    for (int k = 0; k <= best_bin; ++k) left += bins.count[best_axis][k];
+    thread_local std::vector<Item> scratch;
+    if (scratch.size() < n) scratch.resize(n);
+    size_t at[2] = {0, left};
+    for (uint32_t i = b; i < e; ++i) {
+      const int side = map.Of(best_axis, perm_[i].c[best_axis]) > best_bin;
+      scratch[at[side]++] = perm_[i];
+    }
+    std::copy(scratch.begin(), scratch.begin() + static_cast<ptrdiff_t>(n), perm_ + b);
+    return b + left;
   }
 
   template <typename Body>
@@ -229,17 +310,22 @@ class Builder {
   Item* perm_;
 };
 
-}  // namespace
-
-void BuildTopology(const SplitInput& input, BvhSplit split, size_t leaf_size, int threads, Bvh::State& state) {
+template <typename Item>
+void BuildWith(const SplitInput& input, BvhSplit split, size_t leaf_size, int threads, Bvh::State& state) {
   const size_t n = input.count;
   std::vector<Item> items(n);
   for (size_t i = 0; i < n; ++i) {
-    items[i] = {{input.centroid[0][i], input.centroid[1][i], input.centroid[2][i]}, static_cast<uint32_t>(i)};
+    Item& it = items[i];
+    for (int c = 0; c < 3; ++c) it.c[c] = input.centroid[c][i];
+    it.id = static_cast<uint32_t>(i);
+    if constexpr (std::is_same_v<Item, SahItem>) {
+      it.box.lo = V4{input.lo[0][i], input.lo[1][i], input.lo[2][i], 0.0f};
+      it.box.hi = V4{input.hi[0][i], input.hi[1][i], input.hi[2][i], 0.0f};
+    }
   }
   state.nodes.clear();
   state.nodes.reserve(2 * n / leaf_size + 2);
-  Builder builder(input, split, leaf_size, threads, items.data());
+  Builder<Item> builder(input, split, leaf_size, threads, items.data());
   if (!UseThreads(threads, n, 4 * kSerialRangeBelow)) {
     builder.Subtree(0, static_cast<uint32_t>(n), 0, state.nodes, nullptr);
   } else {
@@ -250,6 +336,13 @@ void BuildTopology(const SplitInput& input, BvhSplit split, size_t leaf_size, in
   state.nodes.shrink_to_fit();
   state.primitives.resize(n);
   for (size_t i = 0; i < n; ++i) state.primitives[i] = items[i].id;
+}
+
+}  // namespace
+
+void BuildTopology(const SplitInput& input, BvhSplit split, size_t leaf_size, int threads, Bvh::State& state) {
+  if (split == BvhSplit::kSah) return BuildWith<SahItem>(input, split, leaf_size, threads, state);
+  BuildWith<MedianItem>(input, split, leaf_size, threads, state);
 }
 
 }  // namespace bvkit::bvh_internal

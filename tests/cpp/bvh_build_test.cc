@@ -302,7 +302,7 @@ TEST(BvhBuild, StridedAndPackedFloatBuffersGiveTheSameTree) {
 }
 
 TEST(BvhBuild, SameBytesForEveryThreadCountAndTarget) {
-  const TriangleMesh mesh = testing::Icosphere(6, 0.3, 1);  // 81,920 triangles: parallel paths run
+  const TriangleMesh mesh = testing::Icosphere(5, 0.3, 1);  // 20,480 triangles: subtree tasks run
   std::vector<float> xyz32(mesh.xyz.begin(), mesh.xyz.end());
   for (const char* bv : {"aabb", "kdop18", "kdop26", "sphere:epos26"}) {
     for (const char* split : {"sah", "median"}) {
@@ -320,6 +320,18 @@ TEST(BvhBuild, SameBytesForEveryThreadCountAndTarget) {
         }
       }
     }
+  }
+}
+
+TEST(BvhBuild, SameBytesWithParallelBinning) {
+  // Over 128k primitives: the top nodes bin in parallel chunks.
+  std::mt19937 rng(9);
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  std::vector<float> xyz(3 * 150000);
+  for (float& x : xyz) x = g(rng);
+  const std::vector<uint8_t> want = Bvh::BuildPoints(View(xyz), Opts("kdop26", "sah", 4, 1, "scalar")).ToBytes();
+  for (int threads : {2, 8}) {
+    EXPECT_EQ(Bvh::BuildPoints(View(xyz), Opts("kdop26", "sah", 4, threads)).ToBytes(), want) << threads;
   }
 }
 
