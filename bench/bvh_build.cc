@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
                                         : bvkit::PointsView::Interleaved(moved64.data(), mesh.vertex_count());
     for (const std::string& bv : volumes) {
       const bool slow = bv.rfind("sphere", 0) == 0 || bv.rfind("obb", 0) == 0;
-      const int r = slow && mesh.face_count() > 500000 ? 1 : reps;
+      const int r = slow && mesh.face_count() > 50000 ? 1 : reps;
       for (const std::string& split : splits) {
         for (int t : threads) {
           bvkit::BvhOptions o;

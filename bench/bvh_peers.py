@@ -28,13 +28,31 @@ MESHES = os.environ.get("BVKIT_MESHES", os.path.join(os.path.dirname(__file__), 
 ALL = ["frog", "chair", "tiger", "bunny", "horse", "golfball", "hand"]
 
 
+class Ms(float):
+    """Median process CPU milliseconds of the runs, carrying the median wall time too.
+
+    On the shared VM the wall time of a one-thread build mostly measures the
+    neighbours' load; the process CPU time is the work itself (every tree
+    here is built on one thread, the peers' and bvkit's alike).
+    """
+
+    def __new__(cls, cpu, wall):
+        self = super().__new__(cls, 1e3 * statistics.median(cpu))
+        self.wall = 1e3 * statistics.median(wall)
+        return self
+
+    def __format__(self, spec):
+        return f"{float(self):{spec}} ({self.wall:{spec}})"
+
+
 def median_ms(fn, reps):
-    times = []
+    cpu, wall = [], []
     for _ in range(reps):
-        t = time.perf_counter()
+        c, t = time.process_time(), time.perf_counter()
         fn()
-        times.append(time.perf_counter() - t)
-    return 1e3 * statistics.median(times)
+        cpu.append(time.process_time() - c)
+        wall.append(time.perf_counter() - t)
+    return Ms(cpu, wall)
 
 
 def load(name):
@@ -95,14 +113,15 @@ def fcl_rows(v, f, reps):
         m.addSubModel(v64, f32)
         m.endModel()
 
-    return [("python-fcl OBBRSS", "mean", median_ms(build, reps), float("nan"), float("nan"))]
+    return [("python-fcl OBBRSS", "mean", median_ms(build, reps), Ms([float("nan")], [float("nan")]), float("nan"))]
 
 
-def bvkit_rows(v, f, reps, threads):
+def bvkit_rows(v, f, reps, threads, fitted):
     rows = []
-    v32 = v.astype(np.float32) if v.dtype == np.float32 else v
+    # The meshes store float32 (chair: float64); trimesh widens to float64.
+    v32 = v.astype(np.float32) if np.array_equal(v.astype(np.float32), v) else v
     moved = (v32 * 1.01).astype(v32.dtype)
-    for bv in ("aabb", "kdop26", "obb:dito26", "sphere:epos26"):
+    for bv in ("aabb", "kdop26") + (("obb:dito26", "sphere:epos26") if fitted else ()):
         for split in ("median", "sah"):
             holder = {}
 
@@ -122,13 +141,15 @@ def main():
     parser.add_argument("--meshes", default=",".join(ALL))
     parser.add_argument("--reps", type=int, default=5)
     parser.add_argument("--threads", type=int, default=1)
+    parser.add_argument("--fitted-below", type=int, default=100000,
+                        help="bvkit's OBB and sphere trees only on meshes of fewer triangles (slow)")
     args = parser.parse_args()
     print(f"one run, threads={args.threads} for bvkit (the peers are single-threaded), medians of {args.reps}")
-    print("| mesh | triangles | tree | split | build ms | refit ms | bytes/triangle |")
+    print("| mesh | triangles | tree | split | build CPU ms (wall) | refit CPU ms (wall) | bytes/triangle |")
     print("|---|---:|---|---|---:|---:|---:|")
     for name in args.meshes.split(","):
         v, f = load(name)
-        for tree, split, b, r, mem in bvkit_rows(v, f, args.reps, args.threads) + coal_rows(v, f, args.reps) + fcl_rows(
+        for tree, split, b, r, mem in bvkit_rows(v, f, args.reps, args.threads, len(f) < args.fitted_below) + coal_rows(v, f, args.reps) + fcl_rows(
                 v, f, args.reps):
             print(f"| {name} | {len(f)} | {tree} | {split} | {b:.1f} | {r:.1f} | {mem:.0f} |", flush=True)
 

@@ -144,6 +144,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--up", choices=("x", "y", "z"), default="y", help="the data's up axis (default y)"
     )
+    p.add_argument("--bvh", metavar="KIND", help="draw one level of a hierarchy of KIND (e.g. kdop26) instead")
+    p.add_argument("--level", type=int, default=3, metavar="N", help="the level --bvh draws (default 3)")
+    p.add_argument("--split", choices=("sah", "median"), default="sah", help="the --bvh split (default sah)")
     p.add_argument(
         "--view",
         default="18,-60",
@@ -261,6 +264,8 @@ def _render(args) -> int:
         elev, azim = (float(v) for v in args.view.split(","))
     except ValueError:
         raise _load.CliError(f"--view takes ELEV,AZIM in degrees, got {args.view!r}") from None
+    if args.bvh:
+        return _render_bvh(args, elev, azim)
     kinds = [_kinds.parse(s) for s in (args.bv or ["aabb", "kdop14", "kdop26", "epos26"])]
     if args.files:
         inputs = [_load.load(f) for f in args.files]
@@ -278,6 +283,20 @@ def _render(args) -> int:
                                    elev=elev, azim=azim)  # fmt: skip
     print(f"wrote {args.out} ({width} x {height} px, {len(inputs)} x {len(kinds)} panels, "
           f"{time.perf_counter() - start:.1f} s)")  # fmt: skip
+    return 0
+
+
+def _render_bvh(args, elev, azim) -> int:
+    from bvkit import _bvh_render, _load
+
+    if len(args.files) != 1:
+        raise _load.CliError("--bvh draws one file: give exactly one FILE")
+    inp = _load.load(args.files[0])
+    start = time.perf_counter()
+    width, height, nodes = _bvh_render.render_level(
+        inp, args.bvh, args.level, args.out, split=args.split, target=args.target, threads=args.threads,
+        panel_px=2 * args.panel, max_faces=args.faces, up=args.up, elev=elev, azim=azim)
+    print(f"wrote {args.out} ({width} x {height} px, {nodes} nodes, {time.perf_counter() - start:.1f} s)")
     return 0
 
 

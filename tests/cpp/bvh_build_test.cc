@@ -208,9 +208,13 @@ TEST(BvhBuild, SphereAndObbTreesContainTheirVertices) {
     const Bvh t = Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), Opts(bv, "sah", 4));
     ExpectValidStructure(t, &mesh.faces);
     for (size_t i = 0; i < t.nodes().size(); ++i) ASSERT_TRUE(NodeContains(t, i, v));
-    // Each node's volume is the library's single volume of its vertices.
+    // Each node's volume is the library's single volume of its distinct
+    // vertices in the order of their first corner.
     for (size_t i : {size_t{0}, t.nodes().size() / 2, t.nodes().size() - 1}) {
-      const std::vector<uint32_t> list = NodeVertices(t, i);
+      std::vector<uint32_t> list;
+      for (uint32_t k : NodeVertices(t, i)) {
+        if (std::find(list.begin(), list.end(), k) == list.end()) list.push_back(k);
+      }
       const PointsView sub = v.WithIndices(list.data(), list.size());
       if (t.volume().kind == BvhVolume::Kind::kSphere) {
         EXPECT_EQ(t.spheres()[i], ComputeSphere(sub, t.volume().sphere));
@@ -307,6 +311,8 @@ TEST(BvhBuild, SameBytesForEveryThreadCountAndTarget) {
   for (const char* bv : {"aabb", "kdop18", "kdop26", "sphere:epos26"}) {
     for (const char* split : {"sah", "median"}) {
       for (bool f32 : {true, false}) {
+        const bool sphere = std::string(bv) == "sphere:epos26";
+        if (sphere && (f32 || std::string(split) == "median")) continue;  // one sphere case is enough time
         const PointsView v = f32 ? View(xyz32) : View(mesh.xyz);
         const std::vector<uint8_t> want =
             Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), Opts(bv, split, 4, 1, "scalar")).ToBytes();
@@ -315,7 +321,6 @@ TEST(BvhBuild, SameBytesForEveryThreadCountAndTarget) {
             SCOPED_TRACE(std::string(bv) + " " + split + " " + target + " threads " + std::to_string(threads));
             const Bvh t = Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), Opts(bv, split, 4, threads, target));
             ASSERT_EQ(t.ToBytes(), want);
-            if (std::string(bv) == "sphere:epos26") break;  // spheres: one thread count per target is enough time
           }
         }
       }
