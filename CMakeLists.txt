@@ -75,6 +75,11 @@ add_library(bvkit
   src/collide/tri_tri.cc
   src/collide/rigid_motion.cc
   src/collide/reference_collide.cc
+  src/bvh/bvh.cc
+  src/bvh/bvh_topology.cc
+  src/bvh/bvh_slabs.cc
+  src/bvh/bvh_fitted.cc
+  src/bvh/bvh_bytes.cc
   $<TARGET_OBJECTS:bvkit_reference>)
 add_library(bvkit::bvkit ALIAS bvkit)
 target_compile_options(bvkit PRIVATE ${BVKIT_FP_FLAGS})

@@ -55,3 +55,9 @@ endif()
 add_executable(tri_tri_bench tri_tri_bench.cc)
 target_include_directories(tri_tri_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tri_tri_bench PRIVATE bvkit::bvkit benchmark::benchmark)
+
+# BVH build and refit times for every volume type (docs/bvh.md); needs the mesh reader.
+if(TARGET bvkit_testing)
+  add_executable(bvh_build bvh_build.cc)
+  target_link_libraries(bvh_build PRIVATE bvkit::bvkit bvkit_testing)
+endif()
