@@ -17,12 +17,13 @@ export CXX ?= g++
 APT_PACKAGES := build-essential cmake ninja-build pkg-config libhwy-dev libtbb-dev \
                 libgtest-dev libbenchmark-dev libgmp-dev python3-dev python3-venv \
                 clang libclang-rt-14-dev ccache
-PIP_BUILD    := pip scikit-build-core nanobind numpy
+PIP_BUILD    := pip scikit-build-core nanobind numpy build auditwheel patchelf
 # hypothesis pinned: the property tests are derandomized (strategies.py), and
 # only a fixed version generates the same examples in every run and on CI.
 PIP_RUNTIME  := trimesh pytest pytest-xdist hypothesis==6.170.40 matplotlib tqdm scipy dask distributed zarr
 
-.PHONY: setup apt venv install build test test-cpp test-python demo clean test-asan test-tsan test-fuzz
+.PHONY: setup apt venv install build test test-cpp test-python demo clean test-asan test-tsan test-fuzz \
+        wheel wheel-all sdist test-wheel test-wheel-all
 
 # A step's start time in the log (CI time is budgeted: this is where it goes).
 STAMP = @echo "== $@ $$(date +%T)"
@@ -65,8 +66,8 @@ test-python: setup
 	$(STAMP)
 	cd tests/python && ../../$(PY) -m pytest -q -n $(JOBS)
 
-## test: everything, C++ then Python, then the sanitizer and fuzzing runs.
-test: setup test-cpp test-python test-asan test-tsan test-fuzz
+## test: everything, C++ then Python, the wheel as a user installs it, then the sanitizer and fuzzing runs.
+test: setup test-cpp test-python test-wheel test-asan test-tsan test-fuzz
 	$(STAMP) done
 
 # Sanitizer builds (cmake/Sanitizers.cmake), each in its own dir, GCC, -O1, only
@@ -119,6 +120,45 @@ test-fuzz: $(FUZZ_BIN)
 	$(FUZZ_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=60 -rss_limit_mb=4096 \
 	  -print_final_stats=1 -artifact_prefix=build/fuzz/ build/fuzz/corpus tests/fuzz/corpus
 
+# Wheels (scripts/build_wheel.sh): built without build isolation in
+# build/{wheel_tag} (the tree `make install` uses for the same Python, so CI's
+# wheel is a relink), repaired by auditwheel into dist/ with libtbb and libhwy
+# inside. One cp312-abi3 wheel serves CPython 3.12 and later.
+WHEEL_PYTHONS := $(firstword $(wildcard $(HOME)/.pyenv/versions/3.10.*/bin/python)) \
+                 $(firstword $(wildcard $(HOME)/.pyenv/versions/3.11.*/bin/python)) \
+                 $(firstword $(wildcard $(HOME)/.pyenv/versions/3.12.*/bin/python))
+# The abi3 wheel is also tested on 3.13 (test-wheel-all).
+WHEEL_TEST_PYTHONS := $(WHEEL_PYTHONS) $(firstword $(wildcard $(HOME)/.pyenv/versions/3.13.*/bin/python))
+PY_TAG = $(shell $(1) -c 'import sys; v = sys.version_info; print("cp312-abi3" if v >= (3, 12) else "cp%d%d-cp%d%d" % (v[0], v[1], v[0], v[1]))')
+
+## wheel: the binary wheel for the venv's Python, into dist/ (auditwheel-repaired, manylinux).
+wheel: venv
+	$(STAMP)
+	scripts/build_wheel.sh $(PY)
+
+## wheel-all: the wheels for CPython 3.10, 3.11 and 3.12+ (abi3), from ~/.pyenv's interpreters.
+wheel-all: venv
+	$(STAMP)
+	@for py in $(WHEEL_PYTHONS); do scripts/build_wheel.sh $$py || exit 1; done
+	@ls -l dist/*.whl
+
+## sdist: the source distribution (builds against the system's oneTBB/Highway; README.md).
+sdist: venv
+	$(STAMP)
+	$(PY) -m pip install -q build
+	$(PY) -m build --sdist --no-isolation --outdir dist .
+
+## test-wheel: the venv Python's wheel in a fresh venv, with the system libtbb/libhwy hidden.
+test-wheel: wheel
+	$(STAMP)
+	scripts/test_wheel.sh $$(ls -t dist/bvkit-*-$(call PY_TAG,$(PY))-*manylinux*.whl | head -1) $(PY)
+
+## test-wheel-all: every wheel of wheel-all on its Pythons (3.13 loads the abi3 wheel).
+test-wheel-all: wheel-all
+	@for py in $(WHEEL_TEST_PYTHONS); do \
+	  tag=$$($$py -c 'import sys; v = sys.version_info; print("cp312-abi3" if v >= (3, 12) else "cp%d%d-cp%d%d" % (v[0], v[1], v[0], v[1]))'); \
+	  scripts/test_wheel.sh $$(ls -t dist/bvkit-*-$$tag-*manylinux*.whl | head -1) $$py || exit 1; done
+
 ## demo: the paper's benchmark tables (bvkit bench) on the meshes (or the built-in shapes),
 ## then its Figure 4 (bvkit render) for every mesh and for the largest one, into out/.
 demo: setup
@@ -129,4 +169,4 @@ demo: setup
 	@echo "pictures: $(abspath out/figure4.png) $(abspath out/figure4-largest.png)"
 
 clean:
-	rm -rf build $(VENV) out
+	rm -rf build $(VENV) out dist

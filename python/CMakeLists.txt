@@ -3,7 +3,10 @@
 # It links the static bvkit library (position-independent) and exposes thin,
 # zero-copy wrappers; the public Python API lives in python/bvkit/.
 
-find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+# SKBUILD_SABI_COMPONENT is Development.SABIModule when scikit-build-core builds
+# the stable-ABI wheel (pyproject.toml: wheel.py-api, Python >= 3.12); nanobind
+# then compiles against the limited API and names the file _core.abi3.so.
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module ${SKBUILD_SABI_COMPONENT})
 
 # nanobind ships its CMake package inside the Python package.
 execute_process(
@@ -16,7 +19,8 @@ if(NOT bvkit_nanobind_result EQUAL 0)
 endif()
 find_package(nanobind CONFIG REQUIRED)
 
-nanobind_add_module(_core NB_STATIC
+# STABLE_ABI: one wheel for CPython 3.12 and later (ignored below 3.12).
+nanobind_add_module(_core STABLE_ABI NB_STATIC
   bindings/module.cc
   bindings/points.cc
   bindings/aabb.cc

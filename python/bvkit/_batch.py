@@ -24,11 +24,21 @@ The rules for the arguments, in one place (the public functions refer here):
 * As everywhere, points must not be empty; nor may indices be, unless there
   are no objects (m = 0): the library then reports "points is empty".
 
-Results are fresh, writable float64 numpy arrays (the library writes into
-them directly), row i for object i, bit-identical to calling the
+Results are named tuples (bvkit._batch_results: AabbBatch, KdopBatch,
+SphereBatch, ObbBatch) of fresh, writable float64 numpy arrays (the library
+writes into them directly): they unpack as ``lo, hi = ...`` and have names
+(``.lo``, ``.hi``, ``.centers``, ``.radii``, ``.volumes``), row i for object i, bit-identical to calling the
 single-object function on object i (for every target and thread count). An
 empty object (offsets[i] == offsets[i+1]) gets the empty volume: lo = +inf
 and hi = -inf in every column; center (0, 0, 0) and radius -1.
+
+nan_policy: "raise" (default) raises ValueError naming the first row with a
+NaN or infinite coordinate; "omit" drops such rows (from the object they
+belong to, or the indices entries that point at them) first: object i is then
+the volume of its finite rows, bit for bit what the single-object function
+with nan_policy="omit" gives, and an object with no finite row is empty. That
+costs one pass over the points and a compacted copy of the points (or of
+indices and offsets) when any row is dropped; none when every row is finite.
 """
 
 from __future__ import annotations
@@ -36,7 +46,8 @@ from __future__ import annotations
 import numpy as np
 
 from . import SPHERE_METHODS, _core, _normal_set, _target_name, _thread_count  # __init__.py
-from ._points import as_points
+from ._batch_results import AabbBatch, KdopBatch, SphereBatch
+from ._points import NAN_POLICIES, as_points
 
 __all__ = ["aabb_batch", "kdop_batch", "kdop_normals", "sphere_batch"]
 
@@ -80,7 +91,57 @@ def _indices(indices):
     return np.ascontiguousarray(array, dtype=np.int64)
 
 
-def aabb_batch(points, offsets, *, indices=None, target=None, threads=None):
+def _policy_name(nan_policy) -> str:
+    if not isinstance(nan_policy, str) or nan_policy not in NAN_POLICIES:
+        error = TypeError if not isinstance(nan_policy, str) else ValueError
+        raise error(f"nan_policy must be 'raise' or 'omit', got {nan_policy!r}")
+    return nan_policy
+
+
+def _omit_rows(array: np.ndarray, offsets: np.ndarray, indices):
+    """(points, offsets, indices) without the rows that have a non-finite coordinate.
+
+    Without indices the points are compacted and each object's offsets shrink by
+    its dropped rows; with indices the points stay and the entries pointing at
+    dropped rows go. Offsets or indices the library would reject are passed on
+    untouched so that its message names the bad entry.
+    """
+    keep = np.isfinite(array).all(axis=1)
+    if keep.all():
+        return array, offsets, indices
+    length = array.shape[0] if indices is None else indices.shape[0]
+    if (
+        offsets[0] < 0
+        or offsets[-1] != length
+        or np.any(np.diff(offsets) < 0)
+        or (indices is not None and indices.size and int(indices.max()) >= array.shape[0])
+        or (indices is not None and indices.dtype.kind == "i" and indices.size and indices.min() < 0)
+    ):
+        return array, offsets, indices
+    if not keep.any():
+        raise ValueError(
+            f"points has no finite row: all {array.shape[0]} rows have a NaN or infinite "
+            "coordinate (nan_policy='omit' drops them)"
+        )
+    kept = keep if indices is None else keep[indices]
+    before = np.concatenate([[0], np.cumsum(kept, dtype=np.int64)])
+    new_offsets = np.ascontiguousarray(before[offsets], dtype=np.int64)
+    if indices is None:
+        return array[keep], new_offsets, None
+    return array, new_offsets, np.ascontiguousarray(indices[kept], dtype=np.int64)
+
+
+def _prepared(points, offsets, indices, nan_policy):
+    """The (points, offsets, indices) arrays of a batch call, after nan_policy."""
+    array = as_points(points)
+    policy = _policy_name(nan_policy)
+    offset_array, index_array = _offsets(offsets), _indices(indices)
+    if policy == "omit":
+        return _omit_rows(array, offset_array, index_array)
+    return array, offset_array, index_array
+
+
+def aabb_batch(points, offsets, *, indices=None, target=None, threads=None, nan_policy="raise"):
     """The axis-aligned boxes of m objects in one call.
 
     Args:
@@ -90,26 +151,28 @@ def aabb_batch(points, offsets, *, indices=None, target=None, threads=None):
       indices: None or a 1-D integer array into points (int64 and uint32 are
         read in place); offsets then end at len(indices).
       target, threads: as for bvkit.aabb.
+      nan_policy: "raise" or "omit" (see bvkit._batch).
 
     Returns:
-      (lo, hi): float64 arrays of shape (m, 3); row i equals bvkit.aabb(object
-      i).lo / .hi bit for bit (the exact min and max). Empty objects: lo = +inf,
-      hi = -inf.
+      AabbBatch (lo, hi): float64 arrays of shape (m, 3); row i equals
+      bvkit.aabb(object i).lo / .hi bit for bit (the exact min and max).
+      Empty objects: lo = +inf, hi = -inf. Also .extents, .centers, .volumes.
 
     Cost: O(total points), parallel across objects on oneTBB. The rules for
     offsets and indices: see bvkit._batch.
     """
-    array = as_points(points)
-    return _core.aabb_batch(
-        array,
-        _offsets(offsets),
-        _indices(indices),
-        _target_name(target),
-        _thread_count(threads),
+    array, offset_array, index_array = _prepared(points, offsets, indices, nan_policy)
+    return AabbBatch(
+        *_core.aabb_batch(
+            array, offset_array, index_array, _target_name(target), _thread_count(threads)
+        )
     )
 
 
-def kdop_batch(points, offsets, k=26, *, normals=None, indices=None, target=None, threads=None):
+def kdop_batch(
+    points, offsets, k=26, *, normals=None, indices=None, target=None, threads=None,
+    nan_policy="raise",
+):
     """The k-DOPs of m objects in one call, all over the same directions.
 
     Args:
@@ -117,7 +180,7 @@ def kdop_batch(points, offsets, k=26, *, normals=None, indices=None, target=None
       k, normals: as for bvkit.kdop (a built-in k, or any (d, 3) directions).
 
     Returns:
-      (lo, hi): float64 arrays of shape (m, d), d = k / 2 (or len(normals)):
+      KdopBatch (lo, hi): float64 arrays of shape (m, d), d = k / 2 (or len(normals)):
       signed distances along the unit normals bvkit.kdop_normals(k) (or
       bvkit.kdop_normals(normals=normals)). Row i equals bvkit.kdop(object i,
       ...).lo / .hi bit for bit, so it contains every point of object i exactly
@@ -125,20 +188,25 @@ def kdop_batch(points, offsets, k=26, *, normals=None, indices=None, target=None
 
     Cost: O(total points x k), parallel across objects on oneTBB.
     """
-    array = as_points(points)
+    array, offset_array, index_array = _prepared(points, offsets, indices, nan_policy)
     k_value, directions = _normal_set(k, normals)
-    return _core.kdop_batch(
-        array,
-        _offsets(offsets),
-        _indices(indices),
-        k_value,
-        directions,
-        _target_name(target),
-        _thread_count(threads),
+    return KdopBatch(
+        *_core.kdop_batch(
+            array,
+            offset_array,
+            index_array,
+            k_value,
+            directions,
+            _target_name(target),
+            _thread_count(threads),
+        )
     )
 
 
-def sphere_batch(points, offsets, method="epos26", *, indices=None, target=None, threads=None):
+def sphere_batch(
+    points, offsets, method="epos26", *, indices=None, target=None, threads=None,
+    nan_policy="raise",
+):
     """Bounding spheres of m objects in one call, all by the same method.
 
     Args:
@@ -146,26 +214,30 @@ def sphere_batch(points, offsets, method="epos26", *, indices=None, target=None,
       method: as for bvkit.sphere ("ritter", "epos6", ..., "exact").
 
     Returns:
-      (centers, radii): float64 arrays of shapes (m, 3) and (m,); row i equals
+      SphereBatch (centers, radii): float64 arrays of shapes (m, 3) and (m,); row i equals
       bvkit.sphere(object i, method).center / .radius bit for bit (the radius
       is rounded outward so that every point lies in the ball exactly). The
       support points of "exact" are not returned. Empty objects: center
       (0, 0, 0), radius -1.
 
+    Also .volumes (4/3 pi r^3, 0 for empty objects).
+
     Cost: O(total points) (expected, for "exact"), parallel across objects.
     """
-    array = as_points(points)
+    array, offset_array, index_array = _prepared(points, offsets, indices, nan_policy)
     if not isinstance(method, str):
         raise TypeError(f"method must be a str, got {type(method).__name__}")
     if method not in SPHERE_METHODS:
         raise ValueError(f"unknown method {method!r}; choose one of {', '.join(SPHERE_METHODS)}")
-    return _core.sphere_batch(
-        array,
-        _offsets(offsets),
-        _indices(indices),
-        method,
-        _target_name(target),
-        _thread_count(threads),
+    return SphereBatch(
+        *_core.sphere_batch(
+            array,
+            offset_array,
+            index_array,
+            method,
+            _target_name(target),
+            _thread_count(threads),
+        )
     )
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import statistics
 import time
 
 import bvkit
@@ -17,12 +18,33 @@ from bvkit import _kinds, _load
 
 SCHEMA = "bvkit.compute/1"
 
+#: Warm calls timed after the first (their median is time_warm_s), fewer once
+#: WARM_BUDGET_S is spent: the first call pays one-off costs (page faults on
+#: fresh result arrays, thread-pool start, the k-DOP normals' setup), so alone
+#: it overstates the steady cost `bvkit bench` reports (e.g. 3.0 against 0.2 ms).
+WARM_REPS = 5
+WARM_BUDGET_S = 0.25
+
+
+def _warm_median(kind: _kinds.Kind, points, target, threads) -> float:
+    """Median seconds of up to WARM_REPS further calls (at least one)."""
+    times = []
+    spent = 0.0
+    while len(times) < WARM_REPS and (not times or spent < WARM_BUDGET_S):
+        start = time.perf_counter()
+        kind.compute(points, target, threads)
+        times.append(time.perf_counter() - start)
+        spent += times[-1]
+    return statistics.median(times)
+
 
 def result(inp: _load.Input, kind: _kinds.Kind, target, threads) -> dict:
-    """The JSON object of one volume of one file (computed here, timed with perf_counter)."""
+    """The JSON object of one volume of one file, timed with perf_counter: the
+    first call (time_s) and the median of the warm calls after it (time_warm_s)."""
     start = time.perf_counter()
     volume = kind.compute(inp.points, target, threads)
     seconds = time.perf_counter() - start
+    warm = _warm_median(kind, inp.points, target, threads)
     out = {
         "file": str(inp.path),
         "n": int(inp.points.shape[0]),
@@ -32,6 +54,7 @@ def result(inp: _load.Input, kind: _kinds.Kind, target, threads) -> dict:
     }
     out.update(kind.fields(volume))
     out["time_s"] = seconds
+    out["time_warm_s"] = warm
     out["_summary"] = kind.summary(volume)
     return out
 
@@ -51,7 +74,10 @@ def _numbers(values) -> str:
     return " ".join(repr(float(v)) for v in values)
 
 
-CSV_COLUMNS = ["file", "n", "kind", "type", "time_ms", "lo", "hi", "center", "radius"]
+# Columns are only ever added at the end. An OBB row's lo/hi are along its
+# axes: "axes" (9 numbers, the rows) and "half_extents" rebuild the box.
+CSV_COLUMNS = ["file", "n", "kind", "type", "time_ms", "lo", "hi", "center", "radius",
+               "time_warm_ms", "axes", "half_extents"]  # fmt: skip
 
 
 def as_csv(results: list) -> str:
@@ -71,26 +97,32 @@ def as_csv(results: list) -> str:
                 _numbers(r["hi"]) if "hi" in r else "",
                 _numbers(r["center"]) if "center" in r else "",
                 repr(float(r["radius"])) if "radius" in r else "",
+                f"{r['time_warm_s'] * 1e3:.6f}",
+                _numbers(sum(r["axes"], [])) if "axes" in r else "",
+                _numbers(r["half_extents"]) if "half_extents" in r else "",
             ]
         )
     return buffer.getvalue()
 
 
 def as_table(results: list) -> str:
-    """Aligned text: file, n, kind, a summary of the volume, time in ms."""
-    rows = [["file", "n", "kind", "volume", "ms"]]
+    """Aligned text: file, n, kind, a summary of the volume, the warm median and
+    the first call's time in ms (labelled: the first includes one-off costs)."""
+    rows = [["file", "n", "kind", "volume", "warm ms", "first ms"]]
     rows += [
-        [r["file"], str(r["n"]), r["kind"], r["_summary"], f"{r['time_s'] * 1e3:.3f}"]
+        [r["file"], str(r["n"]), r["kind"], r["_summary"], f"{r['time_warm_s'] * 1e3:.3f}",
+         f"{r['time_s'] * 1e3:.3f}"]
         for r in results
-    ]
-    widths = [max(len(row[i]) for row in rows) for i in range(5)]
+    ]  # fmt: skip
+    widths = [max(len(row[i]) for row in rows) for i in range(6)]
     lines = []
     for row in rows:
         cells = [row[0].ljust(widths[0]), row[1].rjust(widths[1]), row[2].ljust(widths[2]),
-                 row[3].ljust(widths[3]), row[4].rjust(widths[4])]  # fmt: skip
+                 row[3].ljust(widths[3]), row[4].rjust(widths[4]), row[5].rjust(widths[5])]  # fmt: skip
         lines.append("  ".join(cells).rstrip())
     lines.insert(1, "  ".join("-" * w for w in widths))
-    return "\n".join(lines)
+    footnote = f"warm ms: median of up to {WARM_REPS} calls after the first (as bvkit bench); first ms: the first call"
+    return "\n".join(lines + [footnote])
 
 
 def run(files, specs, fmt, target, threads) -> str:

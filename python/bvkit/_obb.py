@@ -29,9 +29,10 @@ from __future__ import annotations
 import numpy as np
 
 from . import _core, _target_name, _thread_count  # __init__.py
-from ._batch import _indices, _offsets
+from ._batch import _prepared
+from ._batch_results import ObbBatch
 from ._points import apply_nan_policy, as_points
-from ._volumes import Kdop, _adopted, _frozen, _short
+from ._volumes import Kdop, _adopted, _frozen, _import_open3d, _short, _trimesh_of
 
 __all__ = ["Obb", "obb", "obb_batch", "OBB_METHODS"]
 
@@ -121,6 +122,42 @@ class Obb:
         h = self._half
         return float(8.0 * h[0] * h[1] * h[2])
 
+    @property
+    def transform(self) -> np.ndarray:
+        """(4, 4) float64 pose of the box: the box frame (centered, axes along x, y, z)
+        to world. Its rotation's columns are the axes, its translation the center;
+        it is trimesh's Box.primitive.transform (``trimesh.creation.box(extents,
+        transform)`` rebuilds the box) and the inverse of to_origin."""
+        pose = np.eye(4)
+        pose[:3, :3] = self._axes.T
+        pose[:3, 3] = self._center
+        return pose
+
+    @property
+    def to_origin(self) -> np.ndarray:
+        """(4, 4) float64 world to box frame, the matrix trimesh.bounds.oriented_bounds
+        returns: it moves the box's center to the origin and its axes onto x, y, z
+        (rows: the axes; translation -axes @ center). Exact inverse of transform
+        only up to the axes' orthonormality (~1e-16)."""
+        inverse = np.eye(4)
+        inverse[:3, :3] = self._axes
+        inverse[:3, 3] = -(self._axes @ self._center)
+        return inverse
+
+    def to_trimesh(self):
+        """The box as a closed 12-triangle trimesh.Trimesh (its 8 corners(), rounded to nearest)."""
+        from ._obb_kinds import _box
+        from ._kinds import _BOX_TRIANGLES
+
+        return _trimesh_of(_box(self), _BOX_TRIANGLES)
+
+    def to_open3d(self):
+        """An open3d.geometry.OrientedBoundingBox: center, R = axes.T (Open3D's R holds
+        the axes as columns) and extent = extents (Open3D's extent is the full size)."""
+        return _import_open3d().geometry.OrientedBoundingBox(
+            self._center.copy(), np.ascontiguousarray(self._axes.T), 2.0 * self._half
+        )
+
     def contains(self, points) -> np.ndarray:
         """Bool array (n,): which points satisfy the three slabs, evaluated in float64.
 
@@ -184,21 +221,21 @@ def obb(points, method="dito26", *, target=None, threads=None, nan_policy="raise
     return Obb._from_core(center, axes, half, lo, hi, name)
 
 
-def obb_batch(points, offsets, method="dito26", *, indices=None, target=None, threads=None):
-    """Oriented boxes of m objects in one call (the batch rules: bvkit._batch).
+def obb_batch(
+    points, offsets, method="dito26", *, indices=None, target=None, threads=None,
+    nan_policy="raise",
+):
+    """Oriented boxes of m objects in one call (the batch rules and nan_policy: bvkit._batch).
 
     Returns:
-      (centers (m, 3), axes (m, 3, 3), half_extents (m, 3)), float64; row i
-      equals bvkit.obb(object i, method) bit for bit. Empty objects: center 0,
-      identity axes, half_extents -1.
+      ObbBatch (centers (m, 3), axes (m, 3, 3), half_extents (m, 3)), float64;
+      row i equals bvkit.obb(object i, method) bit for bit. Empty objects:
+      center 0, identity axes, half_extents -1. Also .extents, .volumes.
     """
-    array = as_points(points)
+    array, offset_array, index_array = _prepared(points, offsets, indices, nan_policy)
     name = _method_name(method)
-    return _core.obb_batch(
-        array,
-        _offsets(offsets),
-        _indices(indices),
-        name,
-        _target_name(target),
-        _thread_count(threads),
+    return ObbBatch(
+        *_core.obb_batch(
+            array, offset_array, index_array, name, _target_name(target), _thread_count(threads)
+        )
     )

@@ -10,13 +10,21 @@ The rules, in one place (the public functions document them too):
 * Integer arrays (signed or unsigned) are converted to float64. The conversion
   is exact for magnitudes up to 2**53; larger int64 values round.
 * bool, complex, object, string, datetime and structured dtypes raise
-  TypeError, as does extended precision (float128): rounding it to float64
-  would void the containment guarantee, so convert explicitly if you accept it.
+  TypeError, as does extended precision (``np.longdouble``, float96/float128
+  on x86 Linux): rounding it to float64 would void the containment guarantee,
+  so convert explicitly (``points.astype(np.float64)``) if you accept that.
+  Where np.longdouble is only 64 bits (Windows, Arm macOS) it is float64.
 * Lists and tuples go through ``np.asarray`` and then the rules above (a list
   of Python numbers becomes float64).
 * A ``trimesh.Trimesh`` or ``trimesh.PointCloud`` (anything that is not an
   array and has a ``.vertices`` array) stands for its vertices. trimesh is not
   imported for this.
+* An Open3D ``open3d.geometry.PointCloud`` stands for its ``.points``, a
+  ``TriangleMesh`` for its ``.vertices`` (legacy geometry; both are
+  Vector3dVector, whose buffer numpy reads in place: no copy). A tensor-API
+  ``open3d.t.geometry.PointCloud`` stands for ``.point.positions``, read
+  through ``.numpy()`` (no copy on the CPU device, one copy from a GPU).
+  Open3D is not imported for this.
 
 NaN and infinite coordinates are not looked for here under the default
 ``nan_policy="raise"``: the C++ library validates every point in its single
@@ -36,12 +44,19 @@ NAN_POLICIES = ("raise", "omit")
 
 
 def _unwrap_geometry(points):
-    """A trimesh geometry (duck-typed: a non-array with .vertices) -> its vertices."""
+    """A trimesh or Open3D geometry (duck-typed: a non-array with .vertices, or
+    an Open3D type with .points or .point.positions) -> its vertex array."""
     if isinstance(points, np.ndarray):
         return points
     vertices = getattr(points, "vertices", None)
-    if vertices is not None:
+    if vertices is not None:  # trimesh.Trimesh, trimesh.PointCloud, open3d TriangleMesh
         return vertices
+    if type(points).__module__.startswith("open3d"):
+        if hasattr(points, "points"):  # open3d.geometry.PointCloud: a Vector3dVector
+            return points.points
+        attributes = getattr(points, "point", None)  # open3d.t.geometry.PointCloud
+        if attributes is not None and "positions" in attributes:
+            return attributes["positions"].cpu().numpy()
     return points
 
 
@@ -59,8 +74,9 @@ def _as_numeric_array(values, name: str) -> np.ndarray:
             return array.astype(np.float32)
         if size > 8:
             raise TypeError(
-                f"{name} has dtype {array.dtype}: extended precision is not supported "
-                "(converting it to float64 rounds; do that explicitly if you accept it)"
+                f"{name} has dtype {array.dtype} (np.longdouble): extended precision is not "
+                "supported (converting it to float64 rounds; do that explicitly, "
+                ".astype(np.float64), if you accept it)"
             )
         return array
     if kind in "iu":

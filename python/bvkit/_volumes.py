@@ -7,6 +7,12 @@ bounds outward by a proven error bound. The ``contains`` methods here evaluate
 the test in float64 numpy and are therefore approximate within rounding for
 points on or within a few ulps of the boundary (Aabb.contains is the exception:
 it only compares, so it is exact).
+
+Interop (docs/interop.md): ``to_trimesh()`` on every volume (a closed
+trimesh.Trimesh that contains the volume), ``Aabb.bounds`` in trimesh's (2, 3)
+layout, ``extents`` (full edge lengths) on the boxes, and ``to_open3d()`` on
+Aabb (and Obb, in bvkit._obb). trimesh and Open3D are imported only when
+these are called.
 """
 
 from __future__ import annotations
@@ -38,6 +44,29 @@ def _adopted(array: np.ndarray) -> np.ndarray:
     no checks (a few microseconds a call that small inputs notice)."""
     array.setflags(write=False)
     return array
+
+
+def _import_trimesh():
+    try:
+        import trimesh
+    except ImportError:
+        raise ImportError("to_trimesh() needs trimesh: pip install trimesh") from None
+    return trimesh
+
+
+def _import_open3d():
+    try:
+        import open3d
+    except ImportError:
+        raise ImportError("to_open3d() needs Open3D: pip install open3d") from None
+    return open3d
+
+
+def _trimesh_of(vertices, triangles):
+    """A trimesh.Trimesh of exactly these float64 vertices (process=False: no merging)."""
+    return _import_trimesh().Trimesh(
+        np.asarray(vertices, np.float64), np.asarray(triangles, np.int64), process=False
+    )
 
 
 def _short(values: np.ndarray) -> str:
@@ -78,9 +107,31 @@ class Aabb:
         return self._hi - self._lo
 
     @property
+    def extents(self) -> np.ndarray:
+        """hi - lo, the full edge lengths (trimesh's and Obb's name; the same as extent)."""
+        return self._hi - self._lo
+
+    @property
+    def bounds(self) -> np.ndarray:
+        """(2, 3) float64 [lo, hi]: the layout of trimesh's Trimesh.bounds."""
+        return np.stack([self._lo, self._hi])
+
+    @property
     def center(self) -> np.ndarray:
         """(lo + hi) / 2, evaluated in float64 (rounded to nearest)."""
         return (self._lo + self._hi) * 0.5
+
+    def to_trimesh(self):
+        """The box as a closed 12-triangle trimesh.Trimesh whose vertices are lo and hi exactly."""
+        from ._kinds import _BOX_TRIANGLES, _box_vertices
+
+        return _trimesh_of(_box_vertices(self._lo, self._hi), _BOX_TRIANGLES)
+
+    def to_open3d(self):
+        """An open3d.geometry.AxisAlignedBoundingBox with min_bound lo and max_bound hi."""
+        return _import_open3d().geometry.AxisAlignedBoundingBox(
+            self._lo.reshape(3, 1), self._hi.reshape(3, 1)
+        )
 
     def contains(self, points) -> np.ndarray:
         """Bool array (n,): which points lie in the closed box. Exact (comparisons only). O(n)."""
@@ -169,6 +220,10 @@ class Kdop:
         """
         return _core.kdop_polytope(self._normals, self._lo, self._hi)
 
+    def to_trimesh(self):
+        """The polytope (see polytope()) as a trimesh.Trimesh, outward-facing."""
+        return _trimesh_of(*self.polytope())
+
     def to_dict(self) -> dict:
         """JSON-ready: {"kind": "kdop", "k": k, "normals": [[x, y, z], ..], "lo": [..], "hi": [..]}.
 
@@ -234,6 +289,14 @@ class Sphere:
     @property
     def support(self):
         return self._support
+
+    def to_trimesh(self, subdivisions: int = 3):
+        """An icosphere (20 * 4**subdivisions triangles) as a trimesh.Trimesh that
+        contains the ball: scaled so that every face lies at least radius from
+        the center (the mesh bvkit export writes)."""
+        from ._kinds import sphere_polyhedron
+
+        return _trimesh_of(*sphere_polyhedron(self._center, self._radius, subdivisions))
 
     def contains(self, points) -> np.ndarray:
         """Bool array (n,): which points satisfy |p - c|^2 <= r^2, evaluated in float64.

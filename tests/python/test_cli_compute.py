@@ -61,7 +61,7 @@ def test_json_schema(inputs, capsys):
     assert doc["bvkit"] == bvkit.__version__
     assert doc["target"] == bvkit.targets()[-1] and doc["threads"] == 0
     assert len(doc["results"]) == 2 * len(kinds)  # one object per file and volume
-    common = {"file", "n", "kind", "type", "parameters", "time_s"}
+    common = {"file", "n", "kind", "type", "parameters", "time_s", "time_warm_s"}
     fields = {
         "aabb": {"lo", "hi"},
         "kdop": {"normals", "lo", "hi"},
@@ -71,7 +71,7 @@ def test_json_schema(inputs, capsys):
     for r in doc["results"]:
         extra = {"support"} if r["kind"] == "exact" else set()
         assert set(r) == common | fields[r["type"]] | extra, r["kind"]
-        assert r["time_s"] >= 0 and isinstance(r["n"], int)
+        assert r["time_s"] >= 0 and r["time_warm_s"] >= 0 and isinstance(r["n"], int)
         if r["type"] == "kdop":
             m = r["parameters"]["k"] // 2
             assert np.shape(r["normals"]) == (m, 3) and len(r["lo"]) == len(r["hi"]) == m
@@ -99,14 +99,33 @@ def test_csv_matches_json(inputs, capsys):
             if "radius" in result
             else row["radius"] == ""
         )
-        assert float(row["time_ms"]) >= 0
+        assert float(row["time_ms"]) >= 0 and float(row["time_warm_ms"]) >= 0
+
+
+def test_csv_obb_row_rebuilds_the_box(inputs, capsys):
+    """An OBB row carries its axes and half-extents: the box is the JSON's, and every
+    point lies in the slabs its lo/hi give along those axes."""
+    args = ["compute", str(inputs["npy"]), "--bv", "obb:dito26", "--bv", "aabb"]
+    assert cli.main(args + ["--format", "csv"]) == 0
+    rows = list(csv.DictReader(io.StringIO(capsys.readouterr().out)))
+    result = run_json(capsys, *args[1:])["results"][0]
+    axes = np.array([float(v) for v in rows[0]["axes"].split()]).reshape(3, 3)
+    assert axes.tolist() == result["axes"]
+    assert [float(v) for v in rows[0]["half_extents"].split()] == result["half_extents"]
+    lo = np.array([float(v) for v in rows[0]["lo"].split()])
+    hi = np.array([float(v) for v in rows[0]["hi"].split()])
+    projected = loaded_points(result["file"]).astype(np.float64) @ axes.T
+    assert np.all(projected >= lo - 1e-9 * np.abs(lo).max()) and np.all(projected <= hi + 1e-9 * np.abs(hi).max())
+    assert rows[1]["axes"] == rows[1]["half_extents"] == ""  # not an OBB
 
 
 def test_table_format_and_default_kinds(inputs, capsys):
     assert cli.main(["compute", str(inputs["ply"]), str(inputs["stl"])]) == 0
     lines = capsys.readouterr().out.splitlines()
     assert lines[0].split()[:4] == ["file", "n", "kind", "volume"]
-    body = lines[2:]
+    assert lines[0].split()[-4:] == ["warm", "ms", "first", "ms"]
+    assert lines[-1].startswith("warm ms: median of up to 5 calls after the first")
+    body = lines[2:-1]
     assert len(body) == 6  # 2 files x default (aabb, kdop26, epos26)
     assert [line.split()[2] for line in body] == ["aabb", "kdop26", "epos26"] * 2
     assert body[3].split()[1] == "960"  # trimesh reads STL as 3 vertices per triangle
@@ -133,7 +152,9 @@ def test_same_volume_on_every_target(inputs, capsys):
         doc = run_json(capsys, inputs["npy"], "--bv", "kdop26", "--bv", "epos26", "--target", target,
                        "--threads", "1")  # fmt: skip
         assert doc["target"] == target and doc["threads"] == 1
-        results.append([{k: v for k, v in r.items() if k != "time_s"} for r in doc["results"]])
+        results.append(
+            [{k: v for k, v in r.items() if not k.startswith("time_")} for r in doc["results"]]
+        )
     assert all(r == results[0] for r in results)
 
 

@@ -121,3 +121,82 @@ def test_bad_policy(name):
         CALLS[name](points, nan_policy="ignore")
     with pytest.raises(TypeError, match="nan_policy"):
         CALLS[name](points, nan_policy=None)
+
+
+# --- the batch functions ------------------------------------------------------
+
+BATCHES = {
+    "aabb": (lambda p, o, **kw: bvkit.aabb_batch(p, o, **kw),
+             lambda p: (bvkit.aabb(p, nan_policy="omit").lo, bvkit.aabb(p, nan_policy="omit").hi)),
+    "kdop14": (lambda p, o, **kw: bvkit.kdop_batch(p, o, k=14, **kw),
+               lambda p: (bvkit.kdop(p, 14, nan_policy="omit").lo, bvkit.kdop(p, 14, nan_policy="omit").hi)),
+    "exact": (lambda p, o, **kw: bvkit.sphere_batch(p, o, "exact", **kw),
+              lambda p: (bvkit.sphere(p, "exact", nan_policy="omit").center,
+                         bvkit.sphere(p, "exact", nan_policy="omit").radius)),
+    "obb": (lambda p, o, **kw: bvkit.obb_batch(p, o, **kw),
+            lambda p: (bvkit.obb(p, nan_policy="omit").center, bvkit.obb(p, nan_policy="omit").axes,
+                       bvkit.obb(p, nan_policy="omit").half_extents)),
+}  # fmt: skip
+
+
+def _rows_of(result, i):
+    return tuple(np.asarray(field)[i] for field in result)
+
+
+@pytest.mark.parametrize("name", list(BATCHES))
+@pytest.mark.parametrize("use_indices", [False, True], ids=["ranges", "indices"])
+def test_batch_omit_equals_single_omit(rng, dtype, name, use_indices):
+    """Object i under "omit" is, bit for bit, the single call with "omit" on its rows;
+    an object whose rows are all bad is empty; the caller's arrays are unchanged."""
+    points = _with_bad_rows(rng, dtype, [(3, 0), (7, 2), (150, 1), (151, 0), (152, 2)], np.nan)
+    points[200, 1] = np.inf
+    offsets = np.array([0, 100, 150, 153, 300])  # object 2 (rows 150..152) is all bad
+    batch, single = BATCHES[name]
+    if use_indices:
+        indices = rng.permutation(300)
+        objects = [points[indices[a:b]] for a, b in zip(offsets[:-1], offsets[1:])]
+        kept = indices.copy()
+        result = batch(points, offsets, indices=indices, nan_policy="omit")
+        assert np.array_equal(indices, kept)
+    else:
+        objects = [points[a:b] for a, b in zip(offsets[:-1], offsets[1:])]
+        before = points.copy()
+        result = batch(points, offsets, nan_policy="omit")
+        assert np.array_equal(points, before, equal_nan=True)
+    for i, rows in enumerate(objects):
+        got = _rows_of(result, i)
+        if np.isfinite(rows).all(axis=1).any():
+            for a, b in zip(got, single(rows)):
+                assert np.array_equal(a, b), (name, i)
+        elif name in ("aabb", "kdop14"):  # the empty volume (bvkit._batch)
+            assert np.all(got[0] == np.inf) and np.all(got[1] == -np.inf)
+        elif name == "exact":
+            assert got[1] == -1.0
+        else:
+            assert np.all(got[2] == -1.0)
+    with pytest.raises(ValueError, match=r"points\[3\] is not finite" if not use_indices else "not finite"):
+        batch(points, offsets, **({"indices": indices} if use_indices else {}))  # "raise": the default
+
+
+@pytest.mark.parametrize("name", list(BATCHES))
+def test_batch_omit_all_finite_is_the_plain_call(rng, name):
+    points = rng.normal(size=(500, 3))
+    offsets = [0, 250, 500]
+    batch, _ = BATCHES[name]
+    for a, b in zip(batch(points, offsets, nan_policy="omit"), batch(points, offsets)):
+        assert np.array_equal(a, b)
+
+
+def test_batch_nan_policy_errors(rng):
+    points = rng.normal(size=(10, 3))
+    with pytest.raises(ValueError, match="nan_policy must be 'raise' or 'omit'"):
+        bvkit.aabb_batch(points, [0, 10], nan_policy="drop")
+    with pytest.raises(TypeError, match="nan_policy"):
+        bvkit.sphere_batch(points, [0, 10], nan_policy=None)
+    points[:, 0] = np.nan
+    with pytest.raises(ValueError, match="no finite row"):
+        bvkit.kdop_batch(points, [0, 10], nan_policy="omit")
+    # Bad offsets still get the library's message, also under "omit".
+    points[0, 0] = 1.0
+    with pytest.raises(ValueError, match="offsets"):
+        bvkit.aabb_batch(points, [0, 11], nan_policy="omit")
