@@ -15,8 +15,26 @@ option(BVKIT_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(BVKIT_BUILD_PYTHON "Build the nanobind extension (scikit-build-core sets this)" OFF)
 include(cmake/Sanitizers.cmake)  # BVKIT_SANITIZE, BVKIT_BUILD_FUZZ
 
+# Highway and oneTBB from the system (Debian: libhwy-dev, libtbb-dev), or any
+# prefix on CMAKE_PREFIX_PATH. A Python build without a system oneTBB falls
+# back to PyPI's tbb-devel in the building environment (pip install tbb-devel,
+# then pip install --no-build-isolation; README.md): the extension then loads
+# that environment's libtbb through an RPATH (BVKIT_TBB_RPATH).
 find_package(hwy REQUIRED)
-find_package(TBB REQUIRED)
+find_package(TBB QUIET)
+if(NOT TBB_FOUND AND BVKIT_BUILD_PYTHON AND Python_EXECUTABLE)
+  execute_process(COMMAND "${Python_EXECUTABLE}" -c "import sys; print(sys.prefix)"
+    OUTPUT_VARIABLE bvkit_python_prefix OUTPUT_STRIP_TRAILING_WHITESPACE)
+  find_package(TBB CONFIG HINTS "${bvkit_python_prefix}")
+  if(TBB_FOUND)
+    message(STATUS "oneTBB from the Python environment (tbb-devel): ${TBB_DIR}")
+    set(BVKIT_TBB_RPATH "${bvkit_python_prefix}/lib")
+  endif()
+endif()
+if(NOT TBB_FOUND)
+  message(FATAL_ERROR "oneTBB not found: install libtbb-dev (Debian/Ubuntu), tbb-devel (Fedora), "
+    "or for the Python build `pip install tbb-devel` and build with --no-build-isolation")
+endif()
 
 # Bit-identical results across targets need the same float operations
 # everywhere: no contraction of a*b+c into FMA behind our back. And no SLP

@@ -23,7 +23,7 @@ PIP_BUILD    := pip scikit-build-core nanobind numpy build auditwheel patchelf
 PIP_RUNTIME  := trimesh pytest pytest-xdist hypothesis==6.170.40 matplotlib tqdm scipy dask distributed zarr
 
 .PHONY: setup apt venv install build test test-cpp test-python demo clean test-asan test-tsan test-fuzz \
-        wheel wheel-all sdist test-wheel test-wheel-all
+        wheel wheel-all sdist test-wheel test-wheel-all peers
 
 # A step's start time in the log (CI time is budgeted: this is where it goes).
 STAMP = @echo "== $@ $$(date +%T)"
@@ -158,6 +158,19 @@ test-wheel-all: wheel-all
 	@for py in $(WHEEL_TEST_PYTHONS); do \
 	  tag=$$($$py -c 'import sys; v = sys.version_info; print("cp312-abi3" if v >= (3, 12) else "cp%d%d-cp%d%d" % (v[0], v[1], v[0], v[1]))'); \
 	  scripts/test_wheel.sh $$(ls -t dist/bvkit-*-$$tag-*manylinux*.whl | head -1) $$py || exit 1; done
+
+# Optional peers for `bvkit bench --peers` and the Open3D interop tests (not in
+# make setup: Open3D is about 900 MB installed; without it those tests skip).
+PEER_APT_PACKAGES := libusb-1.0-0
+PEER_PIP          := open3d
+
+## peers: Open3D (and the system library it loads) into the venv.
+peers: venv
+	@missing=$$(for p in $(PEER_APT_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+	$(PY) -m pip install -q $(PEER_PIP)
 
 ## demo: the paper's benchmark tables (bvkit bench) on the meshes (or the built-in shapes),
 ## then its Figure 4 (bvkit render) for every mesh and for the largest one, into out/.

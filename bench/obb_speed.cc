@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <functional>
 #include <random>
 #include <string>
@@ -35,7 +36,7 @@ struct Set {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int Run(int argc, char** argv) {
   const int rounds = argc > 1 ? std::atoi(argv[1]) : 41;
   bvkit::Options opt;
   opt.target = argc > 2 ? argv[2] : "";
@@ -88,4 +89,15 @@ int main(int argc, char** argv) {
     std::printf(" %.2f |\n", Median(ratio[s]));
   }
   return sink == 12345.678 ? 1 : 0;
+}
+
+// A target this CPU lacks (obb_speed 3 avx512 on an AVX2 machine) or another
+// bad argument is a message and exit status 1, not an uncaught exception.
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "obb_speed: %s\n", error.what());
+    return 1;
+  }
 }

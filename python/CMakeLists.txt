@@ -37,6 +37,9 @@ target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bindings ${
 target_include_directories(_core PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(_core PRIVATE bvkit)
 target_compile_definitions(_core PRIVATE BVKIT_PYTHON_VERSION="${PROJECT_VERSION}")
+if(BVKIT_TBB_RPATH)  # oneTBB from tbb-devel (top-level CMakeLists.txt): its libtbb at run time
+  set_target_properties(_core PROPERTIES INSTALL_RPATH "${BVKIT_TBB_RPATH}")
+endif()
 
 # Only this component goes into the wheel (pyproject.toml: install.components), not the
 # C++ library, headers and CMake package that the top level installs.

@@ -19,6 +19,10 @@ raw=build/wheelhouse
 mkdir -p "$raw" dist
 
 version=$("$python" -c 'import sys; print("%d.%d" % sys.version_info[:2])')
+# The repository's venv for its own version: the same build tree (build/{wheel_tag}) as make install.
+if [ -x .venv/bin/python ] && [ "$(.venv/bin/python -c 'import sys; print("%d.%d" % sys.version_info[:2])')" = "$version" ]; then
+  python=.venv/bin/python
+fi
 if ! "$python" -c 'import scikit_build_core, nanobind' 2>/dev/null; then
   env_dir=build/wheel-env/py$version
   if [ ! -x "$env_dir/bin/python" ]; then

@@ -9,14 +9,16 @@
 # Usage: scripts/core_sharing.sh [BENCH] [FILTER...]
 #   BENCH   the bvkit_bench binary (default build/cpp/bench/bvkit_bench)
 #   FILTER  Google Benchmark filters (default: the 26-DOP, EPOS-26, exact and
-#           AABB passes on 1M points, AVX-512, packed float32)
+#           AABB passes on 1M points, packed float32, on the best target of
+#           this CPU: avx512, else avx2, else sse4)
 set -euo pipefail
 bench=${1:-build/cpp/bench/bvkit_bench}
 shift || true
 filters=("$@")
 if [ ${#filters[@]} -eq 0 ]; then
-  filters=("kdop26/avx512/gauss_1000000/xyz32$" "epos26/avx512/gauss_1000000/xyz32$"
-           "exact/avx512/gauss_1000000/xyz32$" "aabb/avx512/gauss_1000000/xyz32$")
+  if grep -qw avx512f /proc/cpuinfo; then t=avx512; elif grep -qw avx2 /proc/cpuinfo; then t=avx2; else t=sse4; fi
+  filters=("kdop26/$t/gauss_1000000/xyz32$" "epos26/$t/gauss_1000000/xyz32$"
+           "exact/$t/gauss_1000000/xyz32$" "aabb/$t/gauss_1000000/xyz32$")
 fi
 run() {  # cpu filter -> median CPU ns per point
   taskset -c "$1" "$bench" --benchmark_filter="$2" --benchmark_repetitions=7 \
@@ -26,6 +28,9 @@ run() {  # cpu filter -> median CPU ns per point
 printf '%-40s %10s %12s %12s %8s\n' benchmark alone copy_cpu0 copy_cpu1 ceiling
 for f in "${filters[@]}"; do
   alone=$(run 0 "$f")
+  if [ -z "$alone" ]; then  # a filter that matches nothing (a target this CPU lacks)
+    printf '%-40s %10s\n' "$f" "no such benchmark here"; continue
+  fi
   t0=$(mktemp); t1=$(mktemp)
   run 0 "$f" > "$t0" & p0=$!
   run 1 "$f" > "$t1" & p1=$!

@@ -243,6 +243,19 @@ def provenance(bench):
     return meta
 
 
+def _compiler_registers():
+    """What -march=native makes of the compiler baseline here: zmm only with AVX-512."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            flags = f.read()
+    except OSError:
+        return "GCC vectorises it with the widest registers -march=native allows"
+    if " avx512f" in flags:
+        return "GCC vectorises it with zmm registers"
+    return ("this CPU has no AVX-512, so GCC vectorises it with ymm registers, "
+            "the widest -march=native allows")
+
+
 def render(res, context, args, cmdline, wall, meta):
     t = Table(res)
     model, ncpu, caches = machine()
@@ -290,8 +303,8 @@ def render(res, context, args, cmdline, wall, meta):
     L.append("- **Baselines:** `stream` = a Highway sum of the same buffer (8 accumulators, the "
              "read floor) for each SIMD target; `best_compiler_*` = the plain `std::min`/`std::max` "
              "scalar AABB / 26-DOP loop compiled with `-O3 -march=native -ffast-math "
-             "-mprefer-vector-width=512` (GCC vectorises it with zmm registers), with no validation, "
-             "local origin or outward rounding.")
+             "-mprefer-vector-width=512` (%s), with no validation, "
+             "local origin or outward rounding." % _compiler_registers())
     L.append("")
 
     # --- key table
@@ -489,6 +502,10 @@ def main():
         cmdline += " --interleave"
     for f in args.filter or []:
         cmdline += " --filter " + shlex.quote(f)
+    # The page's regenerate line names the page itself (else it would overwrite performance.md).
+    out_rel = os.path.relpath(os.path.abspath(args.out), REPO)
+    if out_rel != os.path.join("docs", "performance.md"):
+        cmdline += " --out " + shlex.quote(out_rel)
 
     start = datetime.datetime.now()
     docs = []

@@ -28,7 +28,10 @@ FAST_TESTS="test_aabb.py test_kdop.py test_sphere.py test_obb.py test_batch.py t
 echo "== test-wheel: $(basename "$wheel") on Python $version"
 "$python" -m venv --clear "$venv"
 "$venv/bin/python" -m pip install -q --upgrade pip
-"$venv/bin/python" -m pip install -q numpy pytest "hypothesis==6.170.40" "$wheel"
+# hypothesis pinned as in the Makefile; that release needs Python >= 3.11, so
+# 3.10 gets the newest one that installs (the fast files draw few examples).
+"$venv/bin/python" -m pip install -q numpy pytest "hypothesis==6.170.40" "$wheel" 2>/dev/null \
+  || "$venv/bin/python" -m pip install -q numpy pytest hypothesis "$wheel"
 "$venv/bin/python" -m pip list --format=freeze | tr '\n' ' '; echo
 
 rm -rf "$work"; mkdir -p "$work"

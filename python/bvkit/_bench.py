@@ -27,9 +27,12 @@ axis-aligned box's (docs/obb.md has the comparison with the minimal box).
 ``--peers`` adds what Python users have today, timed in this process with a
 Python loop (perf_counter; one warm-up, then up to `reps` runs, fewer when a
 run is slow): numpy min/max, a numpy 26-DOP (``P @ N.T`` then min/max),
-trimesh's minimum_nsphere (``bounding_sphere``), and cyminiball when it is
-installed; each beside bvkit's time for the same volume (best target, one
-thread) and the ratio peer / bvkit.
+trimesh's minimum_nsphere (``bounding_sphere``), cyminiball when it is
+installed, and Open3D's get_axis_aligned_bounding_box,
+get_oriented_bounding_box (PCA) and get_minimal_oriented_bounding_box when
+Open3D is installed (beside bvkit's AABB, PCA box and DiTO-26, with both
+boxes' volumes); each beside bvkit's time for the same volume (best target,
+one thread, timed once per mesh and kind) and the ratio peer / bvkit.
 """
 
 from __future__ import annotations
@@ -140,28 +143,61 @@ def _python_loop(call, reps, warmup, budget_s=None) -> list:
 
 
 def _peer_calls(points: np.ndarray) -> list:
-    """[(tool, operation, bvkit kind it compares with, call)] available here."""
+    """[(tool, operation, bvkit kind it compares with, call, volume of its result or None)]
+    available here."""
     p32 = points
     p64 = points.astype(np.float64)
     normals = np.asarray(bvkit.kdop_normals(26), dtype=np.float32)
     calls = [
-        ("numpy", "min/max", "aabb", lambda: (p32.min(axis=0), p32.max(axis=0))),
-        ("numpy", "P @ N.T 26-DOP", "kdop26", lambda: _numpy_kdop(p32, normals)),
+        ("numpy", "min/max", "aabb", lambda: (p32.min(axis=0), p32.max(axis=0)), None),
+        ("numpy", "P @ N.T 26-DOP", "kdop26", lambda: _numpy_kdop(p32, normals), None),
     ]
     try:
         import scipy.spatial  # noqa: F401  (trimesh's minimum_nsphere needs it)
         from trimesh import nsphere
 
-        calls.append(("trimesh", "bounding_sphere", "exact", lambda: nsphere.minimum_nsphere(p64)))
+        calls.append(
+            ("trimesh", "bounding_sphere", "exact", lambda: nsphere.minimum_nsphere(p64), None)
+        )
     except ImportError:
         pass
     try:
         import cyminiball
 
-        calls.append(("cyminiball", "compute", "exact", lambda: cyminiball.compute(p64)))
+        calls.append(("cyminiball", "compute", "exact", lambda: cyminiball.compute(p64), None))
     except ImportError:
         pass
+    calls += _open3d_calls(p64)
     return calls
+
+
+def _open3d_calls(p64: np.ndarray) -> list:
+    """Open3D's boxes of a PointCloud made once (the copy into it is not timed)."""
+    try:
+        import open3d
+    except ImportError:  # not installed, or a system library it needs (libusb) is missing
+        return []
+    cloud = open3d.geometry.PointCloud(open3d.utility.Vector3dVector(p64))
+
+    def volume(box):
+        return float(box.volume())
+
+    return [
+        ("open3d", "get_axis_aligned_bounding_box", "aabb",
+         cloud.get_axis_aligned_bounding_box, volume),
+        ("open3d", "get_oriented_bounding_box", "obb:pca", cloud.get_oriented_bounding_box, volume),
+        ("open3d", "get_minimal_oriented_bounding_box", "obb:dito26",
+         cloud.get_minimal_oriented_bounding_box, volume),
+    ]  # fmt: skip
+
+
+def _bvkit_volume(points: np.ndarray, kind: str):
+    """The volume of bvkit's box of `kind` ("aabb" or "obb:METHOD"), for the peers' volume column."""
+    if kind == "aabb":
+        return float(np.prod(bvkit.aabb(points).extents))
+    if kind.startswith("obb:"):
+        return float(bvkit.obb(points, kind[4:]).volume)
+    return None
 
 
 def _numpy_kdop(points, normals):
@@ -250,14 +286,19 @@ def run(shapes, targets, threads_list, reps, warmup, peers=False, progress=None)
         step()
 
         if peers:
-            for tool, operation, kind, call in _peer_calls(shape.points):
+            ours = {}  # bvkit timed once per kind: one time for the same volume in the table
+            for tool, operation, kind, call, volume_of in _peer_calls(shape.points):
                 if progress is not None:
                     progress.set_description(f"{shape.name} {tool} {operation}")
                 row = {"mesh": shape.name, "tool": tool, "operation": operation, "kind": kind}
                 row.update(_stats(_python_loop(call, reps, 1, PEER_BUDGET_S)))
-                ours = _stats(_core.time_volume(shape.points, kind, best, 1, reps, warmup))
-                row["bvkit_median_ms"] = ours["median_ms"]
-                row["ratio"] = row["median_ms"] / ours["median_ms"]
+                if kind not in ours:
+                    ours[kind] = _time(shape.points, kind, best, 1, reps, warmup)["median_ms"]
+                row["bvkit_median_ms"] = ours[kind]
+                row["ratio"] = row["median_ms"] / ours[kind]
+                if volume_of is not None:
+                    row["volume"] = volume_of(call())
+                    row["bvkit_volume"] = _bvkit_volume(shape.points, kind)
                 peer_rows.append(row)
             step(4)
 
@@ -442,20 +483,22 @@ def obb_table(doc) -> str:
 def peers_table(doc) -> str:
     label = {m["name"]: _label(m) for m in doc["meshes"]}
     rows = [[label[r["mesh"]], f"{r['tool']} {r['operation']}", _kinds.parse(r["kind"]).label,
-             _ms(r["median_ms"]), r["reps"], _ms(r["bvkit_median_ms"]), f"{r['ratio']:.1f}x"]
+             _ms(r["median_ms"]), r["reps"], _ms(r["bvkit_median_ms"]), f"{r['ratio']:.1f}x",
+             f"{r['volume'] / r['bvkit_volume']:.3f}" if r.get("bvkit_volume") else "—"]
             for r in doc["peers"]]  # fmt: skip
     best = doc["settings"]["targets"][-1]
     note = (
         f"Peers: the same float32 points, median ms (peer: Python loop, up to "
         f"{doc['settings']['reps']} reps, fewer when slow); bvkit on {best}, one thread; "
-        "ratio = peer / bvkit (how many times faster bvkit is)"
+        "ratio = peer / bvkit (how many times faster bvkit is); volume ratio = the peer's "
+        "box volume / bvkit's (below 1: the peer's box is tighter)"
     )
-    missing = (
-        [] if any(r["tool"] == "cyminiball" for r in doc["peers"]) else ["cyminiball not installed"]
-    )
+    tools = {r["tool"] for r in doc["peers"]}
+    missing = [f"{tool} not installed" for tool in ("cyminiball", "open3d") if tool not in tools]
     if missing:
         note += " (" + "; ".join(missing) + ")"
-    return note + "\n\n" + _md(["mesh", "peer", "BV", "peer ms", "reps", "bvkit ms", "ratio"], rows)
+    header = ["mesh", "peer", "BV", "peer ms", "reps", "bvkit ms", "ratio", "volume ratio"]
+    return note + "\n\n" + _md(header, rows)
 
 
 def markdown(doc, source="") -> str:

@@ -1,8 +1,9 @@
 """A tour of bvkit: every bounding volume of every shared mesh, with timings.
 
 Run ``python -m bvkit.demo`` (or ``bvkit demo``). It reads the meshes in
-$BVKIT_MESHES (default ../shared/meshes); without that folder it uses
-procedural shapes made in numpy with a fixed seed. Sphere radii are printed in
+--meshes or $BVKIT_MESHES (the rule of ``bvkit bench`` and ``bvkit render``);
+when neither is given, or the folder holds no meshes, it uses procedural
+shapes made in numpy with a fixed seed. Sphere radii are printed in
 units of the AABB's longest side, the normalisation of the paper's Table 4,
 and as a ratio to the exact (minimum) radius. Times are the best of a few runs
 (time.perf_counter), in milliseconds, on the default (best) target.
@@ -11,6 +12,7 @@ and as a ratio to the exact (minimum) radius. Times are the best of a few runs
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 
@@ -68,7 +70,9 @@ def _best_ms(repeats: int, function, *args):
 
 def _shapes(folder):
     """([(name, points)], a line saying where they come from)."""
-    where = folder if folder is not None else io.meshes_dir()
+    where = folder if folder is not None else os.environ.get("BVKIT_MESHES") or None
+    if where is None:
+        return procedural_shapes(), f"BVKIT_MESHES is not set: procedural shapes (seed {_SEED})"
     files = io.mesh_files(where)
     if files:
         shapes = [(path.stem, io.load_points(path)) for path in files]
@@ -141,9 +145,13 @@ def run(folder=None, repeats: int = 5, out=None) -> None:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="bvkit demo", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(
+        prog="bvkit demo",
+        description=__doc__.split("\n\n")[0],
+        epilog="example: bvkit demo --meshes ../shared/meshes --repeats 3",
+    )
     parser.add_argument(
-        "--meshes", help="folder of mesh files (default: $BVKIT_MESHES or ../shared/meshes)"
+        "--meshes", help="folder of mesh files (default $BVKIT_MESHES, else procedural shapes)"
     )
     parser.add_argument(
         "--repeats", type=int, default=5, help="runs per timing, best kept (default 5)"

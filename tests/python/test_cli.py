@@ -6,6 +6,7 @@ import io
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 import bvkit
@@ -45,6 +46,29 @@ def test_demo_on_procedural_shapes(tmp_path):
         assert f"\n{name} " in text
     for method in bvkit.SPHERE_METHODS:
         assert method in text
+
+
+def test_demo_finds_meshes_as_bench_does(tmp_path, monkeypatch):
+    """One rule for demo, bench and render: --meshes, else $BVKIT_MESHES, else the
+    procedural shapes, never a folder relative to the current directory."""
+    (tmp_path / "shared" / "meshes").mkdir(parents=True)
+    np.save(tmp_path / "shared" / "meshes" / "cube.npy", np.eye(3))
+    (tmp_path / "cwd").mkdir()
+    monkeypatch.chdir(tmp_path / "cwd")  # ../shared/meshes exists from here
+    monkeypatch.delenv("BVKIT_MESHES", raising=False)
+    out = io.StringIO()
+    demo.run(repeats=1, out=out)
+    assert "BVKIT_MESHES is not set: procedural shapes" in out.getvalue()
+    monkeypatch.setenv("BVKIT_MESHES", str(tmp_path / "shared" / "meshes"))
+    out = io.StringIO()
+    demo.run(repeats=1, out=out)
+    assert "1 meshes from" in out.getvalue() and "\ncube " in out.getvalue()
+
+
+def test_demo_help_has_an_example(capsys):
+    with pytest.raises(SystemExit):
+        demo.main(["--help"])
+    assert "example: bvkit demo" in capsys.readouterr().out
 
 
 def test_procedural_shapes_are_fixed():

@@ -158,6 +158,27 @@ def test_peers(doc):
     for r in doc["peers"]:
         assert 1 <= r["reps"] <= 3 and r["bvkit_median_ms"] > 0
         assert r["ratio"] == pytest.approx(r["median_ms"] / r["bvkit_median_ms"])
+    # One bvkit time per mesh and kind, however many peers compare with it.
+    ours = {}
+    for r in doc["peers"]:
+        assert ours.setdefault((r["mesh"], r["kind"]), r["bvkit_median_ms"]) == r["bvkit_median_ms"]
+
+
+def test_peers_open3d(doc, folder):
+    try:
+        import open3d  # noqa: F401
+    except ImportError:
+        pytest.skip("Open3D is not installed (pip install open3d; make peers)")
+    rows = {(r["mesh"], r["operation"]): r for r in doc["peers"] if r["tool"] == "open3d"}
+    expected = {"get_axis_aligned_bounding_box": "aabb", "get_oriented_bounding_box": "obb:pca",
+                "get_minimal_oriented_bounding_box": "obb:dito26"}  # fmt: skip
+    for mesh in ("horse", "pebble"):
+        for operation, kind in expected.items():
+            r = rows[(mesh, operation)]
+            assert r["kind"] == kind and r["volume"] > 0 and r["bvkit_volume"] > 0
+        # Open3D's AABB is the same box: the same volume to rounding.
+        r = rows[(mesh, "get_axis_aligned_bounding_box")]
+        assert r["volume"] == pytest.approx(r["bvkit_volume"], rel=1e-12)
 
 
 def test_markdown_tables(folder, capsys):
