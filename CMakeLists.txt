@@ -43,6 +43,14 @@ endif()
 # tests/cpp/targets_test.cc); the kernels are explicit Highway code anyway.
 set(BVKIT_FP_FLAGS -ffp-contract=off -fno-fast-math -fno-tree-slp-vectorize)
 
+# One target per layer of src/ (scripts/include_graph.py has the rules; the
+# bvkit_layers step below fails the build on a wrong-way include). Only the
+# kernels compile against Highway; bvkit links its library for their symbols.
+# Object libraries, so that libbvkit.a is still one archive to install.
+add_library(bvkit_base OBJECT src/base/min_sphere_solver.cc)
+add_library(bvkit_parallel OBJECT src/parallel/chunks.cc)
+target_link_libraries(bvkit_parallel PRIVATE TBB::tbb)
+
 # The scalar references are the paper's "Seq": never auto-vectorised.
 add_library(bvkit_reference OBJECT
   src/reference/aabb_reference.cc
@@ -50,20 +58,9 @@ add_library(bvkit_reference OBJECT
   src/reference/ritter_reference.cc
   src/reference/epos_reference.cc
   src/reference/min_sphere_reference.cc)
-target_compile_options(bvkit_reference PRIVATE ${BVKIT_FP_FLAGS} -fno-tree-vectorize -fno-tree-slp-vectorize)
-target_include_directories(bvkit_reference PRIVATE include src)
+target_compile_options(bvkit_reference PRIVATE -fno-tree-vectorize)
 
-add_library(bvkit
-  src/core/normal_set.cc
-  src/core/kdop_finish.cc
-  src/core/kdop.cc
-  src/core/sphere.cc
-  src/core/min_sphere_solver.cc
-  src/core/validate.cc
-  src/core/compute.cc
-  src/core/targets.cc
-  src/core/target_select.cc
-  src/core/polytope.cc
+add_library(bvkit_kernels OBJECT
   src/kernels/kdop_kernels.cc
   src/kernels/aabb_kernels.cc
   src/kernels/target_list.cc
@@ -72,7 +69,19 @@ add_library(bvkit
   src/kernels/sphere_kernels.cc
   src/kernels/obb_kernels.cc
   src/kernels/batch_kernels.cc
-  src/kernels/finish_kernels.cc
+  src/kernels/finish_kernels.cc)
+target_link_libraries(bvkit_kernels PRIVATE hwy::hwy TBB::tbb)
+
+add_library(bvkit
+  src/core/normal_set.cc
+  src/core/kdop_finish.cc
+  src/core/kdop.cc
+  src/core/sphere.cc
+  src/core/validate.cc
+  src/core/compute.cc
+  src/core/targets.cc
+  src/core/target_select.cc
+  src/core/polytope.cc
   src/core/exact_sphere.cc
   src/core/engine.cc
   src/core/batch.cc
@@ -87,7 +96,6 @@ add_library(bvkit
   src/core/partial_bytes.cc
   src/core/partial_kdop.cc
   src/core/partial_sphere.cc
-  src/parallel/chunks.cc
   src/collide/predicates.cc
   src/collide/fixed_point_sum.cc
   src/collide/tri_tri.cc
@@ -98,9 +106,16 @@ add_library(bvkit
   src/bvh/bvh_slabs.cc
   src/bvh/bvh_fitted.cc
   src/bvh/bvh_bytes.cc
-  $<TARGET_OBJECTS:bvkit_reference>)
+  $<TARGET_OBJECTS:bvkit_base>
+  $<TARGET_OBJECTS:bvkit_parallel>
+  $<TARGET_OBJECTS:bvkit_reference>
+  $<TARGET_OBJECTS:bvkit_kernels>)
 add_library(bvkit::bvkit ALIAS bvkit)
-target_compile_options(bvkit PRIVATE ${BVKIT_FP_FLAGS})
+foreach(layer bvkit_base bvkit_parallel bvkit_reference bvkit_kernels bvkit)
+  target_compile_options(${layer} PRIVATE ${BVKIT_FP_FLAGS})
+  target_include_directories(${layer} PRIVATE include src)
+  target_compile_features(${layer} PRIVATE cxx_std_17)
+endforeach()
 # One kernel source for every width: SSE4, AVX2, AVX-512 on x86, NEON on Arm.
 # (SSSE3 adds nothing over SSE4 here; SVE/RVV need sizeless-type care not yet taken.)
 # The kernels keep one accumulator vector per slab (26 for a 26-DOP) in small
@@ -123,12 +138,23 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILE
     src/kernels/finish_kernels.cc src/kernels/target_list.cc
     APPEND PROPERTY COMPILE_OPTIONS -msse4.2 -mpclmul -maes)
 endif()
-target_compile_definitions(bvkit PRIVATE
+target_compile_definitions(bvkit_kernels PRIVATE
   "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128|HWY_RVV${BVKIT_SANITIZER_DISABLED_TARGETS})")
 target_include_directories(bvkit
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE src)
-target_link_libraries(bvkit PRIVATE hwy::hwy TBB::tbb)
+target_link_libraries(bvkit PRIVATE $<LINK_ONLY:hwy::hwy> TBB::tbb)
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  file(GLOB_RECURSE bvkit_layer_files CONFIGURE_DEPENDS src/*.h src/*.cc include/bvkit/*.h)
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/bvkit_layers.stamp
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/include_graph.py --check
+    COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_CURRENT_BINARY_DIR}/bvkit_layers.stamp
+    DEPENDS ${bvkit_layer_files} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/include_graph.py
+    COMMENT "Checking that src/ includes point one way (scripts/include_graph.py)")
+  add_custom_target(bvkit_layers DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/bvkit_layers.stamp)
+  add_dependencies(bvkit bvkit_layers)
+endif()
 target_compile_features(bvkit PUBLIC cxx_std_17)
 set_target_properties(bvkit PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 

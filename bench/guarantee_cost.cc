@@ -32,8 +32,8 @@
 #include "bvkit/bvkit.h"
 #include "core/algorithms.h"
 #include "core/engine.h"
-#include "core/kdop_raw.h"
-#include "core/sphere_growth.h"
+#include "base/kdop_raw.h"
+#include "base/sphere_growth.h"
 #include "testing/meshes.h"
 #include "timing.h"
 

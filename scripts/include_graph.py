@@ -3,10 +3,13 @@
 
     python3 scripts/include_graph.py            # edges with include counts, then cycles
     python3 scripts/include_graph.py --files    # also each include that crosses folders
+    python3 scripts/include_graph.py --check    # only errors: exit 1 on a wrong-way include
 
 An edge A -> B counts the #include lines in A's files that name a header of B.
-The layers are meant to point one way; the script lists every cycle it finds
-and exits 1 if there is one, so it can guard the layering in CI.
+The layers point one way, each folder including only the ones below it (LAYERS);
+the build runs --check (CMakeLists.txt), so a wrong-way include or a cycle
+fails the build, and the script lists each offending include.
+
 """
 
 from __future__ import annotations
@@ -18,6 +21,21 @@ from collections import defaultdict
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+# What each folder may include besides itself. base and parallel are the
+# dependency-free bottom (raw bound types, rounding, small buffers, the small
+# exact solver; the thread chunking); the scalar references and the Highway
+# kernels sit on them; core (validation, the engine, partials, the public
+# functions) on those; the hierarchy and collision on core.
+LAYERS = {
+    "api": set(),
+    "base": {"api"},
+    "parallel": {"api"},
+    "reference": {"api", "base"},
+    "kernels": {"api", "base", "parallel"},
+    "core": {"api", "base", "parallel", "reference", "kernels"},
+    "collide": {"api", "base"},
+    "bvh": {"api", "base", "parallel", "core", "collide"},
+}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 
 
@@ -68,11 +86,29 @@ def cycles(edges) -> list[list[str]]:
     return found
 
 
+def wrong_way(edges) -> list[str]:
+    """Each include whose folder is not among the ones its file's folder may include."""
+    bad = []
+    for (a, b), lines in sorted(edges.items()):
+        if a not in LAYERS:
+            bad.append(f"src/{a} is not a known layer (add it to LAYERS in scripts/include_graph.py)")
+        elif b not in LAYERS[a]:
+            bad += [f"wrong-way include ({a} may include {', '.join(sorted(LAYERS[a])) or 'nothing'}): {line}"
+                    for line in lines]
+    return bad
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--files", action="store_true", help="list each include that crosses folders")
+    ap.add_argument("--check", action="store_true", help="print only errors; exit 1 on any")
     args = ap.parse_args()
     edges = graph()
+    bad = wrong_way(edges)
+    if args.check:
+        for line in bad + ["cycle: " + " -> ".join(c) for c in cycles(edges)]:
+            print(line, file=sys.stderr)
+        return 1 if bad or cycles(edges) else 0
     for (a, b), lines in sorted(edges.items()):
         print(f"{a:>10} -> {b:<10} {len(lines):3d} includes")
         if args.files:
@@ -83,7 +119,9 @@ def main() -> int:
         print("cycle: " + " -> ".join(c))
     if not found:
         print("no cycles")
-    return 1 if found else 0
+    for line in bad:
+        print(line)
+    return 1 if found or bad else 0
 
 
 if __name__ == "__main__":

@@ -19,7 +19,7 @@
 
 #include "bvh/bvh_parallel.h"
 #include "bvh/bvh_state.h"
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 
 namespace bvkit::bvh_internal {
 namespace {

@@ -12,7 +12,7 @@
 
 #include "bvkit/bvh.h"
 #include "core/engine.h"
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 
 namespace bvkit {
 

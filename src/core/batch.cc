@@ -21,7 +21,7 @@
 #include "bvkit/errors.h"
 #include "core/algorithms.h"
 #include "core/batch_objects.h"
-#include "core/sphere_growth.h"
+#include "base/sphere_growth.h"
 #include "kernels/batch_kernels.h"
 
 namespace bvkit {

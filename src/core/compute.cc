@@ -5,7 +5,7 @@
 #include "bvkit/errors.h"
 #include "core/engine.h"
 #include "core/exact_sphere.h"
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 #include "core/algorithms.h"
 #include "core/validate.h"
 

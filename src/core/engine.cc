@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "core/kdop_merge.h"
-#include "core/sphere_growth.h"
+#include "base/sphere_growth.h"
 #include "core/validate.h"
 #include "kernels/kdop_kernels.h"
 #include "parallel/chunks.h"

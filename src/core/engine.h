@@ -9,7 +9,7 @@
 #include "bvkit/aabb.h"
 #include "bvkit/kdop.h"
 #include "bvkit/points.h"
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 #include "core/target_select.h"
 #include "kernels/sphere_kernels.h"
 

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 #include "core/partial_access.h"
-#include "core/min_sphere_solver.h"
-#include "core/sphere_growth.h"
+#include "base/min_sphere_solver.h"
+#include "base/sphere_growth.h"
 
 namespace bvkit::internal {
 

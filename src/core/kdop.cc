@@ -4,7 +4,7 @@
 
 #include "bvkit/errors.h"
 #include "bvkit/kdop.h"
-#include "core/rounding.h"
+#include "base/rounding.h"
 
 namespace bvkit {
 

@@ -18,8 +18,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/kdop_raw.h"
-#include "core/rounding.h"
+#include "base/kdop_raw.h"
+#include "base/rounding.h"
 #include "kernels/finish_kernels.h"
 
 namespace bvkit::internal {

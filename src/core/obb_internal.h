@@ -12,7 +12,7 @@
 
 #include "bvkit/obb.h"
 #include "core/engine.h"
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 #include "kernels/obb_kernels.h"
 #include "parallel/chunks.h"
 

@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "core/obb_internal.h"
-#include "core/sphere_growth.h"
+#include "base/sphere_growth.h"
 #include "core/validate.h"
 #include "kernels/obb_kernels.h"
 #include "parallel/chunks.h"

@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "core/obb_internal.h"
-#include "reference/visit.h"
+#include "base/visit.h"
 
 namespace bvkit::internal {
 namespace {

@@ -8,11 +8,11 @@
 #include "bvkit/errors.h"
 #include "bvkit/partial.h"
 #include "core/kdop_merge.h"
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 #include "core/partial_access.h"
 #include "core/partial_bytes.h"
 #include "core/passes.h"
-#include "core/sphere_growth.h"
+#include "base/sphere_growth.h"
 #include "core/validate.h"
 #include "parallel/chunks.h"
 

@@ -12,7 +12,7 @@
 #include "core/partial_access.h"
 #include "core/partial_bytes.h"
 #include "core/passes.h"
-#include "core/sphere_growth.h"
+#include "base/sphere_growth.h"
 
 namespace bvkit {
 namespace {

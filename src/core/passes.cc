@@ -3,9 +3,9 @@
 #include <numeric>
 
 #include "bvkit/errors.h"
-#include "core/min_sphere_solver.h"
-#include "core/rounding.h"
-#include "core/sphere_growth.h"
+#include "base/min_sphere_solver.h"
+#include "base/rounding.h"
+#include "base/sphere_growth.h"
 #include "core/validate.h"
 #include "kernels/kdop_kernels.h"
 #include "reference/reference.h"

@@ -11,7 +11,7 @@
 #include "bvkit/points.h"
 #include "bvkit/sphere.h"
 #include "core/exact_sphere.h"
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 #include "core/target_select.h"
 #include "kernels/sphere_kernels.h"
 

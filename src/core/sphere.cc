@@ -1,8 +1,8 @@
-// Sphere value-type operations, rounded outward (see core/sphere_growth.h).
+// Sphere value-type operations, rounded outward (see base/sphere_growth.h).
 #include <algorithm>
 
 #include "bvkit/sphere.h"
-#include "core/sphere_growth.h"
+#include "base/sphere_growth.h"
 
 namespace bvkit {
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "bvkit/errors.h"
-#include "reference/visit.h"
+#include "base/visit.h"
 
 namespace bvkit::internal {
 namespace {

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "bvkit/kdop.h"
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 #include "hwy/aligned_allocator.h"
 #include "hwy/highway.h"
 #include "kernels/extremes_resolve-inl.h"

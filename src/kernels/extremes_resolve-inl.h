@@ -12,7 +12,7 @@
 #include <limits>
 #include <vector>
 
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 #include "hwy/highway.h"
 #include "kernels/extremes_track-inl.h"
 #include "kernels/kdop_project-inl.h"

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "core/sphere_growth.h"
+#include "base/sphere_growth.h"
 #include "kernels/sphere_kernels.h"
 
 namespace bvkit::kernels {

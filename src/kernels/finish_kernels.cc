@@ -13,8 +13,8 @@
 #include <cstring>
 #include <limits>
 
-#include "core/kdop_raw.h"
-#include "core/rounding.h"
+#include "base/kdop_raw.h"
+#include "base/rounding.h"
 #include "hwy/highway.h"
 #include "kernels/finish_kernels.h"
 

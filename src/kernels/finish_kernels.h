@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 
 namespace bvkit::kernels {
 

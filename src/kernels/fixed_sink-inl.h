@@ -16,7 +16,7 @@
 #include <utility>
 
 #include "bvkit/normal_sets.h"
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 #include "hwy/highway.h"
 #include "kernels/extremes_track-inl.h"
 #include "kernels/kdop_project-inl.h"

@@ -15,7 +15,7 @@
 
 #include "bvkit/kdop.h"
 #include "bvkit/points.h"
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 #include "hwy/highway.h"
 #include "kernels/kdop_kernels-inl.h"
 

@@ -21,7 +21,7 @@
 
 #include "bvkit/kdop.h"
 #include "bvkit/normal_sets.h"
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 #include "hwy/highway.h"
 #include "kernels/custom_kdop-inl.h"
 #include "kernels/extremes_resolve-inl.h"

@@ -9,7 +9,7 @@
 
 #include "bvkit/kdop.h"
 #include "bvkit/points.h"
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 #include "kernels/aabb_kernels.h"  // ComputeAabb, declared here before it had its own header
 #include "kernels/target_list.h"   // SupportedTargets, TargetName, likewise
 

@@ -8,7 +8,7 @@
 #include "bvkit/kdop.h"
 #include "bvkit/points.h"
 #include "bvkit/vec3.h"
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 
 namespace bvkit::kernels {
 

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/sphere_growth.h"
+#include "base/sphere_growth.h"
 #include "hwy/highway.h"
 #include "kernels/far_points.h"
 #include "kernels/stream-inl.h"

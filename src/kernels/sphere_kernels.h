@@ -14,7 +14,7 @@
 
 #include "bvkit/points.h"
 #include "bvkit/sphere.h"
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 
 namespace bvkit::kernels {
 

@@ -2,7 +2,7 @@
 #include <algorithm>
 
 #include "reference/reference.h"
-#include "reference/visit.h"
+#include "base/visit.h"
 
 namespace bvkit::reference {
 

@@ -3,9 +3,9 @@
 // then one growth pass over all points (paper Section 3, Figure 3).
 #include <algorithm>
 
-#include "core/min_sphere_solver.h"
-#include "core/small_buffer.h"
-#include "core/sphere_growth.h"
+#include "base/min_sphere_solver.h"
+#include "base/small_buffer.h"
+#include "base/sphere_growth.h"
 #include "reference/reference.h"
 
 namespace bvkit::internal {

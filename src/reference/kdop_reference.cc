@@ -12,8 +12,8 @@
 #include <utility>
 
 #include "reference/reference.h"
-#include "core/sphere_growth.h"
-#include "reference/visit.h"
+#include "base/sphere_growth.h"
+#include "base/visit.h"
 
 namespace bvkit::reference {
 namespace {

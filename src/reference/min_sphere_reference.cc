@@ -1,8 +1,8 @@
 // The exact minimum enclosing sphere of all points: the solver on
 // coordinates relative to the first point, then the radius rounded outward
 // over every point, so that the guarantee holds for the stored center.
-#include "core/min_sphere_solver.h"
-#include "core/sphere_growth.h"
+#include "base/min_sphere_solver.h"
+#include "base/sphere_growth.h"
 #include "reference/reference.h"
 
 namespace bvkit::reference {

@@ -6,7 +6,7 @@
 #include "bvkit/kdop.h"
 #include "bvkit/points.h"
 #include "bvkit/sphere.h"
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 
 namespace bvkit::reference {
 

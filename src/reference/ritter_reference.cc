@@ -1,7 +1,7 @@
 // Ritter's bounding sphere, the Graphics Gems (1990) variant: the initial
 // diameter is the widest of the three pairs of axis-extreme points (x first
 // on ties, as in Gems), then one growth pass over all points.
-#include "core/sphere_growth.h"
+#include "base/sphere_growth.h"
 #include "reference/reference.h"
 
 namespace bvkit::internal {

@@ -11,7 +11,7 @@
 
 #include "bvkit/bvkit.h"
 #include "core/engine.h"
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 #include "core/target_select.h"
 #include "testing/bvh_meshes.h"
 #include "testing/exact.h"

@@ -28,7 +28,7 @@
 
 #include "bvkit/compute.h"
 #include "bvkit/targets.h"
-#include "core/min_sphere_solver.h"
+#include "base/min_sphere_solver.h"
 #include "testing/exact.h"
 #include "testing/point_sets.h"
 

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "bvkit/bvkit.h"
-#include "core/kdop_raw.h"
+#include "base/kdop_raw.h"
 #include "core/target_select.h"
 
 namespace bvkit::internal {

@@ -11,7 +11,7 @@
 #include <numeric>
 
 #include "bvkit/bvkit.h"
-#include "core/sphere_growth.h"
+#include "base/sphere_growth.h"
 #include "kernels/kdop_kernels.h"
 #include "kernels/sphere_kernels.h"
 #include "reference/reference.h"

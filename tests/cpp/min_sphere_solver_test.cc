@@ -13,7 +13,7 @@
 //  - closed-form answers for the degenerate families (lattices, cube corners,
 //    exactly co-spherical integer points).
 
-#include "core/min_sphere_solver.h"
+#include "base/min_sphere_solver.h"
 
 #include <gmpxx.h>
 #include <gtest/gtest.h>

@@ -6,7 +6,7 @@
 #include <thread>
 
 #include "bvkit/bvkit.h"
-#include "core/sphere_growth.h"
+#include "base/sphere_growth.h"
 #include "testing/all_volumes.h"
 #include "testing/meshes.h"
 #include "testing/point_sets.h"

@@ -9,8 +9,8 @@
 
 #include "bvkit/points.h"
 #include "bvkit/sphere.h"
-#include "core/rounding.h"
-#include "reference/visit.h"
+#include "base/rounding.h"
+#include "base/visit.h"
 
 namespace bvkit::internal {
 

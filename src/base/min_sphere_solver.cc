@@ -37,10 +37,10 @@
 //    to contain every point. Either way the last scan doubles as the final
 //    enclosing pass, so every point is inside the returned radius.
 
-#include "core/min_sphere_solver.h"
+#include "base/min_sphere_solver.h"
 
-#include "core/rounding.h"
-#include "core/small_buffer.h"
+#include "base/rounding.h"
+#include "base/small_buffer.h"
 
 #include <algorithm>
 #include <array>
