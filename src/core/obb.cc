@@ -7,7 +7,7 @@
 #include "core/algorithms.h"
 #include "core/batch_objects.h"
 #include "core/obb_internal.h"
-#include "core/sphere_growth.h"
+#include "base/sphere_growth.h"
 
 namespace bvkit {
 namespace {
@@ -51,10 +51,18 @@ Obb BuildObb(const PointsView& points, ObbMethod method, const Exec& exec) {
         const double mid = 0.5 * box.lo[c] + 0.5 * box.hi[c];
         origin[c] = points.type == ScalarType::kFloat32 ? double(float(mid)) : mid;
       }
-      if (method == ObbMethod::kPca) return FinishObb(points, {PcaFrame(points, origin, box)}, origin, exec);
+      const Frame pca = PcaFrame(points, origin, box);
+      if (method == ObbMethod::kPca) return FinishObb(points, {pca}, origin, exec);
       std::vector<Vec3> all(points.size());
       for (size_t k = 0; k < points.size(); ++k) all[k] = PointAt(points, k);
-      return FinishObb(points, MinimalFrames(std::move(all)), origin, exec);
+      // The PCA and axis-aligned boxes compete as finished boxes (padding
+      // included: on flat or collinear sets the search's frame and the exact
+      // axes tie before padding), so "minimal" is never larger than either.
+      Obb best = FinishObb(points, MinimalFrames(std::move(all)), origin, exec);
+      for (const Obb& other : {FinishObb(points, {pca}, origin, exec), ObbFromAabb(box)}) {
+        if (other.Volume() < best.Volume()) best = other;
+      }
+      return best;
     }
     default: {
       const ExtremalPoints ext = FindExtremalPoints(points, method == ObbMethod::kDito14 ? 14 : 26, exec);

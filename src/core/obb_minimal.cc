@@ -392,10 +392,7 @@ std::vector<Frame> MinimalFrames(std::vector<Vec3> pts) {
     for (const Vec3& a : s.frame) finite = finite && std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
     if (finite) out.push_back(s.frame);
   }
-  // The axis-aligned frame last (it wins only when strictly smaller, for
-  // free: its slabs are exact): never larger than the AABB.
-  out.push_back(identity);
-  return out;
+  return out;  // BuildObb adds the PCA and axis-aligned frames
 }
 
 }  // namespace bvkit::internal

@@ -60,8 +60,10 @@ void ExpectValidHull(const ConvexHull& hull, const std::vector<Vec3>& pts, const
   for (size_t i = 0; i < hull.faces.size(); ++i) {
     const Vec3& n = hull.normals[i];
     EXPECT_NEAR(Length(n), 1.0, 1e-12);
-    const double offset = Dot(n, hull.vertices[hull.faces[i][0]]);
-    for (const Vec3& p : pts) beyond += Dot(n, p) - offset > tol;
+    // Relative to the face's vertex: at an offset of 1e6 the plain dot
+    // products' own rounding (1e6 x 1e-16) is already the tolerance.
+    const Vec3& corner = hull.vertices[hull.faces[i][0]];
+    for (const Vec3& p : pts) beyond += Dot(n, p - corner) > tol;
   }
   EXPECT_EQ(beyond, 0u);
 }
