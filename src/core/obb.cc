@@ -51,18 +51,15 @@ Obb BuildObb(const PointsView& points, ObbMethod method, const Exec& exec) {
         const double mid = 0.5 * box.lo[c] + 0.5 * box.hi[c];
         origin[c] = points.type == ScalarType::kFloat32 ? double(float(mid)) : mid;
       }
-      const Frame pca = PcaFrame(points, origin, box);
-      if (method == ObbMethod::kPca) return FinishObb(points, {pca}, origin, exec);
+      if (method == ObbMethod::kPca) return FinishObb(points, {PcaFrame(points, origin, box)}, origin, exec);
       std::vector<Vec3> all(points.size());
       for (size_t k = 0; k < points.size(); ++k) all[k] = PointAt(points, k);
-      // The PCA and axis-aligned boxes compete as finished boxes (padding
-      // included: on flat or collinear sets the search's frame and the exact
-      // axes tie before padding), so "minimal" is never larger than either.
-      Obb best = FinishObb(points, MinimalFrames(std::move(all)), origin, exec);
-      for (const Obb& other : {FinishObb(points, {pca}, origin, exec), ObbFromAabb(box)}) {
-        if (other.Volume() < best.Volume()) best = other;
-      }
-      return best;
+      // The axis-aligned box competes as a finished box (its slabs exact, no
+      // padding): on flat and collinear sets the search's frame and the axes
+      // tie before padding. Not the PCA frame: its sums depend on the order.
+      const Obb found = FinishObb(points, MinimalFrames(std::move(all)), origin, exec);
+      const Obb axis_aligned = ObbFromAabb(box);
+      return axis_aligned.Volume() < found.Volume() ? axis_aligned : found;
     }
     default: {
       const ExtremalPoints ext = FindExtremalPoints(points, method == ObbMethod::kDito14 ? 14 : 26, exec);

@@ -142,9 +142,20 @@ TEST(ObbMinimal, NeverLargerThanTheOtherMethods) {
     if (set.size() < 4) continue;
     const PointsView view = PackedView(set.xyz);
     const double minimal = ComputeObb(view, ObbMethod::kMinimal).Volume();
+    // Flat and collinear sets have boxes of no volume but their padding
+    // (about 1e-16 of the spread per axis): below 1e-12 spread^3 the volumes
+    // are rounding, not boxes, so they are not ranked.
+    double spread = 0;
+    for (int c = 0; c < 3; ++c) {
+      double lo = set.xyz[c], hi = lo;
+      for (size_t k = c; k < set.xyz.size(); k += 3) lo = std::min(lo, set.xyz[k]), hi = std::max(hi, set.xyz[k]);
+      spread = std::max(spread, hi - lo);
+    }
+    const double rounding = 1e-12 * spread * spread * spread;
     for (ObbMethod m : {ObbMethod::kDito14, ObbMethod::kDito26, ObbMethod::kPca, ObbMethod::kAabb}) {
       const double other = ComputeObb(view, m).Volume();
-      EXPECT_LE(minimal, other * (1 + 1e-9) + 1e-300) << set.name << " against " << ObbMethodName(m);
+      const double slack = m == ObbMethod::kAabb ? 0.0 : rounding;  // the AABB competes exactly
+      EXPECT_LE(minimal, other * (1 + 1e-9) + slack) << set.name << " against " << ObbMethodName(m);
     }
   }
 }
