@@ -113,12 +113,26 @@ $(FUZZ_BIN): tests/fuzz/fuzz_bvkit.cc build
 	  -Iinclude -Isrc -Itests/cpp $< $(BUILD)/tests/cpp/libbvkit_testing.a $(BUILD)/libbvkit.a \
 	  -lhwy -ltbb -lgmp -lgtest -lpthread -o $@
 
-## test-fuzz: libFuzzer for FUZZ_SECONDS over tests/fuzz/corpus (new inputs go to build/fuzz/corpus).
-test-fuzz: $(FUZZ_BIN)
+# The partials' byte readers: their three sources are compiled into the target
+# with the fuzzer's instrumentation (the linker then takes them before the
+# archive's copies), so that coverage steers into FromBytes' validation.
+FUZZ_PARTIALS_BIN := build/fuzz/fuzz_partials
+PARTIAL_SOURCES   := src/core/partial_bytes.cc src/core/partial_kdop.cc src/core/partial_sphere.cc
+FUZZ_PARTIALS_SECONDS ?= 20
+$(FUZZ_PARTIALS_BIN): tests/fuzz/fuzz_partials.cc $(PARTIAL_SOURCES) build
+	@mkdir -p build/fuzz
+	clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -ffp-contract=off \
+	  -Iinclude -Isrc $< $(PARTIAL_SOURCES) $(BUILD)/libbvkit.a -lhwy -ltbb -lpthread -o $@
+
+## test-fuzz: libFuzzer for FUZZ_SECONDS over tests/fuzz/corpus (new inputs go to build/fuzz/corpus),
+## then FUZZ_PARTIALS_SECONDS over the partials' readers (tests/fuzz/corpus_partials).
+test-fuzz: $(FUZZ_BIN) $(FUZZ_PARTIALS_BIN)
 	$(STAMP)
-	@mkdir -p build/fuzz/corpus
+	@mkdir -p build/fuzz/corpus build/fuzz/corpus_partials
 	$(FUZZ_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=60 -rss_limit_mb=4096 \
 	  -print_final_stats=1 -artifact_prefix=build/fuzz/ build/fuzz/corpus tests/fuzz/corpus
+	$(FUZZ_PARTIALS_BIN) -max_total_time=$(FUZZ_PARTIALS_SECONDS) -max_len=8192 -timeout=20 -rss_limit_mb=2048 \
+	  -print_final_stats=1 -artifact_prefix=build/fuzz/partials- build/fuzz/corpus_partials tests/fuzz/corpus_partials
 
 # Wheels (scripts/build_wheel.sh): built without build isolation in
 # build/{wheel_tag} (the tree `make install` uses for the same Python, so CI's

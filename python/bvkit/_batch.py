@@ -45,8 +45,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import SPHERE_METHODS, _core, _normal_set, _target_name, _thread_count  # __init__.py
+from . import _core
 from ._batch_results import AabbBatch, KdopBatch, SphereBatch
+from ._options import SPHERE_METHODS, normal_set, target_name, thread_count
 from ._points import NAN_POLICIES, as_points
 
 __all__ = ["aabb_batch", "kdop_batch", "kdop_normals", "sphere_batch"]
@@ -164,7 +165,7 @@ def aabb_batch(points, offsets, *, indices=None, target=None, threads=None, nan_
     array, offset_array, index_array = _prepared(points, offsets, indices, nan_policy)
     return AabbBatch(
         *_core.aabb_batch(
-            array, offset_array, index_array, _target_name(target), _thread_count(threads)
+            array, offset_array, index_array, target_name(target), thread_count(threads)
         )
     )
 
@@ -189,7 +190,7 @@ def kdop_batch(
     Cost: O(total points x k), parallel across objects on oneTBB.
     """
     array, offset_array, index_array = _prepared(points, offsets, indices, nan_policy)
-    k_value, directions = _normal_set(k, normals)
+    k_value, directions = normal_set(k, normals)
     return KdopBatch(
         *_core.kdop_batch(
             array,
@@ -197,8 +198,8 @@ def kdop_batch(
             index_array,
             k_value,
             directions,
-            _target_name(target),
-            _thread_count(threads),
+            target_name(target),
+            thread_count(threads),
         )
     )
 
@@ -235,8 +236,8 @@ def sphere_batch(
             offset_array,
             index_array,
             method,
-            _target_name(target),
-            _thread_count(threads),
+            target_name(target),
+            thread_count(threads),
         )
     )
 
@@ -248,5 +249,5 @@ def kdop_normals(k=26, *, normals=None) -> np.ndarray:
     result stores and the directions of kdop_batch's columns; with normals=,
     the library's normalisation of those directions. Cost O(k).
     """
-    k_value, directions = _normal_set(k, normals)
+    k_value, directions = normal_set(k, normals)
     return _core.kdop_normals(k_value, directions)

@@ -13,6 +13,7 @@ import os
 import numpy as np
 
 from . import _core
+from ._options import target_name, thread_count
 from ._points import as_normals, as_points
 
 __all__ = ["Bvh", "bvh", "BVH_VOLUMES", "BVH_SPLITS"]
@@ -30,9 +31,7 @@ _INT32_MAX = 2**31 - 1
 
 
 def _options(target, threads):
-    from . import _target_name, _thread_count  # the package's own checks, one source
-
-    return _target_name(target), _thread_count(threads)
+    return target_name(target), thread_count(threads)
 
 
 def _as_faces(faces) -> np.ndarray:

@@ -33,9 +33,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _core, _target_name, _thread_count  # __init__.py
+from . import _core
 from ._batch import _prepared
 from ._batch_results import ObbBatch
+from ._options import target_name, thread_count
 from ._points import apply_nan_policy, as_points
 from ._volumes import Kdop, _adopted, _frozen, _import_open3d, _short, _trimesh_of
 
@@ -151,8 +152,8 @@ class Obb:
 
     def to_trimesh(self):
         """The box as a closed 12-triangle trimesh.Trimesh (its 8 corners(), rounded to nearest)."""
-        from ._obb_kinds import _box
-        from ._kinds import _BOX_TRIANGLES
+        from ._meshes import BOX_TRIANGLES as _BOX_TRIANGLES
+        from ._meshes import obb_box_vertices as _box
 
         return _trimesh_of(_box(self), _BOX_TRIANGLES)
 
@@ -221,7 +222,7 @@ def obb(points, method="dito26", *, target=None, threads=None, nan_policy="raise
     array, _ = apply_nan_policy(as_points(points), nan_policy)
     name = _method_name(method)
     center, axes, half, lo, hi = _core.obb(
-        array, name, _target_name(target), _thread_count(threads)
+        array, name, target_name(target), thread_count(threads)
     )
     return Obb._from_core(center, axes, half, lo, hi, name)
 
@@ -241,6 +242,6 @@ def obb_batch(
     name = _method_name(method)
     return ObbBatch(
         *_core.obb_batch(
-            array, offset_array, index_array, name, _target_name(target), _thread_count(threads)
+            array, offset_array, index_array, name, target_name(target), thread_count(threads)
         )
     )

@@ -123,7 +123,8 @@ class Aabb:
 
     def to_trimesh(self):
         """The box as a closed 12-triangle trimesh.Trimesh whose vertices are lo and hi exactly."""
-        from ._kinds import _BOX_TRIANGLES, _box_vertices
+        from ._meshes import BOX_TRIANGLES as _BOX_TRIANGLES
+        from ._meshes import box_vertices as _box_vertices
 
         return _trimesh_of(_box_vertices(self._lo, self._hi), _BOX_TRIANGLES)
 
@@ -294,7 +295,7 @@ class Sphere:
         """An icosphere (20 * 4**subdivisions triangles) as a trimesh.Trimesh that
         contains the ball: scaled so that every face lies at least radius from
         the center (the mesh bvkit export writes)."""
-        from ._kinds import sphere_polyhedron
+        from ._meshes import sphere_polyhedron
 
         return _trimesh_of(*sphere_polyhedron(self._center, self._radius, subdivisions))
 

@@ -106,6 +106,7 @@ void SphereGrowthPartial::Merge(const SphereGrowthPartial& other) {
 Sphere SphereGrowthPartial::Finish() const {
   if (initial_.Empty()) throw InputError("SphereGrowthPartial.Finish: no partial was made");
   Sphere s = initial_;
+  if (points_.empty()) return s;  // nothing outside: no view over an empty buffer
   std::vector<double> xyz;
   xyz.reserve(3 * points_.size());
   for (const Vec3& p : points_) xyz.insert(xyz.end(), {p.x, p.y, p.z});

@@ -227,6 +227,21 @@ TEST(Partials, HugeCoordinatesNeedTheWidePass) {
   CheckWidePass<double>(1.5e308);  // the wide pass scales float64 by 2^-8, its origin too
 }
 
+// A chunk wholly inside the initial sphere leaves nothing to grow by (found
+// by fuzz_partials: Finish then made a view of an empty buffer, UBSan's
+// null-pointer offset); the result is the initial sphere itself.
+TEST(Partials, GrowthWithNoPointOutsideIsTheInitialSphere) {
+  const PointSet set = Gaussian(50);
+  const Sphere big{{0, 0, 0}, 1e3};
+  const SphereGrowthPartial g = SphereGrowthPartial::Of(PackedView(set.xyz), big, 0);
+  EXPECT_EQ(g.size(), 0u);
+  const Sphere s = g.Finish();
+  EXPECT_EQ(s.center, big.center);
+  EXPECT_EQ(s.radius, big.radius);
+  const std::vector<uint8_t> bytes = g.ToBytes();
+  EXPECT_EQ(SphereGrowthPartial::FromBytes(bytes.data(), bytes.size()).Finish().radius, big.radius);
+}
+
 TEST(Partials, MergesOfUnrelatedPartialsAreRefused) {
   const PointSet set = Gaussian(100);
   const std::vector<float> f = ToFloat32(set.xyz);

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 import bvkit
-from bvkit import cli, demo
+from bvkit import cli
+from bvkit.cli import demo
 
 
 def test_version():

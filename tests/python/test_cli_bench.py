@@ -10,7 +10,8 @@ import bvkit
 import numpy as np
 import pytest
 from bv_checks import require_meshes
-from bvkit import _bench, _core, _paper, cli
+from bvkit import _core, cli
+from bvkit.cli import _bench, _paper
 from cli_fixtures import small_mesh
 
 

@@ -10,7 +10,8 @@ import bvkit
 import numpy as np
 import pytest
 from bv_checks import assert_kdop_contains_exactly, assert_sphere_contains_exactly
-from bvkit import _kinds, cli
+from bvkit import cli
+from bvkit.cli import _kinds
 from cli_fixtures import FORMATS, loaded_points, write_inputs
 
 
@@ -161,7 +162,7 @@ def test_same_volume_on_every_target(inputs, capsys):
 def test_a_registered_kind_reaches_every_command(inputs, tmp_path, capsys):
     """The extension point: one register() call and compute, export and bench's Python
     timing path all know the new kind (as bvkit.obb's kinds will)."""
-    from bvkit import _bench
+    from bvkit.cli import _bench
 
     base = _kinds.parse("ritter")
     kind = _kinds.Kind(name="test:ball", family="test", label="test ball", parameters={"seed": 1},

@@ -10,7 +10,8 @@ import pytest
 import scipy.spatial
 import trimesh
 from bv_checks import require_meshes
-from bvkit import _kinds, _render, cli
+from bvkit import cli
+from bvkit.cli import _kinds, _render
 from cli_fixtures import small_mesh, write_inputs
 from PIL import Image
 

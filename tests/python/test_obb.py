@@ -275,7 +275,7 @@ def test_meshes(name):
 def obb_kinds():
     """The obb kinds registered in the CLI registry for the test (removed afterwards if
     this test added them)."""
-    from bvkit import _kinds, _obb_kinds
+    from bvkit.cli import _kinds, _obb_kinds
 
     added = [m for m in METHODS if f"obb:{m}" not in _kinds.KINDS]
     _obb_kinds.register_obb_kinds()

@@ -10,20 +10,14 @@ lo, hi (the slab form along the same axes). Timed by bench with a Python loop
 
 from __future__ import annotations
 
-import numpy as np
+from bvkit._meshes import obb_box_vertices
+from bvkit._obb import OBB_METHODS, obb
 
-from . import _kinds
-from ._obb import OBB_METHODS, obb
+from . import _kind_registry as _kinds
 
 __all__ = ["obb_kind", "register_obb_kinds"]
 
-# Obb.corners() numbers corner j by its bits (bit i set: + along axes[i]);
-# _kinds' box helpers go around the bottom face, then the top.
-_CORNER_ORDER = [0, 1, 3, 2, 4, 5, 7, 6]
-
-
-def _box(volume) -> np.ndarray:
-    return volume.corners()[_CORNER_ORDER]
+_box = obb_box_vertices
 
 
 def obb_kind(method: str) -> _kinds.Kind:

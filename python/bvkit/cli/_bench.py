@@ -48,7 +48,8 @@ import time
 import numpy as np
 
 import bvkit
-from bvkit import _core, _kinds, _load, _paper
+from bvkit import _core
+from bvkit.cli import _kinds, _load, _paper
 
 SCHEMA = "bvkit.bench/1"
 TABLE2_KINDS = ("aabb", "kdop14", "kdop26")
@@ -86,7 +87,7 @@ def load_shapes(folder) -> tuple:
     if folder is None:
         folder = default_meshes_dir()
         if folder is None or not os.path.isdir(folder):
-            from bvkit import demo
+            from bvkit.cli import demo
 
             shapes = [Shape(name, pts, 0) for name, pts in demo.procedural_shapes()]
             why = "BVKIT_MESHES is not set" if folder is None else f"{folder} is missing"

@@ -13,8 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-#: Suffixes read with trimesh; .npy is read with numpy.
-MESH_SUFFIXES = (".ply", ".obj", ".off", ".stl", ".glb", ".gltf")
+from bvkit.io import MESH_SUFFIXES  # read with trimesh; .npy is read with numpy
 
 
 class CliError(Exception):

@@ -14,7 +14,7 @@ import statistics
 import time
 
 import bvkit
-from bvkit import _kinds, _load
+from bvkit.cli import _kinds, _load
 
 SCHEMA = "bvkit.compute/1"
 

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from bvkit._load import CliError
+from bvkit.cli._load import CliError
 
 FORMATS = {".ply": "ply", ".obj": "obj", ".glb": "glb"}
 

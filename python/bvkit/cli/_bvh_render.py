@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._bvh import bvh
+from bvkit._bvh import bvh
 
 __all__ = ["render_level", "node_wireframes"]
 
@@ -13,7 +13,7 @@ _LINE_RGB = (0.80, 0.15, 0.10)
 
 def _polytope_edges(normals, lo, hi):
     """The edges of a k-DOP (slab intersection) between faces of different planes."""
-    from . import _core
+    from bvkit import _core
 
     verts, tris = _core.kdop_polytope(np.asarray(normals, dtype=np.float64), np.asarray(lo, dtype=np.float64),
                                       np.asarray(hi, dtype=np.float64))

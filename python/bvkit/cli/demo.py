@@ -1,6 +1,6 @@
 """A tour of bvkit: every bounding volume of every shared mesh, with timings.
 
-Run ``python -m bvkit.demo`` (or ``bvkit demo``). It reads the meshes in
+Run ``bvkit demo`` (or ``python -m bvkit.cli.demo``). It reads the meshes in
 --meshes or $BVKIT_MESHES (the rule of ``bvkit bench`` and ``bvkit render``);
 when neither is given, or the folder holds no meshes, it uses procedural
 shapes made in numpy with a fixed seed. Sphere radii are printed in
@@ -19,7 +19,7 @@ import time
 import numpy as np
 
 import bvkit
-from bvkit import io
+from bvkit.cli import _load
 
 #: Procedural shapes (name, points) when no mesh folder is found.
 _SEED = 2010
@@ -73,9 +73,9 @@ def _shapes(folder):
     where = folder if folder is not None else os.environ.get("BVKIT_MESHES") or None
     if where is None:
         return procedural_shapes(), f"BVKIT_MESHES is not set: procedural shapes (seed {_SEED})"
-    files = io.mesh_files(where)
+    files = _load.mesh_files(where) if os.path.isdir(where) else []
     if files:
-        shapes = [(path.stem, io.load_points(path)) for path in files]
+        shapes = [(path.stem, _load.load(path).points) for path in files]
         return shapes, f"{len(files)} meshes from {where}"
     return procedural_shapes(), f"no meshes in {where}: procedural shapes (seed {_SEED})"
 

@@ -23,9 +23,6 @@ or an alias ("sphere" = epos26, "box" = aabb), case-insensitive.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Callable
-
 import numpy as np
 
 import bvkit
@@ -33,76 +30,23 @@ import bvkit
 __all__ = ["KINDS", "Kind", "names", "parse", "register"]
 
 
-@dataclass(frozen=True)
-class Kind:
-    """One volume kind of the CLI; see the module docstring."""
+from bvkit._meshes import box_vertices as _box_vertices
+from bvkit._meshes import sphere_polyhedron
 
-    name: str  #: canonical spec, e.g. "kdop26"
-    family: str  #: "aabb", "kdop", "sphere" (, "obb")
-    label: str  #: for tables, e.g. "26-DOP"
-    parameters: dict  #: JSON "parameters", e.g. {"k": 26}
-    compute: Callable  #: (points, target, threads) -> volume
-    fields: Callable  #: volume -> JSON dict (without "kind")
-    summary: Callable  #: volume -> one short line
-    wireframe: Callable  #: volume -> list of (m, 3) polylines
-    mesh: Callable  #: volume -> (vertices (V, 3), triangles (F, 3)), closed, contains the volume
-    timer: str | None = None  #: kind name for _core.time_volume; None: timed in Python
-    extra: dict = field(default_factory=dict)
-
-
-KINDS: dict = {}
-_ALIASES: dict = {}
-
-
-def register(kind: Kind, aliases=()) -> None:
-    """Adds `kind` (and alias spellings) to the registry; a name already taken raises."""
-    for name in (kind.name, *aliases):
-        if name in KINDS or name in _ALIASES:
-            raise ValueError(f"volume kind {name!r} is already registered")
-    KINDS[kind.name] = kind
-    for alias in aliases:
-        _ALIASES[alias] = kind.name
-
-
-def names() -> list:
-    """The canonical kind names, in registration order."""
-    return list(KINDS)
-
-
-def parse(spec: str) -> Kind:
-    """The Kind for a --bv spec; ValueError naming the valid kinds otherwise."""
-    s = str(spec).strip().lower()
-    if s in KINDS:
-        return KINDS[s]
-    if s in _ALIASES:
-        return KINDS[_ALIASES[s]]
-    if ":" in s:
-        family, variant = s.split(":", 1)
-        for candidate in (family + variant, variant):
-            kind = KINDS.get(candidate) or KINDS.get(_ALIASES.get(candidate, ""))
-            if kind is not None and kind.family == family:
-                return kind
-    raise ValueError(f"unknown volume kind {spec!r}; choose from {', '.join(KINDS)}")
-
+from ._kind_registry import (  # noqa: F401  (re-exported: the registry's one home)
+    _ALIASES,
+    _BOX_EDGES,
+    _BOX_TRIANGLES,
+    KINDS,
+    Kind,
+    _fmt,
+    names,
+    parse,
+    register,
+)
 
 # ---------------------------------------------------------------------------
 # Geometry helpers shared by the entries.
-
-_BOX_TRIANGLES = np.array(
-    [[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4],
-     [1, 2, 6], [1, 6, 5], [2, 3, 7], [2, 7, 6], [3, 0, 4], [3, 4, 7]],
-    dtype=np.int64,
-)  # fmt: skip
-_BOX_EDGES = [(0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4),
-              (0, 4), (1, 5), (2, 6), (3, 7)]  # fmt: skip
-
-
-def _box_vertices(lo, hi) -> np.ndarray:
-    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
-    return np.array(
-        [[lo[0], lo[1], lo[2]], [hi[0], lo[1], lo[2]], [hi[0], hi[1], lo[2]], [lo[0], hi[1], lo[2]],
-         [lo[0], lo[1], hi[2]], [hi[0], lo[1], hi[2]], [hi[0], hi[1], hi[2]], [lo[0], hi[1], hi[2]]]
-    )  # fmt: skip
 
 
 def polytope_edges(vertices: np.ndarray, triangles: np.ndarray) -> list:
@@ -145,51 +89,8 @@ def _globe(center, radius, meridians: int = 12, parallels: int = 7, steps: int =
     return lines
 
 
-def _icosphere(subdivisions: int = 3):
-    """(vertices on the unit sphere, triangles): a subdivided icosahedron, outward-facing."""
-    g = (1.0 + 5.0**0.5) / 2.0
-    v = [[-1, g, 0], [1, g, 0], [-1, -g, 0], [1, -g, 0], [0, -1, g], [0, 1, g],
-         [0, -1, -g], [0, 1, -g], [g, 0, -1], [g, 0, 1], [-g, 0, -1], [-g, 0, 1]]  # fmt: skip
-    f = [[0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4],
-         [11, 10, 2], [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8],
-         [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1]]  # fmt: skip
-    vertices = [np.array(p, float) / np.linalg.norm(p) for p in v]
-    for _ in range(subdivisions):
-        midpoint: dict = {}
-
-        def mid(a, b, midpoint=midpoint):  # bound now: one dict per level
-            key = (min(a, b), max(a, b))
-            if key not in midpoint:
-                m = vertices[a] + vertices[b]
-                vertices.append(m / np.linalg.norm(m))
-                midpoint[key] = len(vertices) - 1
-            return midpoint[key]
-
-        f = [t for a, b, c in f for t in ([a, mid(a, b), mid(c, a)], [b, mid(b, c), mid(a, b)],
-                                            [c, mid(c, a), mid(b, c)],
-                                            [mid(a, b), mid(b, c), mid(c, a)])]  # fmt: skip
-    return np.array(vertices), np.array(f, dtype=np.int64)
-
-
-def sphere_polyhedron(center, radius, subdivisions: int = 3):
-    """(vertices, triangles) of a polyhedron that contains the ball: an icosphere scaled so
-    that every face plane is at least `radius` from the center (with a 1e-9 relative margin
-    for the float64 arithmetic)."""
-    unit, triangles = _icosphere(subdivisions)
-    tri = unit[triangles]
-    normals = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-    inradius = float(np.min(np.abs(np.einsum("ij,ij->i", normals, tri[:, 0]))))
-    scale = float(radius) / inradius * (1.0 + 1e-9)
-    return np.asarray(center, float) + unit * scale, triangles
-
-
 # ---------------------------------------------------------------------------
 # The built-in kinds.
-
-
-def _fmt(values) -> str:
-    return "[" + ", ".join(f"{float(v):.6g}" for v in values) + "]"
 
 
 def _aabb_kind() -> Kind:
@@ -263,12 +164,12 @@ def _sphere_kind(method: str) -> Kind:
 
 
 register(_aabb_kind(), aliases=("box",))
-for _k in (6, 14, 18, 26, 98):
+for _k in bvkit.KDOP_SIZES:
     register(_kdop_kind(_k))
-for _method in ("ritter", "epos6", "epos14", "epos26", "epos98", "exact"):
+for _method in bvkit.SPHERE_METHODS:
     register(_sphere_kind(_method), aliases=("sphere",) if _method == "epos26" else ())
 
 # The oriented boxes (bvkit.obb): obb:dito14, obb:dito26, obb:pca, obb:aabb.
-from ._obb_kinds import register_obb_kinds  # noqa: E402  (needs register, defined above)
+from ._obb_kinds import register_obb_kinds  # noqa: E402
 
 register_obb_kinds()

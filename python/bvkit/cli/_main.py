@@ -182,7 +182,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _check_png(path: str) -> None:
-    from bvkit._load import CliError
+    from bvkit.cli._load import CliError
 
     if not path.lower().endswith(".png"):
         raise CliError(f"{path}: the output must be a .png file")
@@ -192,7 +192,7 @@ def _check_png(path: str) -> None:
 
 
 def _write(text: str, out) -> None:
-    from bvkit._load import CliError
+    from bvkit.cli._load import CliError
 
     if out is None:
         print(text)
@@ -206,7 +206,7 @@ def _write(text: str, out) -> None:
 
 
 def _compute(args) -> int:
-    from bvkit import _compute
+    from bvkit.cli import _compute
 
     print(_compute.run(args.files, args.bv, args.format, args.target, args.threads))
     return 0
@@ -214,7 +214,7 @@ def _compute(args) -> int:
 
 def _bench(args) -> int:
     import bvkit
-    from bvkit import _bench, _load
+    from bvkit.cli import _bench, _load
 
     available = bvkit.targets()
     chosen = args.targets or available[1:]
@@ -257,7 +257,7 @@ def _bench(args) -> int:
 
 
 def _render(args) -> int:
-    from bvkit import _bench, _kinds, _load, _render
+    from bvkit.cli import _bench, _kinds, _load, _render
 
     _check_png(args.out)
     try:
@@ -287,7 +287,7 @@ def _render(args) -> int:
 
 
 def _render_bvh(args, elev, azim) -> int:
-    from bvkit import _bvh_render, _load
+    from bvkit.cli import _bvh_render, _load
 
     if len(args.files) != 1:
         raise _load.CliError("--bvh draws one file: give exactly one FILE")
@@ -301,7 +301,7 @@ def _render_bvh(args, elev, azim) -> int:
 
 
 def _plot(args) -> int:
-    from bvkit import _plot
+    from bvkit.cli import _plot
 
     _check_png(args.out)
     _plot.plot(_plot.read(args.bench_json), args.out)
@@ -310,7 +310,7 @@ def _plot(args) -> int:
 
 
 def _export(args) -> int:
-    from bvkit import _export, _kinds, _load
+    from bvkit.cli import _export, _kinds, _load
 
     kind = _kinds.parse(args.bv)
     suffix = os.path.splitext(args.out)[1].lower()
@@ -340,7 +340,7 @@ def main(argv=None) -> int:
     """Entry point of the ``bvkit`` script; returns the exit status."""
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv[:1] == ["demo"]:  # the demo parses its own arguments
-        from bvkit import demo
+        from bvkit.cli import demo
 
         return demo.main(argv[1:])
     parser = build_parser()
@@ -348,7 +348,7 @@ def main(argv=None) -> int:
     if args.command is None:
         parser.print_help()
         return 2
-    from bvkit._load import CliError
+    from bvkit.cli._load import CliError
 
     try:
         return _COMMANDS[args.command](args)

@@ -12,8 +12,8 @@ import json
 
 import numpy as np
 
-from bvkit import _bench, _kinds, _paper
-from bvkit._load import CliError
+from bvkit.cli import _bench, _kinds, _paper
+from bvkit.cli._load import CliError
 
 
 def read(path) -> dict:
