@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parent.parent
 # dependency-free bottom (raw bound types, rounding, small buffers, the small
 # exact solver; the thread chunking); the scalar references and the Highway
 # kernels sit on them; core (validation, the engine, partials, the public
-# functions) on those; the hierarchy and collision on core.
+# functions) on those; the hierarchy on core, collision queries on the hierarchy.
 LAYERS = {
     "api": set(),
     "base": {"api"},
@@ -33,8 +33,8 @@ LAYERS = {
     "reference": {"api", "base"},
     "kernels": {"api", "base", "parallel"},
     "core": {"api", "base", "parallel", "reference", "kernels"},
-    "collide": {"api", "base"},
-    "bvh": {"api", "base", "parallel", "core", "collide"},
+    "bvh": {"api", "base", "parallel", "core"},
+    "collide": {"api", "base", "parallel", "core", "bvh"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 
