@@ -176,6 +176,12 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bvkitConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/bvkitConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bvkit)
 
+# The PLY reader of the tests and the benchmarks (not part of the library).
+if(BVKIT_BUILD_TESTS OR BVKIT_BUILD_BENCH)
+  add_library(bvkit_ply STATIC tests/cpp/ply/ply_reader.cc)
+  target_include_directories(bvkit_ply PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp)
+  target_compile_features(bvkit_ply PUBLIC cxx_std_17)
+endif()
 if(BVKIT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests/cpp)

@@ -110,7 +110,7 @@ FUZZ_BIN := build/fuzz/fuzz_bvkit
 $(FUZZ_BIN): tests/fuzz/fuzz_bvkit.cc build
 	@mkdir -p build/fuzz
 	clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
-	  -Iinclude -Isrc -Itests/cpp $< $(BUILD)/tests/cpp/libbvkit_testing.a $(BUILD)/libbvkit.a \
+	  -Iinclude -Isrc -Itests/cpp $< $(BUILD)/tests/cpp/libbvkit_testing.a $(BUILD)/libbvkit_ply.a $(BUILD)/libbvkit.a \
 	  -lhwy -ltbb -lgmp -lgtest -lpthread -o $@
 
 # The partials' byte readers: their three sources are compiled into the target

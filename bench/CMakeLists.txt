@@ -11,7 +11,7 @@ add_executable(bvkit_bench
 # bvkit_bench.cc calls the scalar reference (the paper's "Seq") directly, from src/.
 # (and the repository root, for Highway's HWY_TARGET_INCLUDE "bench/stream_kernels.cc")
 target_include_directories(bvkit_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
-target_link_libraries(bvkit_bench PRIVATE bvkit::bvkit benchmark::benchmark hwy::hwy)
+target_link_libraries(bvkit_bench PRIVATE bvkit::bvkit bvkit_ply benchmark::benchmark hwy::hwy)
 
 # The streaming-read floor: Highway, one implementation per target, chosen at
 # run time; the same targets bvkit compiles.

@@ -38,6 +38,7 @@
 
 #include "best_compiler_loops.h"
 #include "bvkit/bvkit.h"
+#include "ply/ply_reader.h"
 #include "reference/reference.h"
 #include "stream_kernels.h"
 
@@ -106,78 +107,10 @@ std::vector<float> Gaussian(size_t n) {
   return xyz;
 }
 
-/// A tiny binary PLY reader: little-endian, element vertex with scalar
-/// properties (x, y, z among them, float or double; others skipped), then
-/// anything (faces are not read). Returns packed float xyz.
+/// A mesh's vertices as float32 (chair stores double: rounded to nearest).
 std::vector<float> ReadPly(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open " + path);
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind("ply", 0) != 0) throw std::runtime_error(path + ": not a PLY file");
-  size_t count = 0;
-  bool in_vertex = false, seen_vertex = false, little = false;
-  size_t record = 0;
-  int offset[3] = {-1, -1, -1};
-  bool is_double[3] = {false, false, false};
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::istringstream ls(line);
-    std::string word;
-    ls >> word;
-    if (word == "end_header") break;
-    if (word == "format") {
-      std::string fmt;
-      ls >> fmt;
-      little = fmt == "binary_little_endian";
-    } else if (word == "element") {
-      std::string what;
-      ls >> what;
-      in_vertex = what == "vertex" && !seen_vertex;
-      if (in_vertex) {
-        ls >> count;
-        seen_vertex = true;
-      }
-    } else if (word == "property" && in_vertex) {
-      std::string type, name;
-      ls >> type >> name;
-      if (type == "list") throw std::runtime_error(path + ": list property in vertex element");
-      size_t size = 0;
-      if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") size = 1;
-      else if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") size = 2;
-      else if (type == "int" || type == "uint" || type == "int32" || type == "uint32") size = 4;
-      else if (type == "float" || type == "float32") size = 4;
-      else if (type == "double" || type == "float64") size = 8;
-      else throw std::runtime_error(path + ": unknown property type " + type);
-      const int c = name == "x" ? 0 : name == "y" ? 1 : name == "z" ? 2 : -1;
-      if (c >= 0) {
-        if (size != 4 && size != 8) throw std::runtime_error(path + ": x/y/z must be float or double");
-        offset[c] = static_cast<int>(record);
-        is_double[c] = size == 8;
-      }
-      record += size;
-    }
-  }
-  if (!little) throw std::runtime_error(path + ": only binary_little_endian is read");
-  if (offset[0] < 0 || offset[1] < 0 || offset[2] < 0) throw std::runtime_error(path + ": no x, y, z");
-  // The vertex element must be the first one for this reader.
-  std::vector<char> raw(count * record);
-  in.read(raw.data(), static_cast<std::streamsize>(raw.size()));
-  if (static_cast<size_t>(in.gcount()) != raw.size()) throw std::runtime_error(path + ": truncated");
-  std::vector<float> xyz(3 * count);
-  for (size_t i = 0; i < count; ++i) {
-    for (int c = 0; c < 3; ++c) {
-      const char* p = raw.data() + i * record + offset[c];
-      if (is_double[c]) {
-        double d;
-        std::memcpy(&d, p, 8);
-        xyz[3 * i + c] = static_cast<float>(d);
-      } else {
-        std::memcpy(&xyz[3 * i + c], p, 4);
-      }
-    }
-  }
-  return xyz;
+  const bvkit::ply::PlyMesh mesh = bvkit::ply::ReadPly(path);
+  return std::vector<float>(mesh.xyz.begin(), mesh.xyz.end());
 }
 
 /// A data set in one layout, with the view the algorithms get and the

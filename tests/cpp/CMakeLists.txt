@@ -7,7 +7,7 @@ find_path(GMP_INCLUDE_DIR gmp.h REQUIRED)
 file(GLOB BVKIT_TESTING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/testing/*.cc)
 add_library(bvkit_testing STATIC ${BVKIT_TESTING_SOURCES})
 target_include_directories(bvkit_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src ${GMP_INCLUDE_DIR})
-target_link_libraries(bvkit_testing PUBLIC bvkit GTest::gtest ${GMP_LIBRARY})
+target_link_libraries(bvkit_testing PUBLIC bvkit bvkit_ply GTest::gtest ${GMP_LIBRARY})
 target_compile_definitions(bvkit_testing PUBLIC BVKIT_DEFAULT_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 
 file(GLOB BVKIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)

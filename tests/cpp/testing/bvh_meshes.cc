@@ -1,14 +1,11 @@
 #include "testing/bvh_meshes.h"
 
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <random>
-#include <sstream>
-#include <stdexcept>
 
+#include "ply/ply_reader.h"
 #include "testing/meshes.h"
 
 namespace bvkit::testing {
@@ -52,58 +49,13 @@ TriangleMesh Icosphere(int levels, double perturb, uint32_t seed) {
 
 namespace {
 
-size_t TypeSize(const std::string& t) {
-  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
-  if (t == "double" || t == "float64") return 8;
-  throw std::runtime_error("PLY: unknown type " + t);
-}
-
 TriangleMesh ReadTriangles(const std::string& name) {
-  const std::string path = MeshPath(name);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open " + path);
-  std::string line;
-  size_t vertices = 0, faces = 0, vertex_bytes = 0;
-  std::string element, count_type, index_type;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string word;
-    ls >> word;
-    if (word == "element") {
-      ls >> element;
-      (element == "vertex" ? vertices : faces) = 0;
-      size_t n;
-      ls >> n;
-      if (element == "vertex") vertices = n;
-      if (element == "face") faces = n;
-    } else if (word == "property" && element == "vertex") {
-      std::string type;
-      ls >> type;
-      vertex_bytes += TypeSize(type);
-    } else if (word == "property" && element == "face") {
-      std::string list;
-      ls >> list >> count_type >> index_type;
-    } else if (word == "end_header") {
-      break;
-    }
-  }
-  if (count_type != "uchar" || TypeSize(index_type) != 4) throw std::runtime_error(path + ": unexpected face type");
+  ply::PlyMesh file = ply::ReadPly(MeshPath(name), /*read_faces=*/true);
   TriangleMesh mesh;
-  mesh.xyz = LoadMesh(name).xyz64;
-  mesh.float32 = LoadMesh(name).stored_float32;
-  mesh.xyz32 = LoadMesh(name).xyz32;
-  if (mesh.vertex_count() != vertices) throw std::runtime_error(path + ": vertex count");
-  in.seekg(static_cast<std::streamoff>(vertices * vertex_bytes), std::ios::cur);
-  mesh.faces.resize(3 * faces);
-  for (size_t j = 0; j < faces; ++j) {
-    unsigned char n = 0;
-    in.read(reinterpret_cast<char*>(&n), 1);
-    if (n != 3) throw std::runtime_error(path + ": a face without 3 corners");
-    in.read(reinterpret_cast<char*>(&mesh.faces[3 * j]), 12);
-  }
-  if (!in) throw std::runtime_error(path + ": truncated faces");
+  mesh.float32 = file.stored_float32;
+  mesh.xyz32.assign(file.xyz.begin(), file.xyz.end());  // rounded to nearest float
+  mesh.xyz = std::move(file.xyz);
+  mesh.faces = std::move(file.faces);
   return mesh;
 }
 

@@ -1,5 +1,5 @@
 // Triangle meshes for the BVH tests: generated icospheres and the faces of
-// the shared PLY meshes (meshes.h reads their vertices only).
+// the shared PLY meshes (ply/ply_reader.h).
 #pragma once
 
 #include <cstdint>
