@@ -169,7 +169,7 @@ for _k in bvkit.KDOP_SIZES:
 for _method in bvkit.SPHERE_METHODS:
     register(_sphere_kind(_method), aliases=("sphere",) if _method == "epos26" else ())
 
-# The oriented boxes (bvkit.obb): obb:dito14, obb:dito26, obb:pca, obb:aabb.
+# The oriented boxes (bvkit.obb): obb:dito14, obb:dito26, obb:pca, obb:aabb, obb:minimal.
 from ._obb_kinds import register_obb_kinds  # noqa: E402
 
 register_obb_kinds()

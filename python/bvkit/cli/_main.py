@@ -15,7 +15,7 @@ import sys
 import time
 
 _KINDS_HELP = ("aabb, kdop6, kdop14, kdop18, kdop26, kdop98, ritter, epos6, epos14, epos26, "
-               "epos98, exact, obb (oriented box: obb:dito26, obb:dito14, obb:pca, obb:aabb) "
+               "epos98, exact, obb (oriented box: obb:dito26, obb:dito14, obb:pca, obb:aabb, obb:minimal) "
                "(also kdop:26, sphere:epos26)")  # fmt: skip
 
 

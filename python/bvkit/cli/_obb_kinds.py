@@ -1,11 +1,11 @@
 """The CLI volume kinds of the oriented boxes: "obb:dito26", "obb:dito14", "obb:pca", "obb:aabb",
 "obb:minimal".
 
-``register_obb_kinds()`` adds them to bvkit._kinds (compute, render as a wire
+``register_obb_kinds()`` adds them to bvkit.cli._kinds (compute, render as a wire
 box, export as a closed 12-triangle box); aliases "obb" (= obb:dito26),
 "dito26", "dito14" and "pca". JSON fields: center, axes (rows), half_extents,
-lo, hi (the slab form along the same axes). Timed by bench with a Python loop
-(no C++ timer name).
+lo, hi (the slab form along the same axes). Timed by bench in C++
+(bvkit._core.time_volume's "obb:METHOD").
 """
 
 from __future__ import annotations
