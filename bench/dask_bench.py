@@ -50,12 +50,11 @@ def main(argv=None) -> int:
     parser.add_argument("--json", help="also write the results here")
     args = parser.parse_args(argv)
 
+    import bvkit
+    import bvkit.dask as bd
     import dask
     import dask.array as da
     import distributed
-
-    import bvkit
-    import bvkit.dask as bd
 
     rows = -(-args.n // args.chunks)
     x = da.random.default_rng(args.seed).standard_normal(

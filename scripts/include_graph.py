@@ -91,10 +91,15 @@ def wrong_way(edges) -> list[str]:
     bad = []
     for (a, b), lines in sorted(edges.items()):
         if a not in LAYERS:
-            bad.append(f"src/{a} is not a known layer (add it to LAYERS in scripts/include_graph.py)")
+            bad.append(
+                f"src/{a} is not a known layer (add it to LAYERS in scripts/include_graph.py)"
+            )
         elif b not in LAYERS[a]:
-            bad += [f"wrong-way include ({a} may include {', '.join(sorted(LAYERS[a])) or 'nothing'}): {line}"
-                    for line in lines]
+            bad += [
+                f"wrong-way include ({a} may include "
+                f"{', '.join(sorted(LAYERS[a])) or 'nothing'}): {line}"
+                for line in lines
+            ]
     return bad
 
 

@@ -3,7 +3,8 @@
 
 Usage:
     scripts/perf_table.py [BENCH] [--reps N] [--min-time S] [--quick | --full]
-                          [--filter REGEX] [--interleave] [--out PATH] [--json PATH] [--from-json PATH ...]
+                          [--filter REGEX] [--interleave] [--out PATH] [--json PATH]
+                          [--from-json PATH ...]
 
 BENCH is the bvkit_bench binary; without it the script looks in build/bench/bench/,
 build/cpp/bench/ and build/dev/bench/. Build it with
@@ -32,11 +33,29 @@ import sys
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-ALGOS = ["aabb", "kdop14", "kdop18", "kdop26", "kdop98", "kdop26_extremes",
-         "ritter", "epos6", "epos14", "epos26", "epos98", "exact"]
+ALGOS = [
+    "aabb",
+    "kdop14",
+    "kdop18",
+    "kdop26",
+    "kdop98",
+    "kdop26_extremes",
+    "ritter",
+    "epos6",
+    "epos14",
+    "epos26",
+    "epos98",
+    "exact",
+]
 BASELINES = ["stream", "best_compiler_aabb", "best_compiler_kdop26"]
-GAUSS = ["gauss_4000", "gauss_30000", "gauss_100000", "gauss_330000", "gauss_1000000",
-         "gauss_10000000"]
+GAUSS = [
+    "gauss_4000",
+    "gauss_30000",
+    "gauss_100000",
+    "gauss_330000",
+    "gauss_1000000",
+    "gauss_10000000",
+]
 MESHES = ["frog", "chair", "tiger", "bunny", "horse", "golfball", "hand"]
 LAYOUTS = ["xyz32", "soa32", "stride32", "xyz64"]
 REF_TARGETS = ["seq", "scalar"]
@@ -67,7 +86,10 @@ def selections(mode, simd):
         "^%s/[^/]+/gauss_10000000/xyz32$" % alt(big_ref),
     ]
     if simd:
-        out.append("^%s/%s/gauss_10000000/xyz32$" % (alt([a for a in ALGOS if a not in big_ref]), alt(simd)))
+        out.append(
+            "^%s/%s/gauss_10000000/xyz32$"
+            % (alt([a for a in ALGOS if a not in big_ref]), alt(simd))
+        )
     # the other layouts
     out.append("^[^/]+/[^/]+/(gauss_100000|gauss_1000000)/(soa32|stride32|xyz64)$")
     # 1 and 2 threads and automatic, wall time (the paper's Table 5)
@@ -77,8 +99,12 @@ def selections(mode, simd):
 
 def list_targets(bench):
     """The SIMD targets bvkit_bench registered (all but seq, scalar, native)."""
-    out = subprocess.run([bench, "--benchmark_list_tests=true"], check=True, stdout=subprocess.PIPE,
-                         universal_newlines=True).stdout
+    out = subprocess.run(
+        [bench, "--benchmark_list_tests=true"],
+        check=True,
+        stdout=subprocess.PIPE,
+        universal_newlines=True,
+    ).stdout
     seen = []
     for line in out.splitlines():
         parts = line.strip().split("/")
@@ -98,8 +124,13 @@ def find_bench(explicit):
 
 
 def run_bench(bench, flt, reps, min_time, interleave=False):
-    cmd = [bench, "--benchmark_filter=" + flt, "--benchmark_format=json",
-           "--benchmark_repetitions=%d" % reps, "--benchmark_min_time=%g" % min_time]
+    cmd = [
+        bench,
+        "--benchmark_filter=" + flt,
+        "--benchmark_format=json",
+        "--benchmark_repetitions=%d" % reps,
+        "--benchmark_min_time=%g" % min_time,
+    ]
     if reps > 1:
         cmd.append("--benchmark_report_aggregates_only=true")
     if interleave:
@@ -132,15 +163,24 @@ def collect(docs):
                 continue
             if "ns_per_point" not in r:
                 continue
-            res[name] = {"ns": float(r["ns_per_point"]), "points": int(r.get("points", 0)),
-                         "cv": cvs.get(name), "reps": int(r.get("repetitions", 1))}
+            res[name] = {
+                "ns": float(r["ns_per_point"]),
+                "points": int(r.get("points", 0)),
+                "cv": cvs.get(name),
+                "reps": int(r.get("repetitions", 1)),
+            }
     return res, context
 
 
 def sh(cmd):
     try:
-        return subprocess.run(cmd, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
-                              universal_newlines=True).stdout.strip()
+        return subprocess.run(
+            cmd,
+            cwd=REPO,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.DEVNULL,
+            universal_newlines=True,
+        ).stdout.strip()
     except OSError:
         return ""
 
@@ -211,8 +251,7 @@ class Table:
         return "%s %s" % (d, short_count(n)) if n else d
 
     def header(self, first, cols):
-        return ["| " + first + " | " + " | ".join(cols) + " |",
-                "|---|" + "---:|" * len(cols)]
+        return ["| " + first + " | " + " | ".join(cols) + " |", "|---|" + "---:|" * len(cols)]
 
     def grid(self, first, rows, data):
         """rows: [(label, fn(data) -> str)]"""
@@ -234,12 +273,17 @@ def short_count(n):
 
 def provenance(bench):
     """Commit and tree state when the run starts (others may commit during it)."""
-    meta = {"commit": sh(["git", "rev-parse", "--short", "HEAD"]) or "unknown",
-            "dirty": bool(sh(["git", "--no-optional-locks", "status", "--porcelain",
-                              "--untracked-files=no"])),
-            "date": datetime.datetime.now().strftime("%Y-%m-%d %H:%M")}
+    meta = {
+        "commit": sh(["git", "rev-parse", "--short", "HEAD"]) or "unknown",
+        "dirty": bool(
+            sh(["git", "--no-optional-locks", "status", "--porcelain", "--untracked-files=no"])
+        ),
+        "date": datetime.datetime.now().strftime("%Y-%m-%d %H:%M"),
+    }
     if bench and os.path.exists(bench):
-        meta["built"] = datetime.datetime.fromtimestamp(os.path.getmtime(bench)).strftime("%Y-%m-%d %H:%M")
+        meta["built"] = datetime.datetime.fromtimestamp(os.path.getmtime(bench)).strftime(
+            "%Y-%m-%d %H:%M"
+        )
     return meta
 
 
@@ -252,8 +296,10 @@ def _compiler_registers():
         return "GCC vectorises it with the widest registers -march=native allows"
     if " avx512f" in flags:
         return "GCC vectorises it with zmm registers"
-    return ("this CPU has no AVX-512, so GCC vectorises it with ymm registers, "
-            "the widest -march=native allows")
+    return (
+        "this CPU has no AVX-512, so GCC vectorises it with ymm registers, "
+        "the widest -march=native allows"
+    )
 
 
 def render(res, context, args, cmdline, wall, meta):
@@ -271,40 +317,70 @@ def render(res, context, args, cmdline, wall, meta):
     L.append(cmdline)
     L.append("```")
     L.append("")
-    L.append("- **Machine:** %s, %d CPUs%s." % (model, ncpu, (" (" + caches + ")") if caches else ""))
-    L.append("- **Date:** %s. **Commit:** `%s`%s (%s)%s." % (
-        today, commit, " with uncommitted changes in the working tree" if dirty else "",
-        meta.get("when", "at the start of the run"),
-        "; `bvkit_bench` built %s" % meta["built"] if meta.get("built") else ""))
-    L.append("- **bvkit targets here:** %s (Google Benchmark sees %s CPUs at %s MHz)." % (
-        context.get("bvkit_targets", "?"), context.get("num_cpus", "?"), context.get("mhz_per_cpu", "?")))
+    L.append(
+        "- **Machine:** %s, %d CPUs%s." % (model, ncpu, (" (" + caches + ")") if caches else "")
+    )
+    L.append(
+        "- **Date:** %s. **Commit:** `%s`%s (%s)%s."
+        % (
+            today,
+            commit,
+            " with uncommitted changes in the working tree" if dirty else "",
+            meta.get("when", "at the start of the run"),
+            "; `bvkit_bench` built %s" % meta["built"] if meta.get("built") else "",
+        )
+    )
+    L.append(
+        "- **bvkit targets here:** %s (Google Benchmark sees %s CPUs at %s MHz)."
+        % (
+            context.get("bvkit_targets", "?"),
+            context.get("num_cpus", "?"),
+            context.get("mhz_per_cpu", "?"),
+        )
+    )
     reps = sorted(v["reps"] for v in res.values() if "reps" in v)
     reps = reps[len(reps) // 2] if reps else args.reps
     cvs = sorted(v["cv"] for v in res.values() if v.get("cv") is not None)
     noise = ""
     if cvs:
-        noise = (" Spread of the repetitions (coefficient of variation of ns/point): median %.1f%%, "
-                 "90th percentile %.1f%%." % (100 * cvs[len(cvs) // 2], 100 * cvs[int(0.9 * (len(cvs) - 1))]))
-    L.append("- **Method:** one thread (`Options.threads = 1`), median of %d repetitions "
-             "(min time %gs each%s) of Google Benchmark's CPU time, in **ns per point**; "
-             "%d benchmarks%s. The machine is shared (other engineers compile on it): "
-             "treat absolute times as rough, ratios as what matters.%s" % (
-                 reps, args.min_time, ", randomly interleaved" if args.interleave else "",
-                 len(res), "" if wall is None else ", %.0f s of wall time" % wall,
-                 noise))
-    L.append("- **Targets:** `seq` = the scalar reference functions called directly "
-             "(`bvkit::reference::*`, the paper's Seq: no validation, no finishing of the k-DOP, "
-             "compiled without auto-vectorisation); `scalar` = the public API with "
-             "`Options.target = \"scalar\"` (validation + the same reference + finishing); "
-             "the SIMD targets = the public API with that target.")
-    L.append("- **Data:** `gN` = N gaussian points (fixed seed), packed float32 xyz unless a layout "
-             "says otherwise; the meshes from `$BVKIT_MESHES` as stored (chair is stored in double "
-             "and converted to float32). The L2 holds about 170k packed float32 points.")
-    L.append("- **Baselines:** `stream` = a Highway sum of the same buffer (8 accumulators, the "
-             "read floor) for each SIMD target; `best_compiler_*` = the plain `std::min`/`std::max` "
-             "scalar AABB / 26-DOP loop compiled with `-O3 -march=native -ffast-math "
-             "-mprefer-vector-width=512` (%s), with no validation, "
-             "local origin or outward rounding." % _compiler_registers())
+        noise = (
+            " Spread of the repetitions (coefficient of variation of ns/point): median %.1f%%, "
+            "90th percentile %.1f%%."
+            % (100 * cvs[len(cvs) // 2], 100 * cvs[int(0.9 * (len(cvs) - 1))])
+        )
+    L.append(
+        "- **Method:** one thread (`Options.threads = 1`), median of %d repetitions "
+        "(min time %gs each%s) of Google Benchmark's CPU time, in **ns per point**; "
+        "%d benchmarks%s. The machine is shared (other engineers compile on it): "
+        "treat absolute times as rough, ratios as what matters.%s"
+        % (
+            reps,
+            args.min_time,
+            ", randomly interleaved" if args.interleave else "",
+            len(res),
+            "" if wall is None else ", %.0f s of wall time" % wall,
+            noise,
+        )
+    )
+    L.append(
+        "- **Targets:** `seq` = the scalar reference functions called directly "
+        "(`bvkit::reference::*`, the paper's Seq: no validation, no finishing of the k-DOP, "
+        "compiled without auto-vectorisation); `scalar` = the public API with "
+        '`Options.target = "scalar"` (validation + the same reference + finishing); '
+        "the SIMD targets = the public API with that target."
+    )
+    L.append(
+        "- **Data:** `gN` = N gaussian points (fixed seed), packed float32 xyz unless a layout "
+        "says otherwise; the meshes from `$BVKIT_MESHES` as stored (chair is stored in double "
+        "and converted to float32). The L2 holds about 170k packed float32 points."
+    )
+    L.append(
+        "- **Baselines:** `stream` = a Highway sum of the same buffer (8 accumulators, the "
+        "read floor) for each SIMD target; `best_compiler_*` = the plain `std::min`/`std::max` "
+        "scalar AABB / 26-DOP loop compiled with `-O3 -march=native -ffast-math "
+        "-mprefer-vector-width=512` (%s), with no validation, "
+        "local origin or outward rounding." % _compiler_registers()
+    )
     L.append("")
 
     # --- key table
@@ -322,22 +398,32 @@ def render(res, context, args, cmdline, wall, meta):
             cells += [fmt_ratio(t.ratio(t.ns(a, "seq", d), t.ns(a, tg, d))) for tg in t.simd]
             L.append("| %s | %s |" % (a, " | ".join(cells)))
         L.append("")
-        ratios = [("aabb / stream", lambda tg: t.ratio(t.ns("aabb", tg, d), t.ns("stream", tg, d))),
-                  ("aabb / best_compiler_aabb",
-                   lambda tg: t.ratio(t.ns("aabb", tg, d), t.ns("best_compiler_aabb", "native", d))),
-                  ("kdop26 / best_compiler_kdop26",
-                   lambda tg: t.ratio(t.ns("kdop26", tg, d), t.ns("best_compiler_kdop26", "native", d))),
-                  ("epos26 / kdop26", lambda tg: t.ratio(t.ns("epos26", tg, d), t.ns("kdop26", tg, d))),
-                  ("exact / kdop26", lambda tg: t.ratio(t.ns("exact", tg, d), t.ns("kdop26", tg, d)))]
+        ratios = [
+            ("aabb / stream", lambda tg: t.ratio(t.ns("aabb", tg, d), t.ns("stream", tg, d))),
+            (
+                "aabb / best_compiler_aabb",
+                lambda tg: t.ratio(t.ns("aabb", tg, d), t.ns("best_compiler_aabb", "native", d)),
+            ),
+            (
+                "kdop26 / best_compiler_kdop26",
+                lambda tg: t.ratio(
+                    t.ns("kdop26", tg, d), t.ns("best_compiler_kdop26", "native", d)
+                ),
+            ),
+            ("epos26 / kdop26", lambda tg: t.ratio(t.ns("epos26", tg, d), t.ns("kdop26", tg, d))),
+            ("exact / kdop26", lambda tg: t.ratio(t.ns("exact", tg, d), t.ns("kdop26", tg, d))),
+        ]
         head = ["time ratio"] + t.targets
         L.append("| " + " | ".join(head) + " |")
         L.append("|---|" + "---:|" * (len(head) - 1))
         for label, fn in ratios:
             L.append("| %s | %s |" % (label, " | ".join(fmt_ratio(fn(tg)) for tg in t.targets)))
         L.append("")
-    L.append("`stream` is measured per SIMD target; `best_compiler_*` have one build (`native`). "
-             "\"X vs seq\" is seq ns / X ns; a time ratio a / b is a ns / b ns (below 1: a is faster), "
-             "each at the same target; there is no seq or scalar stream.")
+    L.append(
+        "`stream` is measured per SIMD target; `best_compiler_*` have one build (`native`). "
+        '"X vs seq" is seq ns / X ns; a time ratio a / b is a ns / b ns (below 1: a is faster), '
+        "each at the same target; there is no seq or scalar stream."
+    )
     L.append("")
 
     # --- baselines over all data sets
@@ -349,25 +435,49 @@ def render(res, context, args, cmdline, wall, meta):
     for tg in t.simd:
         rows.append(("stream " + tg, lambda d, tg=tg: fmt_ns(t.ns("stream", tg, d))))
     rows.append(("best_compiler_aabb", lambda d: fmt_ns(t.ns("best_compiler_aabb", "native", d))))
-    rows.append(("best_compiler_kdop26", lambda d: fmt_ns(t.ns("best_compiler_kdop26", "native", d))))
+    rows.append(
+        ("best_compiler_kdop26", lambda d: fmt_ns(t.ns("best_compiler_kdop26", "native", d)))
+    )
     for tg in t.simd:
-        rows.append(("aabb / stream, " + tg,
-                     lambda d, tg=tg: fmt_ratio(t.ratio(t.ns("aabb", tg, d), t.ns("stream", tg, d)))))
+        rows.append(
+            (
+                "aabb / stream, " + tg,
+                lambda d, tg=tg: fmt_ratio(t.ratio(t.ns("aabb", tg, d), t.ns("stream", tg, d))),
+            )
+        )
     for tg in ["seq"] + t.simd:
-        rows.append(("aabb %s / best_compiler_aabb" % tg,
-                     lambda d, tg=tg: fmt_ratio(t.ratio(t.ns("aabb", tg, d),
-                                                        t.ns("best_compiler_aabb", "native", d)))))
+        rows.append(
+            (
+                "aabb %s / best_compiler_aabb" % tg,
+                lambda d, tg=tg: fmt_ratio(
+                    t.ratio(t.ns("aabb", tg, d), t.ns("best_compiler_aabb", "native", d))
+                ),
+            )
+        )
     for tg in ["seq"] + t.simd:
-        rows.append(("kdop26 %s / best_compiler_kdop26" % tg,
-                     lambda d, tg=tg: fmt_ratio(t.ratio(t.ns("kdop26", tg, d),
-                                                        t.ns("best_compiler_kdop26", "native", d)))))
+        rows.append(
+            (
+                "kdop26 %s / best_compiler_kdop26" % tg,
+                lambda d, tg=tg: fmt_ratio(
+                    t.ratio(t.ns("kdop26", tg, d), t.ns("best_compiler_kdop26", "native", d))
+                ),
+            )
+        )
     for a in ["kdop14", "kdop26"]:
         for tg in t.simd:
-            rows.append(("%s seq / %s" % (a, tg),
-                         lambda d, a=a, tg=tg: fmt_ratio(t.ratio(t.ns(a, "seq", d), t.ns(a, tg, d)))))
+            rows.append(
+                (
+                    "%s seq / %s" % (a, tg),
+                    lambda d, a=a, tg=tg: fmt_ratio(t.ratio(t.ns(a, "seq", d), t.ns(a, tg, d))),
+                )
+            )
     for tg in t.targets:
-        rows.append(("epos26 / kdop26, " + tg,
-                     lambda d, tg=tg: fmt_ratio(t.ratio(t.ns("epos26", tg, d), t.ns("kdop26", tg, d)))))
+        rows.append(
+            (
+                "epos26 / kdop26, " + tg,
+                lambda d, tg=tg: fmt_ratio(t.ratio(t.ns("epos26", tg, d), t.ns("kdop26", tg, d))),
+            )
+        )
     L += t.grid("", rows, t.data)
     L.append("")
 
@@ -388,8 +498,10 @@ def render(res, context, args, cmdline, wall, meta):
         for tg in ["scalar"] + t.simd:
             L.append("### %s" % tg)
             L.append("")
-            rows = [(a, lambda d, a=a, tg=tg: fmt_ratio(t.ratio(t.ns(a, "seq", d), t.ns(a, tg, d))))
-                    for a in ALGOS]
+            rows = [
+                (a, lambda d, a=a, tg=tg: fmt_ratio(t.ratio(t.ns(a, "seq", d), t.ns(a, tg, d))))
+                for a in ALGOS
+            ]
             L += t.grid("algorithm", rows, t.data)
             L.append("")
 
@@ -398,10 +510,12 @@ def render(res, context, args, cmdline, wall, meta):
     if small in t.data and mid in t.data:
         L.append("## Fixed cost per call")
         L.append("")
-        L.append("Estimated as 4000 x (ns/point at 4k - ns/point at 30k), in microseconds: what a call "
-                 "costs beyond its per-point work (dispatch, validation, allocation, setup); a rough "
-                 "difference of two noisy medians (negative values are noise). A few microseconds "
-                 "is the whole budget of a 4k-point AABB.")
+        L.append(
+            "Estimated as 4000 x (ns/point at 4k - ns/point at 30k), in microseconds: what a call "
+            "costs beyond its per-point work (dispatch, validation, allocation, setup); a rough "
+            "difference of two noisy medians (negative values are noise). A few microseconds "
+            "is the whole budget of a 4k-point AABB."
+        )
         L.append("")
         head = ["us per call"] + t.targets
         L.append("| " + " | ".join(head) + " |")
@@ -415,22 +529,33 @@ def render(res, context, args, cmdline, wall, meta):
         L.append("")
 
     # --- layouts
-    lay_data = [d for d in GAUSS
-                if any(t.ns(a, tg, d, l) is not None for a in ("aabb", "kdop26", "stream")
-                       for tg in t.targets + t.simd for l in LAYOUTS[1:])]
+    lay_data = [
+        d
+        for d in GAUSS
+        if any(
+            t.ns(a, tg, d, lay) is not None
+            for a in ("aabb", "kdop26", "stream")
+            for tg in t.targets + t.simd
+            for lay in LAYOUTS[1:]
+        )
+    ]
     if lay_data:
         L.append("## Layouts")
         L.append("")
-        L.append("ns per point on the gaussian sets: `xyz32` packed float32, `soa32` three float "
-                 "arrays, `stride32` float xyz in a 32-byte vertex record, `xyz64` packed float64. "
-                 "`stream` reads the layout's whole buffer (12, 12, 32, 24 bytes per point).")
+        L.append(
+            "ns per point on the gaussian sets: `xyz32` packed float32, `soa32` three float "
+            "arrays, `stride32` float xyz in a 32-byte vertex record, `xyz64` packed float64. "
+            "`stream` reads the layout's whole buffer (12, 12, 32, 24 bytes per point)."
+        )
         L.append("")
-        head = ["algorithm", "target"] + ["%s %s" % (t.data_label(d), l) for d in lay_data for l in LAYOUTS]
+        head = ["algorithm", "target"] + [
+            "%s %s" % (t.data_label(d), lay) for d in lay_data for lay in LAYOUTS
+        ]
         L.append("| " + " | ".join(head) + " |")
         L.append("|---|---|" + "---:|" * (len(head) - 2))
         for a in ("aabb", "kdop26", "stream"):
-            for tg in (t.simd if a == "stream" else t.targets):
-                cells = [fmt_ns(t.ns(a, tg, d, l)) for d in lay_data for l in LAYOUTS]
+            for tg in t.simd if a == "stream" else t.targets:
+                cells = [fmt_ns(t.ns(a, tg, d, lay)) for d in lay_data for lay in LAYOUTS]
                 L.append("| %s | %s | %s |" % (a, tg, " | ".join(cells)))
         L.append("")
 
@@ -440,15 +565,18 @@ def render(res, context, args, cmdline, wall, meta):
         p = n.split("/")
         if len(p) >= 4 and p[0].startswith("threads_") and "ns" in v and v.get("points"):
             target, _, count = p[1].rpartition("_")
-            thr[(p[2], p[0][len("threads_"):], count)] = (v["ns"] * v["points"] / 1e6, target)
+            thr[(p[2], p[0][len("threads_") :], count)] = (v["ns"] * v["points"] / 1e6, target)
     if thr:
         target = next(iter(thr.values()))[1]
         L.append("## Threads: the paper's Table 5")
         L.append("")
-        L.append("Wall time in ms on %s with 1 and 2 threads and `threads=None` (auto), the same "
-                 "repetitions as above; ratios are 1-thread time / other time. Google Benchmark runs "
-                 "each configuration's repetitions back to back, so on a drifting VM these ratios "
-                 "carry the drift: `bench/thread_ratios.cc` interleaves them (docs/parallel.md)." % target)
+        L.append(
+            "Wall time in ms on %s with 1 and 2 threads and `threads=None` (auto), the same "
+            "repetitions as above; ratios are 1-thread time / other time. Google Benchmark runs "
+            "each configuration's repetitions back to back, so on a drifting VM these ratios "
+            "carry the drift: `bench/thread_ratios.cc` interleaves them (docs/parallel.md)."
+            % target
+        )
         L.append("")
         L.append("| data | algorithm | 1 thread ms | 2 threads ms | auto ms | 2 vs 1 | auto vs 1 |")
         L.append("|---|---|---:|---:|---:|---:|---:|")
@@ -476,24 +604,38 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("bench", nargs="?", help="path of bvkit_bench")
     ap.add_argument("--reps", type=int, default=5, help="repetitions; the median is reported (5)")
-    ap.add_argument("--min-time", type=float, default=0.01,
-                    help="benchmark_min_time per repetition, seconds (0.01)")
+    ap.add_argument(
+        "--min-time",
+        type=float,
+        default=0.01,
+        help="benchmark_min_time per repetition, seconds (0.01)",
+    )
     mode = ap.add_mutually_exclusive_group()
     mode.add_argument("--quick", action="store_true", help="a few algorithms on 3 data sets")
     mode.add_argument("--full", action="store_true", help="every registered benchmark (long)")
-    ap.add_argument("--filter", action="append",
-                    help="benchmark_filter regex instead of the mode's (repeatable)")
-    ap.add_argument("--interleave", action="store_true",
-                    help="random interleaving of repetitions (for a machine whose speed drifts)")
+    ap.add_argument(
+        "--filter",
+        action="append",
+        help="benchmark_filter regex instead of the mode's (repeatable)",
+    )
+    ap.add_argument(
+        "--interleave",
+        action="store_true",
+        help="random interleaving of repetitions (for a machine whose speed drifts)",
+    )
     ap.add_argument("--out", default=os.path.join(REPO, "docs", "performance.md"))
     ap.add_argument("--json", help="also save the raw benchmark JSON (and the run's commit) here")
-    ap.add_argument("--from-json", action="append",
-                    help="render from saved JSON instead of running (repeatable)")
+    ap.add_argument(
+        "--from-json",
+        action="append",
+        help="render from saved JSON instead of running (repeatable)",
+    )
     args = ap.parse_args()
 
     modename = "quick" if args.quick else "full" if args.full else "default"
     cmdline = "python3 scripts/perf_table.py" + "".join(
-        a for a, on in ((" --quick", args.quick), (" --full", args.full)) if on)
+        a for a, on in ((" --quick", args.quick), (" --full", args.full)) if on
+    )
     if args.reps != 5:
         cmdline += " --reps %d" % args.reps
     if args.min_time != 0.01:

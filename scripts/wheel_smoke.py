@@ -11,9 +11,8 @@ from __future__ import annotations
 import os
 import sys
 
-import numpy as np
-
 import bvkit
+import numpy as np
 
 here = os.path.dirname(os.path.abspath(bvkit.__file__))
 assert "site-packages" in here, f"bvkit imported from {here}, not from an installed wheel"

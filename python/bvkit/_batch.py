@@ -27,10 +27,10 @@ The rules for the arguments, in one place (the public functions refer here):
 Results are named tuples (bvkit._batch_results: AabbBatch, KdopBatch,
 SphereBatch, ObbBatch) of fresh, writable float64 numpy arrays (the library
 writes into them directly): they unpack as ``lo, hi = ...`` and have names
-(``.lo``, ``.hi``, ``.centers``, ``.radii``, ``.volumes``), row i for object i, bit-identical to calling the
-single-object function on object i (for every target and thread count). An
-empty object (offsets[i] == offsets[i+1]) gets the empty volume: lo = +inf
-and hi = -inf in every column; center (0, 0, 0) and radius -1.
+(``.lo``, ``.hi``, ``.centers``, ``.radii``, ``.volumes``), row i for object i,
+bit-identical to calling the single-object function on object i (for every
+target and thread count). An empty object (offsets[i] == offsets[i+1]) gets the
+empty volume: lo = +inf and hi = -inf in every column; center (0, 0, 0) and radius -1.
 
 nan_policy: "raise" (default) raises ValueError naming the first row with a
 NaN or infinite coordinate; "omit" drops such rows (from the object they
@@ -116,7 +116,9 @@ def _omit_rows(array: np.ndarray, offsets: np.ndarray, indices):
         or offsets[-1] != length
         or np.any(np.diff(offsets) < 0)
         or (indices is not None and indices.size and int(indices.max()) >= array.shape[0])
-        or (indices is not None and indices.dtype.kind == "i" and indices.size and indices.min() < 0)
+        or (
+            indices is not None and indices.dtype.kind == "i" and indices.size and indices.min() < 0
+        )
     ):
         return array, offsets, indices
     if not keep.any():
@@ -171,7 +173,14 @@ def aabb_batch(points, offsets, *, indices=None, target=None, threads=None, nan_
 
 
 def kdop_batch(
-    points, offsets, k=26, *, normals=None, indices=None, target=None, threads=None,
+    points,
+    offsets,
+    k=26,
+    *,
+    normals=None,
+    indices=None,
+    target=None,
+    threads=None,
     nan_policy="raise",
 ):
     """The k-DOPs of m objects in one call, all over the same directions.
@@ -205,7 +214,13 @@ def kdop_batch(
 
 
 def sphere_batch(
-    points, offsets, method="epos26", *, indices=None, target=None, threads=None,
+    points,
+    offsets,
+    method="epos26",
+    *,
+    indices=None,
+    target=None,
+    threads=None,
     nan_policy="raise",
 ):
     """Bounding spheres of m objects in one call, all by the same method.

@@ -20,9 +20,21 @@ __all__ = ["Bvh", "bvh", "BVH_VOLUMES", "BVH_SPLITS"]
 
 #: The names bv= accepts (a custom k-DOP: bv="kdop" with normals=).
 BVH_VOLUMES = (
-    "aabb", "kdop6", "kdop14", "kdop18", "kdop26", "kdop98",
-    "sphere:ritter", "sphere:epos6", "sphere:epos14", "sphere:epos26", "sphere:epos98", "sphere:exact",
-    "obb:dito26", "obb:dito14", "obb:pca",
+    "aabb",
+    "kdop6",
+    "kdop14",
+    "kdop18",
+    "kdop26",
+    "kdop98",
+    "sphere:ritter",
+    "sphere:epos6",
+    "sphere:epos14",
+    "sphere:epos26",
+    "sphere:epos98",
+    "sphere:exact",
+    "obb:dito26",
+    "obb:dito14",
+    "obb:pca",
 )
 #: The names split= accepts.
 BVH_SPLITS = ("sah", "median")
@@ -39,14 +51,20 @@ def _as_faces(faces) -> np.ndarray:
     try:
         array = np.asarray(faces)
     except (ValueError, TypeError) as error:
-        raise ValueError(f"faces must have shape (m, 3): cannot make an array of it ({error})") from None
+        raise ValueError(
+            f"faces must have shape (m, 3): cannot make an array of it ({error})"
+        ) from None
     if array.dtype.kind not in "iu":
         raise TypeError(f"faces must be an integer array, got dtype {array.dtype}")
     if array.ndim != 2 or array.shape[1] != 3:
         raise ValueError(f"faces must have shape (m, 3), got {array.shape}")
     if array.shape[0] == 0:
         raise ValueError("faces is empty")
-    if array.dtype.kind == "u" and array.dtype.itemsize == 8 and int(array.max()) > np.iinfo(np.int64).max:
+    if (
+        array.dtype.kind == "u"
+        and array.dtype.itemsize == 8
+        and int(array.max()) > np.iinfo(np.int64).max
+    ):
         raise ValueError(f"faces holds {int(array.max())}, out of range")
     if array.dtype == np.int32 or array.dtype == np.int64:
         if not array.dtype.isnative:
@@ -77,12 +95,23 @@ def _volume(bv, normals):
     elif bv == "obb":
         bv = "obb:dito26"
     if bv not in BVH_VOLUMES:
-        raise ValueError(f"unknown bv {bv!r}; expected one of {', '.join(BVH_VOLUMES)} (or 'kdop' with normals=)")
+        raise ValueError(
+            f"unknown bv {bv!r}; expected one of {', '.join(BVH_VOLUMES)} (or 'kdop' with normals=)"
+        )
     return bv, None
 
 
-def bvh(mesh_or_points, faces=None, *, bv="kdop26", leaf_size=4, split="sah", target=None, threads=None,
-        normals=None) -> "Bvh":
+def bvh(
+    mesh_or_points,
+    faces=None,
+    *,
+    bv="kdop26",
+    leaf_size=4,
+    split="sah",
+    target=None,
+    threads=None,
+    normals=None,
+) -> "Bvh":
     """A bounding volume hierarchy over a triangle mesh or a point set.
 
     mesh_or_points: an (n, 3) float32/float64 vertex array (any strides, read
@@ -106,10 +135,13 @@ def bvh(mesh_or_points, faces=None, *, bv="kdop26", leaf_size=4, split="sah", ta
     leaf = _leaf_size(leaf_size)
     target_name, thread_count = _options(target, threads)
     if faces is None:
-        core = _core.Bvh.build_points(vertices, bv, directions, split, leaf, target_name, thread_count)
+        core = _core.Bvh.build_points(
+            vertices, bv, directions, split, leaf, target_name, thread_count
+        )
     else:
-        core = _core.Bvh.build_triangles(vertices, _as_faces(faces), bv, directions, split, leaf, target_name,
-                                         thread_count)
+        core = _core.Bvh.build_triangles(
+            vertices, _as_faces(faces), bv, directions, split, leaf, target_name, thread_count
+        )
     return Bvh(core)
 
 
@@ -189,7 +221,8 @@ class Bvh:
         return np.flatnonzero(self.nodes["depth"] == depth)
 
     def sah_cost(self) -> float:
-        """SAH cost of the tree's boxes (traversal and intersection cost 1), relative to the root's area."""
+        """SAH cost of the tree's boxes (traversal and intersection cost 1), relative
+        to the root's area."""
         return self._core.sah_cost()
 
     def refit(self, vertices, *, target=None, threads=None) -> "Bvh":
@@ -228,5 +261,7 @@ class Bvh:
 
     def __repr__(self) -> str:
         kind = "triangles" if self._core.triangles else "points"
-        return (f"Bvh(bv={self.bv!r}, split={self.split!r}, leaf_size={self.leaf_size}, "
-                f"{self._core.primitive_count} {kind}, {self.node_count} nodes)")
+        return (
+            f"Bvh(bv={self.bv!r}, split={self.split!r}, leaf_size={self.leaf_size}, "
+            f"{self._core.primitive_count} {kind}, {self.node_count} nodes)"
+        )

@@ -10,7 +10,6 @@ buffer as it is, header and checksum included).
 from pathlib import Path
 
 import numpy as np
-
 from bvkit import _core
 
 OUT = Path(__file__).resolve().parent / "corpus_partials"
@@ -28,7 +27,12 @@ def main() -> None:
         "kdop6_extremes": (1, _core.KdopPartial.of(p32, 6, origin=origin, extremes=True)),
         "kdop26_extremes": (1, _core.KdopPartial.of(p32, 26, origin=origin, extremes=True)),
         "kdop14": (1, _core.KdopPartial.of(p32, 14, origin=origin)),
-        "kdop_custom": (1, _core.KdopPartial.of(p32, normals=rng.normal(size=(5, 3)), origin=origin, extremes=True)),
+        "kdop_custom": (
+            1,
+            _core.KdopPartial.of(
+                p32, normals=rng.normal(size=(5, 3)), origin=origin, extremes=True
+            ),
+        ),
         "kdop26_wide": (1, _core.KdopPartial.of(p64, 26, origin=origin, extremes=True, wide=True)),
         "growth": (2, _core.SphereGrowthPartial.of(p32, np.zeros(3), 0.5)),
         "far": (3, _core.MinimumSphereSearch.scan_round(p32, np.zeros(3), 0.5, 8)),

@@ -169,7 +169,9 @@ def assert_minimum_sphere(sphere, points, center_rounding: float = 0.0) -> None:
     s = p[support]
     r = sphere.radius
     scale = max(float(np.abs(p).max()), 1e-300)
-    shift = 4 * center_rounding  # |center error| <= sqrt(3)/2 spacing; the radius rounds up by as much
+    shift = (
+        4 * center_rounding
+    )  # |center error| <= sqrt(3)/2 spacing; the radius rounds up by as much
     distances = np.linalg.norm(s - sphere.center, axis=1)
     assert np.all(np.abs(distances - r) <= 1e-9 * scale + shift), (distances, r)
     # center = sum(lambda_i s_i), sum(lambda) = 1, lambda >= 0 (a convex combination)

@@ -104,11 +104,27 @@ def _coplanar(draw, dtype):
         p[axis] = level
         rows.append(p)
     if draw(st.booleans()):  # the integer plane x + y + z = 7
-        rows = [[a, b, 7 - a - b] for a, b in ((draw(_small_int(-20, 20)), draw(_small_int(-20, 20))) for _ in range(n))]
+        rows = [
+            [a, b, 7 - a - b]
+            for a, b in ((draw(_small_int(-20, 20)), draw(_small_int(-20, 20))) for _ in range(n))
+        ]
     return rows
 
 
-_CIRCLE_25 = [(3, 4), (4, 3), (-3, 4), (-4, 3), (3, -4), (4, -3), (-3, -4), (-4, -3), (5, 0), (0, 5), (-5, 0), (0, -5)]
+_CIRCLE_25 = [
+    (3, 4),
+    (4, 3),
+    (-3, 4),
+    (-4, 3),
+    (3, -4),
+    (4, -3),
+    (-3, -4),
+    (-4, -3),
+    (5, 0),
+    (0, 5),
+    (-5, 0),
+    (0, -5),
+]
 
 
 def _cocircular(draw, dtype):
@@ -172,7 +188,9 @@ def _far_offset(draw, dtype):
     spread = draw(st.sampled_from([1.0, 10.0, 100.0]))
     n = draw(st.integers(1, 60))
     offset = [1e7, -1e7, 1e7]
-    return [[offset[c] + draw(_finite(np.float64, -spread, spread)) for c in range(3)] for _ in range(n)]
+    return [
+        [offset[c] + draw(_finite(np.float64, -spread, spread)) for c in range(3)] for _ in range(n)
+    ]
 
 
 def _huge(draw, dtype):

@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import json
 
+import bvkit
 import numpy as np
 import pytest
-
-import bvkit
 
 
 def test_aabb_is_exact_min_max(cloud):

@@ -8,17 +8,16 @@ points exactly; every bad offsets / indices argument raises a clear error.
 
 from __future__ import annotations
 
+import bvkit
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
-
-import bvkit
 from bv_checks import (
     assert_kdop_contains_exactly,
     assert_sphere_contains_exactly,
     unit_normals,
 )
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 THREADS = (None, 1, 2)
 CUSTOM = np.array([[3.0, 0.0, 4.0], [0.0, -2.0, 0.0], [1.0, 1.0, 1.0], [0.3, -0.7, 0.2], [1, 2, 3]])

@@ -6,10 +6,9 @@ import io
 import subprocess
 import sys
 
+import bvkit
 import numpy as np
 import pytest
-
-import bvkit
 from bvkit import cli
 from bvkit.cli import demo
 

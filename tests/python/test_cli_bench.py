@@ -27,8 +27,20 @@ def folder(tmp_path_factory):
 @pytest.fixture(scope="module")
 def doc(folder, tmp_path_factory):
     out = tmp_path_factory.mktemp("out") / "bench.json"
-    argv = ["bench", "--meshes", str(folder), "--reps", "3", "--threads", "1,2", "--peers",
-            "--format", "json", "--out", str(out)]  # fmt: skip
+    argv = [
+        "bench",
+        "--meshes",
+        str(folder),
+        "--reps",
+        "3",
+        "--threads",
+        "1,2",
+        "--peers",
+        "--format",
+        "json",
+        "--out",
+        str(out),
+    ]
     assert cli.main(argv) == 0
     return json.loads(out.read_text())
 
@@ -112,7 +124,8 @@ def test_json_document(doc, folder):
 
 
 def test_table4_radii_are_normalised(doc, folder):
-    """Each radius is the volume of the mesh scaled to AABB longest side 1; exact is the smallest."""
+    """Each radius is the volume of the mesh scaled to AABB longest side 1; exact is the
+    smallest."""
     import trimesh
 
     radii = {(r["mesh"], r["method"]): r for r in doc["radii"]}
@@ -171,8 +184,11 @@ def test_peers_open3d(doc, folder):
     except ImportError:
         pytest.skip("Open3D is not installed (pip install open3d; make peers)")
     rows = {(r["mesh"], r["operation"]): r for r in doc["peers"] if r["tool"] == "open3d"}
-    expected = {"get_axis_aligned_bounding_box": "aabb", "get_oriented_bounding_box": "obb:pca",
-                "get_minimal_oriented_bounding_box": "obb:dito26"}  # fmt: skip
+    expected = {
+        "get_axis_aligned_bounding_box": "aabb",
+        "get_oriented_bounding_box": "obb:pca",
+        "get_minimal_oriented_bounding_box": "obb:dito26",
+    }
     for mesh in ("horse", "pebble"):
         for operation, kind in expected.items():
             r = rows[(mesh, operation)]

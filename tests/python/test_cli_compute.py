@@ -116,7 +116,9 @@ def test_csv_obb_row_rebuilds_the_box(inputs, capsys):
     lo = np.array([float(v) for v in rows[0]["lo"].split()])
     hi = np.array([float(v) for v in rows[0]["hi"].split()])
     projected = loaded_points(result["file"]).astype(np.float64) @ axes.T
-    assert np.all(projected >= lo - 1e-9 * np.abs(lo).max()) and np.all(projected <= hi + 1e-9 * np.abs(hi).max())
+    assert np.all(projected >= lo - 1e-9 * np.abs(lo).max()) and np.all(
+        projected <= hi + 1e-9 * np.abs(hi).max()
+    )
     assert rows[1]["axes"] == rows[1]["half_extents"] == ""  # not an OBB
 
 
@@ -134,9 +136,17 @@ def test_table_format_and_default_kinds(inputs, capsys):
 
 @pytest.mark.parametrize(
     "spec, name",
-    [("kdop26", "kdop26"), ("kdop:26", "kdop26"), ("KDOP:98", "kdop98"), ("sphere:epos26", "epos26"),
-     ("sphere", "epos26"), ("sphere:exact", "exact"), ("epos6", "epos6"), ("box", "aabb")],
-)  # fmt: skip
+    [
+        ("kdop26", "kdop26"),
+        ("kdop:26", "kdop26"),
+        ("KDOP:98", "kdop98"),
+        ("sphere:epos26", "epos26"),
+        ("sphere", "epos26"),
+        ("sphere:exact", "exact"),
+        ("epos6", "epos6"),
+        ("box", "aabb"),
+    ],
+)
 def test_spec_syntax(spec, name):
     assert _kinds.parse(spec).name == name
 
@@ -150,8 +160,18 @@ def test_unknown_spec(spec):
 def test_same_volume_on_every_target(inputs, capsys):
     results = []
     for target in bvkit.targets():
-        doc = run_json(capsys, inputs["npy"], "--bv", "kdop26", "--bv", "epos26", "--target", target,
-                       "--threads", "1")  # fmt: skip
+        doc = run_json(
+            capsys,
+            inputs["npy"],
+            "--bv",
+            "kdop26",
+            "--bv",
+            "epos26",
+            "--target",
+            target,
+            "--threads",
+            "1",
+        )
         assert doc["target"] == target and doc["threads"] == 1
         results.append(
             [{k: v for k, v in r.items() if not k.startswith("time_")} for r in doc["results"]]
@@ -165,9 +185,18 @@ def test_a_registered_kind_reaches_every_command(inputs, tmp_path, capsys):
     from bvkit.cli import _bench
 
     base = _kinds.parse("ritter")
-    kind = _kinds.Kind(name="test:ball", family="test", label="test ball", parameters={"seed": 1},
-                       compute=base.compute, fields=base.fields, summary=base.summary,
-                       wireframe=base.wireframe, mesh=base.mesh, timer=None)  # fmt: skip
+    kind = _kinds.Kind(
+        name="test:ball",
+        family="test",
+        label="test ball",
+        parameters={"seed": 1},
+        compute=base.compute,
+        fields=base.fields,
+        summary=base.summary,
+        wireframe=base.wireframe,
+        mesh=base.mesh,
+        timer=None,
+    )
     _kinds.register(kind, aliases=("testball",))
     try:
         with pytest.raises(ValueError, match="already registered"):

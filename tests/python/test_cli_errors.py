@@ -34,7 +34,8 @@ def files(tmp_path_factory):
 
 
 def one_error_line(capsys, argv, code=1, match=""):
-    """Runs the CLI in-process; asserts the exit code and a single stderr line containing `match`."""
+    """Runs the CLI in-process; asserts the exit code and a single stderr line containing
+    `match`."""
     try:
         status = cli.main(argv)
     except SystemExit as exit_info:  # argparse errors exit
@@ -75,8 +76,10 @@ def test_infinite_npy(files, capsys):
     )
 
 
-@pytest.mark.parametrize("name, match", [("flat.npy", "(n, 3)"), ("text.npy", "numbers"),
-                                         ("cloud.xyz", "unknown file type")])  # fmt: skip
+@pytest.mark.parametrize(
+    "name, match",
+    [("flat.npy", "(n, 3)"), ("text.npy", "numbers"), ("cloud.xyz", "unknown file type")],
+)
 def test_bad_inputs(files, capsys, name, match):
     one_error_line(capsys, ["compute", str(files["folder"] / name)], match=match)
 
@@ -93,10 +96,17 @@ def test_unknown_target(files, capsys):
 
 @pytest.mark.parametrize(
     "argv",
-    [["compute"], ["compute", "x.ply", "--format", "yaml"], ["compute", "x.ply", "--frobnicate"],
-     ["compute", "x.ply", "--threads", "0"], ["bench", "--reps", "-3"], ["render", "x.ply"],
-     ["frobnicate"], ["export", "x.ply"]],
-)  # fmt: skip
+    [
+        ["compute"],
+        ["compute", "x.ply", "--format", "yaml"],
+        ["compute", "x.ply", "--frobnicate"],
+        ["compute", "x.ply", "--threads", "0"],
+        ["bench", "--reps", "-3"],
+        ["render", "x.ply"],
+        ["frobnicate"],
+        ["export", "x.ply"],
+    ],
+)
 def test_bad_command_lines_exit_2(capsys, argv):
     one_error_line(capsys, argv, code=2, match="error")
 
@@ -117,8 +127,14 @@ def test_render_missing_output_folder(files, capsys):
     )
 
 
-@pytest.mark.parametrize("name, match", [("notbench.json", "not a bvkit bench file"),
-                                         ("broken.json", "not a JSON file"), ("nope.json", "no such file")])  # fmt: skip
+@pytest.mark.parametrize(
+    "name, match",
+    [
+        ("notbench.json", "not a bvkit bench file"),
+        ("broken.json", "not a JSON file"),
+        ("nope.json", "no such file"),
+    ],
+)
 def test_plot_bad_input(files, capsys, name, match):
     one_error_line(capsys, ["plot", str(files["folder"] / name), "-o", "x.png"], match=match)
 
@@ -136,8 +152,10 @@ def test_bench_bad_options(files, capsys):
 
 def test_errors_in_a_real_process(files):
     """The installed entry point, as a user runs it: exit status 1, one line, no traceback."""
-    for argv in (["compute", str(files["folder"] / "nope.ply")],
-                 ["compute", str(files["folder"] / "nan.ply")]):  # fmt: skip
+    for argv in (
+        ["compute", str(files["folder"] / "nope.ply")],
+        ["compute", str(files["folder"] / "nan.ply")],
+    ):
         result = subprocess.run(
             [sys.executable, "-m", "bvkit", *argv], capture_output=True, text=True, check=False
         )

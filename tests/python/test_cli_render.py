@@ -44,8 +44,20 @@ def assert_picture(path, size, panels):
 
 def test_render_files_and_point_clouds(inputs, tmp_path, capsys):
     out = tmp_path / "fig.png"
-    argv = ["render", str(inputs["ply"]), str(inputs["glb"]), str(inputs["npy"]), "--bv", "kdop26",
-            "--bv", "sphere:epos26", "--panel", "160", "-o", str(out)]  # fmt: skip
+    argv = [
+        "render",
+        str(inputs["ply"]),
+        str(inputs["glb"]),
+        str(inputs["npy"]),
+        "--bv",
+        "kdop26",
+        "--bv",
+        "sphere:epos26",
+        "--panel",
+        "160",
+        "-o",
+        str(out),
+    ]
     assert cli.main(argv) == 0
     assert f"wrote {out} (480 x 320 px" in capsys.readouterr().out
     assert_picture(out, (480, 320), (3, 2))
@@ -87,8 +99,24 @@ def test_plot(tmp_path, capsys):
     small_mesh(3).export(folder / "frog.ply")
     small_mesh(4).export(folder / "hand.ply")
     bench = tmp_path / "bench.json"
-    assert cli.main(["bench", "--meshes", str(folder), "--reps", "1", "--threads", "1,2",
-                     "--format", "json", "--out", str(bench)]) == 0  # fmt: skip
+    assert (
+        cli.main(
+            [
+                "bench",
+                "--meshes",
+                str(folder),
+                "--reps",
+                "1",
+                "--threads",
+                "1,2",
+                "--format",
+                "json",
+                "--out",
+                str(bench),
+            ]
+        )
+        == 0
+    )
     out = tmp_path / "speedups.png"
     assert cli.main(["plot", str(bench), "-o", str(out)]) == 0
     image = Image.open(out)

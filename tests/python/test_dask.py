@@ -12,10 +12,9 @@ from __future__ import annotations
 
 from concurrent.futures import ProcessPoolExecutor
 
+import bvkit
 import numpy as np
 import pytest
-
-import bvkit
 from bv_checks import (
     assert_kdop_contains_exactly,
     assert_minimum_sphere,
@@ -27,7 +26,7 @@ from bv_checks import (
 dask = pytest.importorskip("dask")
 da = pytest.importorskip("dask.array")
 distributed = pytest.importorskip("distributed")
-import bvkit.dask as bd  # after the skips: needs dask
+import bvkit.dask as bd  # noqa: E402  (after the skips: needs dask)
 
 KDOP_KS = (6, 14, 18, 26, 98)
 METHODS = ("ritter", "epos6", "epos14", "epos26", "epos98", "exact")

@@ -23,23 +23,24 @@ from __future__ import annotations
 import contextlib
 import io
 import json
-import os
 import re
 import shlex
 from pathlib import Path
 
+import bvkit
 import numpy as np
 import pytest
 from bv_checks import REPO, require_meshes
-
-import bvkit
 from bvkit import cli
 
 PAGES = [REPO / "README.md"] + sorted((REPO / "docs").glob("*.md"))
 
 #: (page, a line of the block) -> why the block is not run here.
 SKIPPED_BLOCKS = {
-    ("distributed.md", 'client = Client("scheduler:8786")'): "needs a Dask cluster at scheduler:8786",
+    (
+        "distributed.md",
+        'client = Client("scheduler:8786")',
+    ): "needs a Dask cluster at scheduler:8786",
 }
 #: Blocks that need an optional package: (page, a line) -> module.
 NEEDS = {("interop.md", "import open3d as o3d"): "open3d"}
@@ -107,11 +108,18 @@ def scratch(tmp_path, monkeypatch):
 def _prelude() -> dict:
     """Names the fragment blocks (docs/obb.md) take as given: points, p, offsets."""
     points = np.random.default_rng(0).normal(size=(2000, 3)) * (3.0, 1.0, 0.5)
-    return {"np": np, "bvkit": bvkit, "points": points, "p": points, "offsets": np.array([0, 900, 2000])}
+    return {
+        "np": np,
+        "bvkit": bvkit,
+        "points": points,
+        "p": points,
+        "offsets": np.array([0, 900, 2000]),
+    }
 
 
-@pytest.mark.parametrize("page", [p for p in PAGES if any(b[1] == "python" for b in _blocks(p))],
-                         ids=lambda p: p.name)  # fmt: skip
+@pytest.mark.parametrize(
+    "page", [p for p in PAGES if any(b[1] == "python" for b in _blocks(p))], ids=lambda p: p.name
+)
 def test_python_blocks(page, scratch):
     namespace = _prelude()
     for line, language, text, shown in _blocks(page):
@@ -249,15 +257,27 @@ def test_sh_blocks(page, line, text, scratch):
         else:
             assert words[0] in SKIPPED_COMMANDS, f"{page.name}:{line}: no rule for {row!r}"
     if not ran:
-        pytest.skip("; ".join(sorted({SKIPPED_COMMANDS[shlex.split(r, comments=True)[0]]
-                                      for r in text.splitlines() if shlex.split(r, comments=True)})))
+        pytest.skip(
+            "; ".join(
+                sorted(
+                    {
+                        SKIPPED_COMMANDS[shlex.split(r, comments=True)[0]]
+                        for r in text.splitlines()
+                        if shlex.split(r, comments=True)
+                    }
+                )
+            )
+        )
 
 
 def test_performance_pages_regenerate_themselves():
     """Each generated page's regenerate line writes that page, not docs/performance.md."""
     for page in (REPO / "docs").glob("performance*.md"):
-        line = next(row for row in page.read_text().splitlines() if "scripts/perf_table.py" in row
-                    and row.startswith("python3"))  # fmt: skip
+        line = next(
+            row
+            for row in page.read_text().splitlines()
+            if "scripts/perf_table.py" in row and row.startswith("python3")
+        )
         if page.name == "performance.md":
             assert "--out" not in line or "--out docs/performance.md" in line
         else:

@@ -16,12 +16,11 @@ import json
 from collections import Counter
 from pathlib import Path
 
+import bvkit
 import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-
-import bvkit
 from strategies import (
     CATEGORIES,
     FUZZ_SETTINGS,
@@ -58,14 +57,24 @@ def _check_rows(points, offsets, indices, k, method, target, threads):
             assert radii[i] == -1.0, where
             continue
         box = bvkit.aabb(obj, target="scalar", threads=1)
-        assert lo[i].tobytes() + hi[i].tobytes() == box.lo.tobytes() + box.hi.tobytes(), f"aabb row, {where}"
+        assert lo[i].tobytes() + hi[i].tobytes() == box.lo.tobytes() + box.hi.tobytes(), (
+            f"aabb row, {where}"
+        )
         assert not aabb_outside(lo[i], hi[i], obj), f"aabb row leaves points out, {where}"
         dop = bvkit.kdop(obj, k, target="scalar", threads=1)
-        assert klo[i].tobytes() + khi[i].tobytes() == dop.lo.tobytes() + dop.hi.tobytes(), f"kdop{k} row, {where}"
-        assert not kdop_outside(dop.normals, klo[i], khi[i], obj), f"kdop{k} row leaves points out, {where}"
+        assert klo[i].tobytes() + khi[i].tobytes() == dop.lo.tobytes() + dop.hi.tobytes(), (
+            f"kdop{k} row, {where}"
+        )
+        assert not kdop_outside(dop.normals, klo[i], khi[i], obj), (
+            f"kdop{k} row leaves points out, {where}"
+        )
         ball = bvkit.sphere(obj, method, target="scalar", threads=1)
-        assert centers[i].tobytes() == ball.center.tobytes() and radii[i] == ball.radius, f"{method} row, {where}"
-        assert not sphere_outside(centers[i], radii[i], obj), f"{method} row leaves points out, {where}"
+        assert centers[i].tobytes() == ball.center.tobytes() and radii[i] == ball.radius, (
+            f"{method} row, {where}"
+        )
+        assert not sphere_outside(centers[i], radii[i], obj), (
+            f"{method} row leaves points out, {where}"
+        )
 
 
 @pytest.mark.parametrize("category", CATEGORIES)

@@ -20,13 +20,11 @@ from collections import Counter
 from pathlib import Path
 from types import SimpleNamespace
 
+import bvkit
 import numpy as np
 import pytest
-from hypothesis import given
-from hypothesis import strategies as st
-
-import bvkit
 from bv_checks import assert_exact_radius_smallest, assert_minimum_sphere
+from hypothesis import given
 from strategies import (
     CATEGORIES,
     FUZZ_SETTINGS,
@@ -75,7 +73,9 @@ def _bits(result):
 def _check_contains(name, result, points):
     if isinstance(result, tuple):
         kdop, argmin, argmax = result
-        assert np.all((0 <= argmin) & (argmin < len(points)) & (0 <= argmax) & (argmax < len(points)))
+        assert np.all(
+            (0 <= argmin) & (argmin < len(points)) & (0 <= argmax) & (argmax < len(points))
+        )
         result = kdop
     if isinstance(result, bvkit.Aabb):
         bad = aabb_outside(result.lo, result.hi, points)
@@ -96,11 +96,15 @@ def _run_case(category, points, layout):
         for target in bvkit.targets():
             for threads in THREADS:
                 got = _bits(call(view, target=target, threads=threads))
-                assert got == want, f"{name}: {target}/{threads} threads/{layout} differs from scalar"
+                assert got == want, (
+                    f"{name}: {target}/{threads} threads/{layout} differs from scalar"
+                )
         if name.startswith("sphere_"):
             spheres[name] = reference
     exact = spheres["sphere_exact"]
-    assert exact.support is not None and np.all((0 <= exact.support) & (exact.support < len(points)))
+    assert exact.support is not None and np.all(
+        (0 <= exact.support) & (exact.support < len(points))
+    )
     for name, other in spheres.items():
         assert_exact_radius_smallest(exact.radius, other.radius, points, name)
     # The optimality oracle (bv_checks: float64 norms and a least-squares hull
@@ -110,10 +114,19 @@ def _run_case(category, points, layout):
     moderate = magnitudes.size == 0 or (magnitudes.min() > 1e-100 and magnitudes.max() < 1e100)
     # near_duplicates: a set 1 ulp wide has no representable center, so its
     # support points are not all on the sphere (degenerate_test.cc bounds r <= 2R there).
-    if moderate and category not in ("huge", "tiny", "mix", "mixed_scales", "n1_n2", "near_duplicates"):
+    if moderate and category not in (
+        "huge",
+        "tiny",
+        "mix",
+        "mixed_scales",
+        "n1_n2",
+        "near_duplicates",
+    ):
         # in a local frame: lstsq on coordinates 1e7 from the origin loses the digits it needs
         origin = points[0].astype(np.float64)
-        local = SimpleNamespace(center=exact.center - origin, radius=exact.radius, support=exact.support)
+        local = SimpleNamespace(
+            center=exact.center - origin, radius=exact.radius, support=exact.support
+        )
         # the center was rounded at the points' global scale, not the local one
         center_rounding = float(np.spacing(np.abs(exact.center)).max())
         assert_minimum_sphere(local, points.astype(np.float64) - origin, center_rounding)

@@ -8,12 +8,11 @@ the finite rows, with extremal / support indices that are caller rows.
 
 from __future__ import annotations
 
+import bvkit
 import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-
-import bvkit
 from strategies import CATEGORIES, FUZZ_SETTINGS, lay_out, layouts, point_sets
 
 CALLS = {
@@ -39,8 +38,12 @@ def poisoned(draw, category):
 @pytest.mark.parametrize("category", CATEGORIES)
 def test_first_bad_row_is_named(category):
     @FUZZ_SETTINGS
-    @given(case=poisoned(category), layout=layouts(), name=st.sampled_from(sorted(CALLS)),
-           threads=st.sampled_from([1, 2, 4]))
+    @given(
+        case=poisoned(category),
+        layout=layouts(),
+        name=st.sampled_from(sorted(CALLS)),
+        threads=st.sampled_from([1, 2, 4]),
+    )
     def run(case, layout, name, threads):
         points, rows = case
         view = lay_out(points, layout)

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
+import bvkit
 import numpy as np
 import pytest
-
-import bvkit
 from bvkit import _core
 from bvkit._points import as_points
 

@@ -96,7 +96,9 @@ def test_batch_results_unpack_and_have_names(points):
 
     lo, hi = bvkit.kdop_batch(points, offsets, k=14)
     named = bvkit.kdop_batch(points, offsets, k=14)
-    assert np.array_equal(named.lo, lo) and np.array_equal(named.widths[2], bvkit.kdop(points[1000:], 14).widths)
+    assert np.array_equal(named.lo, lo) and np.array_equal(
+        named.widths[2], bvkit.kdop(points[1000:], 14).widths
+    )
 
     centers, radii = spheres = bvkit.sphere_batch(points, offsets, "exact")
     ball = bvkit.sphere(points[1000:], "exact")
@@ -161,7 +163,9 @@ def test_kdop_to_trimesh(points, k):
     # Every vertex lies on or inside every slab (to rounding) and the box volume bounds it.
     scale = np.abs(points).max()
     projection = mesh.vertices @ dop.normals.T
-    assert np.all(projection >= dop.lo - 1e-9 * scale) and np.all(projection <= dop.hi + 1e-9 * scale)
+    assert np.all(projection >= dop.lo - 1e-9 * scale) and np.all(
+        projection <= dop.hi + 1e-9 * scale
+    )
     assert mesh.volume <= np.prod(bvkit.aabb(points).extents) * (1 + 1e-9)
 
 
@@ -199,7 +203,10 @@ def test_open3d_triangle_mesh_and_tensor_cloud(points):
     assert np.shares_memory(as_points(mesh), np.asarray(mesh.vertices))
     assert bvkit.aabb(mesh).bounds.tolist() == [[0, 0, 0], [2, 3, 5]]
     tensor_cloud = o3d.t.geometry.PointCloud(o3d.core.Tensor(points.astype(np.float32)))
-    assert bvkit.kdop(tensor_cloud, 26).hi.tolist() == bvkit.kdop(points.astype(np.float32), 26).hi.tolist()
+    assert (
+        bvkit.kdop(tensor_cloud, 26).hi.tolist()
+        == bvkit.kdop(points.astype(np.float32), 26).hi.tolist()
+    )
 
 
 @needs_open3d
@@ -207,12 +214,18 @@ def test_aabb_to_open3d_round_trip(points):
     box = bvkit.aabb(points)
     theirs = box.to_open3d()
     assert isinstance(theirs, o3d.geometry.AxisAlignedBoundingBox)
-    assert np.array_equal(theirs.get_min_bound(), box.lo) and np.array_equal(theirs.get_max_bound(), box.hi)
+    assert np.array_equal(theirs.get_min_bound(), box.lo) and np.array_equal(
+        theirs.get_max_bound(), box.hi
+    )
     assert np.array_equal(theirs.get_extent(), box.extents)
     back = bvkit.aabb(np.asarray(theirs.get_box_points()))
     assert back.bounds.tolist() == box.bounds.tolist()
-    assert np.array_equal(o3d.geometry.PointCloud(o3d.utility.Vector3dVector(points))
-                          .get_axis_aligned_bounding_box().get_min_bound(), box.lo)  # fmt: skip
+    assert np.array_equal(
+        o3d.geometry.PointCloud(o3d.utility.Vector3dVector(points))
+        .get_axis_aligned_bounding_box()
+        .get_min_bound(),
+        box.lo,
+    )
 
 
 @needs_open3d
@@ -229,8 +242,14 @@ def test_obb_to_open3d_round_trip(points):
     cloud = o3d.utility.Vector3dVector(points)
     assert len(theirs.get_point_indices_within_bounding_box(cloud)) == len(points)
     # Back: Open3D's fields rebuild the bvkit box exactly.
-    back = bvkit.Obb(np.asarray(theirs.center), np.asarray(theirs.R).T, np.asarray(theirs.extent) / 2)
-    assert np.array_equal(back.half_extents, box.half_extents) and np.array_equal(back.axes, box.axes)
+    back = bvkit.Obb(
+        np.asarray(theirs.center), np.asarray(theirs.R).T, np.asarray(theirs.extent) / 2
+    )
+    assert np.array_equal(back.half_extents, box.half_extents) and np.array_equal(
+        back.axes, box.axes
+    )
     # Open3D's own box of the eight corners (PCA: the box's axes) is the same box.
-    again = o3d.geometry.OrientedBoundingBox.create_from_points(o3d.utility.Vector3dVector(box.corners()))
+    again = o3d.geometry.OrientedBoundingBox.create_from_points(
+        o3d.utility.Vector3dVector(box.corners())
+    )
     same_point_set(np.asarray(again.get_box_points()), box.corners(), rtol=1e-9)

@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import json
 
+import bvkit
 import numpy as np
 import pytest
-
-import bvkit
 from bv_checks import (
     INTEGER_NORMALS,
     assert_kdop_contains_exactly,

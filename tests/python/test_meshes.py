@@ -5,10 +5,9 @@ Skipped with a message when the folder is missing, failed instead when CI=true.
 
 from __future__ import annotations
 
+import bvkit
 import numpy as np
 import pytest
-
-import bvkit
 from bv_checks import (
     assert_exact_radius_smallest,
     assert_kdop_contains_exactly,

@@ -8,10 +8,9 @@ sphere support) is a row of the caller's array.
 
 from __future__ import annotations
 
+import bvkit
 import numpy as np
 import pytest
-
-import bvkit
 from bv_checks import assert_kdop_contains_exactly, assert_sphere_contains_exactly
 
 BAD_VALUES = [np.nan, np.inf, -np.inf]
@@ -126,17 +125,33 @@ def test_bad_policy(name):
 # --- the batch functions ------------------------------------------------------
 
 BATCHES = {
-    "aabb": (lambda p, o, **kw: bvkit.aabb_batch(p, o, **kw),
-             lambda p: (bvkit.aabb(p, nan_policy="omit").lo, bvkit.aabb(p, nan_policy="omit").hi)),
-    "kdop14": (lambda p, o, **kw: bvkit.kdop_batch(p, o, k=14, **kw),
-               lambda p: (bvkit.kdop(p, 14, nan_policy="omit").lo, bvkit.kdop(p, 14, nan_policy="omit").hi)),
-    "exact": (lambda p, o, **kw: bvkit.sphere_batch(p, o, "exact", **kw),
-              lambda p: (bvkit.sphere(p, "exact", nan_policy="omit").center,
-                         bvkit.sphere(p, "exact", nan_policy="omit").radius)),
-    "obb": (lambda p, o, **kw: bvkit.obb_batch(p, o, **kw),
-            lambda p: (bvkit.obb(p, nan_policy="omit").center, bvkit.obb(p, nan_policy="omit").axes,
-                       bvkit.obb(p, nan_policy="omit").half_extents)),
-}  # fmt: skip
+    "aabb": (
+        lambda p, o, **kw: bvkit.aabb_batch(p, o, **kw),
+        lambda p: (bvkit.aabb(p, nan_policy="omit").lo, bvkit.aabb(p, nan_policy="omit").hi),
+    ),
+    "kdop14": (
+        lambda p, o, **kw: bvkit.kdop_batch(p, o, k=14, **kw),
+        lambda p: (
+            bvkit.kdop(p, 14, nan_policy="omit").lo,
+            bvkit.kdop(p, 14, nan_policy="omit").hi,
+        ),
+    ),
+    "exact": (
+        lambda p, o, **kw: bvkit.sphere_batch(p, o, "exact", **kw),
+        lambda p: (
+            bvkit.sphere(p, "exact", nan_policy="omit").center,
+            bvkit.sphere(p, "exact", nan_policy="omit").radius,
+        ),
+    ),
+    "obb": (
+        lambda p, o, **kw: bvkit.obb_batch(p, o, **kw),
+        lambda p: (
+            bvkit.obb(p, nan_policy="omit").center,
+            bvkit.obb(p, nan_policy="omit").axes,
+            bvkit.obb(p, nan_policy="omit").half_extents,
+        ),
+    ),
+}
 
 
 def _rows_of(result, i):
@@ -174,8 +189,12 @@ def test_batch_omit_equals_single_omit(rng, dtype, name, use_indices):
             assert got[1] == -1.0
         else:
             assert np.all(got[2] == -1.0)
-    with pytest.raises(ValueError, match=r"points\[3\] is not finite" if not use_indices else "not finite"):
-        batch(points, offsets, **({"indices": indices} if use_indices else {}))  # "raise": the default
+    with pytest.raises(
+        ValueError, match=r"points\[3\] is not finite" if not use_indices else "not finite"
+    ):
+        batch(
+            points, offsets, **({"indices": indices} if use_indices else {})
+        )  # "raise": the default
 
 
 @pytest.mark.parametrize("name", list(BATCHES))

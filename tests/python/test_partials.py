@@ -7,10 +7,9 @@ from __future__ import annotations
 
 import pickle
 
+import bvkit
 import numpy as np
 import pytest
-
-import bvkit
 from bvkit import _core
 
 
@@ -42,7 +41,10 @@ def test_random_merges_equal_the_single_calls(dtype):
         assert lo.tobytes() == ref.lo.tobytes() and hi.tobytes() == ref.hi.tobytes()
         for k in (6, 14, 26, 98):
             dop = _random_merge(
-                [_core.KdopPartial.of(c, k=k, origin=origin, first=o, extremes=True) for o, c in chunks],
+                [
+                    _core.KdopPartial.of(c, k=k, origin=origin, first=o, extremes=True)
+                    for o, c in chunks
+                ],
                 rng,
             )
             _, lo, hi, argmin, argmax = dop.finish_extremes()
@@ -50,7 +52,11 @@ def test_random_merges_equal_the_single_calls(dtype):
             assert lo.tobytes() == ref[0].lo.tobytes() and hi.tobytes() == ref[0].hi.tobytes()
             assert np.array_equal(argmin, ref[1]) and np.array_equal(argmax, ref[2])
         kd = _random_merge(
-            [_core.KdopPartial.of(c, k=26, origin=origin, first=o, extremes=True) for o, c in chunks], rng
+            [
+                _core.KdopPartial.of(c, k=26, origin=origin, first=o, extremes=True)
+                for o, c in chunks
+            ],
+            rng,
         )
         center, radius = kd.epos_initial()
         grown = _random_merge(
@@ -65,7 +71,9 @@ def test_random_merges_equal_the_single_calls(dtype):
             search.advance(
                 _random_merge(
                     [
-                        _core.MinimumSphereSearch.scan_round(c, center, radius, search.keep, first=o)
+                        _core.MinimumSphereSearch.scan_round(
+                            c, center, radius, search.keep, first=o
+                        )
                         for o, c in chunks
                     ],
                     rng,

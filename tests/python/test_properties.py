@@ -7,11 +7,8 @@ the optimality conditions and be no larger than any other method's sphere.
 
 from __future__ import annotations
 
-import numpy as np
-from hypothesis import given, settings
-from hypothesis import strategies as st
-
 import bvkit
+import numpy as np
 from bv_checks import (
     assert_exact_radius_smallest,
     assert_kdop_contains_exactly,
@@ -20,6 +17,8 @@ from bv_checks import (
     assert_sphere_contains_exactly,
     tight_tolerance,
 )
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 finite = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, allow_infinity=False)
 unit_range = st.floats(min_value=-1.0, max_value=1.0, allow_nan=False, width=32)

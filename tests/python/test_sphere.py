@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import json
 
+import bvkit
 import numpy as np
 import pytest
-
-import bvkit
 from bv_checks import (
     assert_exact_radius_smallest,
     assert_minimum_sphere,

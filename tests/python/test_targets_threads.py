@@ -17,10 +17,9 @@ from __future__ import annotations
 
 import threading
 
+import bvkit
 import numpy as np
 import pytest
-
-import bvkit
 from bv_checks import meshes_folder, require_meshes
 
 THREADS = (1, 2, 4, 8, None)

@@ -10,9 +10,9 @@ compiled without auto-vectorisation; no validation pass, as the paper's plain
 loops), while the SIMD columns go through the public API (validation
 included). Target "scalar" (the reference through the public API, with its
 separate finite-check pass) can be added with --targets. Tables 2 and 3 run on
-one thread, as the paper did. Points are timed as float32 (the paper's precision; chair.ply is stored in
-float64 and is rounded for timing). Table 4 computes the radii on the points in
-float64 scaled so that the AABB's longest side is 1, as the paper did.
+one thread, as the paper did. Points are timed as float32 (the paper's precision;
+chair.ply is stored in float64 and is rounded for timing). Table 4 computes the
+radii on the points in float64 scaled so that the AABB's longest side is 1, as the paper did.
 
 Beside each figure for one of the paper's meshes (matched by file name) the
 paper's figure and the ratio bvkit / paper. A mesh whose counts differ from the
@@ -184,16 +184,27 @@ def _open3d_calls(p64: np.ndarray) -> list:
         return float(box.volume())
 
     return [
-        ("open3d", "get_axis_aligned_bounding_box", "aabb",
-         cloud.get_axis_aligned_bounding_box, volume),
+        (
+            "open3d",
+            "get_axis_aligned_bounding_box",
+            "aabb",
+            cloud.get_axis_aligned_bounding_box,
+            volume,
+        ),
         ("open3d", "get_oriented_bounding_box", "obb:pca", cloud.get_oriented_bounding_box, volume),
-        ("open3d", "get_minimal_oriented_bounding_box", "obb:dito26",
-         cloud.get_minimal_oriented_bounding_box, volume),
-    ]  # fmt: skip
+        (
+            "open3d",
+            "get_minimal_oriented_bounding_box",
+            "obb:dito26",
+            cloud.get_minimal_oriented_bounding_box,
+            volume,
+        ),
+    ]
 
 
 def _bvkit_volume(points: np.ndarray, kind: str):
-    """The volume of bvkit's box of `kind` ("aabb" or "obb:METHOD"), for the peers' volume column."""
+    """The volume of bvkit's box of `kind` ("aabb" or "obb:METHOD"), for the peers'
+    volume column."""
     if kind == "aabb":
         return float(np.prod(bvkit.aabb(points).extents))
     if kind.startswith("obb:"):
@@ -227,8 +238,12 @@ def _machine() -> dict:
                     break
     except OSError:
         pass
-    return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(),
-            "platform": platform.platform()}  # fmt: skip
+    return {
+        "cpu": cpu,
+        "cores": os.cpu_count(),
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+    }
 
 
 def plan(shapes, targets, threads_list, peers) -> int:
@@ -271,8 +286,14 @@ def run(shapes, targets, threads_list, reps, warmup, peers=False, progress=None)
         scale = float(np.max(box.hi - box.lo))
         scaled = shape.points.astype(np.float64) / (scale if scale > 0 else 1.0)
         for method in TABLE4_KINDS:
-            radii.append({"mesh": shape.name, "method": method, "scale": scale,
-                          "radius": bvkit.sphere(scaled, method).radius})  # fmt: skip
+            radii.append(
+                {
+                    "mesh": shape.name,
+                    "method": method,
+                    "scale": scale,
+                    "radius": bvkit.sphere(scaled, method).radius,
+                }
+            )
         step()
 
         box_target = "scalar" if best == "seq" else best  # the boxes have no "seq" reference
@@ -367,9 +388,16 @@ def table1(doc) -> str:
     rows = []
     for m in doc["meshes"]:
         paper = _paper.TABLE1.get(m["name"])
-        rows.append([_label(m), m["n_v"], m["n_t"] or "—",
-                     paper[1] if paper else "—", paper[2] if paper else "—",
-                     m["status"] or "—"])  # fmt: skip
+        rows.append(
+            [
+                _label(m),
+                m["n_v"],
+                m["n_t"] or "—",
+                paper[1] if paper else "—",
+                paper[2] if paper else "—",
+                m["status"] or "—",
+            ]
+        )
     return "Table 1: meshes (n_v vertices as stored, n_t triangles; * = substitute)\n\n" + _md(
         ["mesh", "n_v", "n_t", "paper n_v", "paper n_t", "status"], rows, 1
     )
@@ -404,13 +432,15 @@ def _speed_table(doc, number, kinds, paper_table, title) -> str:
                     _x(_ratio(s_ours, p_s)),
                 ]
                 rows += [paper_row, ratio_row]
-    note = (f"{title}: median ms of {doc['settings']['reps']} reps after "
-            f"{doc['settings']['warmup']} warm-up, one thread; Seq = the scalar reference "
-            "functions called directly, the other columns the public API on that target; "
-            "S = Seq / target. "
-            "paper: the paper's Seq, 4-wide SSE (under the first SIMD column) and S; "
-            "ratio = bvkit / paper (times: below 1 is faster than the paper; S: above 1 is a "
-            "larger speed-up)")  # fmt: skip
+    note = (
+        f"{title}: median ms of {doc['settings']['reps']} reps after "
+        f"{doc['settings']['warmup']} warm-up, one thread; Seq = the scalar reference "
+        "functions called directly, the other columns the public API on that target; "
+        "S = Seq / target. "
+        "paper: the paper's Seq, 4-wide SSE (under the first SIMD column) and S; "
+        "ratio = bvkit / paper (times: below 1 is faster than the paper; S: above 1 is a "
+        "larger speed-up)"
+    )
     return note + "\n\n" + _md(header, rows)
 
 
@@ -426,8 +456,10 @@ def table4(doc) -> str:
             seq = [paper.get(k, (None, None))[0] for k, _ in labels]
             rows.append(["", "paper (Seq)"] + [f"{p:.5f}" if p else "—" for p in seq])
             rows.append(["", "ratio"] + [f"{o / p:.4f}" if p else "—" for o, p in zip(ours, seq)])
-    note = ("Table 4: radii with the mesh scaled so its AABB's longest side is 1 (identical on "
-            "every target); Optimal = exact minimum sphere; ratio = bvkit / paper")  # fmt: skip
+    note = (
+        "Table 4: radii with the mesh scaled so its AABB's longest side is 1 (identical on "
+        "every target); Optimal = exact minimum sphere; ratio = bvkit / paper"
+    )
     return note + "\n\n" + _md(["mesh", ""] + [name for _, name in labels], rows, 2)
 
 
@@ -442,14 +474,23 @@ def table5(doc) -> str:
         ours = {c: times.get((5, m["name"], "kdop26", best, c)) for c in run_counts}
         one = ours.get(1)
         top = ours.get(max(run_counts))
-        rows.append([_label(m), f"bvkit {best}"] + [_ms(ours.get(c)) if c in ours else "—" for c in counts]
-                    + [_x(one / top if one and top else None)])  # fmt: skip
+        rows.append(
+            [_label(m), f"bvkit {best}"]
+            + [_ms(ours.get(c)) if c in ours else "—" for c in counts]
+            + [_x(one / top if one and top else None)]
+        )
         paper = _paper.TABLE5.get(m["name"])
         if paper:
-            rows.append(["", "paper SSE"] + [_ms(paper.get(c)) for c in counts]
-                        + [_x(paper[1] / paper[max(paper)])])  # fmt: skip
-            rows.append(["", "ratio"] + [_x(_ratio(ours.get(c), paper.get(c))) if c in ours else "—"
-                                         for c in counts] + [""])  # fmt: skip
+            rows.append(
+                ["", "paper SSE"]
+                + [_ms(paper.get(c)) for c in counts]
+                + [_x(paper[1] / paper[max(paper)])]
+            )
+            rows.append(
+                ["", "ratio"]
+                + [_x(_ratio(ours.get(c), paper.get(c))) if c in ours else "—" for c in counts]
+                + [""]
+            )
     note = (
         f"Table 5: 26-DOP on {best} with 1..N threads, median ms; S max = 1 thread / most "
         "threads; the paper used 4-wide SSE and OpenMP on 4 cores; ratio = bvkit / paper"
@@ -470,8 +511,16 @@ def obb_table(doc) -> str:
                 continue
             k26 = kdop.get((2, m["name"], "kdop26", r["target"], 1))
             vs_aabb = r["volume"] / aabb["volume"] if aabb and aabb["volume"] > 0 else None
-            rows.append([_label(m), method, _ms(r["median_ms"]), _x(_ratio(r["median_ms"], k26)),
-                         f"{r['volume']:.6g}", "—" if vs_aabb is None else f"{vs_aabb:.3f}"])  # fmt: skip
+            rows.append(
+                [
+                    _label(m),
+                    method,
+                    _ms(r["median_ms"]),
+                    _x(_ratio(r["median_ms"], k26)),
+                    f"{r['volume']:.6g}",
+                    "—" if vs_aabb is None else f"{vs_aabb:.3f}",
+                ]
+            )
     note = (
         f"OBB (not in the paper): bvkit.obb on {best}, one thread, median ms of "
         f"{doc['settings']['reps']} reps; vs 26-DOP = time / Table 2's 26-DOP on {best}; "
@@ -483,10 +532,19 @@ def obb_table(doc) -> str:
 
 def peers_table(doc) -> str:
     label = {m["name"]: _label(m) for m in doc["meshes"]}
-    rows = [[label[r["mesh"]], f"{r['tool']} {r['operation']}", _kinds.parse(r["kind"]).label,
-             _ms(r["median_ms"]), r["reps"], _ms(r["bvkit_median_ms"]), f"{r['ratio']:.1f}x",
-             f"{r['volume'] / r['bvkit_volume']:.3f}" if r.get("bvkit_volume") else "—"]
-            for r in doc["peers"]]  # fmt: skip
+    rows = [
+        [
+            label[r["mesh"]],
+            f"{r['tool']} {r['operation']}",
+            _kinds.parse(r["kind"]).label,
+            _ms(r["median_ms"]),
+            r["reps"],
+            _ms(r["bvkit_median_ms"]),
+            f"{r['ratio']:.1f}x",
+            f"{r['volume'] / r['bvkit_volume']:.3f}" if r.get("bvkit_volume") else "—",
+        ]
+        for r in doc["peers"]
+    ]
     best = doc["settings"]["targets"][-1]
     note = (
         f"Peers: the same float32 points, median ms (peer: Python loop, up to "
@@ -513,10 +571,14 @@ def markdown(doc, source="") -> str:
             f"{s['reps']} reps after {s['warmup']} warm-up; {doc['date']}"
         ),
     ]
-    parts = ["\n".join(head), table1(doc),
-             _speed_table(doc, 2, TABLE2_KINDS, _paper.TABLE2, "Table 2: AABB and k-DOPs"),
-             _speed_table(doc, 3, TABLE3_KINDS, _paper.TABLE3, "Table 3: spheres"),
-             table4(doc), table5(doc)]  # fmt: skip
+    parts = [
+        "\n".join(head),
+        table1(doc),
+        _speed_table(doc, 2, TABLE2_KINDS, _paper.TABLE2, "Table 2: AABB and k-DOPs"),
+        _speed_table(doc, 3, TABLE3_KINDS, _paper.TABLE3, "Table 3: spheres"),
+        table4(doc),
+        table5(doc),
+    ]
     if doc.get("obb"):
         parts.append(obb_table(doc))
     if doc["peers"]:
@@ -525,8 +587,19 @@ def markdown(doc, source="") -> str:
     return "\n\n".join(parts)
 
 
-CSV_COLUMNS = ["table", "mesh", "kind", "target", "threads", "reps", "median_ms", "min_ms",
-               "max_ms", "mean_ms", "value"]  # fmt: skip
+CSV_COLUMNS = [
+    "table",
+    "mesh",
+    "kind",
+    "target",
+    "threads",
+    "reps",
+    "median_ms",
+    "min_ms",
+    "max_ms",
+    "mean_ms",
+    "value",
+]
 
 
 def as_csv(doc) -> str:
@@ -536,16 +609,55 @@ def as_csv(doc) -> str:
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(CSV_COLUMNS)
     for t in doc["timings"]:
-        writer.writerow([t["table"], t["mesh"], t["kind"], t["target"], t["threads"], t["reps"],
-                         t["median_ms"], t["min_ms"], t["max_ms"], t["mean_ms"], ""])  # fmt: skip
+        writer.writerow(
+            [
+                t["table"],
+                t["mesh"],
+                t["kind"],
+                t["target"],
+                t["threads"],
+                t["reps"],
+                t["median_ms"],
+                t["min_ms"],
+                t["max_ms"],
+                t["mean_ms"],
+                "",
+            ]
+        )
     for r in doc["radii"]:
         writer.writerow([4, r["mesh"], r["method"], "", "", "", "", "", "", "", r["radius"]])
     for o in doc.get("obb", []):
-        writer.writerow(["obb", o["mesh"], f"obb:{o['method']}", o["target"], o["threads"], o["reps"],
-                         o["median_ms"], o["min_ms"], o["max_ms"], o["mean_ms"], o["volume"]])  # fmt: skip
+        writer.writerow(
+            [
+                "obb",
+                o["mesh"],
+                f"obb:{o['method']}",
+                o["target"],
+                o["threads"],
+                o["reps"],
+                o["median_ms"],
+                o["min_ms"],
+                o["max_ms"],
+                o["mean_ms"],
+                o["volume"],
+            ]
+        )
     for p in doc["peers"]:
-        writer.writerow(["peers", p["mesh"], f"{p['tool']}:{p['operation']}", "", 1, p["reps"],
-                         p["median_ms"], p["min_ms"], p["max_ms"], p["mean_ms"], p["ratio"]])  # fmt: skip
+        writer.writerow(
+            [
+                "peers",
+                p["mesh"],
+                f"{p['tool']}:{p['operation']}",
+                "",
+                1,
+                p["reps"],
+                p["median_ms"],
+                p["min_ms"],
+                p["max_ms"],
+                p["mean_ms"],
+                p["ratio"],
+            ]
+        )
     return buffer.getvalue()
 
 

@@ -1,4 +1,5 @@
-"""``bvkit render FILE --bvh KIND --level N``: a mesh with one level of its hierarchy as wireframes."""
+"""``bvkit render FILE --bvh KIND --level N``: a mesh with one level of its
+hierarchy as wireframes."""
 
 from __future__ import annotations
 
@@ -15,8 +16,11 @@ def _polytope_edges(normals, lo, hi):
     """The edges of a k-DOP (slab intersection) between faces of different planes."""
     from bvkit import _core
 
-    verts, tris = _core.kdop_polytope(np.asarray(normals, dtype=np.float64), np.asarray(lo, dtype=np.float64),
-                                      np.asarray(hi, dtype=np.float64))
+    verts, tris = _core.kdop_polytope(
+        np.asarray(normals, dtype=np.float64),
+        np.asarray(lo, dtype=np.float64),
+        np.asarray(hi, dtype=np.float64),
+    )
     if len(tris) == 0:
         return []
     p = verts[tris]
@@ -60,9 +64,25 @@ def node_wireframes(tree, nodes):
     return lines
 
 
-def render_level(inp, bv, level, out_path, *, split="sah", leaf_size=4, target=None, threads=None,
-                 panel_px=720, max_faces=20000, up="y", elev=18.0, azim=-60.0):
-    """Writes a PNG of the mesh (or points) with the nodes at `level` drawn; returns (width, height, nodes)."""
+def render_level(
+    inp,
+    bv,
+    level,
+    out_path,
+    *,
+    split="sah",
+    leaf_size=4,
+    target=None,
+    threads=None,
+    panel_px=720,
+    max_faces=20000,
+    up="y",
+    elev=18.0,
+    azim=-60.0,
+):
+    """Writes a PNG of the mesh (or points) with the nodes at `level` drawn.
+
+    Returns (width, height, nodes)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -72,8 +92,15 @@ def render_level(inp, bv, level, out_path, *, split="sah", leaf_size=4, target=N
     from . import _render
 
     rotation = _render._UP[up]
-    tree = bvh(inp.points, inp.triangles, bv=bv, split=split, leaf_size=leaf_size, target=target,
-               threads=threads)
+    tree = bvh(
+        inp.points,
+        inp.triangles,
+        bv=bv,
+        split=split,
+        leaf_size=leaf_size,
+        target=target,
+        threads=threads,
+    )
     depth = tree.nodes["depth"]
     level = min(int(level), int(depth.max()))
     nodes = np.flatnonzero(depth == level)
@@ -85,8 +112,14 @@ def render_level(inp, bv, level, out_path, *, split="sah", leaf_size=4, target=N
     if inp.triangles is not None:
         verts, faces = _render.decimate(shown, inp.triangles, max_faces)
         tri = verts[faces]
-        ax.add_collection3d(Poly3DCollection(tri, facecolors=_render._shade(tri, _render._light(elev, azim)),
-                                             edgecolors="none", zorder=1))
+        ax.add_collection3d(
+            Poly3DCollection(
+                tri,
+                facecolors=_render._shade(tri, _render._light(elev, azim)),
+                edgecolors="none",
+                zorder=1,
+            )
+        )
     else:
         ax.scatter(shown[:, 0], shown[:, 1], shown[:, 2], s=0.3, depthshade=False, zorder=1)
     ax.add_collection3d(Line3DCollection(lines, colors=[_LINE_RGB], linewidths=0.5, zorder=2))
@@ -99,7 +132,11 @@ def render_level(inp, bv, level, out_path, *, split="sah", leaf_size=4, target=N
     ax.set_box_aspect((1, 1, 1), zoom=1.15)
     ax.view_init(elev=elev, azim=azim)
     ax.set_axis_off()
-    ax.set_title(f"{inp.name}: {tree.bv} tree ({split}), level {level}: {len(nodes)} nodes", fontsize=9, pad=0)
+    ax.set_title(
+        f"{inp.name}: {tree.bv} tree ({split}), level {level}: {len(nodes)} nodes",
+        fontsize=9,
+        pad=0,
+    )
     fig.subplots_adjust(left=0, right=1, bottom=0, top=0.95)
     _render._save_png(fig, out_path, dpi)
     plt.close(fig)

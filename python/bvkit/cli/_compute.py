@@ -76,8 +76,20 @@ def _numbers(values) -> str:
 
 # Columns are only ever added at the end. An OBB row's lo/hi are along its
 # axes: "axes" (9 numbers, the rows) and "half_extents" rebuild the box.
-CSV_COLUMNS = ["file", "n", "kind", "type", "time_ms", "lo", "hi", "center", "radius",
-               "time_warm_ms", "axes", "half_extents"]  # fmt: skip
+CSV_COLUMNS = [
+    "file",
+    "n",
+    "kind",
+    "type",
+    "time_ms",
+    "lo",
+    "hi",
+    "center",
+    "radius",
+    "time_warm_ms",
+    "axes",
+    "half_extents",
+]
 
 
 def as_csv(results: list) -> str:
@@ -110,18 +122,33 @@ def as_table(results: list) -> str:
     the first call's time in ms (labelled: the first includes one-off costs)."""
     rows = [["file", "n", "kind", "volume", "warm ms", "first ms"]]
     rows += [
-        [r["file"], str(r["n"]), r["kind"], r["_summary"], f"{r['time_warm_s'] * 1e3:.3f}",
-         f"{r['time_s'] * 1e3:.3f}"]
+        [
+            r["file"],
+            str(r["n"]),
+            r["kind"],
+            r["_summary"],
+            f"{r['time_warm_s'] * 1e3:.3f}",
+            f"{r['time_s'] * 1e3:.3f}",
+        ]
         for r in results
-    ]  # fmt: skip
+    ]
     widths = [max(len(row[i]) for row in rows) for i in range(6)]
     lines = []
     for row in rows:
-        cells = [row[0].ljust(widths[0]), row[1].rjust(widths[1]), row[2].ljust(widths[2]),
-                 row[3].ljust(widths[3]), row[4].rjust(widths[4]), row[5].rjust(widths[5])]  # fmt: skip
+        cells = [
+            row[0].ljust(widths[0]),
+            row[1].rjust(widths[1]),
+            row[2].ljust(widths[2]),
+            row[3].ljust(widths[3]),
+            row[4].rjust(widths[4]),
+            row[5].rjust(widths[5]),
+        ]
         lines.append("  ".join(cells).rstrip())
     lines.insert(1, "  ".join("-" * w for w in widths))
-    footnote = f"warm ms: median of up to {WARM_REPS} calls after the first (as bvkit bench); first ms: the first call"
+    footnote = (
+        f"warm ms: median of up to {WARM_REPS} calls after the first (as bvkit bench); "
+        "first ms: the first call"
+    )
     return "\n".join(lines + [footnote])
 
 

@@ -71,7 +71,8 @@ def polytope_edges(vertices: np.ndarray, triangles: np.ndarray) -> list:
 
 
 def _globe(center, radius, meridians: int = 12, parallels: int = 7, steps: int = 72) -> list:
-    """A wire globe: `meridians` great circles through the poles and `parallels` latitude circles."""
+    """A wire globe: `meridians` great circles through the poles and `parallels`
+    latitude circles."""
     c = np.asarray(center, float)
     t = np.linspace(0.0, 2.0 * np.pi, steps + 1)
     lines = []
@@ -131,7 +132,8 @@ def _kdop_kind(k: int) -> Kind:
         compute=lambda p, target, threads: bvkit.kdop(p, k, target=target, threads=threads),
         fields=fields,
         summary=lambda dop: (
-            f"{dop.normals.shape[0]} slabs, widths {float(dop.widths.min()):.6g} .. {float(dop.widths.max()):.6g}"
+            f"{dop.normals.shape[0]} slabs, "
+            f"widths {float(dop.widths.min()):.6g} .. {float(dop.widths.max()):.6g}"
         ),
         wireframe=wireframe,
         mesh=mesh,

@@ -14,9 +14,11 @@ import os
 import sys
 import time
 
-_KINDS_HELP = ("aabb, kdop6, kdop14, kdop18, kdop26, kdop98, ritter, epos6, epos14, epos26, "
-               "epos98, exact, obb (oriented box: obb:dito26, obb:dito14, obb:pca, obb:aabb, obb:minimal) "
-               "(also kdop:26, sphere:epos26)")  # fmt: skip
+_KINDS_HELP = (
+    "aabb, kdop6, kdop14, kdop18, kdop26, kdop98, ritter, epos6, epos14, epos26, "
+    "epos98, exact, obb (oriented box: obb:dito26, obb:dito14, obb:pca, obb:aabb, obb:minimal) "
+    "(also kdop:26, sphere:epos26)"
+)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -67,8 +69,12 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"bvkit {bvkit.__version__}")
     commands = parser.add_subparsers(dest="command", metavar="command", parser_class=_Parser)
 
-    p = _sub(commands, "compute", "print the bounding volumes of mesh / point files",
-             "bvkit compute horse.ply --bv kdop26 --bv sphere:exact --format json")  # fmt: skip
+    p = _sub(
+        commands,
+        "compute",
+        "print the bounding volumes of mesh / point files",
+        "bvkit compute horse.ply --bv kdop26 --bv sphere:exact --format json",
+    )
     p.add_argument(
         "files", nargs="+", metavar="FILE", help="PLY, OBJ, STL, OFF, GLB/glTF or .npy (n, 3)"
     )
@@ -81,8 +87,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--format", choices=("table", "json", "csv"), default="table")
     _target_options(p)
 
-    p = _sub(commands, "bench", "the paper's benchmark suite (Tables 1-5) and an OBB table here",
-             "bvkit bench --meshes ../shared/meshes --peers --format json --out bench.json")  # fmt: skip
+    p = _sub(
+        commands,
+        "bench",
+        "the paper's benchmark suite (Tables 1-5) and an OBB table here",
+        "bvkit bench --meshes ../shared/meshes --peers --format json --out bench.json",
+    )
     p.add_argument(
         "--meshes",
         metavar="DIR",
@@ -91,7 +101,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--targets",
         type=_list,
-        help="targets to time, comma-separated (default: the SIMD ones here; 'scalar' adds the reference through the public API); Seq is always timed",
+        help="targets to time, comma-separated (default: the SIMD ones here; 'scalar' adds "
+        "the reference through the public API); Seq is always timed",
     )
     p.add_argument(
         "--threads",
@@ -113,8 +124,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--format", choices=("markdown", "json", "csv"), default="markdown")
     p.add_argument("--out", metavar="FILE", help="write to FILE instead of stdout")
 
-    p = _sub(commands, "render", "the paper's Figure 4: meshes inside their volumes (PNG)",
-             "bvkit render horse.ply --bv kdop26 --bv sphere:epos26 -o horse.png")  # fmt: skip
+    p = _sub(
+        commands,
+        "render",
+        "the paper's Figure 4: meshes inside their volumes (PNG)",
+        "bvkit render horse.ply --bv kdop26 --bv sphere:epos26 -o horse.png",
+    )
     p.add_argument(
         "files", nargs="*", metavar="FILE", help="meshes or point files (default: the bench meshes)"
     )
@@ -144,9 +159,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--up", choices=("x", "y", "z"), default="y", help="the data's up axis (default y)"
     )
-    p.add_argument("--bvh", metavar="KIND", help="draw one level of a hierarchy of KIND (e.g. kdop26) instead")
-    p.add_argument("--level", type=int, default=3, metavar="N", help="the level --bvh draws (default 3)")
-    p.add_argument("--split", choices=("sah", "median"), default="sah", help="the --bvh split (default sah)")
+    p.add_argument(
+        "--bvh", metavar="KIND", help="draw one level of a hierarchy of KIND (e.g. kdop26) instead"
+    )
+    p.add_argument(
+        "--level", type=int, default=3, metavar="N", help="the level --bvh draws (default 3)"
+    )
+    p.add_argument(
+        "--split", choices=("sah", "median"), default="sah", help="the --bvh split (default sah)"
+    )
     p.add_argument(
         "--view",
         default="18,-60",
@@ -155,13 +176,21 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _target_options(p)
 
-    p = _sub(commands, "plot", "speed-ups from a bench JSON file, the paper's beside ours (PNG)",
-             "bvkit bench --format json --out bench.json && bvkit plot bench.json -o speedups.png")  # fmt: skip
+    p = _sub(
+        commands,
+        "plot",
+        "speed-ups from a bench JSON file, the paper's beside ours (PNG)",
+        "bvkit bench --format json --out bench.json && bvkit plot bench.json -o speedups.png",
+    )
     p.add_argument("bench_json", metavar="BENCH.json")
     p.add_argument("-o", "--out", required=True, metavar="PNG")
 
-    p = _sub(commands, "export", "write a volume as a mesh (.ply, .obj, .glb)",
-             "bvkit export horse.ply --bv kdop26 -o horse-kdop26.glb")  # fmt: skip
+    p = _sub(
+        commands,
+        "export",
+        "write a volume as a mesh (.ply, .obj, .glb)",
+        "bvkit export horse.ply --bv kdop26 -o horse-kdop26.glb",
+    )
     p.add_argument("file", metavar="FILE")
     p.add_argument(
         "--bv",
@@ -278,11 +307,22 @@ def _render(args) -> int:
     if args.largest:
         inputs = [max(inputs, key=lambda i: len(i.points))]
     start = time.perf_counter()
-    width, height = _render.render(inputs, kinds, args.out, target=args.target, threads=args.threads,
-                                   panel_px=args.panel, max_faces=args.faces, up=args.up,
-                                   elev=elev, azim=azim)  # fmt: skip
-    print(f"wrote {args.out} ({width} x {height} px, {len(inputs)} x {len(kinds)} panels, "
-          f"{time.perf_counter() - start:.1f} s)")  # fmt: skip
+    width, height = _render.render(
+        inputs,
+        kinds,
+        args.out,
+        target=args.target,
+        threads=args.threads,
+        panel_px=args.panel,
+        max_faces=args.faces,
+        up=args.up,
+        elev=elev,
+        azim=azim,
+    )
+    print(
+        f"wrote {args.out} ({width} x {height} px, {len(inputs)} x {len(kinds)} panels, "
+        f"{time.perf_counter() - start:.1f} s)"
+    )
     return 0
 
 
@@ -294,9 +334,23 @@ def _render_bvh(args, elev, azim) -> int:
     inp = _load.load(args.files[0])
     start = time.perf_counter()
     width, height, nodes = _bvh_render.render_level(
-        inp, args.bvh, args.level, args.out, split=args.split, target=args.target, threads=args.threads,
-        panel_px=2 * args.panel, max_faces=args.faces, up=args.up, elev=elev, azim=azim)
-    print(f"wrote {args.out} ({width} x {height} px, {nodes} nodes, {time.perf_counter() - start:.1f} s)")
+        inp,
+        args.bvh,
+        args.level,
+        args.out,
+        split=args.split,
+        target=args.target,
+        threads=args.threads,
+        panel_px=2 * args.panel,
+        max_faces=args.faces,
+        up=args.up,
+        elev=elev,
+        azim=azim,
+    )
+    print(
+        f"wrote {args.out} ({width} x {height} px, {nodes} nodes, "
+        f"{time.perf_counter() - start:.1f} s)"
+    )
     return 0
 
 
@@ -322,8 +376,10 @@ def _export(args) -> int:
     volume = kind.compute(inp.points, args.target, args.threads)
     vertices, triangles = kind.mesh(volume)
     size = _export.export((vertices, triangles), args.out)
-    print(f"wrote {args.out}: {kind.label} of {inp.name}, {len(vertices)} vertices, "
-          f"{len(triangles)} triangles, {size} bytes")  # fmt: skip
+    print(
+        f"wrote {args.out}: {kind.label} of {inp.name}, {len(vertices)} vertices, "
+        f"{len(triangles)} triangles, {size} bytes"
+    )
     return 0
 
 

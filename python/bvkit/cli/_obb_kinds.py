@@ -54,7 +54,13 @@ def obb_kind(method: str) -> _kinds.Kind:
     )
 
 
-_ALIASES = {"dito26": ("obb", "dito26"), "dito14": ("dito14",), "pca": ("pca",), "aabb": (), "minimal": ()}
+_ALIASES = {
+    "dito26": ("obb", "dito26"),
+    "dito14": ("dito14",),
+    "pca": ("pca",),
+    "aabb": (),
+    "minimal": (),
+}
 
 
 def register_obb_kinds() -> None:

@@ -26,8 +26,10 @@ def read(path) -> dict:
     except (OSError, ValueError) as error:
         raise CliError(f"{path}: not a JSON file ({error})") from None
     if not isinstance(doc, dict) or doc.get("schema") != _bench.SCHEMA:
-        raise CliError(f"{path}: not a bvkit bench file (expected schema {_bench.SCHEMA!r}; "
-                       "make one with: bvkit bench --format json --out FILE)")  # fmt: skip
+        raise CliError(
+            f"{path}: not a bvkit bench file (expected schema {_bench.SCHEMA!r}; "
+            "make one with: bvkit bench --format json --out FILE)"
+        )
     return doc
 
 
@@ -38,8 +40,10 @@ def plot(doc, out_path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    times = {(t["table"], t["mesh"], t["kind"], t["target"], t["threads"]): t["median_ms"]
-             for t in doc["timings"]}  # fmt: skip
+    times = {
+        (t["table"], t["mesh"], t["kind"], t["target"], t["threads"]): t["median_ms"]
+        for t in doc["timings"]
+    }
     meshes = [m["name"] for m in doc["meshes"]]
     simd = [t for t in doc["settings"]["targets"] if t != "seq"]
     panels = [(2, k, _paper.TABLE2) for k in _bench.TABLE2_KINDS] + [
@@ -79,7 +83,8 @@ def plot(doc, out_path) -> None:
     ax.set_title(f"Table 5: 26-DOP ({best}) over 1 thread")
     _mesh_axis(ax, x, meshes)
     fig.suptitle(
-        f"bvkit {doc['bvkit']} on {doc['machine']['cpu']} ({doc['date']}) vs the paper (Core 2 Quad, SSE)"
+        f"bvkit {doc['bvkit']} on {doc['machine']['cpu']} ({doc['date']}) "
+        "vs the paper (Core 2 Quad, SSE)"
     )
     fig.subplots_adjust(
         left=0.04, right=0.99, bottom=0.1, top=0.9, wspace=0.2, hspace=0.5

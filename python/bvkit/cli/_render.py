@@ -1,11 +1,12 @@
 """``bvkit render``: the paper's Figure 4, a shaded mesh inside each volume's wireframe.
 
 One panel per (file, volume): a column per file, a row per volume, as in the
-paper (rows AABB, 14-DOP, 26-DOP, sphere); a single file's panels form one row. Drawn with matplotlib's Agg backend
-(headless). The volumes are computed on every stored vertex; only the picture
-uses a decimated copy of the mesh (vertex clustering on a grid, down to about
-`max_faces` triangles), so a 300k-triangle mesh renders in about a second per
-panel. Point clouds (.npy, PLY without faces) are drawn as a subsample of dots.
+paper (rows AABB, 14-DOP, 26-DOP, sphere); a single file's panels form one row.
+Drawn with matplotlib's Agg backend (headless). The volumes are computed on every
+stored vertex; only the picture uses a decimated copy of the mesh (vertex
+clustering on a grid, down to about `max_faces` triangles), so a 300k-triangle
+mesh renders in about a second per panel. Point clouds (.npy, PLY without faces)
+are drawn as a subsample of dots.
 The wireframe is drawn over the mesh, so its hidden edges show, as in a
 see-through volume.
 """

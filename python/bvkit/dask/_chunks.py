@@ -35,7 +35,9 @@ def growth_chunk(block, offset: int, center: np.ndarray, radius: float):
 
 
 def far_chunk(block, offset: int, center: np.ndarray, radius: float, keep: int):
-    return _core.MinimumSphereSearch.scan_round(np.asarray(block), center, radius, keep, first=offset)
+    return _core.MinimumSphereSearch.scan_round(
+        np.asarray(block), center, radius, keep, first=offset
+    )
 
 
 def merge(parts):
