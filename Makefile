@@ -20,9 +20,9 @@ APT_PACKAGES := build-essential cmake ninja-build pkg-config libhwy-dev libtbb-d
 PIP_BUILD    := pip scikit-build-core nanobind numpy build auditwheel patchelf
 # hypothesis pinned: the property tests are derandomized (strategies.py), and
 # only a fixed version generates the same examples in every run and on CI.
-PIP_RUNTIME  := trimesh pytest pytest-xdist hypothesis==6.170.40 matplotlib tqdm scipy dask distributed zarr
+PIP_RUNTIME  := ruff==0.17.8 trimesh pytest pytest-xdist hypothesis==6.170.40 matplotlib tqdm scipy dask distributed zarr
 
-.PHONY: setup apt venv install build test test-cpp test-python demo clean test-asan test-tsan test-fuzz \
+.PHONY: setup apt venv install lint stubs build test test-cpp test-python demo clean test-asan test-tsan test-fuzz \
         wheel wheel-all sdist test-wheel test-wheel-all peers
 
 # A step's start time in the log (CI time is budgeted: this is where it goes).
@@ -49,6 +49,17 @@ venv: $(VENV)/.deps-stamp
 install: venv
 	$(STAMP)
 	$(PY) -m pip install -q --no-build-isolation --no-deps .
+
+## lint: ruff (pyproject.toml's rules) and its formatter, checking only.
+LINT_PATHS := python tests/python tests/fuzz bench scripts
+lint: venv
+	$(STAMP)
+	$(VENV)/bin/ruff check $(LINT_PATHS)
+	$(VENV)/bin/ruff format --check $(LINT_PATHS)
+
+## stubs: regenerate python/bvkit/_core.pyi from the installed extension (test_stubs.py checks it).
+stubs: install
+	$(PY) -m nanobind.stubgen -q -m bvkit._core -o python/bvkit/_core.pyi
 
 ## build: the C++ library, tests and benchmarks.
 build: apt
@@ -80,8 +91,9 @@ SAN_CMAKE  := -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWI
 # for CI time: parallel_test runs in the plain and TSan builds, targets_test in
 # the plain build only.
 ASAN_TESTS := aabb_test kdop_test sphere_test min_sphere_solver_test validation_test normal_sets_test \
-              batch_test hostile_test degenerate_test obb_test passes_test finish_test
-TSAN_TESTS := parallel_test batch_test
+              batch_test hostile_test degenerate_test obb_test passes_test finish_test \
+              partial_test obb_minimal_test tri_tri_test bvh_build_test
+TSAN_TESTS := parallel_test batch_test bvh_build_test
 FUZZ_SECONDS ?= 45
 
 test-asan: apt

@@ -31,21 +31,21 @@ SphereMethod ParseSphereMethod(const std::string& name);
 const char* SphereMethodName(SphereMethod method);
 
 /// Axis-aligned box. One pass, min/max only: exact. Cost O(n).
-Aabb ComputeAabb(const PointsView& points, const Options& options = {});
+[[nodiscard]] Aabb ComputeAabb(const PointsView& points, const Options& options = {});
 
 /// k-DOP over `normals` (NormalSet::Fixed(k) or Custom). One pass; projections
 /// in the input precision on coordinates relative to the first point, bounds
 /// rounded outward by the error bound. Cost O(n k).
-Kdop ComputeKdop(const PointsView& points, const NormalSet& normals, const Options& options = {});
+[[nodiscard]] Kdop ComputeKdop(const PointsView& points, const NormalSet& normals, const Options& options = {});
 
 /// As ComputeKdop, also returning the points that realise each bound.
-KdopExtremes ComputeKdopExtremes(const PointsView& points, const NormalSet& normals,
-                                 const Options& options = {});
+[[nodiscard]] KdopExtremes ComputeKdopExtremes(const PointsView& points, const NormalSet& normals,
+                                               const Options& options = {});
 
 /// A bounding sphere. kRitter: Ritter (Graphics Gems 1990); kEposK: Larsson's
 /// EPOS-k; both O(n), two passes. kExact: the minimum enclosing sphere (as
 /// ComputeMinimumSphere), expected O(n).
-Sphere ComputeSphere(const PointsView& points, SphereMethod method, const Options& options = {});
+[[nodiscard]] Sphere ComputeSphere(const PointsView& points, SphereMethod method, const Options& options = {});
 
 /// The exact minimum enclosing sphere and its support points. A core-set loop
 /// seeded by EPOS-26 (usually 1 to 3 passes over the points) around an exact
@@ -54,6 +54,6 @@ Sphere ComputeSphere(const PointsView& points, SphereMethod method, const Option
 /// solver over all points); correct on duplicates, collinear, coplanar and
 /// co-spherical input. The radius is the true one rounded outward so that
 /// every point is contained exactly. Expected O(n).
-MinimumSphere ComputeMinimumSphere(const PointsView& points, const Options& options = {});
+[[nodiscard]] MinimumSphere ComputeMinimumSphere(const PointsView& points, const Options& options = {});
 
 }  // namespace bvkit

@@ -80,7 +80,7 @@ const char* ObbMethodName(ObbMethod method);
 /// Degenerate input (one point, duplicates, collinear, coplanar) gives a
 /// valid box with zero half-extents (up to the ~1e-16 relative padding)
 /// where the points have no extent. docs/obb.md has the details.
-Obb ComputeObb(const PointsView& points, ObbMethod method = ObbMethod::kDito26, const Options& options = {});
+[[nodiscard]] Obb ComputeObb(const PointsView& points, ObbMethod method = ObbMethod::kDito26, const Options& options = {});
 
 /// Boxes of m objects (the batch rules of bvkit/batch.h): centers m x 3,
 /// axes m x 9 (row-major 3 x 3 per object), half_extents m x 3. Row i equals

@@ -302,12 +302,12 @@ TEST(NonFinite, EveryFunctionNamesTheFirstBadRow) {
                     << what << ": " << e.what() << " (want " << want << ")";
               }
             };
-            expect_named([&] { ComputeAabb(v, o); }, "aabb");
-            expect_named([&] { ComputeKdop(v, NormalSet::Fixed(98), o); }, "kdop98");
-            expect_named([&] { ComputeKdopExtremes(v, NormalSet::Fixed(14), o); }, "kdop14 extremes");
-            expect_named([&] { ComputeSphere(v, SphereMethod::kRitter, o); }, "ritter");
-            expect_named([&] { ComputeSphere(v, SphereMethod::kEpos26, o); }, "epos26");
-            expect_named([&] { ComputeMinimumSphere(v, o); }, "exact");
+            expect_named([&] { (void)ComputeAabb(v, o); }, "aabb");
+            expect_named([&] { (void)ComputeKdop(v, NormalSet::Fixed(98), o); }, "kdop98");
+            expect_named([&] { (void)ComputeKdopExtremes(v, NormalSet::Fixed(14), o); }, "kdop14 extremes");
+            expect_named([&] { (void)ComputeSphere(v, SphereMethod::kRitter, o); }, "ritter");
+            expect_named([&] { (void)ComputeSphere(v, SphereMethod::kEpos26, o); }, "epos26");
+            expect_named([&] { (void)ComputeMinimumSphere(v, o); }, "exact");
             const int64_t offsets[] = {0, static_cast<int64_t>(n / 3), static_cast<int64_t>(n)};
             std::vector<double> lo(2 * 13), hi(2 * 13), c(6), rad(2);
             expect_named([&] { ComputeAabbBatch(v, offsets, 2, lo.data(), hi.data(), o); }, "aabb batch");

@@ -25,21 +25,21 @@ using Call = std::function<void(const PointsView&, const Options&)>;
 /// Every public compute entry point, named.
 std::vector<std::pair<std::string, Call>> EntryPoints() {
   std::vector<std::pair<std::string, Call>> out = {
-      {"ComputeAabb", [](const PointsView& v, const Options& o) { ComputeAabb(v, o); }},
-      {"ComputeKdop26", [](const PointsView& v, const Options& o) { ComputeKdop(v, NormalSet::Fixed(26), o); }},
+      {"ComputeAabb", [](const PointsView& v, const Options& o) { (void)ComputeAabb(v, o); }},
+      {"ComputeKdop26", [](const PointsView& v, const Options& o) { (void)ComputeKdop(v, NormalSet::Fixed(26), o); }},
       {"ComputeKdopExtremes98",
-       [](const PointsView& v, const Options& o) { ComputeKdopExtremes(v, NormalSet::Fixed(98), o); }},
+       [](const PointsView& v, const Options& o) { (void)ComputeKdopExtremes(v, NormalSet::Fixed(98), o); }},
       {"ComputeKdopCustom",
        [](const PointsView& v, const Options& o) {
          const Vec3 d[2] = {{1, 2, 3}, {0, 0, 1}};
-         ComputeKdop(v, NormalSet::Custom(d, 2), o);
+         (void)ComputeKdop(v, NormalSet::Custom(d, 2), o);
        }},
-      {"ComputeMinimumSphere", [](const PointsView& v, const Options& o) { ComputeMinimumSphere(v, o); }},
+      {"ComputeMinimumSphere", [](const PointsView& v, const Options& o) { (void)ComputeMinimumSphere(v, o); }},
   };
   for (SphereMethod m : {SphereMethod::kRitter, SphereMethod::kEpos6, SphereMethod::kEpos14, SphereMethod::kEpos26,
                          SphereMethod::kEpos98, SphereMethod::kExact}) {
     out.push_back({std::string("ComputeSphere/") + SphereMethodName(m),
-                   [m](const PointsView& v, const Options& o) { ComputeSphere(v, m, o); }});
+                   [m](const PointsView& v, const Options& o) { (void)ComputeSphere(v, m, o); }});
   }
   return out;
 }
