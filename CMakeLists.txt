@@ -101,6 +101,8 @@ add_library(bvkit
   src/collide/tri_tri.cc
   src/collide/rigid_motion.cc
   src/collide/reference_collide.cc
+  src/collide/collide_frame.cc
+  src/collide/collide.cc
   src/bvh/bvh.cc
   src/bvh/bvh_topology.cc
   src/bvh/bvh_slabs.cc

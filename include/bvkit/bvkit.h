@@ -6,6 +6,7 @@
 #include "bvkit/aabb.h"
 #include "bvkit/batch.h"
 #include "bvkit/bvh.h"
+#include "bvkit/collide.h"
 #include "bvkit/compute.h"
 #include "bvkit/errors.h"
 #include "bvkit/kdop.h"

@@ -20,11 +20,7 @@ struct TriangleMeshView {
 };
 
 /// A triangle of mesh a and one of mesh b, by index.
-struct TrianglePair {
-  uint32_t a, b;
-  bool operator==(const TrianglePair& o) const { return a == o.a && b == o.b; }
-  bool operator<(const TrianglePair& o) const { return a != o.a ? a < o.a : b < o.b; }
-};
+using TrianglePair = bvkit::TrianglePair;  // bvkit/collide.h
 
 /// Throws InputError for a null buffer with a non-zero count, a vertex index
 /// out of range or a non-finite coordinate; `name` prefixes the message.

@@ -70,3 +70,10 @@ void ApplyToPoints(const RigidMotion& m, const double* xyz, size_t n, double* ou
 }
 
 }  // namespace bvkit::internal
+
+namespace bvkit {
+
+RigidMotion RigidMotion::FromMatrix(const double m[16]) { return internal::RigidMotionFromMatrix(m); }
+RigidMotion RigidMotion::FromRt(const double r[9], const double t[3]) { return internal::RigidMotionFromRt(r, t); }
+
+}  // namespace bvkit

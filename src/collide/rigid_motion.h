@@ -4,6 +4,7 @@
 
 #include <cstddef>
 
+#include "bvkit/collide.h"
 #include "bvkit/vec3.h"
 
 namespace bvkit::internal {
@@ -13,10 +14,8 @@ namespace bvkit::internal {
 /// det R > 0 (so det R is within 2e-6 of +1: no reflection).
 inline constexpr double kOrthonormalTolerance = 1e-6;
 
-struct RigidMotion {
-  double r[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};  ///< row-major rotation
-  double t[3] = {0, 0, 0};
-};
+/// The public type (bvkit/collide.h): row-major rotation r, translation t.
+using RigidMotion = bvkit::RigidMotion;
 
 /// From row-major R (9 values) and t (3). Throws InputError when an entry is
 /// not finite, R is not orthonormal within kOrthonormalTolerance, or det R <= 0.

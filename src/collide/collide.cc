@@ -1,0 +1,197 @@
+// Collide, CollideAny and SelfCollide: validation, the dispatch over the
+// volume types of both trees, and the parallel split of the descent.
+#include "bvkit/collide.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "bvh/bvh_parallel.h"
+#include "bvkit/errors.h"
+#include "collide/collide_frame.h"
+#include "collide/node_tests.h"
+#include "collide/traversal.h"
+
+namespace bvkit {
+namespace internal {
+
+void GatherLeaf(const MeshSide& side, uint32_t node, LeafTriangles& out) {
+  const Bvh& t = *side.tree;
+  const BvhNode& n = t.nodes()[node];
+  const size_t count = n.count;
+  out.node = node;
+  out.count = count;
+  out.corners.resize(3 * count);
+  out.boxes.resize(6 * count);
+  out.ids.resize(count);
+  out.verts.resize(3 * count);
+  const uint32_t* faces = t.faces().data() + 3 * size_t(n.first);
+  const PointsView& v = side.vertices;
+  for (size_t p = 0; p < count; ++p) {
+    Vec3* c = &out.corners[3 * p];
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t idx = faces[3 * p + k];
+      const size_t buf = v.BufferIndex(idx);
+      Vec3 x(v.Coord(buf, 0), v.Coord(buf, 1), v.Coord(buf, 2));
+      if (side.move != nullptr) x = Apply(*side.move, x);
+      if (!(std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z))) {
+        throw InputError(std::string(side.name) + ": vertex " + std::to_string(idx) +
+                         (side.move ? " is not finite under the transform" : " is not finite"));
+      }
+      c[k] = x;
+      out.verts[3 * p + k] = idx;
+    }
+    double* b = &out.boxes[6 * p];
+    for (int d = 0; d < 3; ++d) {
+      b[d] = std::fmin(c[0][d], std::fmin(c[1][d], c[2][d]));
+      b[3 + d] = std::fmax(c[0][d], std::fmax(c[1][d], c[2][d]));
+    }
+    out.ids[p] = t.primitives()[n.first + p];
+  }
+}
+
+namespace {
+
+/// Pairs handed to the tasks: enough for the threads to balance.
+constexpr size_t kTasksPerThread = 32;
+/// Below this many triangles in both trees together one thread wins (automatic mode).
+constexpr size_t kSerialBelow = 4096;
+
+template <class GA, class GB>
+void RunTyped(const QueryShared& q, const GA& ga, const GB& gb, const Faces& faces, int threads, TaskResult& total) {
+  Traversal<GA, GB> root(q, ga, gb, faces);
+  const size_t n = q.a.tree->primitive_count() + (q.self ? 0 : q.b.tree->primitive_count());
+  const bool parallel = bvh_internal::UseThreads(threads, n, kSerialBelow);
+  if (!parallel) {
+    root.Run(0, 0, total);
+    return;
+  }
+  const int workers = threads > 0 ? threads : tbb::this_task_arena::max_concurrency();
+  // Breadth-first until there are enough independent pairs; leaf pairs met
+  // on the way are tested here.
+  std::deque<NodePair> frontier{{0, 0}};
+  auto push = [&frontier](uint32_t u, uint32_t v) { frontier.push_back({u, v}); };
+  while (!frontier.empty() && frontier.size() < kTasksPerThread * size_t(workers)) {
+    if (q.first && q.found->load()) return;
+    const NodePair p = frontier.front();
+    frontier.pop_front();
+    root.Process(p.a, p.b, total, push);
+  }
+  std::vector<NodePair> tasks(frontier.begin(), frontier.end());
+  std::vector<TaskResult> results(tasks.size());
+  bvh_internal::InArena(threads, [&](TsanHandoff& handoff) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, tasks.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
+      handoff.TaskBegin();
+      Traversal<GA, GB> t(q, ga, gb, faces);
+      for (size_t i = r.begin(); i < r.end(); ++i) t.Run(tasks[i].a, tasks[i].b, results[i]);
+      handoff.TaskEnd();
+    });
+  });
+  for (const TaskResult& r : results) {
+    total.pairs.insert(total.pairs.end(), r.pairs.begin(), r.pairs.end());
+    total.stats.node_tests += r.stats.node_tests;
+    total.stats.leaf_pairs += r.stats.leaf_pairs;
+    total.stats.triangle_tests += r.stats.triangle_tests;
+  }
+}
+
+template <class GA>
+void DispatchB(const QueryShared& q, const CollideFrame& f, const GA& ga, const Faces& faces, int threads,
+               TaskResult& out) {
+  const Bvh& b = *q.b.tree;
+  if (f.fb.slabs) {
+    const SlabBGetter gb{b.slab_lo().data(), b.slab_hi().data(), b.slab_count(),
+                         {f.fb.axis[0], f.fb.axis[1], f.fb.axis[2]}, &f.motion};
+    RunTyped(q, ga, gb, faces, threads, out);
+  } else if (f.fb.kind == BvhVolume::Kind::kSphere) {
+    RunTyped(q, ga, BallGetter{b.spheres().data(), &f.motion}, faces, threads, out);
+  } else {
+    RunTyped(q, ga, BoxGetter{b.obbs().data(), &f.motion}, faces, threads, out);
+  }
+}
+
+TaskResult Query(const QueryShared& q, const CollideFrame& f, int threads) {
+  const Bvh& a = *q.a.tree;
+  Faces faces{&a.slab_normals(), a.slab_count(), q.b.tree->slab_count()};
+  TaskResult out;
+  if (f.fa.slabs) {
+    const SlabAGetter ga{a.slab_lo().data(), a.slab_hi().data(), a.slab_count(),
+                         {f.fa.axis[0], f.fa.axis[1], f.fa.axis[2]}};
+    DispatchB(q, f, ga, faces, threads, out);
+  } else if (f.fa.kind == BvhVolume::Kind::kSphere) {
+    DispatchB(q, f, BallGetter{a.spheres().data(), nullptr}, faces, threads, out);
+  } else {
+    DispatchB(q, f, BoxGetter{a.obbs().data(), nullptr}, faces, threads, out);
+  }
+  return out;
+}
+
+void CheckVertices(const Bvh& tree, const PointsView& v, const char* name) {
+  if (v.size() != tree.vertex_count()) {
+    throw InputError(std::string(name) + ": " + std::to_string(v.size()) + " vertices given, but the tree was built on " +
+                     std::to_string(tree.vertex_count()));
+  }
+  if (v.size() > 0) {
+    for (int c = 0; c < 3; ++c) {
+      if (v.base[c] == nullptr) throw InputError(std::string(name) + ": vertices is null");
+    }
+  }
+}
+
+TaskResult RunPair(const Bvh& a, const PointsView& av, const Bvh& b, const PointsView& bv, const RigidMotion* b_to_a,
+                   const Options& options, bool first) {
+  if (options.threads < 0) throw InputError("threads must be >= 0, got " + std::to_string(options.threads));
+  const CollideFrame frame = MakeCollideFrame(a, b, b_to_a);
+  CheckVertices(a, av, "a");
+  CheckVertices(b, bv, "b");
+  std::atomic<bool> found{false};
+  QueryShared q{&frame, {&a, av, nullptr, "a"}, {&b, bv, b_to_a, "b"}, first, false, &found};
+  TaskResult r = Query(q, frame, options.threads);
+  std::sort(r.pairs.begin(), r.pairs.end());
+  return r;
+}
+
+void Report(const TaskResult& r, CollideStats* stats) {
+  if (stats != nullptr) *stats = r.stats;
+}
+
+}  // namespace
+}  // namespace internal
+
+std::vector<TrianglePair> Collide(const Bvh& a, const PointsView& a_vertices, const Bvh& b,
+                                  const PointsView& b_vertices, const RigidMotion* b_to_a, const Options& options,
+                                  CollideStats* stats) {
+  internal::TaskResult r = internal::RunPair(a, a_vertices, b, b_vertices, b_to_a, options, false);
+  internal::Report(r, stats);
+  return std::move(r.pairs);
+}
+
+bool CollideAny(const Bvh& a, const PointsView& a_vertices, const Bvh& b, const PointsView& b_vertices,
+                const RigidMotion* b_to_a, const Options& options, CollideStats* stats) {
+  internal::TaskResult r = internal::RunPair(a, a_vertices, b, b_vertices, b_to_a, options, true);
+  internal::Report(r, stats);
+  return !r.pairs.empty();
+}
+
+std::vector<TrianglePair> SelfCollide(const Bvh& tree, const PointsView& vertices, const Options& options,
+                                      CollideStats* stats) {
+  using namespace internal;
+  if (options.threads < 0) throw InputError("threads must be >= 0, got " + std::to_string(options.threads));
+  const CollideFrame frame = MakeCollideFrame(tree, tree, nullptr);
+  CheckVertices(tree, vertices, "vertices");
+  std::atomic<bool> found{false};
+  QueryShared q{&frame, {&tree, vertices, nullptr, "vertices"}, {&tree, vertices, nullptr, "vertices"}, false, true,
+                &found};
+  TaskResult r = Query(q, frame, options.threads);
+  std::sort(r.pairs.begin(), r.pairs.end());
+  Report(r, stats);
+  return std::move(r.pairs);
+}
+
+}  // namespace bvkit

@@ -1,0 +1,138 @@
+#include "collide/collide_frame.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "bvkit/errors.h"
+
+namespace bvkit::internal {
+namespace {
+
+double MaxAbs(const Vec3& v) { return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}); }
+
+bool IsSignedPermutation(const RigidMotion& m) {
+  for (int i = 0; i < 3; ++i) {
+    int nonzero = 0;
+    for (int j = 0; j < 3; ++j) {
+      const double v = m.r[i][j];
+      if (v != 0.0 && v != 1.0 && v != -1.0) return false;
+      nonzero += v != 0.0;
+    }
+    if (nonzero != 1) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TreeFacts MakeTreeFacts(const Bvh& tree, const char* name) {
+  if (!tree.triangles()) {
+    throw InputError(std::string(name) + ": a Bvh of points; collision needs a Bvh of triangles");
+  }
+  TreeFacts f;
+  f.kind = tree.volume().kind;
+  f.slabs = f.kind == BvhVolume::Kind::kAabb || f.kind == BvhVolume::Kind::kKdop;
+  double mag = 0;
+  bool finite = true;
+  if (f.slabs) {
+    const std::vector<Vec3>& n = tree.slab_normals();
+    for (int c = 0; c < 3; ++c) {
+      Vec3 axis(0, 0, 0);
+      axis[c] = 1.0;
+      const auto it = std::find(n.begin(), n.end(), axis);
+      if (it == n.end()) {
+        throw InputError(std::string(name) + ": a custom k-DOP tree needs +x, +y and +z among its normals");
+      }
+      f.axis[c] = static_cast<int>(it - n.begin());
+    }
+    // Child boxes lie in the root's (min/max over fewer vertices, rounded
+    // outward monotonically), so the root bounds every node's box.
+    const size_t k = tree.slab_count();
+    for (int c = 0; c < 3; ++c) {
+      const double lo = tree.slab_lo()[f.axis[c]], hi = tree.slab_hi()[f.axis[c]];
+      finite = finite && std::isfinite(lo) && std::isfinite(hi);
+      mag = std::max({mag, std::fabs(lo), std::fabs(hi)});
+    }
+    (void)k;
+  } else if (f.kind == BvhVolume::Kind::kSphere) {
+    // Spheres do not nest, so every node is looked at.
+    for (const Sphere& s : tree.spheres()) {
+      const double m = MaxAbs(s.center) + std::fabs(s.radius);
+      finite = finite && std::isfinite(m);
+      mag = std::max(mag, m);
+    }
+  } else {
+    for (const Obb& o : tree.obbs()) {
+      const double m = MaxAbs(o.center) + std::fabs(o.half_extents.x) + std::fabs(o.half_extents.y) +
+                       std::fabs(o.half_extents.z);
+      finite = finite && std::isfinite(m);
+      mag = std::max(mag, m);
+    }
+  }
+  f.magnitude = mag;
+  f.finite = finite;
+  return f;
+}
+
+CollideFrame MakeCollideFrame(const Bvh& a, const Bvh& b, const RigidMotion* b_to_a) {
+  CollideFrame f;
+  f.fa = MakeTreeFacts(a, "a");
+  f.fb = MakeTreeFacts(b, "b");
+  if (b_to_a != nullptr) f.motion = *b_to_a, f.moved = true;
+  const RigidMotion& m = f.motion;
+  f.permutation = IsSignedPermutation(m);
+
+  // How far R is from orthonormal: the node tests use R^T as R's inverse.
+  double w = 0;
+  if (!f.permutation) {
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        const double dot = m.r[0][i] * m.r[0][j] + m.r[1][i] * m.r[1][j] + m.r[2][i] * m.r[2][j];
+        w = std::max(w, std::fabs(dot - (i == j ? 1.0 : 0.0)));
+      }
+    }
+    w += 0x1p-48;  // the rounding of the check itself
+  }
+  const double t_mag = MaxAbs(Vec3(m.t[0], m.t[1], m.t[2]));
+  const double s = f.fa.magnitude + 2.0 * f.fb.magnitude + t_mag;
+  f.prune = f.fa.finite && f.fb.finite && std::isfinite(w) && std::isfinite(s) && s < 0x1p1000;
+  f.tau = 4.0 * s * (0x1p-36 + 16.0 * w) + 0x1p-1000;
+
+  const Vec3 t(m.t[0], m.t[1], m.t[2]);
+  if (f.fa.slabs) {
+    const std::vector<Vec3>& na = a.slab_normals();
+    f.a_dir_in_b.resize(na.size());
+    f.a_dir_t.resize(na.size());
+    f.a_match.assign(na.size(), -1);
+    for (size_t j = 0; j < na.size(); ++j) {
+      f.a_dir_in_b[j] = TransposeApply(m, na[j]);
+      f.a_dir_t[j] = Dot(na[j], t);
+    }
+    if (f.fb.slabs && f.permutation) {
+      // Entries 0 and +-1 make R^T n exact: the matching b slab bounds b
+      // along n_j without any box in between.
+      const std::vector<Vec3>& nb = b.slab_normals();
+      for (size_t j = 0; j < na.size(); ++j) {
+        const auto it = std::find(nb.begin(), nb.end(), f.a_dir_in_b[j]);
+        if (it != nb.end()) f.a_match[j] = static_cast<int>(it - nb.begin());
+      }
+    }
+  }
+  if (f.fb.slabs) {
+    const std::vector<Vec3>& nb = b.slab_normals();
+    f.b_dir_in_a.resize(nb.size());
+    f.b_dir_t.resize(nb.size());
+    f.b_matched.assign(nb.size(), 0);
+    for (size_t i = 0; i < nb.size(); ++i) {
+      f.b_dir_in_a[i] = RotateOnly(m, nb[i]);
+      f.b_dir_t[i] = Dot(f.b_dir_in_a[i], t);
+    }
+    for (int i : f.a_match) {
+      if (i >= 0) f.b_matched[i] = 1;
+    }
+  }
+  return f;
+}
+
+}  // namespace bvkit::internal

@@ -1,0 +1,63 @@
+// What one collision query precomputes once: the motion, the slab
+// directions of both trees carried across it, and the slack tau that makes
+// every node test conservative (docs/collide.md, "Node tests").
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "bvkit/bvh.h"
+#include "bvkit/vec3.h"
+#include "collide/rigid_motion.h"
+
+namespace bvkit::internal {
+
+/// Per-tree facts the node tests need.
+struct TreeFacts {
+  BvhVolume::Kind kind = BvhVolume::Kind::kAabb;
+  bool slabs = false;    ///< AABB or k-DOP
+  int axis[3] = {0, 1, 2};  ///< slab trees: the slabs along +x, +y, +z (the node's box)
+  double magnitude = 0;  ///< bound on |coordinate| of every point of every node volume
+  bool finite = true;
+};
+
+struct CollideFrame {
+  RigidMotion motion;
+  bool moved = false;        ///< b's vertices go through Apply (a motion was given)
+  bool permutation = false;  ///< R is exactly a signed permutation (R^T n is exact)
+  double tau = 0;            ///< slack added to every separation test
+  bool prune = true;         ///< false when magnitudes are too large for the bound (no pruning)
+  TreeFacts fa, fb;
+
+  // a's slab directions n_j (slab trees): R^T n_j, n_j . t, and the slab of
+  // b with exactly the direction R^T n_j (permutations only; -1 if none).
+  std::vector<Vec3> a_dir_in_b;
+  std::vector<double> a_dir_t;
+  std::vector<int> a_match;
+  // b's slab directions u_i carried into a's frame: fl(R u_i), its . t, and
+  // whether an a slab already tests that exact direction.
+  std::vector<Vec3> b_dir_in_a;
+  std::vector<double> b_dir_t;
+  std::vector<uint8_t> b_matched;
+};
+
+/// R^T w, evaluated in double.
+inline Vec3 TransposeApply(const RigidMotion& m, const Vec3& w) {
+  return {m.r[0][0] * w.x + m.r[1][0] * w.y + m.r[2][0] * w.z, m.r[0][1] * w.x + m.r[1][1] * w.y + m.r[2][1] * w.z,
+          m.r[0][2] * w.x + m.r[1][2] * w.y + m.r[2][2] * w.z};
+}
+/// R w (no translation), evaluated in double.
+inline Vec3 RotateOnly(const RigidMotion& m, const Vec3& w) {
+  return {m.r[0][0] * w.x + m.r[0][1] * w.y + m.r[0][2] * w.z, m.r[1][0] * w.x + m.r[1][1] * w.y + m.r[1][2] * w.z,
+          m.r[2][0] * w.x + m.r[2][1] * w.y + m.r[2][2] * w.z};
+}
+
+/// Facts of one tree (throws InputError for a points tree, or a custom k-DOP
+/// tree without +x, +y, +z among its normals).
+TreeFacts MakeTreeFacts(const Bvh& tree, const char* name);
+
+/// The frame for a query of a against b moved by b_to_a (nullptr: none).
+CollideFrame MakeCollideFrame(const Bvh& a, const Bvh& b, const RigidMotion* b_to_a);
+
+}  // namespace bvkit::internal

@@ -1,0 +1,231 @@
+// Node-node overlap tests in a's frame: separating axes between a's node
+// volume and b's node volume under the motion (docs/collide.md, "Node tests").
+//
+// Every volume offers face axes with exact intervals (k-DOP slabs, OBB slab
+// form) and a projection (mid, ext) along any direction that contains the
+// volume's shadow on it. Two volumes are reported disjoint only when an
+// axis separates their intervals by more than the frame's slack tau, which
+// bounds every rounding error of these computations; so a pair of volumes
+// that meet is never pruned.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <type_traits>
+
+#include "bvkit/bvh.h"
+#include "collide/collide_frame.h"
+
+namespace bvkit::internal {
+
+/// An AABB/k-DOP node of a (a's frame): its slabs and its box (center, half).
+struct SlabA {
+  const float* lo;
+  const float* hi;
+  Vec3 c, h;
+};
+/// An AABB/k-DOP node of b: its slabs (b's frame), its box in b's frame
+/// (cb, hb), and the box center moved into a's frame (c = R cb + t).
+struct SlabB {
+  const float* lo;
+  const float* hi;
+  Vec3 cb, hb, c;
+};
+/// A sphere in a's frame (b's moved: center R c + t).
+struct Ball {
+  Vec3 c;
+  double r;
+};
+/// An OBB in a's frame (b's moved: center R c + t, axes R a_i, slab
+/// intervals shifted by (R a_i) . t).
+struct Box {
+  Vec3 c;
+  Vec3 ax[3];
+  double h[3];
+  double lo[3], hi[3];
+};
+
+inline double AbsDot(const Vec3& a, const Vec3& b) {
+  return std::fabs(a.x) * b.x + std::fabs(a.y) * b.y + std::fabs(a.z) * b.z;
+}
+
+/// Node getters: the volume of node i in a's frame.
+struct SlabAGetter {
+  const float* lo;
+  const float* hi;
+  size_t k;
+  int axis[3];
+  SlabA operator()(size_t i) const {
+    const float* l = lo + i * k;
+    const float* u = hi + i * k;
+    SlabA v{l, u, {}, {}};
+    for (int c = 0; c < 3; ++c) {
+      const double a = l[axis[c]], b = u[axis[c]];
+      v.c[c] = 0.5 * (a + b);
+      v.h[c] = 0.5 * (b - a);
+    }
+    return v;
+  }
+};
+struct SlabBGetter {
+  const float* lo;
+  const float* hi;
+  size_t k;
+  int axis[3];
+  const RigidMotion* m;
+  SlabB operator()(size_t i) const {
+    const float* l = lo + i * k;
+    const float* u = hi + i * k;
+    SlabB v{l, u, {}, {}, {}};
+    for (int c = 0; c < 3; ++c) {
+      const double a = l[axis[c]], b = u[axis[c]];
+      v.cb[c] = 0.5 * (a + b);
+      v.hb[c] = 0.5 * (b - a);
+    }
+    v.c = Apply(*m, v.cb);
+    return v;
+  }
+};
+struct BallGetter {
+  const Sphere* spheres;
+  const RigidMotion* m;  ///< nullptr on a's side
+  Ball operator()(size_t i) const {
+    const Sphere& s = spheres[i];
+    return {m ? Apply(*m, s.center) : s.center, s.radius};
+  }
+};
+struct BoxGetter {
+  const Obb* obbs;
+  const RigidMotion* m;  ///< nullptr on a's side
+  Box operator()(size_t i) const {
+    const Obb& o = obbs[i];
+    Box b;
+    b.c = m ? Apply(*m, o.center) : o.center;
+    for (int k = 0; k < 3; ++k) {
+      b.ax[k] = m ? RotateOnly(*m, o.axes[k]) : o.axes[k];
+      b.h[k] = o.half_extents[k];
+      const double shift = m ? Dot(b.ax[k], Vec3(m->t[0], m->t[1], m->t[2])) : 0.0;
+      b.lo[k] = o.lo[k] + shift;
+      b.hi[k] = o.hi[k] + shift;
+    }
+    return b;
+  }
+};
+
+// Projections: the volume's shadow on w lies in [mid - ext, mid + ext].
+inline void Proj(const CollideFrame&, const SlabA& v, const Vec3& w, double& mid, double& ext) {
+  mid = Dot(w, v.c);
+  ext = AbsDot(w, v.h);
+}
+inline void Proj(const CollideFrame& f, const SlabB& v, const Vec3& w, double& mid, double& ext) {
+  mid = Dot(w, v.c);
+  ext = AbsDot(TransposeApply(f.motion, w), v.hb);  // the support of R B along w is B's along R^T w
+}
+inline void Proj(const CollideFrame&, const Ball& v, const Vec3& w, double& mid, double& ext) {
+  mid = Dot(w, v.c);
+  ext = v.r * Length(w);
+}
+inline void Proj(const CollideFrame&, const Box& v, const Vec3& w, double& mid, double& ext) {
+  mid = Dot(w, v.c);
+  ext = v.h[0] * std::fabs(Dot(w, v.ax[0])) + v.h[1] * std::fabs(Dot(w, v.ax[1])) +
+        v.h[2] * std::fabs(Dot(w, v.ax[2]));
+}
+
+inline bool Apart(double l1, double h1, double l2, double h2, double tau) { return l1 > h2 + tau || l2 > h1 + tau; }
+
+template <class Y>
+bool AxisSeparates(const CollideFrame& f, const Vec3& w, double lo, double hi, const Y& y) {
+  double mid, ext;
+  Proj(f, y, w, mid, ext);
+  return Apart(lo, hi, mid - ext, mid + ext, f.tau);
+}
+
+/// Whether one of x's face axes separates x from y.
+struct Faces {
+  const std::vector<Vec3>* a_normals;  ///< a's slab normals (slab trees)
+  size_t ka = 0, kb = 0;
+
+  template <class Y>
+  bool Separate(const CollideFrame& f, const SlabA& x, const Y& y) const {
+    const Vec3* n = a_normals->data();
+    for (size_t j = 0; j < ka; ++j) {
+      if (AxisSeparates(f, n[j], x.lo[j], x.hi[j], y)) return true;
+    }
+    return false;
+  }
+  bool Separate(const CollideFrame& f, const SlabA& x, const SlabB& y) const {
+    for (size_t j = 0; j < ka; ++j) {
+      const int i = f.a_match[j];
+      double l, h;
+      if (i >= 0) {
+        l = double(y.lo[i]) + f.a_dir_t[j];
+        h = double(y.hi[i]) + f.a_dir_t[j];
+      } else {
+        const Vec3& d = f.a_dir_in_b[j];  // R^T n_j
+        const double mid = Dot(d, y.cb) + f.a_dir_t[j], ext = AbsDot(d, y.hb);
+        l = mid - ext, h = mid + ext;
+      }
+      if (Apart(x.lo[j], x.hi[j], l, h, f.tau)) return true;
+    }
+    return false;
+  }
+  template <class Y>
+  bool Separate(const CollideFrame& f, const SlabB& x, const Y& y) const {
+    for (size_t i = 0; i < kb; ++i) {
+      if (f.b_matched[i]) continue;
+      const double s = f.b_dir_t[i];
+      if (AxisSeparates(f, f.b_dir_in_a[i], double(x.lo[i]) + s, double(x.hi[i]) + s, y)) return true;
+    }
+    return false;
+  }
+  template <class Y>
+  bool Separate(const CollideFrame&, const Ball&, const Y&) const {
+    return false;
+  }
+  template <class Y>
+  bool Separate(const CollideFrame& f, const Box& x, const Y& y) const {
+    for (int k = 0; k < 3; ++k) {
+      if (AxisSeparates(f, x.ax[k], x.lo[k], x.hi[k], y)) return true;
+    }
+    return false;
+  }
+};
+
+inline const Vec3& CenterOf(const SlabA& v) { return v.c; }
+inline const Vec3& CenterOf(const SlabB& v) { return v.c; }
+inline const Vec3& CenterOf(const Ball& v) { return v.c; }
+inline const Vec3& CenterOf(const Box& v) { return v.c; }
+
+template <class X, class Y>
+bool SeparatedAlong(const CollideFrame& f, const Vec3& w, const X& x, const Y& y) {
+  double mx, ex, my, ey;
+  Proj(f, x, w, mx, ex);
+  Proj(f, y, w, my, ey);
+  return Apart(mx - ex, mx + ex, my - ey, my + ey, f.tau);
+}
+
+/// Whether a's volume x and b's moved volume y are certainly disjoint.
+template <class X, class Y>
+bool Disjoint(const CollideFrame& f, const Faces& faces, const X& x, const Y& y) {
+  if (faces.Separate(f, x, y) || faces.Separate(f, y, x)) return true;
+  if constexpr (std::is_same_v<X, Ball> || std::is_same_v<Y, Ball>) {
+    // The line of centers: for two balls this is the exact distance test.
+    Vec3 w = CenterOf(y) - CenterOf(x);
+    const double m = std::fmax(std::fabs(w.x), std::fmax(std::fabs(w.y), std::fabs(w.z)));
+    if (m > 0 && std::isfinite(m)) {
+      w = w * (1.0 / m);
+      if (SeparatedAlong(f, w, x, y)) return true;
+    }
+  }
+  if constexpr (std::is_same_v<X, Box> && std::is_same_v<Y, Box>) {
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        const Vec3 w = Cross(x.ax[i], y.ax[j]);
+        if (SeparatedAlong(f, w, x, y)) return true;
+      }
+    }
+  }
+  return false;
+}
+
+}  // namespace bvkit::internal

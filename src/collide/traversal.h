@@ -1,0 +1,151 @@
+// The simultaneous descent of two trees (or of one tree against itself):
+// node pairs whose volumes may meet are split, the larger node first, down
+// to leaf pairs, whose triangles are compared exactly (docs/collide.md).
+#pragma once
+
+#include <atomic>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bvkit/bvh.h"
+#include "bvkit/collide.h"
+#include "bvkit/errors.h"
+#include "collide/collide_frame.h"
+#include "collide/node_tests.h"
+#include "collide/tri_tri.h"
+
+namespace bvkit::internal {
+
+/// One mesh of a query: its tree, the vertices the tree bounds, and the
+/// motion its triangles are moved by before the exact test (nullptr: none).
+struct MeshSide {
+  const Bvh* tree;
+  PointsView vertices;
+  const RigidMotion* move;
+  const char* name;
+};
+
+/// A leaf's triangles gathered in double (moved when the side moves), with
+/// their closed boxes, original indices and vertex indices.
+struct LeafTriangles {
+  uint32_t node = UINT32_MAX;
+  size_t count = 0;
+  std::vector<Vec3> corners;   ///< 3 per triangle
+  std::vector<double> boxes;   ///< lo xyz, hi xyz per triangle
+  std::vector<uint32_t> ids;   ///< original triangle index
+  std::vector<uint32_t> verts; ///< 3 vertex indices per triangle
+};
+
+void GatherLeaf(const MeshSide& side, uint32_t node, LeafTriangles& out);
+
+/// What a query shares across its tasks.
+struct QueryShared {
+  const CollideFrame* frame;
+  MeshSide a, b;
+  bool first = false;        ///< stop at the first pair
+  bool self = false;         ///< a and b are one tree: unordered pairs without shared vertices
+  std::atomic<bool>* found;  ///< first: set when a pair is found (every task stops)
+};
+
+struct TaskResult {
+  std::vector<TrianglePair> pairs;
+  CollideStats stats;
+};
+
+struct NodePair {
+  uint32_t a, b;
+};
+
+inline bool BoxesTouch(const double* p, const double* q) {
+  return p[0] <= q[3] && q[0] <= p[3] && p[1] <= q[4] && q[1] <= p[4] && p[2] <= q[5] && q[2] <= p[5];
+}
+
+template <class GA, class GB>
+class Traversal {
+ public:
+  Traversal(const QueryShared& q, const GA& ga, const GB& gb, const Faces& faces)
+      : q_(q), ga_(ga), gb_(gb), faces_(faces), na_(q.a.tree->nodes().data()), nb_(q.b.tree->nodes().data()) {}
+
+  /// Handles the pair (i, j): prunes it, tests a leaf pair, or pushes the
+  /// child pairs through push(i', j').
+  template <class Push>
+  void Process(uint32_t i, uint32_t j, TaskResult& out, Push&& push) {
+    const BvhNode& x = na_[i];
+    const BvhNode& y = nb_[j];
+    if (q_.self && i == j) {
+      if (x.leaf()) {
+        LeafPair(i, j, out);
+      } else {
+        push(i + 1, i + 1), push(i + 1, x.right), push(x.right, x.right);
+      }
+      return;
+    }
+    ++out.stats.node_tests;
+    if (q_.frame->prune && Disjoint(*q_.frame, faces_, ga_(i), gb_(j))) return;
+    if (x.leaf() && y.leaf()) {
+      LeafPair(i, j, out);
+    } else if (y.leaf() || (!x.leaf() && x.count >= y.count)) {
+      push(i + 1, j), push(x.right, j);
+    } else {
+      push(i, j + 1), push(i, y.right);
+    }
+  }
+
+  /// Depth-first from (i, j).
+  void Run(uint32_t i, uint32_t j, TaskResult& out) {
+    stack_.clear();
+    stack_.push_back({i, j});
+    auto push = [this](uint32_t u, uint32_t v) { stack_.push_back({u, v}); };
+    while (!stack_.empty()) {
+      if (q_.first && q_.found->load(std::memory_order_relaxed)) return;
+      const NodePair p = stack_.back();
+      stack_.pop_back();
+      Process(p.a, p.b, out, push);
+    }
+  }
+
+ private:
+  void LeafPair(uint32_t i, uint32_t j, TaskResult& out) {
+    ++out.stats.leaf_pairs;
+    if (la_.node != i) GatherLeaf(q_.a, i, la_);
+    if (lb_.node != j) GatherLeaf(q_.b, j, lb_);
+    const bool same = q_.self && i == j;
+    for (size_t p = 0; p < la_.count; ++p) {
+      const double* bp = &la_.boxes[6 * p];
+      for (size_t r = same ? p + 1 : 0; r < lb_.count; ++r) {
+        if (!BoxesTouch(bp, &lb_.boxes[6 * r])) continue;
+        if (q_.self && SharesVertex(&la_.verts[3 * p], &lb_.verts[3 * r])) continue;
+        ++out.stats.triangle_tests;
+        if (!TrianglesIntersect(&la_.corners[3 * p], &lb_.corners[3 * r])) continue;
+        uint32_t u = la_.ids[p], v = lb_.ids[r];
+        if (q_.self && v < u) std::swap(u, v);
+        out.pairs.push_back({u, v});
+        if (q_.first) {
+          q_.found->store(true, std::memory_order_relaxed);
+          return;
+        }
+      }
+    }
+  }
+
+  static bool SharesVertex(const uint32_t* s, const uint32_t* t) {
+    for (int k = 0; k < 3; ++k) {
+      if (s[k] == t[0] || s[k] == t[1] || s[k] == t[2]) return true;
+    }
+    return false;
+  }
+
+  const QueryShared& q_;
+  const GA& ga_;
+  const GB& gb_;
+  const Faces& faces_;
+  const BvhNode* na_;
+  const BvhNode* nb_;
+  std::vector<NodePair> stack_;
+  LeafTriangles la_, lb_;
+};
+
+}  // namespace bvkit::internal

@@ -1,0 +1,334 @@
+// Collide / CollideAny / SelfCollide against the brute-force reference
+// (ReferenceCollide: every triangle pair whose boxes touch, decided by the
+// exact test, itself checked against GMP oracles in tri_tri_test.cc). Every
+// volume type and mixed types, identity and random rigid motions, touching
+// and coplanar configurations built on purpose, a mesh against itself, the
+// Coal k-DOP defect (disjoint k-DOPs whose slabs overlap on some axes),
+// power-of-two scalings, float32 vs float64, thread counts and first-hit.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "bvkit/bvh.h"
+#include "bvkit/collide.h"
+#include "bvkit/errors.h"
+#include "collide/reference_collide.h"
+#include "testing/bvh_meshes.h"
+#include "testing/point_sets.h"
+
+namespace bvkit {
+namespace {
+
+using testing::TriangleMesh;
+
+const char* const kVolumes[] = {"aabb", "kdop14", "kdop18", "kdop26", "sphere:epos26", "obb:dito26"};
+
+BvhOptions Opts(const std::string& bv, size_t leaf = 4) {
+  BvhOptions o;
+  o.volume = BvhVolume::Parse(bv);
+  o.leaf_size = leaf;
+  o.options.threads = 1;
+  return o;
+}
+
+PointsView View(const TriangleMesh& m) { return PointsView::Interleaved(m.xyz.data(), m.vertex_count()); }
+
+Bvh Tree(const TriangleMesh& m, const std::string& bv, size_t leaf = 4) {
+  return Bvh::BuildTriangles(View(m), m.faces.data(), m.face_count(), Opts(bv, leaf));
+}
+
+internal::TriangleMeshView RefView(const TriangleMesh& m) {
+  return {m.xyz.data(), m.vertex_count(), m.faces.data(), m.face_count()};
+}
+
+std::vector<TrianglePair> Pairs(const TriangleMesh& a, const std::string& bva, const TriangleMesh& b,
+                              const std::string& bvb, const RigidMotion* motion, int threads = 1,
+                              CollideStats* stats = nullptr) {
+  const Bvh ta = Tree(a, bva), tb = Tree(b, bvb);
+  Options o;
+  o.threads = threads;
+  return Collide(ta, View(a), tb, View(b), motion, o, stats);
+}
+
+TriangleMesh Moved(TriangleMesh m, double scale, double dx, double dy, double dz) {
+  for (size_t i = 0; i < m.xyz.size(); i += 3) {
+    m.xyz[i] = m.xyz[i] * scale + dx;
+    m.xyz[i + 1] = m.xyz[i + 1] * scale + dy;
+    m.xyz[i + 2] = m.xyz[i + 2] * scale + dz;
+  }
+  return m;
+}
+
+/// A random rotation (unit quaternion from normals) and a translation of at most `shift`.
+RigidMotion RandomMotion(testing::Rng& rng, double shift) {
+  double q[4], n = 0;
+  for (double& v : q) v = rng.Normal(), n += v * v;
+  n = std::sqrt(n);
+  for (double& v : q) v /= n;
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  const double r[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
+                       2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                       2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
+  const double t[3] = {rng.Uniform(-shift, shift), rng.Uniform(-shift, shift), rng.Uniform(-shift, shift)};
+  return RigidMotion::FromRt(r, t);
+}
+
+/// An n x n grid of unit squares (two triangles each) at heights z(i, j).
+template <typename Z>
+TriangleMesh Grid(int n, Z z) {
+  TriangleMesh m;
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) m.xyz.insert(m.xyz.end(), {double(i), double(j), z(i, j)});
+  }
+  auto id = [n](int i, int j) { return uint32_t(i * (n + 1) + j); };
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      m.faces.insert(m.faces.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  return m;
+}
+
+TEST(Collide, EveryVolumeTypeEqualsTheReferenceUnderRandomMotions) {
+  const TriangleMesh a = testing::Icosphere(3, 0.2, 1);                      // 1280 triangles
+  const TriangleMesh b = Moved(testing::Icosphere(3, 0.2, 2), 0.9, 0.4, 0.1, 0);
+  testing::Rng rng(42);
+  std::vector<RigidMotion> motions(4);
+  const double shift[3] = {0.5, 0, 0};
+  const double ident[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  motions[0] = RigidMotion::FromRt(ident, shift);  // a translation
+  for (size_t k = 1; k < motions.size(); ++k) motions[k] = RandomMotion(rng, 0.6);
+  for (const char* bv : kVolumes) {
+    SCOPED_TRACE(bv);
+    const auto identity = Pairs(a, bv, b, bv, nullptr);
+    EXPECT_EQ(identity, internal::ReferenceCollide(RefView(a), RefView(b)));
+    EXPECT_GT(identity.size(), 50u);
+    for (const RigidMotion& m : motions) {
+      const auto expected = internal::ReferenceCollide(RefView(a), RefView(b), &m);
+      EXPECT_EQ(Pairs(a, bv, b, bv, &m), expected);
+      EXPECT_GT(expected.size(), 20u);
+    }
+  }
+}
+
+TEST(Collide, MixedVolumeTypesEqualTheReference) {
+  const TriangleMesh a = testing::Icosphere(2, 0.3, 3);  // 320 triangles
+  const TriangleMesh b = Moved(testing::Icosphere(2, 0.3, 4), 1.1, 0.3, -0.2, 0.1);
+  testing::Rng rng(7);
+  const RigidMotion m = RandomMotion(rng, 0.3);
+  const auto expected_id = internal::ReferenceCollide(RefView(a), RefView(b));
+  const auto expected_m = internal::ReferenceCollide(RefView(a), RefView(b), &m);
+  ASSERT_GT(expected_m.size(), 10u);
+  for (const char* bva : kVolumes) {
+    for (const char* bvb : {"aabb", "kdop6", "kdop14", "kdop18", "kdop26", "kdop98", "sphere:ritter", "sphere:epos26",
+                            "sphere:exact", "obb:dito26", "obb:dito14", "obb:pca"}) {
+      SCOPED_TRACE(std::string(bva) + " vs " + bvb);
+      EXPECT_EQ(Pairs(a, bva, b, bvb, nullptr), expected_id);
+      EXPECT_EQ(Pairs(a, bva, b, bvb, &m), expected_m);
+    }
+  }
+}
+
+TEST(Collide, AMeshAgainstItselfAndARotatedCopyOfAShared) {
+  const TriangleMesh& frog = testing::LoadTriangleMesh("frog");  // 7,116 triangles
+  testing::Rng rng(11);
+  const RigidMotion m = RandomMotion(rng, 0.0);
+  const auto self = internal::ReferenceCollide(RefView(frog), RefView(frog));
+  const auto rotated = internal::ReferenceCollide(RefView(frog), RefView(frog), &m);
+  EXPECT_GE(self.size(), frog.face_count());  // every triangle meets itself
+  for (const char* bv : {"aabb", "kdop26", "obb:dito26", "sphere:epos26"}) {
+    SCOPED_TRACE(bv);
+    EXPECT_EQ(Pairs(frog, bv, frog, bv, nullptr), self);
+    EXPECT_EQ(Pairs(frog, bv, frog, bv, &m), rotated);
+  }
+}
+
+TEST(Collide, TouchingAndCoplanarConfigurations) {
+  // a: a flat grid; b: a bumpy grid touching z = 0 at vertices, along edges
+  // and in coplanar patches, shifted by half a cell; a copy shifted by exactly
+  // one cell (shared edges, coplanar overlap); a copy rotated by 90 degrees
+  // (entries 0 and +-1: the exact slab-matching path); b resting on a's top
+  // face only at z = 2 (touching from above).
+  const TriangleMesh a = Grid(6, [](int, int) { return 0.0; });
+  const TriangleMesh bumpy = Moved(Grid(6, [](int i, int j) { return double((i + j) % 3) - 1.0; }), 1, 0.5, 0, 0);
+  const TriangleMesh shifted = Moved(a, 1, 1, 0, 0);
+  const TriangleMesh above = Grid(6, [](int i, int j) { return (i == 3 && j == 3) ? 0.0 : 1.0; });
+  const double r90[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1}, t90[3] = {6, 0, 0};
+  const RigidMotion m90 = RigidMotion::FromRt(r90, t90);
+  const double c = std::cos(0.3), s = std::sin(0.3);
+  const double rz[9] = {c, -s, 0, s, c, 0, 0, 0, 1}, tz[3] = {0.25, 0.5, 0};
+  const RigidMotion mz = RigidMotion::FromRt(rz, tz);  // in-plane rotation: coplanar everywhere
+  for (const char* bv : kVolumes) {
+    SCOPED_TRACE(bv);
+    for (const TriangleMesh* b : {&bumpy, &shifted, &above}) {
+      const auto expected = internal::ReferenceCollide(RefView(a), RefView(*b));
+      EXPECT_FALSE(expected.empty());
+      EXPECT_EQ(Pairs(a, bv, *b, bv, nullptr), expected);
+      EXPECT_EQ(Pairs(a, bv, *b, bv, &m90), internal::ReferenceCollide(RefView(a), RefView(*b), &m90));
+      EXPECT_EQ(Pairs(a, bv, *b, bv, &mz), internal::ReferenceCollide(RefView(a), RefView(*b), &mz));
+    }
+    // b's 6 triangles around the dipped vertex (3, 3) touch a's 6 around it, at that point only.
+    EXPECT_EQ(Pairs(a, bv, above, bv, nullptr).size(), 36u);
+  }
+}
+
+TEST(Collide, DisjointKdopsWhoseSlabsOverlapOnSomeAxesArePruned) {
+  // Two triangles in the parallel planes x + y + z = 0 and x + y + z = 1.5:
+  // their boxes overlap on every axis, their 26-DOPs are separated only along
+  // (1, 1, 1). A test that takes the smallest slab separation (Coal's defect)
+  // reports overlap; the largest prunes the pair at the root.
+  TriangleMesh a, b;
+  a.xyz = {1, -1, 0, -1, 1, 0, 0, 1, -1};
+  a.faces = {0, 1, 2};
+  b.xyz = {1.5, 0, 0, 0, 1.5, 0, 0, 0, 1.5};
+  b.faces = {0, 1, 2};
+  // The same along (1, 1, 0), a direction of the 18- and 26-DOP.
+  TriangleMesh c, d;
+  c.xyz = {1, -1, 0, -1, 1, 0, 0, 0, 1};
+  c.faces = {0, 1, 2};
+  d.xyz = {1.5, 0, 0, 0, 1.5, 0, 0.75, 0.75, 1};
+  d.faces = {0, 1, 2};
+  for (const char* bv : {"kdop14", "kdop18", "kdop26"}) {
+    SCOPED_TRACE(bv);
+    CollideStats st;
+    if (std::string(bv) != "kdop18") {
+      EXPECT_TRUE(Pairs(a, bv, b, bv, nullptr, 1, &st).empty());
+      EXPECT_EQ(st.node_tests, 1u);
+      EXPECT_EQ(st.leaf_pairs, 0u);
+    }
+    EXPECT_TRUE(Pairs(c, bv, d, bv, nullptr, 1, &st).empty());
+    EXPECT_EQ(st.node_tests, 1u);
+    EXPECT_EQ(st.leaf_pairs, 0u);
+  }
+  // The boxes overlap: an AABB tree has to compare the triangles.
+  CollideStats box;
+  EXPECT_TRUE(Pairs(a, "aabb", b, "aabb", nullptr, 1, &box).empty());
+  EXPECT_EQ(box.leaf_pairs, 1u);
+  // Whole meshes: a sphere and a copy moved along (1, 1, 1) until the
+  // 26-DOPs part while the boxes still overlap on every axis.
+  const TriangleMesh s = testing::Icosphere(3, 0.0, 1);
+  const double step = 2.1 / std::sqrt(3.0);  // 2.1 along (1, 1, 1): the unit spheres part
+  const TriangleMesh far = Moved(s, 1, step, step, step);
+  EXPECT_TRUE(internal::ReferenceCollide(RefView(s), RefView(far)).empty());
+  CollideStats st;
+  EXPECT_TRUE(Pairs(s, "kdop26", far, "kdop26", nullptr, 1, &st).empty());
+  EXPECT_EQ(st.node_tests, 1u);
+  CollideStats aabb;
+  EXPECT_TRUE(Pairs(s, "aabb", far, "aabb", nullptr, 1, &aabb).empty());
+  EXPECT_GT(aabb.node_tests, 1u);
+}
+
+TEST(Collide, PowerOfTwoScalingGivesTheSamePairs) {
+  const TriangleMesh a = testing::Icosphere(3, 0.2, 5);
+  const TriangleMesh b = Moved(testing::Icosphere(3, 0.2, 6), 1, 0.7, 0, 0);
+  testing::Rng rng(3);
+  const RigidMotion m = RandomMotion(rng, 0.2);
+  const auto base = Pairs(a, "kdop26", b, "kdop26", &m);
+  ASSERT_GT(base.size(), 10u);
+  for (int e : {-20, -7, 9, 20}) {
+    SCOPED_TRACE(e);
+    const double k = std::ldexp(1.0, e);
+    RigidMotion mk = m;
+    for (double& t : mk.t) t *= k;
+    for (const char* bv : kVolumes) {
+      EXPECT_EQ(Pairs(Moved(a, k, 0, 0, 0), bv, Moved(b, k, 0, 0, 0), bv, &mk), base) << bv;
+    }
+  }
+}
+
+TEST(Collide, Float32AndFloat64VerticesWithTheSameValuesGiveTheSamePairs) {
+  TriangleMesh a = testing::Icosphere(3, 0.2, 8);
+  TriangleMesh b = Moved(testing::Icosphere(3, 0.2, 9), 1, 0.5, 0.2, 0);
+  for (TriangleMesh* m : {&a, &b}) {
+    for (double& v : m->xyz) v = double(float(v));
+    m->xyz32.assign(m->xyz.begin(), m->xyz.end());
+  }
+  for (const char* bv : kVolumes) {
+    SCOPED_TRACE(bv);
+    const auto v64 = Pairs(a, bv, b, bv, nullptr);
+    const PointsView a32 = PointsView::Interleaved(a.xyz32.data(), a.vertex_count());
+    const PointsView b32 = PointsView::Interleaved(b.xyz32.data(), b.vertex_count());
+    const Bvh ta = Bvh::BuildTriangles(a32, a.faces.data(), a.face_count(), Opts(bv));
+    const Bvh tb = Bvh::BuildTriangles(b32, b.faces.data(), b.face_count(), Opts(bv));
+    EXPECT_EQ(Collide(ta, a32, tb, b32), v64);
+    EXPECT_FALSE(v64.empty());
+  }
+}
+
+TEST(Collide, ThreadCountsGiveTheSameArrayAndFirstHitAgreesWithEmptiness) {
+  const TriangleMesh a = testing::Icosphere(4, 0.1, 12);  // 5120 triangles
+  const TriangleMesh b = Moved(testing::Icosphere(4, 0.1, 13), 1, 0.3, 0.2, 0);
+  const TriangleMesh far = Moved(a, 1, 5, 0, 0);
+  testing::Rng rng(5);
+  const RigidMotion m = RandomMotion(rng, 0.1);
+  for (const char* bv : {"kdop26", "obb:dito26"}) {
+    SCOPED_TRACE(bv);
+    const Bvh ta = Tree(a, bv), tb = Tree(b, bv), tf = Tree(far, bv);
+    Options one;
+    one.threads = 1;
+    const auto serial = Collide(ta, View(a), tb, View(b), &m, one);
+    EXPECT_EQ(serial, internal::ReferenceCollide(RefView(a), RefView(b), &m));
+    for (int threads : {0, 2, 8}) {
+      Options o;
+      o.threads = threads;
+      EXPECT_EQ(Collide(ta, View(a), tb, View(b), &m, o), serial) << threads;
+      EXPECT_TRUE(CollideAny(ta, View(a), tb, View(b), &m, o));
+      EXPECT_FALSE(CollideAny(ta, View(a), tf, View(far), nullptr, o));
+      EXPECT_TRUE(Collide(ta, View(a), tf, View(far), nullptr, o).empty());
+    }
+  }
+}
+
+TEST(Collide, SelfCollideEqualsTheFilteredReference) {
+  // Two overlapping spheres in one mesh: they cut each other.
+  TriangleMesh m = testing::Icosphere(3, 0.1, 21);
+  const TriangleMesh other = Moved(testing::Icosphere(3, 0.1, 22), 1, 0.6, 0.1, 0);
+  const uint32_t offset = uint32_t(m.vertex_count());
+  m.xyz.insert(m.xyz.end(), other.xyz.begin(), other.xyz.end());
+  for (uint32_t v : other.faces) m.faces.push_back(v + offset);
+  std::vector<TrianglePair> expected;
+  for (const TrianglePair& p : internal::ReferenceCollide(RefView(m), RefView(m))) {
+    if (p.a >= p.b) continue;
+    bool shared = false;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) shared = shared || m.faces[3 * p.a + i] == m.faces[3 * p.b + j];
+    }
+    if (!shared) expected.push_back(p);
+  }
+  ASSERT_GT(expected.size(), 50u);
+  for (const char* bv : kVolumes) {
+    SCOPED_TRACE(bv);
+    const Bvh t = Tree(m, bv);
+    for (int threads : {1, 2}) {
+      Options o;
+      o.threads = threads;
+      EXPECT_EQ(SelfCollide(t, View(m), o), expected);
+    }
+  }
+}
+
+TEST(Collide, RejectsBadInput) {
+  const TriangleMesh a = testing::Icosphere(1, 0.1, 1);
+  const Bvh t = Tree(a, "kdop26");
+  const Bvh points = Bvh::BuildPoints(View(a), Opts("aabb"));
+  EXPECT_THROW(Collide(points, View(a), t, View(a)), InputError);
+  EXPECT_THROW(Collide(t, View(a), points, View(a)), InputError);
+  const PointsView fewer = PointsView::Interleaved(a.xyz.data(), a.vertex_count() - 1);
+  EXPECT_THROW(Collide(t, fewer, t, View(a)), InputError);
+  const double bad[9] = {1, 0, 0, 0, 1, 0, 0, 0, 2}, zero[3] = {0, 0, 0};
+  EXPECT_THROW(RigidMotion::FromRt(bad, zero), InputError);
+  // Vertices that overflow under the motion.
+  TriangleMesh huge = a;
+  huge.xyz[0] = 1.7e308;
+  const Bvh th = Tree(huge, "aabb");
+  const double r[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, tt[3] = {1.7e308, 0, 0};
+  const RigidMotion m = RigidMotion::FromRt(r, tt);
+  EXPECT_THROW(Collide(t, View(a), th, View(huge), &m), InputError);
+}
+
+}  // namespace
+}  // namespace bvkit
