@@ -61,3 +61,9 @@ if(TARGET bvkit_testing)
   add_executable(bvh_build bvh_build.cc)
   target_link_libraries(bvh_build PRIVATE bvkit::bvkit bvkit_testing)
 endif()
+
+# Mesh-mesh collision per volume type, identity vs rotation (docs/collide.md); needs the mesh reader.
+if(TARGET bvkit_testing)
+  add_executable(collide_bench collide_bench.cc)
+  target_link_libraries(collide_bench PRIVATE bvkit::bvkit bvkit_testing)
+endif()

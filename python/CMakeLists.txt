@@ -31,7 +31,8 @@ nanobind_add_module(_core STABLE_ABI NB_STATIC
   bindings/obb.cc
   bindings/partials.cc
   bindings/timing.cc
-  bindings/bvh.cc)
+  bindings/bvh.cc
+  bindings/collide.cc)
 # src/ for timing.cc, which times the scalar reference functions directly ("seq").
 target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bindings ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(_core PRIVATE bvkit)

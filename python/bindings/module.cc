@@ -13,6 +13,7 @@ void RegisterPartials(nb::module_& m);  // partials.cc: mergeable partial result
 void RegisterTiming(nb::module_& m);  // timing.cc: time_volume (the benchmark's C++ timing loop)
 void RegisterObb(nb::module_& m);  // obb.cc: obb, obb_batch, obb_methods
 void RegisterBvh(nb::module_& m);  // bvh.cc: the Bvh class
+void RegisterCollide(nb::module_& m);  // collide.cc: collide, self_collide
 }  // namespace bvkit::python
 
 NB_MODULE(_core, m) {
@@ -40,4 +41,5 @@ NB_MODULE(_core, m) {
   bvkit::python::RegisterTiming(m);
   bvkit::python::RegisterObb(m);
   bvkit::python::RegisterBvh(m);
+  bvkit::python::RegisterCollide(m);
 }

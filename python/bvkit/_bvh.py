@@ -110,7 +110,9 @@ def bvh(mesh_or_points, faces=None, *, bv="kdop26", leaf_size=4, split="sah", ta
     else:
         core = _core.Bvh.build_triangles(vertices, _as_faces(faces), bv, directions, split, leaf, target_name,
                                          thread_count)
-    return Bvh(core)
+    tree = Bvh(core)
+    tree._vertices = vertices  # a reference, for bvkit.collide (the C++ tree keeps none)
+    return tree
 
 
 class Bvh:
@@ -125,7 +127,7 @@ class Bvh:
     ``center``/``axes``/``half_extents``/``lo``/``hi`` for OBBs.
     """
 
-    __slots__ = ("_core", "_nodes", "_volumes")
+    __slots__ = ("_core", "_nodes", "_volumes", "_vertices")
 
     def __init__(self, core):
         if not isinstance(core, _core.Bvh):
@@ -133,6 +135,7 @@ class Bvh:
         self._core = core
         self._nodes = None
         self._volumes = None
+        self._vertices = None
 
     @property
     def bv(self) -> str:
@@ -202,6 +205,7 @@ class Bvh:
         target_name, thread_count = _options(target, threads)
         self._core.refit(points, target_name, thread_count)
         self._volumes = None
+        self._vertices = points
         return self
 
     def to_bytes(self) -> bytes:

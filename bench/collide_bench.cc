@@ -1,0 +1,135 @@
+// Mesh-mesh collision times per volume type (docs/collide.md, "Speed"):
+// a shared mesh against a copy of itself shifted by 10% of its largest
+// extent along x, all pairs, median of 5 single calls (thread CPU time on one
+// thread; wall time for the 2-thread column). Three ways to give the copy:
+//   shifted  - b's tree built on the shifted vertices, no motion;
+//   translate - b's tree on the original vertices, motion (I, shift);
+//   rotate   - b's tree on the vertices rotated by R^T (a random rotation),
+//              motion (R, shift): the same configuration up to rounding,
+//              so the ratio to "translate" is what a rotation costs.
+// Usage: collide_bench [mesh ...]   (default: hand; BVKIT_MESHES finds them)
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "bvkit/bvh.h"
+#include "bvkit/collide.h"
+#include "testing/bvh_meshes.h"
+#include "testing/point_sets.h"
+
+namespace {
+
+using bvkit::Bvh;
+using bvkit::CollideStats;
+using bvkit::PointsView;
+using bvkit::RigidMotion;
+
+double ThreadSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+double WallSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+struct Timing {
+  double median, lo, hi;
+};
+
+template <typename F>
+Timing Time(int reps, bool wall, F&& f) {
+  std::vector<double> t;
+  for (int i = 0; i < reps; ++i) {
+    const double a = wall ? WallSeconds() : ThreadSeconds();
+    f();
+    t.push_back((wall ? WallSeconds() : ThreadSeconds()) - a);
+  }
+  std::sort(t.begin(), t.end());
+  return {t[t.size() / 2], t.front(), t.back()};
+}
+
+RigidMotion RandomRotation(uint64_t seed, const double shift[3]) {
+  bvkit::testing::Rng rng(seed);
+  double q[4], n = 0;
+  for (double& v : q) v = rng.Normal(), n += v * v;
+  n = std::sqrt(n);
+  for (double& v : q) v /= n;
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  const double r[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
+                       2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                       2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
+  return RigidMotion::FromRt(r, shift);
+}
+
+void RunMesh(const std::string& name) {
+  const bvkit::testing::TriangleMesh& mesh = bvkit::testing::LoadTriangleMesh(name);
+  const size_t nv = mesh.vertex_count(), nf = mesh.face_count();
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (size_t i = 0; i < nv; ++i) {
+    for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], mesh.xyz[3 * i + c]), hi[c] = std::max(hi[c], mesh.xyz[3 * i + c]);
+  }
+  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  const double shift[3] = {0.1 * extent, 0, 0};
+  std::vector<double> shifted = mesh.xyz, rotated(mesh.xyz.size());
+  for (size_t i = 0; i < nv; ++i) shifted[3 * i] += shift[0];
+  const RigidMotion rot = RandomRotation(2026, shift);
+  const double ident[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  const RigidMotion translate = RigidMotion::FromRt(ident, shift);
+  for (size_t i = 0; i < nv; ++i) {  // R^T v: the motion R brings it back
+    for (int r = 0; r < 3; ++r) {
+      rotated[3 * i + r] = rot.r[0][r] * mesh.xyz[3 * i] + rot.r[1][r] * mesh.xyz[3 * i + 1] + rot.r[2][r] * mesh.xyz[3 * i + 2];
+    }
+  }
+  const PointsView va = PointsView::Interleaved(mesh.xyz.data(), nv);
+  const PointsView vs = PointsView::Interleaved(shifted.data(), nv);
+  const PointsView vr = PointsView::Interleaved(rotated.data(), nv);
+  std::printf("\n%s: %zu triangles, shift %.4g along x\n", name.c_str(), nf, shift[0]);
+  std::printf("%-14s %-9s %9s %17s %7s %10s %9s %9s\n", "volume", "case", "ms", "(min-max)", "pairs", "nodes",
+              "leaves", "tri");
+  for (const char* bv : {"aabb", "kdop14", "kdop18", "kdop26", "sphere:epos26", "obb:dito26"}) {
+    bvkit::BvhOptions o;
+    o.volume = bvkit::BvhVolume::Parse(bv);
+    const Bvh ta = Bvh::BuildTriangles(va, mesh.faces.data(), nf, o);
+    const Bvh ts = Bvh::BuildTriangles(vs, mesh.faces.data(), nf, o);
+    const Bvh tr = Bvh::BuildTriangles(vr, mesh.faces.data(), nf, o);
+    bvkit::Options one;
+    one.threads = 1;
+    struct Case {
+      const char* label;
+      const Bvh* tree;
+      PointsView v;
+      const RigidMotion* m;
+    } cases[] = {{"shifted", &ts, vs, nullptr}, {"translate", &ta, va, &translate}, {"rotate", &tr, vr, &rot}};
+    for (const Case& c : cases) {
+      CollideStats st;
+      size_t pairs = 0;
+      const Timing t = Time(5, false, [&] { pairs = bvkit::Collide(ta, va, *c.tree, c.v, c.m, one, &st).size(); });
+      std::printf("%-14s %-9s %9.3f %8.3f-%-8.3f %7zu %10llu %9llu %9llu\n", bv, c.label, 1e3 * t.median, 1e3 * t.lo,
+                  1e3 * t.hi, pairs, (unsigned long long)st.node_tests, (unsigned long long)st.leaf_pairs,
+                  (unsigned long long)st.triangle_tests);
+    }
+    const Timing first = Time(5, false, [&] { bvkit::CollideAny(ta, va, ts, vs, nullptr, one); });
+    bvkit::Options two;
+    two.threads = 2;
+    const Timing w1 = Time(5, true, [&] { bvkit::Collide(ta, va, ts, vs, nullptr, one); });
+    const Timing w2 = Time(5, true, [&] { bvkit::Collide(ta, va, ts, vs, nullptr, two); });
+    std::printf("%-14s first hit %.4f ms; wall 1 thread %.3f ms, 2 threads %.3f ms (%.2fx)\n", bv, 1e3 * first.median,
+                1e3 * w1.median, 1e3 * w2.median, w1.median / w2.median);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> names;
+  for (int i = 1; i < argc; ++i) names.push_back(argv[i]);
+  if (names.empty()) names.push_back("hand");
+  for (const std::string& n : names) RunMesh(n);
+  return 0;
+}

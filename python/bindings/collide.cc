@@ -1,0 +1,104 @@
+// bvkit._core.collide / self_collide: bvkit::Collide on two trees and their
+// vertex arrays (zero-copy), the GIL released for the query, pairs returned
+// as an owned (m, 2) int64 array. Also _reference_collide, the brute-force
+// reference, for the Python tests only.
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/string.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bindings.h"
+#include "bvkit/collide.h"
+#include "collide/reference_collide.h"
+
+namespace bvkit::python {
+namespace {
+
+using Matrix = nb::ndarray<const double, nb::device::cpu, nb::c_contig>;
+using Faces32 = nb::ndarray<const uint32_t, nb::shape<-1, 3>, nb::device::cpu, nb::c_contig>;
+using Xyz64 = nb::ndarray<const double, nb::shape<-1, 3>, nb::device::cpu, nb::c_contig>;
+
+Int64Array PairsArray(const std::vector<TrianglePair>& pairs) {
+  auto owned = std::make_unique<std::vector<int64_t>>(2 * pairs.size() + 1);
+  for (size_t i = 0; i < pairs.size(); ++i) (*owned)[2 * i] = pairs[i].a, (*owned)[2 * i + 1] = pairs[i].b;
+  int64_t* data = owned->data();
+  nb::capsule owner(owned.get(), [](void* p) noexcept { delete static_cast<std::vector<int64_t>*>(p); });
+  owned.release();
+  const size_t shape[2] = {pairs.size(), 2};
+  return Int64Array(data, 2, shape, owner);
+}
+
+/// The motion from a flattened 4x4 (16 values) or R (9) with t (3).
+std::optional<RigidMotion> Motion(const std::optional<Matrix>& r, const std::optional<Matrix>& t) {
+  if (!r) return std::nullopt;
+  if (r->size() == 16 && !t) return RigidMotion::FromMatrix(r->data());
+  if (r->size() == 9 && t && t->size() == 3) return RigidMotion::FromRt(r->data(), t->data());
+  throw nb::value_error("transform must be a 4x4 matrix or (R, t) with R 3x3 and t of length 3");
+}
+
+Options Threads(int threads) {
+  Options o;
+  o.threads = threads;
+  return o;
+}
+
+nb::object Collide(const Bvh& a, const PointsArray& av, const Bvh& b, const PointsArray& bv,
+                   const std::optional<Matrix>& r, const std::optional<Matrix>& t, bool first, int threads) {
+  const PointsView va = PointsFromArray(av), vb = PointsFromArray(bv);
+  const std::optional<RigidMotion> m = Motion(r, t);
+  const RigidMotion* mp = m ? &*m : nullptr;
+  const Options o = Threads(threads);
+  if (first) {
+    bool hit;
+    {
+      nb::gil_scoped_release release;
+      hit = CollideAny(a, va, b, vb, mp, o);
+    }
+    return nb::bool_(hit);
+  }
+  std::vector<TrianglePair> pairs;
+  {
+    nb::gil_scoped_release release;
+    pairs = bvkit::Collide(a, va, b, vb, mp, o);
+  }
+  return nb::cast(PairsArray(pairs));
+}
+
+Int64Array SelfCollidePairs(const Bvh& tree, const PointsArray& v, int threads) {
+  const PointsView view = PointsFromArray(v);
+  const Options o = Threads(threads);
+  std::vector<TrianglePair> pairs;
+  {
+    nb::gil_scoped_release release;
+    pairs = SelfCollide(tree, view, o);
+  }
+  return PairsArray(pairs);
+}
+
+Int64Array ReferencePairs(const Xyz64& av, const Faces32& af, const Xyz64& bv, const Faces32& bf,
+                          const std::optional<Matrix>& r, const std::optional<Matrix>& t) {
+  const std::optional<RigidMotion> m = Motion(r, t);
+  const internal::TriangleMeshView a{av.data(), av.shape(0), af.data(), af.shape(0)};
+  const internal::TriangleMeshView b{bv.data(), bv.shape(0), bf.data(), bf.shape(0)};
+  std::vector<TrianglePair> pairs;
+  {
+    nb::gil_scoped_release release;
+    pairs = internal::ReferenceCollide(a, b, m ? &*m : nullptr);
+  }
+  return PairsArray(pairs);
+}
+
+}  // namespace
+
+void RegisterCollide(nb::module_& m) {
+  m.def("collide", &Collide, nb::arg("a"), nb::arg("a_vertices"), nb::arg("b"), nb::arg("b_vertices"),
+        nb::arg("r").none(), nb::arg("t").none(), nb::arg("first"), nb::arg("threads"));
+  m.def("self_collide", &SelfCollidePairs, nb::arg("tree"), nb::arg("vertices"), nb::arg("threads"));
+  m.def("_reference_collide", &ReferencePairs, nb::arg("a_vertices"), nb::arg("a_faces"), nb::arg("b_vertices"),
+        nb::arg("b_faces"), nb::arg("r").none(), nb::arg("t").none());
+}
+
+}  // namespace bvkit::python
