@@ -7,7 +7,7 @@
 //   rotate   - b's tree on the vertices rotated by R^T (a random rotation),
 //              motion (R, shift): the same configuration up to rounding,
 //              so the ratio to "translate" is what a rotation costs.
-// Usage: collide_bench [mesh ...]   (default: hand; BVKIT_MESHES finds them)
+// Usage: collide_bench [mesh ...] [volume ...]  (default: hand, every volume; BVKIT_MESHES finds the meshes)
 #include <time.h>
 
 #include <algorithm>
@@ -67,7 +67,7 @@ RigidMotion RandomRotation(uint64_t seed, const double shift[3]) {
   return RigidMotion::FromRt(r, shift);
 }
 
-void RunMesh(const std::string& name) {
+void RunMesh(const std::string& name, const std::vector<std::string>& volumes) {
   const bvkit::testing::TriangleMesh& mesh = bvkit::testing::LoadTriangleMesh(name);
   const size_t nv = mesh.vertex_count(), nf = mesh.face_count();
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
@@ -92,7 +92,8 @@ void RunMesh(const std::string& name) {
   std::printf("\n%s: %zu triangles, shift %.4g along x\n", name.c_str(), nf, shift[0]);
   std::printf("%-14s %-9s %9s %17s %7s %10s %9s %9s\n", "volume", "case", "ms", "(min-max)", "pairs", "nodes",
               "leaves", "tri");
-  for (const char* bv : {"aabb", "kdop14", "kdop18", "kdop26", "sphere:epos26", "obb:dito26"}) {
+  for (const std::string& bv_name : volumes) {
+    const char* bv = bv_name.c_str();
     bvkit::BvhOptions o;
     o.volume = bvkit::BvhVolume::Parse(bv);
     const Bvh ta = Bvh::BuildTriangles(va, mesh.faces.data(), nf, o);
@@ -127,9 +128,14 @@ void RunMesh(const std::string& name) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> names;
-  for (int i = 1; i < argc; ++i) names.push_back(argv[i]);
+  std::vector<std::string> names, volumes;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool volume = arg == "aabb" || arg.rfind("kdop", 0) == 0 || arg.rfind("sphere", 0) == 0 || arg.rfind("obb", 0) == 0;
+    (volume ? volumes : names).push_back(arg);
+  }
   if (names.empty()) names.push_back("hand");
-  for (const std::string& n : names) RunMesh(n);
+  if (volumes.empty()) volumes = {"aabb", "kdop14", "kdop18", "kdop26", "sphere:epos26", "obb:dito26"};
+  for (const std::string& n : names) RunMesh(n, volumes);
   return 0;
 }

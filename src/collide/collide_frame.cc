@@ -24,7 +24,66 @@ bool IsSignedPermutation(const RigidMotion& m) {
   return true;
 }
 
+double Norm1(const Vec3& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); }
+
+/// Weights of d in the basis (p, q, r) by Cramer's rule, clamped at 0;
+/// false if the basis is nearly flat or the residual exceeds 2^-40.
+bool Solve(const Vec3& d, const Vec3& p, const Vec3& q, const Vec3& r, double lam[3]) {
+  const double det = Dot(p, Cross(q, r));
+  if (!(std::fabs(det) > 1e-3)) return false;
+  lam[0] = std::fmax(0.0, Dot(d, Cross(q, r)) / det);
+  lam[1] = std::fmax(0.0, Dot(p, Cross(d, r)) / det);
+  lam[2] = std::fmax(0.0, Dot(p, Cross(q, d)) / det);
+  const Vec3 e = d - (p * lam[0] + q * lam[1] + r * lam[2]);
+  // The computed residual plus a bound on its own rounding (4 roundings a term).
+  const double bound = Norm1(e) + 0x1p-50 * (Norm1(d) + lam[0] * Norm1(p) + lam[1] * Norm1(q) + lam[2] * Norm1(r));
+  return bound <= 0x1p-40;
+}
+
 }  // namespace
+
+Cone Decompose(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3]) {
+  Cone best;
+  for (int c = 0; c < 3; ++c) {
+    best.idx[c] = axis[c];
+    best.lam[c] = std::fabs(d[c]);
+    best.neg[c] = d[c] < 0;
+  }
+  double best_sum = best.lam[0] + best.lam[1] + best.lam[2];
+  // The signed normals closest to d; the best cone is almost always among them.
+  constexpr int kTop = 8;
+  struct Cand {
+    double dot;
+    int idx;
+    bool neg;
+  };
+  std::vector<Cand> cand;
+  for (size_t i = 0; i < normals.size(); ++i) {
+    const double dot = Dot(d, normals[i]);
+    cand.push_back({dot, int(i), false});
+    cand.push_back({-dot, int(i), true});
+  }
+  const size_t top = std::min<size_t>(kTop, cand.size());
+  std::partial_sort(cand.begin(), cand.begin() + top, cand.end(), [](const Cand& x, const Cand& y) {
+    return x.dot != y.dot ? x.dot > y.dot : (x.idx != y.idx ? x.idx < y.idx : x.neg < y.neg);
+  });
+  auto vec = [&](const Cand& c) { return c.neg ? normals[c.idx] * -1.0 : normals[c.idx]; };
+  for (size_t i = 0; i < top; ++i) {
+    for (size_t j = i + 1; j < top; ++j) {
+      for (size_t k = j + 1; k < top; ++k) {
+        double lam[3];
+        if (!Solve(d, vec(cand[i]), vec(cand[j]), vec(cand[k]), lam)) continue;
+        const double sum = lam[0] + lam[1] + lam[2];
+        if (sum < best_sum) {
+          best_sum = sum;
+          const Cand* cs[3] = {&cand[i], &cand[j], &cand[k]};
+          for (int c = 0; c < 3; ++c) best.idx[c] = cs[c]->idx, best.lam[c] = lam[c], best.neg[c] = cs[c]->neg;
+        }
+      }
+    }
+  }
+  return best;
+}
 
 TreeFacts MakeTreeFacts(const Bvh& tree, const char* name) {
   if (!tree.triangles()) {
@@ -131,6 +190,10 @@ CollideFrame MakeCollideFrame(const Bvh& a, const Bvh& b, const RigidMotion* b_t
     for (int i : f.a_match) {
       if (i >= 0) f.b_matched[i] = 1;
     }
+  }
+  if (f.fa.slabs && f.fb.slabs) {
+    for (const Vec3& d : f.a_dir_in_b) f.a_dir_cone.push_back(Decompose(d, b.slab_normals(), f.fb.axis));
+    for (const Vec3& w : f.b_dir_in_a) f.b_dir_cone.push_back(Decompose(w, a.slab_normals(), f.fa.axis));
   }
   return f;
 }

@@ -13,6 +13,22 @@
 
 namespace bvkit::internal {
 
+/// A direction d written as a non-negative combination of three slab
+/// normals of the other tree, d ~ sum lam[k] s_k u[idx[k]] (s_k = -1 when
+/// neg[k]), so that the support of that tree's k-DOP along d is at most
+/// sum lam[k] (neg ? -lo : hi)[idx[k]]. The residual is within 2^-40 in the
+/// 1-norm (covered by tau).
+struct Cone {
+  int idx[3] = {0, 1, 2};
+  double lam[3] = {0, 0, 0};
+  bool neg[3] = {false, false, false};
+};
+
+/// The cone of `normals` (and their negations) with the smallest sum of
+/// weights that holds d; the three axes' octant always qualifies (normals
+/// holds +x, +y, +z at axis[]).
+Cone Decompose(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3]);
+
 /// Per-tree facts the node tests need.
 struct TreeFacts {
   BvhVolume::Kind kind = BvhVolume::Kind::kAabb;
@@ -35,11 +51,13 @@ struct CollideFrame {
   std::vector<Vec3> a_dir_in_b;
   std::vector<double> a_dir_t;
   std::vector<int> a_match;
+  std::vector<Cone> a_dir_cone;  ///< R^T n_j in b's slab normals (both slab trees)
   // b's slab directions u_i carried into a's frame: fl(R u_i), its . t, and
   // whether an a slab already tests that exact direction.
   std::vector<Vec3> b_dir_in_a;
   std::vector<double> b_dir_t;
   std::vector<uint8_t> b_matched;
+  std::vector<Cone> b_dir_cone;  ///< fl(R u_i) in a's slab normals (both slab trees)
 };
 
 /// R^T w, evaluated in double.

@@ -19,10 +19,20 @@
 namespace bvkit::internal {
 
 /// An AABB/k-DOP node of a (a's frame): its slabs and its box (center, half).
+/// Intervals along the other tree's slab directions, filled on first use:
+/// a node stays current while the descent splits the other tree under it.
+struct IntervalCache {
+  static constexpr size_t kMax = 64;
+  IntervalCache() {}  // the arrays stay uninitialised: `have` says what is valid
+  uint64_t have = 0;
+  double l[kMax], h[kMax];
+};
+
 struct SlabA {
   const float* lo;
   const float* hi;
   Vec3 c, h;
+  IntervalCache* cache;  ///< a's interval along fl(R u_i), b's slab directions (set by the traversal)
 };
 /// An AABB/k-DOP node of b: its slabs (b's frame), its box in b's frame
 /// (cb, hb), and the box center moved into a's frame (c = R cb + t).
@@ -30,6 +40,7 @@ struct SlabB {
   const float* lo;
   const float* hi;
   Vec3 cb, hb, c;
+  IntervalCache* cache;  ///< b's interval along n_j (a's frame), a's slab directions (set by the traversal)
 };
 /// A sphere in a's frame (b's moved: center R c + t).
 struct Ball {
@@ -58,7 +69,7 @@ struct SlabAGetter {
   SlabA operator()(size_t i) const {
     const float* l = lo + i * k;
     const float* u = hi + i * k;
-    SlabA v{l, u, {}, {}};
+    SlabA v{l, u, {}, {}, nullptr};
     for (int c = 0; c < 3; ++c) {
       const double a = l[axis[c]], b = u[axis[c]];
       v.c[c] = 0.5 * (a + b);
@@ -76,7 +87,7 @@ struct SlabBGetter {
   SlabB operator()(size_t i) const {
     const float* l = lo + i * k;
     const float* u = hi + i * k;
-    SlabB v{l, u, {}, {}, {}};
+    SlabB v{l, u, {}, {}, {}, nullptr};
     for (int c = 0; c < 3; ++c) {
       const double a = l[axis[c]], b = u[axis[c]];
       v.cb[c] = 0.5 * (a + b);
@@ -160,14 +171,40 @@ struct Faces {
       if (i >= 0) {
         l = double(y.lo[i]) + f.a_dir_t[j];
         h = double(y.hi[i]) + f.a_dir_t[j];
+      } else if (j < IntervalCache::kMax && (y.cache->have >> j & 1)) {
+        l = y.cache->l[j], h = y.cache->h[j];
       } else {
-        const Vec3& d = f.a_dir_in_b[j];  // R^T n_j
-        const double mid = Dot(d, y.cb) + f.a_dir_t[j], ext = AbsDot(d, y.hb);
-        l = mid - ext, h = mid + ext;
+        ConeInterval(f.a_dir_cone[j], y.lo, y.hi, l, h);  // b's support along R^T n_j
+        l += f.a_dir_t[j], h += f.a_dir_t[j];
+        if (j < IntervalCache::kMax) y.cache->l[j] = l, y.cache->h[j] = h, y.cache->have |= uint64_t{1} << j;
       }
       if (Apart(x.lo[j], x.hi[j], l, h, f.tau)) return true;
     }
     return false;
+  }
+  bool Separate(const CollideFrame& f, const SlabB& x, const SlabA& y) const {
+    for (size_t i = 0; i < kb; ++i) {
+      if (f.b_matched[i]) continue;
+      double l, h;
+      if (i < IntervalCache::kMax && (y.cache->have >> i & 1)) {
+        l = y.cache->l[i], h = y.cache->h[i];
+      } else {
+        ConeInterval(f.b_dir_cone[i], y.lo, y.hi, l, h);  // a's support along R u_i
+        if (i < IntervalCache::kMax) y.cache->l[i] = l, y.cache->h[i] = h, y.cache->have |= uint64_t{1} << i;
+      }
+      const double s = f.b_dir_t[i];
+      if (Apart(double(x.lo[i]) + s, double(x.hi[i]) + s, l, h, f.tau)) return true;
+    }
+    return false;
+  }
+  /// The interval a k-DOP (lo, hi) covers along a cone's direction.
+  static void ConeInterval(const Cone& c, const float* lo, const float* hi, double& l, double& h) {
+    l = 0, h = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double a = lo[c.idx[k]], b = hi[c.idx[k]];
+      h += c.lam[k] * (c.neg[k] ? -a : b);
+      l += c.lam[k] * (c.neg[k] ? -b : a);
+    }
   }
   template <class Y>
   bool Separate(const CollideFrame& f, const SlabB& x, const Y& y) const {

@@ -8,6 +8,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "bvkit/bvh.h"
@@ -84,7 +86,11 @@ class Traversal {
       return;
     }
     ++out.stats.node_tests;
-    if (q_.frame->prune && Disjoint(*q_.frame, faces_, ga_(i), gb_(j))) return;
+    if (q_.frame->prune) {
+      if (i != cur_a_) va_ = ga_(i), cur_a_ = i, SetCache(va_, cache_a_);
+      if (j != cur_b_) vb_ = gb_(j), cur_b_ = j, SetCache(vb_, cache_b_);
+      if (Disjoint(*q_.frame, faces_, va_, vb_)) return;
+    }
     if (x.leaf() && y.leaf()) {
       LeafPair(i, j, out);
     } else if (y.leaf() || (!x.leaf() && x.count >= y.count)) {
@@ -131,6 +137,14 @@ class Traversal {
     }
   }
 
+  template <class V>
+  static void SetCache(V& v, IntervalCache& c) {
+    if constexpr (std::is_same_v<V, SlabA> || std::is_same_v<V, SlabB>) {
+      c.have = 0;
+      v.cache = &c;
+    }
+  }
+
   static bool SharesVertex(const uint32_t* s, const uint32_t* t) {
     for (int k = 0; k < 3; ++k) {
       if (s[k] == t[0] || s[k] == t[1] || s[k] == t[2]) return true;
@@ -146,6 +160,11 @@ class Traversal {
   const BvhNode* nb_;
   std::vector<NodePair> stack_;
   LeafTriangles la_, lb_;
+  // The current node volumes (with their interval caches).
+  uint32_t cur_a_ = UINT32_MAX, cur_b_ = UINT32_MAX;
+  IntervalCache cache_a_, cache_b_;
+  decltype(std::declval<const GA&>()(0)) va_{};
+  decltype(std::declval<const GB&>()(0)) vb_{};
 };
 
 }  // namespace bvkit::internal
