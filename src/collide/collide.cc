@@ -107,7 +107,7 @@ void DispatchB(const QueryShared& q, const CollideFrame& f, const GA& ga, const 
   const Bvh& b = *q.b.tree;
   if (f.fb.slabs) {
     const SlabBGetter gb{b.slab_lo().data(), b.slab_hi().data(), b.slab_count(),
-                         {f.fb.axis[0], f.fb.axis[1], f.fb.axis[2]}, &f.motion};
+                         {f.fb.axis[0], f.fb.axis[1], f.fb.axis[2]}, &f.motion, !f.fa.slabs};
     RunTyped(q, ga, gb, faces, threads, out);
   } else if (f.fb.kind == BvhVolume::Kind::kSphere) {
     RunTyped(q, ga, BallGetter{b.spheres().data(), &f.motion}, faces, threads, out);
@@ -122,7 +122,7 @@ TaskResult Query(const QueryShared& q, const CollideFrame& f, int threads) {
   TaskResult out;
   if (f.fa.slabs) {
     const SlabAGetter ga{a.slab_lo().data(), a.slab_hi().data(), a.slab_count(),
-                         {f.fa.axis[0], f.fa.axis[1], f.fa.axis[2]}};
+                         {f.fa.axis[0], f.fa.axis[1], f.fa.axis[2]}, !f.fb.slabs};
     DispatchB(q, f, ga, faces, threads, out);
   } else if (f.fa.kind == BvhVolume::Kind::kSphere) {
     DispatchB(q, f, BallGetter{a.spheres().data(), nullptr}, faces, threads, out);

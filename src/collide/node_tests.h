@@ -66,10 +66,12 @@ struct SlabAGetter {
   const float* hi;
   size_t k;
   int axis[3];
+  bool box;  ///< the box is needed (the other tree is not a slab tree)
   SlabA operator()(size_t i) const {
     const float* l = lo + i * k;
     const float* u = hi + i * k;
     SlabA v{l, u, {}, {}, nullptr};
+    if (!box) return v;
     for (int c = 0; c < 3; ++c) {
       const double a = l[axis[c]], b = u[axis[c]];
       v.c[c] = 0.5 * (a + b);
@@ -84,10 +86,12 @@ struct SlabBGetter {
   size_t k;
   int axis[3];
   const RigidMotion* m;
+  bool box;  ///< the box is needed (the other tree is not a slab tree)
   SlabB operator()(size_t i) const {
     const float* l = lo + i * k;
     const float* u = hi + i * k;
     SlabB v{l, u, {}, {}, {}, nullptr};
+    if (!box) return v;
     for (int c = 0; c < 3; ++c) {
       const double a = l[axis[c]], b = u[axis[c]];
       v.cb[c] = 0.5 * (a + b);
