@@ -103,6 +103,7 @@ add_library(bvkit
   src/collide/reference_collide.cc
   src/collide/collide_frame.cc
   src/collide/collide.cc
+  src/collide/overlap.cc
   src/bvh/bvh.cc
   src/bvh/bvh_topology.cc
   src/bvh/bvh_slabs.cc

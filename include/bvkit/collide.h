@@ -14,9 +14,13 @@
 #include <cstdint>
 #include <vector>
 
+#include "bvkit/aabb.h"
 #include "bvkit/bvh.h"
 #include "bvkit/compute.h"
+#include "bvkit/kdop.h"
+#include "bvkit/obb.h"
 #include "bvkit/points.h"
+#include "bvkit/sphere.h"
 
 namespace bvkit {
 
@@ -73,5 +77,20 @@ bool CollideAny(const Bvh& a, const PointsView& a_vertices, const Bvh& b, const 
 /// Sorted. For a deforming mesh: Refit the tree, then call this.
 std::vector<TrianglePair> SelfCollide(const Bvh& tree, const PointsView& vertices, const Options& options = {},
                                       CollideStats* stats = nullptr);
+
+/// The triangles (original indices, sorted) of a triangle tree that meet a
+/// query volume (closed sets: touching counts). Node volumes are tested
+/// conservatively as in Collide. The triangle test is exact for an Aabb
+/// (a vertex inside, or the triangle meeting one of the box's 12 surface
+/// triangles, by TrianglesIntersect). For a Sphere, Obb or Kdop it is a
+/// floating-point test with the outward slack tau of Collide: every
+/// triangle that meets the volume is returned, and a triangle that misses
+/// it by less than about 2^-34 times the coordinates' magnitude may be too.
+/// A Kdop query needs +x, +y, +z among its normals. Throws InputError for a
+/// tree of points, a vertex view of another size or an empty volume.
+std::vector<uint32_t> Overlap(const Bvh& tree, const PointsView& vertices, const Aabb& box);
+std::vector<uint32_t> Overlap(const Bvh& tree, const PointsView& vertices, const Sphere& sphere);
+std::vector<uint32_t> Overlap(const Bvh& tree, const PointsView& vertices, const Obb& obb);
+std::vector<uint32_t> Overlap(const Bvh& tree, const PointsView& vertices, const Kdop& kdop);
 
 }  // namespace bvkit

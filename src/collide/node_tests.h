@@ -56,6 +56,16 @@ struct Box {
   double lo[3], hi[3];
 };
 
+/// A query k-DOP (bvkit::Overlap): its slabs along its own unit normals,
+/// and its box (c, h) from the axis slabs.
+struct QueryKdop {
+  const Vec3* normals;
+  const double* lo;
+  const double* hi;
+  size_t k;
+  Vec3 c, h;
+};
+
 inline double AbsDot(const Vec3& a, const Vec3& b) {
   return std::fabs(a.x) * b.x + std::fabs(a.y) * b.y + std::fabs(a.z) * b.z;
 }
@@ -135,6 +145,10 @@ inline void Proj(const CollideFrame&, const SlabA& v, const Vec3& w, double& mid
 inline void Proj(const CollideFrame& f, const SlabB& v, const Vec3& w, double& mid, double& ext) {
   mid = Dot(w, v.c);
   ext = AbsDot(TransposeApply(f.motion, w), v.hb);  // the support of R B along w is B's along R^T w
+}
+inline void Proj(const CollideFrame&, const QueryKdop& v, const Vec3& w, double& mid, double& ext) {
+  mid = Dot(w, v.c);
+  ext = AbsDot(w, v.h);
 }
 inline void Proj(const CollideFrame&, const Ball& v, const Vec3& w, double& mid, double& ext) {
   mid = Dot(w, v.c);
@@ -220,6 +234,13 @@ struct Faces {
     return false;
   }
   template <class Y>
+  bool Separate(const CollideFrame& f, const QueryKdop& x, const Y& y) const {
+    for (size_t j = 0; j < x.k; ++j) {
+      if (AxisSeparates(f, x.normals[j], x.lo[j], x.hi[j], y)) return true;
+    }
+    return false;
+  }
+  template <class Y>
   bool Separate(const CollideFrame&, const Ball&, const Y&) const {
     return false;
   }
@@ -236,6 +257,7 @@ inline const Vec3& CenterOf(const SlabA& v) { return v.c; }
 inline const Vec3& CenterOf(const SlabB& v) { return v.c; }
 inline const Vec3& CenterOf(const Ball& v) { return v.c; }
 inline const Vec3& CenterOf(const Box& v) { return v.c; }
+inline const Vec3& CenterOf(const QueryKdop& v) { return v.c; }
 
 template <class X, class Y>
 bool SeparatedAlong(const CollideFrame& f, const Vec3& w, const X& x, const Y& y) {

@@ -5,7 +5,10 @@
 // and coplanar configurations built on purpose, a mesh against itself, the
 // Coal k-DOP defect (disjoint k-DOPs whose slabs overlap on some axes),
 // power-of-two scalings, float32 vs float64, thread counts and first-hit.
+#include <gmpxx.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -15,6 +18,9 @@
 
 #include "bvkit/bvh.h"
 #include "bvkit/collide.h"
+#include "bvkit/compute.h"
+#include "bvkit/kdop.h"
+#include "bvkit/obb.h"
 #include "bvkit/errors.h"
 #include "collide/reference_collide.h"
 #include "testing/bvh_meshes.h"
@@ -328,6 +334,153 @@ TEST(Collide, RejectsBadInput) {
   const double r[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, tt[3] = {1.7e308, 0, 0};
   const RigidMotion m = RigidMotion::FromRt(r, tt);
   EXPECT_THROW(Collide(t, View(a), th, View(huge), &m), InputError);
+}
+
+// --- Overlap ---------------------------------------------------------------
+
+/// Whether the closed triangle meets { x : lo_j <= n_j . x <= hi_j }, decided
+/// in GMP rationals by clipping the triangle against each half-space
+/// (Sutherland-Hodgman: the clip of a convex polygon by a closed half-space
+/// is exact, degenerate results included). Independent of the code under test.
+bool ClipMeets(const Vec3 tri[3], const std::vector<Vec3>& normals, const std::vector<double>& lo,
+               const std::vector<double>& hi) {
+  using P = std::array<mpq_class, 3>;
+  std::vector<P> poly;
+  for (int k = 0; k < 3; ++k) poly.push_back({mpq_class(tri[k].x), mpq_class(tri[k].y), mpq_class(tri[k].z)});
+  auto clip = [&](const P& n, const mpq_class& bound) {  // keep n . x <= bound
+    std::vector<P> out;
+    const size_t m = poly.size();
+    for (size_t i = 0; i < m; ++i) {
+      const P& a = poly[i];
+      const P& b = poly[(i + 1) % m];
+      const mpq_class da = n[0] * a[0] + n[1] * a[1] + n[2] * a[2] - bound;
+      const mpq_class db = n[0] * b[0] + n[1] * b[1] + n[2] * b[2] - bound;
+      if (da <= 0) out.push_back(a);
+      if ((da < 0 && db > 0) || (da > 0 && db < 0)) {
+        const mpq_class s = da / (da - db);
+        out.push_back({a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1]), a[2] + s * (b[2] - a[2])});
+      }
+    }
+    poly = out;
+  };
+  for (size_t j = 0; j < normals.size() && !poly.empty(); ++j) {
+    const P n{mpq_class(normals[j].x), mpq_class(normals[j].y), mpq_class(normals[j].z)};
+    clip(n, mpq_class(hi[j]));
+    if (poly.empty()) break;
+    clip({-n[0], -n[1], -n[2]}, -mpq_class(lo[j]));
+  }
+  return !poly.empty();
+}
+
+std::vector<Vec3> Corners(const TriangleMesh& m, size_t t) {
+  std::vector<Vec3> c;
+  for (int k = 0; k < 3; ++k) {
+    const uint32_t v = m.faces[3 * t + k];
+    c.emplace_back(m.xyz[3 * v], m.xyz[3 * v + 1], m.xyz[3 * v + 2]);
+  }
+  return c;
+}
+
+/// Triangles the slab set surely holds (shrunk by eps) and may hold (grown by eps).
+void Bracket(const TriangleMesh& m, const std::vector<Vec3>& n, std::vector<double> lo, std::vector<double> hi,
+             double eps, std::vector<uint32_t>& must, std::vector<uint32_t>& may) {
+  std::vector<double> slo = lo, shi = hi;
+  for (size_t j = 0; j < n.size(); ++j) slo[j] += eps, shi[j] -= eps, lo[j] -= eps, hi[j] += eps;
+  for (size_t t = 0; t < m.face_count(); ++t) {
+    const std::vector<Vec3> c = Corners(m, t);
+    if (ClipMeets(c.data(), n, slo, shi)) must.push_back(uint32_t(t));
+    if (ClipMeets(c.data(), n, lo, hi)) may.push_back(uint32_t(t));
+  }
+}
+
+::testing::AssertionResult Between(const std::vector<uint32_t>& must, const std::vector<uint32_t>& got,
+                                   const std::vector<uint32_t>& may) {
+  if (!std::includes(got.begin(), got.end(), must.begin(), must.end())) return ::testing::AssertionFailure() << "a triangle that meets the volume is missing";
+  if (!std::includes(may.begin(), may.end(), got.begin(), got.end())) return ::testing::AssertionFailure() << "a triangle far from the volume is reported";
+  return ::testing::AssertionSuccess();
+}
+
+struct OverlapCase {
+  Aabb box;
+  std::vector<uint32_t> box_exact;
+  Kdop kdop;
+  std::vector<uint32_t> kdop_must, kdop_box;
+  Obb obb;
+  std::vector<uint32_t> obb_must, obb_may;
+  Sphere sphere;
+  std::vector<uint32_t> sphere_must, sphere_may;
+};
+
+TEST(Overlap, BoxesAreExactAndOtherVolumesBracketed) {
+  const TriangleMesh m = testing::Icosphere(3, 0.2, 31);
+  testing::Rng rng(17);
+  const std::vector<Vec3> axes = {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  // The queries and their answers by the independent checks, once.
+  std::vector<OverlapCase> cases(5);
+  for (OverlapCase& q : cases) {
+    const Vec3 c(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+    const double r = rng.Uniform(0.05, 0.6);
+    q.box.lo = c - Vec3(r, 0.5 * r, 0.8 * r), q.box.hi = c + Vec3(0.7 * r, r, 0.3 * r);
+    std::vector<uint32_t> unused;
+    Bracket(m, axes, {q.box.lo.x, q.box.lo.y, q.box.lo.z}, {q.box.hi.x, q.box.hi.y, q.box.hi.z}, 0.0, q.box_exact,
+            unused);
+    std::vector<double> pts;  // a few mesh vertices: their 26-DOP and OBB meet the mesh
+    for (int k = 0; k < 5; ++k) {
+      const size_t v = rng.Below(m.vertex_count());
+      pts.insert(pts.end(), {m.xyz[3 * v], m.xyz[3 * v + 1], m.xyz[3 * v + 2]});
+    }
+    q.kdop = ComputeKdop(PointsView::Interleaved(pts.data(), 5), NormalSet::Fixed(26));
+    // The k-DOP test is conservative, not tight (docs/collide.md): every
+    // triangle that meets the k-DOP, and none outside its box.
+    Bracket(m, q.kdop.normals, q.kdop.lo, q.kdop.hi, 1e-9, q.kdop_must, unused);
+    unused.clear();
+    Bracket(m, axes, {q.kdop.lo[0], q.kdop.lo[1], q.kdop.lo[2]}, {q.kdop.hi[0], q.kdop.hi[1], q.kdop.hi[2]}, 1e-9,
+            unused, q.kdop_box);
+    q.obb = ComputeObb(PointsView::Interleaved(pts.data(), 5));  // its slab form
+    Bracket(m, {q.obb.axes[0], q.obb.axes[1], q.obb.axes[2]}, {q.obb.lo[0], q.obb.lo[1], q.obb.lo[2]},
+            {q.obb.hi[0], q.obb.hi[1], q.obb.hi[2]}, 1e-9, q.obb_must, q.obb_may);
+    // Sphere: the distance to each triangle sampled on a grid is an upper
+    // bound, exceeding the true one by at most the spacing.
+    q.sphere.center = c, q.sphere.radius = r;
+    for (size_t f = 0; f < m.face_count(); ++f) {
+      const std::vector<Vec3> cs = Corners(m, f);
+      double sampled = 1e300, edge = 0;
+      for (int i = 0; i <= 40; ++i) {
+        for (int j = 0; i + j <= 40; ++j) {
+          const Vec3 p = cs[0] * ((40.0 - i - j) / 40) + cs[1] * (i / 40.0) + cs[2] * (j / 40.0);
+          sampled = std::min(sampled, Length(p - c));
+        }
+      }
+      for (int k = 0; k < 3; ++k) edge = std::max(edge, Length(cs[k] - cs[(k + 1) % 3]));
+      if (sampled < r) q.sphere_must.push_back(uint32_t(f));
+      if (sampled <= r + edge / 40 + 1e-9) q.sphere_may.push_back(uint32_t(f));
+    }
+    EXPECT_FALSE(q.kdop_must.empty());
+    EXPECT_FALSE(q.obb_must.empty());
+  }
+  size_t top = 0;  // the highest vertex: a box touching it from above
+  for (size_t v = 0; v < m.vertex_count(); ++v) top = m.xyz[3 * v + 2] > m.xyz[3 * top + 2] ? v : top;
+  Aabb touch;
+  touch.lo = Vec3(-5, -5, m.xyz[3 * top + 2]), touch.hi = Vec3(5, 5, 9);
+  for (const char* bv : kVolumes) {
+    SCOPED_TRACE(bv);
+    const Bvh t = Tree(m, bv);
+    for (const OverlapCase& q : cases) {
+      EXPECT_EQ(Overlap(t, View(m), q.box), q.box_exact);
+      EXPECT_TRUE(Between(q.kdop_must, Overlap(t, View(m), q.kdop), q.kdop_box));
+      EXPECT_TRUE(Between(q.obb_must, Overlap(t, View(m), q.obb), q.obb_may));
+      EXPECT_TRUE(Between(q.sphere_must, Overlap(t, View(m), q.sphere), q.sphere_may));
+    }
+    // Touching counts: exactly the triangles around the top vertex.
+    const std::vector<uint32_t> got = Overlap(t, View(m), touch);
+    EXPECT_FALSE(got.empty());
+    for (uint32_t f : got) {
+      EXPECT_TRUE(m.faces[3 * f] == top || m.faces[3 * f + 1] == top || m.faces[3 * f + 2] == top) << f;
+    }
+  }
+  const Bvh t = Tree(m, "aabb");
+  EXPECT_THROW(Overlap(t, View(m), Aabb{}), InputError);
+  EXPECT_THROW(Overlap(t, View(m), Sphere{}), InputError);
 }
 
 }  // namespace
