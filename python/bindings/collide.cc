@@ -78,6 +78,49 @@ Int64Array SelfCollidePairs(const Bvh& tree, const PointsArray& v, int threads) 
   return PairsArray(pairs);
 }
 
+/// kind "aabb": lo, hi; "sphere": center, radius; "obb": center, axes (9),
+/// half extents, lo, hi; "kdop": m normals (3 m), lo (m), hi (m).
+Int64Array OverlapIds(const Bvh& tree, const PointsArray& v, const std::string& kind, const Matrix& values) {
+  const PointsView view = PointsFromArray(v);
+  const double* x = values.data();
+  const size_t n = values.size();
+  auto vec = [x](size_t i) { return Vec3(x[i], x[i + 1], x[i + 2]); };
+  std::vector<uint32_t> ids;
+  if (kind == "aabb" && n == 6) {
+    Aabb box;
+    box.lo = vec(0), box.hi = vec(3);
+    nb::gil_scoped_release release;
+    ids = Overlap(tree, view, box);
+  } else if (kind == "sphere" && n == 4) {
+    Sphere s;
+    s.center = vec(0), s.radius = x[3];
+    nb::gil_scoped_release release;
+    ids = Overlap(tree, view, s);
+  } else if (kind == "obb" && n == 21) {
+    Obb o;
+    o.center = vec(0);
+    for (int k = 0; k < 3; ++k) {
+      o.axes[k] = vec(3 + 3 * k);
+      o.half_extents[k] = x[12 + k];
+      o.lo[k] = x[15 + k], o.hi[k] = x[18 + k];
+    }
+    nb::gil_scoped_release release;
+    ids = Overlap(tree, view, o);
+  } else if (kind == "kdop" && n % 5 == 0 && n > 0) {
+    const size_t m = n / 5;
+    Kdop k;
+    for (size_t j = 0; j < m; ++j) k.normals.push_back(vec(3 * j));
+    k.lo.assign(x + 3 * m, x + 4 * m);
+    k.hi.assign(x + 4 * m, x + 5 * m);
+    nb::gil_scoped_release release;
+    ids = Overlap(tree, view, k);
+  } else {
+    throw nb::value_error("overlap: unknown volume layout");
+  }
+  std::vector<size_t> wide(ids.begin(), ids.end());
+  return ToIndexArray(wide);
+}
+
 Int64Array ReferencePairs(const Xyz64& av, const Faces32& af, const Xyz64& bv, const Faces32& bf,
                           const std::optional<Matrix>& r, const std::optional<Matrix>& t) {
   const std::optional<RigidMotion> m = Motion(r, t);
@@ -96,6 +139,7 @@ Int64Array ReferencePairs(const Xyz64& av, const Faces32& af, const Xyz64& bv, c
 void RegisterCollide(nb::module_& m) {
   m.def("collide", &Collide, nb::arg("a"), nb::arg("a_vertices"), nb::arg("b"), nb::arg("b_vertices"),
         nb::arg("r").none(), nb::arg("t").none(), nb::arg("first"), nb::arg("threads"));
+  m.def("overlap", &OverlapIds, nb::arg("tree"), nb::arg("vertices"), nb::arg("kind"), nb::arg("values"));
   m.def("self_collide", &SelfCollidePairs, nb::arg("tree"), nb::arg("vertices"), nb::arg("threads"));
   m.def("_reference_collide", &ReferencePairs, nb::arg("a_vertices"), nb::arg("a_faces"), nb::arg("b_vertices"),
         nb::arg("b_faces"), nb::arg("r").none(), nb::arg("t").none());

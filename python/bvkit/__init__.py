@@ -43,7 +43,7 @@ from __future__ import annotations
 from . import _core
 from ._batch import aabb_batch, kdop_batch, kdop_normals, sphere_batch
 from ._bvh import BVH_VOLUMES, Bvh, bvh
-from ._collide import collide, self_collide
+from ._collide import collide, overlap, self_collide
 from ._obb import OBB_METHODS, Obb, obb, obb_batch
 from ._options import KDOP_SIZES, SPHERE_METHODS, targets
 from ._single import aabb, kdop, kdop_extremes, sphere
@@ -74,6 +74,7 @@ __all__ = [
     "bvh",
     "BVH_VOLUMES",
     "collide",
+    "overlap",
     "self_collide",
     "__version__",
 ]

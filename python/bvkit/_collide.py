@@ -17,10 +17,12 @@ import numpy as np
 
 from . import _core
 from ._bvh import Bvh
+from ._obb import Obb
+from ._volumes import Aabb, Kdop, Sphere
 from ._options import thread_count
 from ._points import as_points
 
-__all__ = ["collide", "self_collide"]
+__all__ = ["collide", "overlap", "self_collide"]
 
 
 def _side(x, name):
@@ -96,3 +98,28 @@ def self_collide(tree, *, threads=None):
     """
     core, vertices = _side(tree, "tree")
     return _core.self_collide(core, vertices, thread_count(threads))
+
+
+def overlap(tree, volume):
+    """The triangles (original indices, sorted int64) of a triangle tree that meet a volume.
+
+    volume: a ``bvkit.Aabb``, ``Sphere``, ``Obb`` or ``Kdop`` (closed:
+    touching counts). Exact for an Aabb; for the others every triangle that
+    meets the volume is returned, and triangles within rounding of it may be
+    too (an OBB or sphere: within about 2^-34 of the coordinates' magnitude;
+    a k-DOP: any its slabs, the triangle's normal and edge x axis directions
+    do not separate from it). tree: a Bvh or a (Bvh, vertices) pair.
+    """
+    core, vertices = _side(tree, "tree")
+    if isinstance(volume, Aabb):
+        kind, values = "aabb", [volume.lo, volume.hi]
+    elif isinstance(volume, Sphere):
+        kind, values = "sphere", [volume.center, [volume.radius]]
+    elif isinstance(volume, Obb):
+        kind, values = "obb", [volume.center, np.ravel(volume.axes), volume.half_extents, volume.lo, volume.hi]
+    elif isinstance(volume, Kdop):
+        kind, values = "kdop", [np.ravel(volume.normals), volume.lo, volume.hi]
+    else:
+        raise TypeError(f"volume must be a bvkit.Aabb, Sphere, Obb or Kdop, got {type(volume).__name__}")
+    flat = np.ascontiguousarray(np.concatenate([np.ravel(np.asarray(v, dtype=np.float64)) for v in values]))
+    return _core.overlap(core, vertices, kind, flat)

@@ -205,3 +205,61 @@ def test_bad_input(meshes):
         bvkit.collide(a, bvkit.bvh(vb))
     with pytest.raises(ValueError, match="points"):
         bvkit.self_collide(bvkit.bvh(vb))
+
+
+def _box_meets_triangle(lo, hi, tri):
+    """Exact: the triangle clipped by the box's six half-spaces, in fractions."""
+    from fractions import Fraction
+
+    poly = [tuple(Fraction(float(c)) for c in p) for p in tri]
+    for axis in range(3):
+        for sign, bound in ((1, Fraction(float(hi[axis]))), (-1, -Fraction(float(lo[axis])))):
+            out = []
+            for i in range(len(poly)):
+                a, b = poly[i], poly[(i + 1) % len(poly)]
+                da, db = sign * a[axis] - bound, sign * b[axis] - bound
+                if da <= 0:
+                    out.append(a)
+                if (da < 0 < db) or (db < 0 < da):
+                    s = da / (da - db)
+                    out.append(tuple(a[k] + s * (b[k] - a[k]) for k in range(3)))
+            poly = out
+            if not poly:
+                return False
+    return True
+
+
+def test_overlap_boxes_exact_and_spheres_bracketed():
+    v, f = sphere_mesh(12, (0, 0, 0), 1.0, 4)
+    lo, hi = np.array([-0.3, -0.2, 0.1]), np.array([0.5, 0.6, 1.5])
+    expected = [j for j in range(len(f)) if _box_meets_triangle(lo, hi, v[f[j]])]
+    assert 0 < len(expected) < len(f)
+    center, radius = np.array([0.2, 0.1, 0.9]), 0.4
+    # Distance to each triangle: sampled (an upper bound, off by at most the spacing).
+    w = np.array([(i / 20, j / 20) for i in range(21) for j in range(21 - i)])
+    must, may = [], []
+    for j, tri in enumerate(v[f]):
+        pts = tri[0] + w[:, :1] * (tri[1] - tri[0]) + w[:, 1:] * (tri[2] - tri[0])
+        d = np.linalg.norm(pts - center, axis=1).min()
+        edge = max(np.linalg.norm(tri[k] - tri[(k + 1) % 3]) for k in range(3))
+        if d < radius:
+            must.append(j)
+        if d <= radius + edge / 20 + 1e-9:
+            may.append(j)
+    sphere = bvkit.sphere(np.array([center + (radius, 0, 0), center - (radius, 0, 0)]), method="exact")
+    assert abs(sphere.radius - radius) < 1e-12
+    for bv in VOLUMES:
+        tree = bvkit.bvh(v, f, bv=bv)
+        got = bvkit.overlap(tree, bvkit.Aabb(lo, hi))
+        assert got.dtype == np.int64
+        np.testing.assert_array_equal(got, expected)
+        got = set(bvkit.overlap(tree, sphere).tolist())
+        assert set(must) <= got <= set(may)
+        points = v[f[expected[:3]].ravel()]
+        for volume in (bvkit.obb(points), bvkit.kdop(points, 26)):
+            got = set(bvkit.overlap(tree, volume).tolist())
+            assert set(f[expected[0]]) and expected[0] in got  # a triangle whose corners it holds
+    with pytest.raises(TypeError):
+        bvkit.overlap(bvkit.bvh(v, f), (lo, hi))
+    with pytest.raises(ValueError, match="points"):
+        bvkit.overlap(bvkit.bvh(v), bvkit.Aabb(lo, hi))
