@@ -77,6 +77,12 @@ struct SlabAGetter {
   size_t k;
   int axis[3];
   bool box;  ///< the box is needed (the other tree is not a slab tree)
+  /// The node's size for the descent: the sum of its box's extents.
+  double Size(size_t i) const {
+    const float* l = lo + i * k;
+    const float* u = hi + i * k;
+    return (double(u[axis[0]]) - l[axis[0]]) + (double(u[axis[1]]) - l[axis[1]]) + (double(u[axis[2]]) - l[axis[2]]);
+  }
   SlabA operator()(size_t i) const {
     const float* l = lo + i * k;
     const float* u = hi + i * k;
@@ -97,6 +103,11 @@ struct SlabBGetter {
   int axis[3];
   const RigidMotion* m;
   bool box;  ///< the box is needed (the other tree is not a slab tree)
+  double Size(size_t i) const {
+    const float* l = lo + i * k;
+    const float* u = hi + i * k;
+    return (double(u[axis[0]]) - l[axis[0]]) + (double(u[axis[1]]) - l[axis[1]]) + (double(u[axis[2]]) - l[axis[2]]);
+  }
   SlabB operator()(size_t i) const {
     const float* l = lo + i * k;
     const float* u = hi + i * k;
@@ -114,6 +125,7 @@ struct SlabBGetter {
 struct BallGetter {
   const Sphere* spheres;
   const RigidMotion* m;  ///< nullptr on a's side
+  double Size(size_t i) const { return 2 * std::sqrt(3.0) * spheres[i].radius; }  // comparable to a box's extent sum
   Ball operator()(size_t i) const {
     const Sphere& s = spheres[i];
     return {m ? Apply(*m, s.center) : s.center, s.radius};
@@ -122,6 +134,10 @@ struct BallGetter {
 struct BoxGetter {
   const Obb* obbs;
   const RigidMotion* m;  ///< nullptr on a's side
+  double Size(size_t i) const {
+    const Vec3& h = obbs[i].half_extents;
+    return 2 * (h.x + h.y + h.z);
+  }
   Box operator()(size_t i) const {
     const Obb& o = obbs[i];
     Box b;
