@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -114,6 +115,9 @@ void RunMesh(const std::string& name, const std::vector<std::string>& volumes) {
       std::printf("%-14s %-9s %9.3f %8.3f-%-8.3f %7zu %10llu %9llu %9llu\n", bv, c.label, 1e3 * t.median, 1e3 * t.lo,
                   1e3 * t.hi, pairs, (unsigned long long)st.node_tests, (unsigned long long)st.leaf_pairs,
                   (unsigned long long)st.triangle_tests);
+    }
+    if (const char* profile = std::getenv("COLLIDE_PROFILE")) {  // repeat the translate case for a profiler
+      for (int r = 0; r < std::atoi(profile); ++r) bvkit::Collide(ta, va, ta, va, &translate, one);
     }
     const Timing first = Time(5, false, [&] { bvkit::CollideAny(ta, va, ts, vs, nullptr, one); });
     bvkit::Options two;

@@ -49,8 +49,11 @@ void GatherLeaf(const MeshSide& side, uint32_t node, LeafTriangles& out) {
     }
     double* b = &out.boxes[6 * p];
     for (int d = 0; d < 3; ++d) {
-      b[d] = std::fmin(c[0][d], std::fmin(c[1][d], c[2][d]));
-      b[3 + d] = std::fmax(c[0][d], std::fmax(c[1][d], c[2][d]));
+      // Plain comparisons: the corners are finite (std::fmin is a libm call here).
+      const double x = c[0][d], y = c[1][d], z = c[2][d];
+      const double lo = x < y ? x : y, hi = x < y ? y : x;
+      b[d] = z < lo ? z : lo;
+      b[3 + d] = z > hi ? z : hi;
     }
     out.ids[p] = t.primitives()[n.first + p];
   }

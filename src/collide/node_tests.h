@@ -199,20 +199,28 @@ struct Faces {
     return false;
   }
   bool Separate(const CollideFrame& f, const SlabA& x, const SlabB& y) const {
+    // Locals: the cache stores below could otherwise alias the frame's arrays.
+    const int* match = f.a_match.data();
+    const double* shift = f.a_dir_t.data();
+    const float* xl = x.lo;
+    const float* xh = x.hi;
+    const float* yl = y.lo;
+    const float* yh = y.hi;
+    const double tau = f.tau;
     for (size_t j = 0; j < ka; ++j) {
-      const int i = f.a_match[j];
+      const int i = match[j];
       double l, h;
       if (i >= 0) {
-        l = double(y.lo[i]) + f.a_dir_t[j];
-        h = double(y.hi[i]) + f.a_dir_t[j];
+        l = double(yl[i]) + shift[j];
+        h = double(yh[i]) + shift[j];
       } else if (j < IntervalCache::kMax && (y.cache->have >> j & 1)) {
         l = y.cache->l[j], h = y.cache->h[j];
       } else {
-        ConeInterval(f.a_dir_cone[j], y.lo, y.hi, l, h);  // b's support along R^T n_j
-        l += f.a_dir_t[j], h += f.a_dir_t[j];
+        ConeInterval(f.a_dir_cone[j], yl, yh, l, h);  // b's support along R^T n_j
+        l += shift[j], h += shift[j];
         if (j < IntervalCache::kMax) y.cache->l[j] = l, y.cache->h[j] = h, y.cache->have |= uint64_t{1} << j;
       }
-      if (Apart(x.lo[j], x.hi[j], l, h, f.tau)) return true;
+      if (Apart(xl[j], xh[j], l, h, tau)) return true;
     }
     return false;
   }
@@ -290,7 +298,8 @@ bool Disjoint(const CollideFrame& f, const Faces& faces, const X& x, const Y& y)
   if constexpr (std::is_same_v<X, Ball> || std::is_same_v<Y, Ball>) {
     // The line of centers: for two balls this is the exact distance test.
     Vec3 w = CenterOf(y) - CenterOf(x);
-    const double m = std::fmax(std::fabs(w.x), std::fmax(std::fabs(w.y), std::fabs(w.z)));
+    const double ax = std::fabs(w.x), ay = std::fabs(w.y), az = std::fabs(w.z);
+    const double m = ax > ay ? (ax > az ? ax : az) : (ay > az ? ay : az);
     if (m > 0 && std::isfinite(m)) {
       w = w * (1.0 / m);
       if (SeparatedAlong(f, w, x, y)) return true;

@@ -23,7 +23,8 @@ struct Tri {
 };
 void Proj(const CollideFrame&, const Tri& t, const Vec3& w, double& mid, double& ext) {
   const double a = Dot(w, t.v[0]), b = Dot(w, t.v[1]), c = Dot(w, t.v[2]);
-  const double lo = std::fmin(a, std::fmin(b, c)), hi = std::fmax(a, std::fmax(b, c));
+  const double ab_lo = a < b ? a : b, ab_hi = a < b ? b : a;
+  const double lo = c < ab_lo ? c : ab_lo, hi = c > ab_hi ? c : ab_hi;
   mid = 0.5 * (lo + hi);
   ext = 0.5 * (hi - lo);
 }
