@@ -1,7 +1,7 @@
 """bvkit.collide against python-fcl (OBBRSS) on a mesh and its shifted copy.
 
-Interleaved, median of 5, one thread, process CPU time; the pair sets are
-compared. Usage: python bench/collide_peers.py [mesh.ply]  (default: hand.ply
+Interleaved rounds, median of 7, one thread, process CPU time of the call
+(python-fcl's includes making its contact objects); the pair sets are compared. Usage: python bench/collide_peers.py [mesh.ply]  (default: hand.ply
 under BVKIT_MESHES). Needs trimesh and python-fcl (pip install python-fcl).
 """
 
@@ -51,24 +51,24 @@ def main():
             request = fcl.CollisionRequest(num_max_contacts=10**8, enable_contact=True)
             result = fcl.CollisionResult()
             fcl.collide(oa, ob, request, result)
-            return {(c.b1, c.b2) for c in result.contacts}
+            return result
 
-        rows.append(("python-fcl OBBRSS", run_fcl))
+        rows.append(("python-fcl OBBRSS", run_fcl, lambda r: {(c.b1, c.b2) for c in r.contacts}))
     except ImportError:
         print("python-fcl not installed: bvkit only")
     for bv in ("kdop18", "kdop26", "obb:dito26"):
         a, b = bvkit.bvh(v, f, bv=bv, threads=1), bvkit.bvh(v, f, bv=bv, threads=1)
-        rows.append((f"bvkit {bv}", lambda a=a, b=b: {tuple(p) for p in bvkit.collide(
-            a, b, transform=(np.eye(3), (shift, 0, 0)), threads=1).tolist()}))
-    results = {name: [] for name, _ in rows}
+        rows.append((f"bvkit {bv}", lambda a=a, b=b: bvkit.collide(a, b, transform=(np.eye(3), (shift, 0, 0)), threads=1),
+                     lambda r: {tuple(p) for p in r.tolist()}))
+    results = {name: [] for name, _, _ in rows}
     sets = {}
-    for _ in range(5):  # interleaved rounds
-        for name, fn in rows:
-            ms, _, _, pairs = cpu_ms(fn, reps=1)
+    for _ in range(7):  # interleaved rounds; the call alone is timed, the pair set made after
+        for name, fn, as_set in rows:
+            ms, _, _, out = cpu_ms(fn, reps=1)
             results[name].append(ms)
-            sets[name] = pairs
+            sets[name] = as_set(out)
     base = sets[rows[-1][0]]
-    for name, _ in rows:
+    for name, _, _ in rows:
         t = results[name]
         extra, missing = len(sets[name] - base), len(base - sets[name])
         print(f"{name:20s} {np.median(t):8.2f} ms ({min(t):.2f}-{max(t):.2f})  {len(sets[name])} pairs"
