@@ -289,6 +289,27 @@ TEST(Collide, ThreadCountsGiveTheSameArrayAndFirstHitAgreesWithEmptiness) {
   }
 }
 
+TEST(Collide, SymmetricAndTheSameForTreesBuiltOnEveryTarget) {
+  const TriangleMesh a = testing::Icosphere(3, 0.2, 41);
+  const TriangleMesh b = Moved(testing::Icosphere(3, 0.2, 42), 1, 0.5, 0.3, 0);
+  const auto ab = Pairs(a, "kdop26", b, "obb:dito26", nullptr);
+  std::vector<TrianglePair> ba;
+  for (const TrianglePair& p : Pairs(b, "obb:dito26", a, "kdop26", nullptr)) ba.push_back({p.b, p.a});
+  std::sort(ba.begin(), ba.end());
+  EXPECT_EQ(ab, ba);
+  EXPECT_FALSE(ab.empty());
+  // The trees are the same bits on every target, so the pairs are too.
+  for (const std::string& target : {std::string("scalar"), std::string("")}) {
+    for (const char* bv : {"kdop26", "obb:dito26", "sphere:epos26"}) {
+      BvhOptions o = Opts(bv);
+      o.options.target = target;
+      const Bvh ta = Bvh::BuildTriangles(View(a), a.faces.data(), a.face_count(), o);
+      const Bvh tb = Bvh::BuildTriangles(View(b), b.faces.data(), b.face_count(), o);
+      EXPECT_EQ(Collide(ta, View(a), tb, View(b)), ab) << target << " " << bv;
+    }
+  }
+}
+
 TEST(Collide, SelfCollideEqualsTheFilteredReference) {
   // Two overlapping spheres in one mesh: they cut each other.
   TriangleMesh m = testing::Icosphere(3, 0.1, 21);
