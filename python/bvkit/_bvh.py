@@ -142,7 +142,9 @@ def bvh(
         core = _core.Bvh.build_triangles(
             vertices, _as_faces(faces), bv, directions, split, leaf, target_name, thread_count
         )
-    return Bvh(core)
+    tree = Bvh(core)
+    tree._vertices = vertices  # a reference, for bvkit.collide (the C++ tree keeps none)
+    return tree
 
 
 class Bvh:
@@ -157,7 +159,7 @@ class Bvh:
     ``center``/``axes``/``half_extents``/``lo``/``hi`` for OBBs.
     """
 
-    __slots__ = ("_core", "_nodes", "_volumes")
+    __slots__ = ("_core", "_nodes", "_volumes", "_vertices")
 
     def __init__(self, core):
         if not isinstance(core, _core.Bvh):
@@ -165,6 +167,7 @@ class Bvh:
         self._core = core
         self._nodes = None
         self._volumes = None
+        self._vertices = None
 
     @property
     def bv(self) -> str:
@@ -235,6 +238,7 @@ class Bvh:
         target_name, thread_count = _options(target, threads)
         self._core.refit(points, target_name, thread_count)
         self._volumes = None
+        self._vertices = points
         return self
 
     def to_bytes(self) -> bytes:
