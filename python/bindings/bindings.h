@@ -6,6 +6,12 @@
 // release the GIL around the C++ call and hand results back as numpy arrays.
 // Friendly validation (lists, integer dtypes, names of valid options) lives in
 // the Python package (python/bvkit/_points.py, __init__.py).
+//
+// The single-volume functions also have a *_try form, for the call from Python
+// with plain arguments: a numpy array read through the buffer protocol
+// (PlainPoints) and options in their usual form (PlainOptions). It returns
+// None for anything else, so that the Python layer checks and converts only
+// what needs it, and nothing is checked twice (docs/python-call-cost.md).
 #pragma once
 
 #include <nanobind/nanobind.h>
@@ -44,8 +50,36 @@ std::vector<Vec3> RowsOf(const NormalsArray& rows);
 /// The fixed set for k, or the caller's directions (k is then ignored).
 NormalSet MakeNormalSet(int k, const std::optional<NormalsArray>& normals);
 
+/// A zero-copy view of `object` when it is exactly a numpy.ndarray of native,
+/// aligned float32 or float64 with shape (n, 3), n >= 1: the arrays that the
+/// Python layer passes on unchanged. For anything else (lists, subclasses,
+/// other dtypes or shapes, empty, byte-swapped or misaligned data) ok() is
+/// false and no Python error is set. Holds the buffer until destroyed (the
+/// GIL must be held then).
+class PlainPoints {
+ public:
+  explicit PlainPoints(nb::handle object);
+  ~PlainPoints();
+  PlainPoints(const PlainPoints&) = delete;
+  PlainPoints& operator=(const PlainPoints&) = delete;
+
+  bool ok() const { return held_; }
+  const PointsView& view() const { return view_; }
+
+ private:
+  Py_buffer buffer_{};
+  bool held_ = false;
+  PointsView view_;
+};
+
 /// Options from the Python arguments ("" = best target, 0 threads = automatic).
 Options MakeOptions(const std::string& target, int threads);
+/// Options from the *_try functions' target and threads when both are plain:
+/// None (the default) or a str naming an available target; None or an int
+/// from 1 to 2**31 - 1. Anything else gives nullopt: the Python layer then
+/// checks it with its own messages (bvkit/_options.py).
+std::optional<Options> PlainOptions(nb::handle target, nb::handle threads);
+
 
 /// Numpy arrays owning a copy of the values: shape (3,), (n, 3) or (n,).
 DoubleArray ToArray(const Vec3& v);
@@ -53,6 +87,23 @@ DoubleArray ToArray(const std::vector<Vec3>& rows);
 DoubleArray ToArray(const std::vector<double>& values);
 /// Shape (n,) when columns is 0, else (n / columns, columns) from row-major values.
 Int64Array ToIndexArray(const std::vector<size_t>& indices, size_t columns = 0);
+
+/// The single-volume results: read-only float64 numpy arrays holding a copy
+/// of the values, shape (3,), (n,) or (m, 3). They are np.frombuffer views of
+/// a bytes object, so numpy refuses to make them writeable; cheaper to make
+/// than a nanobind-owned array (which numpy.asarray wraps).
+nb::object FrozenArray(const Vec3& v);
+nb::object FrozenArray(const double* values, size_t count);
+nb::object FrozenRows(const std::vector<Vec3>& rows);
+/// A view of row i of a FrozenRows array, shape (3,), or of rows [i, end),
+/// shape (end - i, 3): read-only too. Several results from one FrozenRows
+/// array cost one buffer and cheap views instead of an array each.
+nb::object RowView(const nb::object& rows, size_t i);
+nb::object RowsView(const nb::object& rows, size_t i, size_t end);
+/// int64 indices, shape (n,): read-only (FrozenIndices) or writeable (over a
+/// bytearray: IndexArray, for results that callers may modify).
+nb::object FrozenIndices(const std::vector<size_t>& indices);
+nb::object IndexArray(const std::vector<size_t>& indices);
 
 void RegisterPoints(nb::module_& m);
 void RegisterTargets(nb::module_& m);

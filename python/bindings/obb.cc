@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bindings.h"
@@ -26,20 +27,54 @@ DoubleArray Owned(std::vector<double>&& values, std::initializer_list<size_t> sh
   return DoubleArray(data->data(), shape.size(), shape.begin(), owner);
 }
 
-nb::tuple ObbOf(const PointsArray& points, const std::string& method_name, const std::string& target, int threads) {
-  const PointsView view = PointsFromArray(points);
-  const ObbMethod method = ParseObbMethod(method_name);
-  const Options options = MakeOptions(target, threads);
+/// (center, axes (3, 3) rows, half_extents, lo, hi), read-only float64 arrays.
+nb::tuple ObbResult(const PointsView& view, ObbMethod method, const Options& options) {
   Obb obb;
   {
     nb::gil_scoped_release release;
     obb = ComputeObb(view, method, options);
   }
-  std::vector<double> axes;
-  for (const Vec3& a : obb.axes) axes.insert(axes.end(), {a.x, a.y, a.z});
-  return nb::make_tuple(ToArray(obb.center), Owned(std::move(axes), {3, 3}), ToArray(obb.half_extents),
-                        ToArray(std::vector<double>(obb.lo.begin(), obb.lo.end())),
-                        ToArray(std::vector<double>(obb.hi.begin(), obb.hi.end())));
+  // One (7, 3) buffer: center, the three axes, half_extents, lo, hi.
+  const nb::object rows = FrozenRows({obb.center, obb.axes[0], obb.axes[1], obb.axes[2],
+                                      obb.half_extents, Vec3(obb.lo[0], obb.lo[1], obb.lo[2]),
+                                      Vec3(obb.hi[0], obb.hi[1], obb.hi[2])});
+  return nb::make_tuple(RowView(rows, 0), RowsView(rows, 1, 4), RowView(rows, 4), RowView(rows, 5),
+                        RowView(rows, 6));
+}
+
+nb::tuple ObbOf(const PointsArray& points, const std::string& method_name,
+                const std::string& target, int threads) {
+  const PointsView view = PointsFromArray(points);
+  return ObbResult(view, ParseObbMethod(method_name), MakeOptions(target, threads));
+}
+
+/// The method a str names (exactly: an embedded NUL is no match); nullopt for
+/// anything else.
+std::optional<ObbMethod> PlainObbMethod(nb::handle name) {
+  if (!PyUnicode_CheckExact(name.ptr())) return std::nullopt;
+  Py_ssize_t size = 0;
+  const char* utf8 = PyUnicode_AsUTF8AndSize(name.ptr(), &size);
+  if (utf8 == nullptr) {
+    PyErr_Clear();  // not UTF-8 encodable (lone surrogates): not a method name
+    return std::nullopt;
+  }
+  const std::string_view text(utf8, static_cast<size_t>(size));
+  for (int m = static_cast<int>(ObbMethod::kDito14); m <= static_cast<int>(ObbMethod::kMinimal);
+       ++m) {
+    const auto method = static_cast<ObbMethod>(m);
+    if (text == ObbMethodName(method)) return method;
+  }
+  return std::nullopt;
+}
+
+nb::object ObbTry(nb::handle points, nb::handle method_name, nb::handle target,
+                  nb::handle threads) {
+  const std::optional<ObbMethod> method = PlainObbMethod(method_name);
+  const std::optional<Options> options = PlainOptions(target, threads);
+  if (!method || !options) return nb::none();
+  const PlainPoints plain(points);
+  if (!plain.ok()) return nb::none();
+  return ObbResult(plain.view(), *method, *options);
 }
 
 /// As batch.cc's BatchView: points, restricted to `indices` when given.
@@ -85,6 +120,9 @@ void RegisterObb(nb::module_& m) {
         nb::arg("threads") = 0,
         "(center (3,), axes (3, 3) rows, half_extents (3,), lo (3,), hi (3,)) of an oriented\n"
         "bounding box of an (n, 3) array by method dito14, dito26, pca, aabb or minimal.");
+  m.def("obb_try", &ObbTry, nb::arg("points").none(), nb::arg("method").none(),
+        nb::arg("target").none(), nb::arg("threads").none(),
+        "As obb for plain arguments (as aabb_try) and a method name; None for anything else.");
   m.def("obb_batch", &ObbBatchOf, nb::arg("points"), nb::arg("offsets"), nb::arg("indices") = nb::none(),
         nb::arg("method") = "dito26", nb::arg("target") = "", nb::arg("threads") = 0,
         "(centers (m, 3), axes (m, 3, 3), half_extents (m, 3)) of the boxes of m objects (as\n"

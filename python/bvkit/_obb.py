@@ -36,9 +36,9 @@ import numpy as np
 from . import _core
 from ._batch import _prepared
 from ._batch_results import ObbBatch
-from ._options import target_name, thread_count
+from ._options import RAISE, target_name, thread_count
 from ._points import apply_nan_policy, as_points
-from ._volumes import Kdop, _adopted, _frozen, _import_open3d, _short, _trimesh_of
+from ._volumes import Kdop, _frozen, _import_open3d, _new, _short, _trimesh_of
 
 __all__ = ["Obb", "obb", "obb_batch", "OBB_METHODS"]
 
@@ -86,13 +86,6 @@ class Obb:
         self._lo = _frozen(lo, "lo", (3,))
         self._hi = _frozen(hi, "hi", (3,))
         self._method = str(method)
-
-    @classmethod
-    def _from_core(cls, center, axes, half_extents, lo, hi, method: str) -> Obb:
-        box = object.__new__(cls)
-        box._center, box._axes, box._half = _adopted(center), _adopted(axes), _adopted(half_extents)
-        box._lo, box._hi, box._method = _adopted(lo), _adopted(hi), method
-        return box
 
     @property
     def center(self) -> np.ndarray:
@@ -197,6 +190,15 @@ class Obb:
         )
 
 
+def _obb_from_core(arrays: tuple, method: str) -> Obb:
+    """An Obb of _core's (center, axes, half_extents, lo, hi), read-only float64
+    arrays, and a checked method name, taken as they are."""
+    box = _new(Obb)
+    box._center, box._axes, box._half, box._lo, box._hi = arrays
+    box._method = method
+    return box
+
+
 def _method_name(method) -> str:
     if not isinstance(method, str):
         raise TypeError(f"method must be a str, got {type(method).__name__}")
@@ -219,12 +221,13 @@ def obb(points, method="dito26", *, target=None, threads=None, nan_policy="raise
     nan_policy: as for bvkit.aabb ("raise", or "omit" to drop rows with a NaN
     or infinite coordinate first).
     """
+    if nan_policy is RAISE:  # the fast path for plain arguments (as bvkit._single's)
+        result = _core.obb_try(points, method, target, threads)
+        if result is not None:
+            return _obb_from_core(result, method)
     array, _ = apply_nan_policy(as_points(points), nan_policy)
     name = _method_name(method)
-    center, axes, half, lo, hi = _core.obb(
-        array, name, target_name(target), thread_count(threads)
-    )
-    return Obb._from_core(center, axes, half, lo, hi, name)
+    return _obb_from_core(_core.obb(array, name, target_name(target), thread_count(threads)), name)
 
 
 def obb_batch(

@@ -20,6 +20,11 @@ SPHERE_METHODS: tuple = tuple(_core.sphere_methods())
 
 _INT_MAX = 2**31 - 1
 
+#: The default nan_policy. The fast paths test ``nan_policy is RAISE``: a
+#: literal "raise" anywhere is this same (interned) str; any other value,
+#: equal or not, takes the checked path (apply_nan_policy).
+RAISE = "raise"
+
 
 @functools.lru_cache(maxsize=None)
 def _available_targets() -> tuple:

@@ -42,6 +42,10 @@ __all__ = ["as_points", "as_normals", "as_float64_points", "apply_nan_policy", "
 #: The values nan_policy= accepts.
 NAN_POLICIES = ("raise", "omit")
 
+# The native float dtypes, compared by identity: numpy gives every native
+# float32 / float64 array these very objects (a byte-swapped dtype is another).
+_NATIVE_FLOATS = (np.dtype(np.float32), np.dtype(np.float64))
+
 
 def _unwrap_geometry(points):
     """A trimesh or Open3D geometry (duck-typed: a non-array with .vertices, or
@@ -99,6 +103,15 @@ def as_points(points, name: str = "points") -> np.ndarray:
     a wrong shape. Cost: O(1) for float32/float64 arrays, one conversion pass
     otherwise.
     """
+    if (
+        type(points) is np.ndarray
+        and points.ndim == 2
+        and points.shape[1] == 3
+        and points.shape[0] > 0
+        and (points.dtype is _NATIVE_FLOATS[0] or points.dtype is _NATIVE_FLOATS[1])
+        and points.flags.aligned
+    ):
+        return points  # what the checks below return for it, at a fraction of the cost
     array = _as_numeric_array(_unwrap_geometry(points), name)
     _check_shape(array, name, "n")
     if not array.dtype.isnative:

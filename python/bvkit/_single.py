@@ -1,13 +1,24 @@
-"""The single-volume functions: aabb, kdop, kdop_extremes, sphere (docs in bvkit/__init__.py)."""
+"""The single-volume functions: aabb, kdop, kdop_extremes, sphere (docs in bvkit/__init__.py).
+
+Each has two paths. The fast one serves the common call: a plain float32 or
+float64 numpy array, nan_policy "raise", and the other arguments in their
+usual form (None or a valid target name, None or a positive int of threads,
+a built-in k, a method name). _core's *_try function recognises that call
+and returns None for anything else, so that nothing is checked twice (the
+library still rejects non-finite rows, naming the first). The checked path
+(as_points, apply_nan_policy and the option checks) handles the rest, with
+the messages the tests pin down. Both give the same bits; the costs are in
+docs/python-call-cost.md.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
 from . import _core
-from ._options import SPHERE_METHODS, normal_set, target_name, thread_count
+from ._options import RAISE, SPHERE_METHODS, normal_set, target_name, thread_count
 from ._points import apply_nan_policy, as_points
-from ._volumes import Aabb, Kdop, Sphere
+from ._volumes import Aabb, Kdop, Sphere, aabb_from_core, kdop_from_core, sphere_from_core
 
 
 def aabb(points, *, target=None, threads=None, nan_policy="raise") -> Aabb:
@@ -16,9 +27,12 @@ def aabb(points, *, target=None, threads=None, nan_policy="raise") -> Aabb:
     Exact: lo and hi are the coordinatewise min and max of the input values.
     Cost: one pass, O(n).
     """
+    if nan_policy is RAISE:
+        result = _core.aabb_try(points, target, threads)
+        if result is not None:
+            return aabb_from_core(result)
     array, _ = apply_nan_policy(as_points(points), nan_policy)
-    lo, hi = _core.aabb(array, target_name(target), thread_count(threads))
-    return Aabb._from_core(lo, hi)
+    return aabb_from_core(_core.aabb(array, target_name(target), thread_count(threads)))
 
 
 def kdop(points, k=26, *, normals=None, target=None, threads=None, nan_policy="raise") -> Kdop:
@@ -36,12 +50,15 @@ def kdop(points, k=26, *, normals=None, target=None, threads=None, nan_policy="r
     the input precision, relative to the points' spread) of the exact
     extreme. Cost: one pass, O(n k).
     """
+    if nan_policy is RAISE and normals is None:
+        result = _core.kdop_try(points, k, target, threads)
+        if result is not None:
+            return kdop_from_core(result)
     array, _ = apply_nan_policy(as_points(points), nan_policy)
     k_value, directions = normal_set(k, normals)
-    unit, lo, hi = _core.kdop(
-        array, k_value, directions, target_name(target), thread_count(threads)
+    return kdop_from_core(
+        _core.kdop(array, k_value, directions, target_name(target), thread_count(threads))
     )
-    return Kdop._from_core(unit, lo, hi)
 
 
 def kdop_extremes(points, k=26, *, normals=None, target=None, threads=None, nan_policy="raise"):
@@ -53,6 +70,11 @@ def kdop_extremes(points, k=26, *, normals=None, target=None, threads=None, nan_
       on normals[i]; ties go to the earliest row. Rows of the caller's
       array, also with nan_policy="omit".
     """
+    if nan_policy is RAISE and normals is None:
+        result = _core.kdop_extremes_try(points, k, target, threads)
+        if result is not None:
+            unit, lo, hi, argmin, argmax = result
+            return kdop_from_core((unit, lo, hi)), argmin, argmax
     array, rows = apply_nan_policy(as_points(points), nan_policy)
     k_value, directions = normal_set(k, normals)
     unit, lo, hi, argmin, argmax = _core.kdop_extremes(
@@ -60,7 +82,7 @@ def kdop_extremes(points, k=26, *, normals=None, target=None, threads=None, nan_
     )
     if rows is not None:
         argmin, argmax = rows[argmin], rows[argmax]
-    return Kdop._from_core(unit, lo, hi), argmin, argmax
+    return kdop_from_core((unit, lo, hi)), argmin, argmax
 
 
 def sphere(points, method="epos26", *, target=None, threads=None, nan_policy="raise") -> Sphere:
@@ -76,6 +98,10 @@ def sphere(points, method="epos26", *, target=None, threads=None, nan_policy="ra
     Guarantee: the radius is rounded outward so that every point lies in the
     ball exactly. The "exact" radius is the true minimum up to that rounding.
     """
+    if nan_policy is RAISE:
+        result = _core.sphere_try(points, method, target, threads)
+        if result is not None:
+            return sphere_from_core(result, method)
     array, rows = apply_nan_policy(as_points(points), nan_policy)
     if not isinstance(method, str):
         raise TypeError(f"method must be a str, got {type(method).__name__}")
@@ -85,5 +111,6 @@ def sphere(points, method="epos26", *, target=None, threads=None, nan_policy="ra
         array, method, target_name(target), thread_count(threads)
     )
     if rows is not None and support is not None:
-        support = rows[np.asarray(support, dtype=np.int64)]
-    return Sphere._from_core(center, radius, method, support)
+        support = rows[support]  # int64, as rows
+        support.setflags(write=False)
+    return sphere_from_core((center, radius, support), method)

@@ -1,7 +1,9 @@
 """The result types: Aabb, Kdop and Sphere.
 
 They are small immutable wrappers around read-only float64 numpy arrays, built
-from what the C++ library returns. Every volume contains every input point
+from what the C++ library returns (the ``*_from_core`` functions: the arrays
+_core makes are already read-only, so they are stored as they are, without a
+copy or the constructors' checks). Every volume contains every input point
 exactly, as real numbers computed from the stored values: the library rounds
 bounds outward by a proven error bound. The ``contains`` methods here evaluate
 the test in float64 numpy and are therefore approximate within rounding for
@@ -24,6 +26,9 @@ from ._points import as_float64_points
 
 __all__ = ["Aabb", "Kdop", "Sphere"]
 
+# Makes an instance without __init__ (the *_from_core functions).
+_new = object.__new__
+
 # Rows projected at once by Kdop.contains (bounds the temporary memory).
 _CONTAINS_CHUNK = 1 << 16
 
@@ -34,14 +39,6 @@ def _frozen(values, name: str, shape: tuple) -> np.ndarray:
     if array.ndim != len(shape) or any(w not in (-1, g) for w, g in zip(shape, array.shape)):
         expected = str(tuple("m" if w == -1 else w for w in shape)).replace("'", "")
         raise ValueError(f"{name} must have shape {expected}, got {array.shape}")
-    array.setflags(write=False)
-    return array
-
-
-def _adopted(array: np.ndarray) -> np.ndarray:
-    """An array the C++ layer has just made (float64, the right shape, held by
-    nobody else), made read-only in place: the results' fast path, no copy and
-    no checks (a few microseconds a call that small inputs notice)."""
     array.setflags(write=False)
     return array
 
@@ -86,12 +83,6 @@ class Aabb:
     def __init__(self, lo, hi):
         self._lo = _frozen(lo, "lo", (3,))
         self._hi = _frozen(hi, "hi", (3,))
-
-    @classmethod
-    def _from_core(cls, lo: np.ndarray, hi: np.ndarray) -> Aabb:
-        box = object.__new__(cls)
-        box._lo, box._hi = _adopted(lo), _adopted(hi)
-        return box
 
     @property
     def lo(self) -> np.ndarray:
@@ -166,12 +157,6 @@ class Kdop:
             raise ValueError("normals is empty")
         self._lo = _frozen(lo, "lo", (m,))
         self._hi = _frozen(hi, "hi", (m,))
-
-    @classmethod
-    def _from_core(cls, normals: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> Kdop:
-        kdop = object.__new__(cls)
-        kdop._normals, kdop._lo, kdop._hi = _adopted(normals), _adopted(lo), _adopted(hi)
-        return kdop
 
     @property
     def normals(self) -> np.ndarray:
@@ -266,15 +251,6 @@ class Sphere:
             self._support = np.array(support, dtype=np.int64)
             self._support.setflags(write=False)
 
-    @classmethod
-    def _from_core(cls, center: np.ndarray, radius: float, method: str, support=None) -> Sphere:
-        if support is not None:  # indices may have been remapped (nan_policy): the checked path
-            return cls(center, radius, method, support)
-        sphere = object.__new__(cls)
-        sphere._center, sphere._radius = _adopted(center), float(radius)
-        sphere._method, sphere._support = method, None
-        return sphere
-
     @property
     def center(self) -> np.ndarray:
         return self._center
@@ -329,3 +305,28 @@ class Sphere:
             f"Sphere(method={self._method!r}, center={_short(self._center)}, "
             f"radius={self._radius:.6g}{support})"
         )
+
+
+def aabb_from_core(lo_hi: tuple) -> Aabb:
+    """An Aabb of _core's (lo, hi), read-only (3,) float64 arrays, taken as they are."""
+    box = _new(Aabb)
+    box._lo, box._hi = lo_hi
+    return box
+
+
+def kdop_from_core(normals_lo_hi: tuple) -> Kdop:
+    """A Kdop of _core's (normals, lo, hi), read-only float64 arrays, taken as they
+    are (the normals of a built-in set are one array that its results share)."""
+    kdop = _new(Kdop)
+    kdop._normals, kdop._lo, kdop._hi = normals_lo_hi
+    return kdop
+
+
+def sphere_from_core(center_radius_support: tuple, method: str) -> Sphere:
+    """A Sphere of _core's (center, radius, support) and a checked method name:
+    a read-only (3,) float64 center, a float radius, and None or read-only
+    int64 support indices, taken as they are."""
+    sphere = _new(Sphere)
+    sphere._center, sphere._radius, sphere._support = center_radius_support
+    sphere._method = method
+    return sphere
