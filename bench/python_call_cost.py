@@ -9,9 +9,13 @@ exact) and ``obb`` (dito26) four ways:
 * ``C++``: the same computation timed in C++ by ``bvkit._core.time_volume``
   (a C++ loop through the public C++ API: no Python at all; kdop_extremes has
   no such kind, so its C++ time is left out);
+* ``C++ 1``: one such call at a time (``time_volume`` with reps=1), timed in
+  C++ but between Python work, as the public call runs: what the computation
+  costs with caches and branch predictors as Python leaves them;
 * ``numpy``: ``p.min(0), p.max(0)``, the AABB a numpy user writes.
 
-``overhead`` is bvkit minus C++: what the call costs from Python. A second
+``overhead`` is bvkit minus C++ (the loop): what the call costs from Python,
+the figure the goal of issue 20 is stated in. A second
 table breaks the Python side down (input normalisation, the nan_policy pass,
 option checks, building the result object).
 
@@ -27,7 +31,7 @@ package and the installed one, each in its own process, so "before" and
     .venv/bin/python bench/python_call_cost.py --baseline build/before --rounds 8
     .venv/bin/python bench/python_call_cost.py --json out.json
 
-Results: docs/performance-python.md.
+Results: docs/python-call-cost.md.
 """
 
 from __future__ import annotations
@@ -124,6 +128,7 @@ def worker(samples: int) -> dict:
                 cases.append(((n, dtype, name, "raw"), raw_now if current else raw_before, local))
                 if kind is not None:
                     cases.append(((n, dtype, name, "C++"), ("cpp", kind), local))
+                    cases.append(((n, dtype, name, "C++ 1"), ("cpp1", kind), local))
             cases.append(((n, dtype, "aabb", "numpy"), "p.min(0), p.max(0)", local))
             if n == SIZES[0]:
                 for label, now, before in BREAKDOWN:
@@ -139,8 +144,12 @@ def worker(samples: int) -> dict:
     for _ in range(samples):
         for key, _, local in cases:
             loop = loops[key]
-            if loop[0] == "cpp":
+            if loop[0] == "cpp":  # C++'s own loop: the same call back to back
                 seconds = _core.time_volume(local["p"], loop[1], "", 0, 200, 20)
+                results[key].append(float(np.median(seconds)) * 1e6)
+            elif loop[0] == "cpp1":  # one call at a time, timed in C++, between Python work
+                seconds = [_core.time_volume(local["p"], loop[1], "", 0, 1, 0)[0]
+                           for _ in range(100)]
                 results[key].append(float(np.median(seconds)) * 1e6)
             else:
                 timer, number = loop
@@ -179,18 +188,19 @@ def _cell(stat) -> str:
 def _table(stats: dict, label: str) -> list:
     """One package: every column, and the spread (interquartile range) of the public call."""
     lines = [f"### {label}", "",
-             "| n | dtype | function | bvkit µs (IQR) | raw _core µs | C++ µs | overhead µs "
-             "| numpy min/max µs |",
-             "|---:|---|---|---:|---:|---:|---:|---:|"]
+             "| n | dtype | function | bvkit µs (IQR) | raw _core µs | C++ µs | C++ 1 µs "
+             "| overhead µs | numpy min/max µs |",
+             "|---:|---|---|---:|---:|---:|---:|---:|---:|"]
     for n in SIZES:
         for dtype in DTYPES:
             for name, *_ in FUNCTIONS:
-                bv, raw, cpp, npy = (stats.get((n, dtype, name, col))
-                                     for col in ("bvkit", "raw", "C++", "numpy"))
+                bv, raw, cpp, one, npy = (stats.get((n, dtype, name, col))
+                                          for col in ("bvkit", "raw", "C++", "C++ 1", "numpy"))
                 over = None if cpp is None else (bv[0] - cpp[0],)
                 lines.append(
                     f"| {n} | {dtype} | {name} | {_fmt(bv[0])} ({_fmt(bv[1])}–{_fmt(bv[2])}) "
-                    f"| {_cell(raw)} | {_cell(cpp)} | {_cell(over)} | {_cell(npy)} |"
+                    f"| {_cell(raw)} | {_cell(cpp)} | {_cell(one)} | {_cell(over)} "
+                    f"| {_cell(npy)} |"
                 )
     lines.append("")
     return lines
