@@ -62,7 +62,7 @@ class Reader {
     }
     if (n > (size_ - at_) / sizeof(T)) Need(size_ + 1);
     v.resize(n);
-    std::memcpy(v.data(), data_ + at_, n * sizeof(T));
+    if (n != 0) std::memcpy(v.data(), data_ + at_, n * sizeof(T));  // an empty vector's data() may be null
     at_ += n * sizeof(T);
   }
   size_t at() const { return at_; }
