@@ -27,6 +27,8 @@ namespace bvkit::internal {
 namespace {
 
 constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
+/// Quickhull steps allowed per vertex of the bound (ComputeConvexHull).
+constexpr size_t kInsertionsPerVertex = 64;
 
 struct Face {
   uint32_t v[3];
@@ -116,6 +118,10 @@ class Quickhull {
   }
 
   void Run(size_t max_vertices, size_t& vertex_count, size_t& skipped, bool& truncated) {
+    const size_t max_insertions =
+        max_vertices > SIZE_MAX / kInsertionsPerVertex ? SIZE_MAX : kInsertionsPerVertex * max_vertices;
+    size_t insertions = 0;
+    std::vector<uint32_t> vertex_mark(q_.size(), 0);
     std::vector<uint32_t> pending;
     for (uint32_t f = 0; f < faces_.size(); ++f) {
       if (faces_[f].alive && !faces_[f].outside.empty()) pending.push_back(f);
@@ -134,7 +140,11 @@ class Quickhull {
         pending.pop_back();
         continue;
       }
-      if (vertex_count >= max_vertices) {
+      // The bound is on the hull's vertices now (what the box search pays
+      // for), not on insertions: on golfball and hand more than 8192
+      // insertions leave 1,344 and 6,002 vertices. Insertions are bounded too
+      // (kInsertionsPerVertex per allowed vertex), for the run time.
+      if (vertex_count >= max_vertices || insertions >= max_insertions) {
         truncated = true;
         return;
       }
@@ -196,6 +206,15 @@ class Quickhull {
         ++skipped;
         continue;
       }
+      // The visible faces form a disk bounded by the horizon (one simple
+      // cycle): its vertices off the horizon leave the hull, the eye joins.
+      for (const Edge& e : horizon) vertex_mark[e.a] = mark;
+      for (uint32_t f : visible) {
+        for (uint32_t v : faces_[f].v) {
+          if (vertex_mark[v] != mark) vertex_mark[v] = mark, --vertex_count;
+        }
+      }
+      ++insertions;
       moved.clear();
       for (uint32_t f : visible) {
         for (uint32_t i : faces_[f].outside) {

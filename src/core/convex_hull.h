@@ -21,8 +21,8 @@ struct ConvexHull {
   /// Points the tolerance could not place without breaking the hull's
   /// topology (skipped; each lies within a few tolerances of the hull).
   size_t skipped = 0;
-  /// Whether the run stopped at `max_vertices` (the faces then bound a
-  /// polytope inside the hull, not the hull).
+  /// Whether the run stopped at the `max_vertices` bound (the faces then
+  /// bound a polytope inside the hull, not the hull).
   bool truncated = false;
 };
 
@@ -30,7 +30,8 @@ struct ConvexHull {
 /// given order; callers sort the points first for a result that does not
 /// depend on it. Faces are triangles; a point within `tolerance` relative
 /// (to the points' coordinate range) of a face counts as inside. Runs in
-/// O(n log n) expected and never more than min(n, max_vertices) insertions.
+/// O(n log n) expected; stops (truncated) when the hull reaches max_vertices
+/// vertices or after 64 max_vertices insertions, and never takes more than n.
 ConvexHull ComputeConvexHull(const std::vector<Vec3>& points, double tolerance = 1e-12,
                              size_t max_vertices = SIZE_MAX);
 

@@ -2,7 +2,9 @@
 // every direction normal to a face of the convex hull (one side flush with
 // the face, the other two the minimum-area rectangle of the hull's
 // projection: the search trimesh's bounding_box_oriented and Open3D's
-// minimal box make), then a descent from the best few of those: about each
+// minimal box make), then a descent from the best few of those and of a
+// coarse grid of rotations (GridStarts; minima with no face flush, such as
+// the regular octahedron's, lie in basins no face-flush start reaches): about each
 // axis of the frame in turn, the rotation minimising the volume (again a
 // minimum-area rectangle of the projection), repeated while the volume
 // falls. The descent reaches boxes with no face flush, which the face search
@@ -20,7 +22,8 @@
 // the projection's hull, so a face costs O(F + S log S) for F faces and S
 // silhouette vertices, not a sort of all hull vertices.
 //
-// Bounds: the hull stops at kMaxHullVertices vertices (hostile sets such as
+// Bounds: the hull stops at kMaxHullVertices vertices, or 64 times as many
+// insertions (convex_hull.h; hostile sets such as
 // 10^6 points on a sphere); the search then runs on the hull of the points
 // snapped to a grid of 2^kGridBits cells per coordinate range (a lattice
 // hull has few vertices) and the result is near-minimal, not minimal. The
@@ -43,6 +46,10 @@ constexpr int kGridBits = 8;
 /// vertices), clamped to [kMinStarts, kMaxStarts] (a descent costs about
 /// a thousand volume evaluations, each O(vertices)).
 constexpr size_t kStartBudget = 4000, kMinStarts = 4, kMaxStarts = 64;
+/// The rotation grid's steps per quaternion coordinate, and how many of its
+/// best frames the descent also starts from (GridStarts).
+constexpr int kGridSteps = 8;
+constexpr size_t kGridStarts = 4;
 /// The pattern search's bound on accepted moves per start.
 constexpr int kMaxMoves = 400;
 /// Faces within this of parallel to a direction count as parallel.
@@ -322,6 +329,39 @@ Scored Descend(Scored cur, HullSearch& hull) {
   return cur;
 }
 
+/// The frame of the unit quaternion (w, x, y, z) / |q| (rows).
+Frame QuaternionFrame(double w, double x, double y, double z) {
+  const double l = std::sqrt(w * w + x * x + y * y + z * z);
+  w /= l, x /= l, y /= l, z /= l;
+  const Vec3 a = Unit(Vec3(1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)));
+  const Vec3 b0(2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w));
+  const Vec3 b = Unit(b0 - a * Dot(b0, a));
+  return {a, b, Cross(a, b)};
+}
+
+/// The `most` best frames of a coarse grid of rotations, by volume on the
+/// hull: quaternions on the four faces (one coordinate 1) of the cube
+/// [-1, 1]^4, kGridSteps + 1 values per free coordinate. Minima with no face
+/// flush lie in basins the face-flush starts can miss: the regular
+/// octahedron's minimum box is 64/27, its best face-flush box 8/3.
+std::vector<Scored> GridStarts(const HullSearch& hull, size_t most) {
+  std::vector<Scored> best;
+  for (int face = 0; face < 4; ++face) {
+    for (int a = 0; a <= kGridSteps; ++a) {
+      for (int b = 0; b <= kGridSteps; ++b) {
+        for (int c = 0; c <= kGridSteps; ++c) {
+          const double free[3] = {-1 + 2.0 * a / kGridSteps, -1 + 2.0 * b / kGridSteps, -1 + 2.0 * c / kGridSteps};
+          double q[4];
+          for (int i = 0, j = 0; i < 4; ++i) q[i] = i == face ? 1.0 : free[j++];
+          const Frame f = QuaternionFrame(q[0], q[1], q[2], q[3]);
+          Keep(best, {hull.Volume(f), f}, most);
+        }
+      }
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 std::vector<Frame> MinimalFrames(std::vector<Vec3> pts) {
@@ -387,12 +427,13 @@ std::vector<Frame> MinimalFrames(std::vector<Vec3> pts) {
     s.volume = search.Volume(s.frame);
     Keep(best, Descend(s, search), 3);
   }
+  for (const Scored& s : GridStarts(search, kGridStarts)) Keep(best, Descend(s, search), 3);
   for (const Scored& s : best) {
     bool finite = true;
     for (const Vec3& a : s.frame) finite = finite && std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
     if (finite) out.push_back(s.frame);
   }
-  return out;  // BuildObb adds the PCA and axis-aligned frames
+  return out;  // BuildObb lets the axis-aligned box compete
 }
 
 }  // namespace bvkit::internal

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -13,6 +14,7 @@
 
 #include "bvkit/bvkit.h"
 #include "core/convex_hull.h"
+#include "testing/meshes.h"
 #include "testing/point_sets.h"
 
 namespace bvkit::testing {
@@ -137,6 +139,18 @@ TEST(ConvexHull, VertexBoundStopsLargeHulls) {
   EXPECT_GT(box.Volume(), 7.9);  // a unit sphere's boxes are at least the 2 x 2 x 2 cube
 }
 
+TEST(ConvexHull, BoundCountsVerticesNotInsertions) {
+  // golfball: 98,306 points, a hull of about 1,350 vertices, but more than
+  // 8,192 quickhull insertions (dimple points inserted, then buried). The
+  // bound is on the hull's vertices, so the hull is complete.
+  BVKIT_SKIP_OR_FAIL_IF_NO_MESHES();
+  const std::vector<Vec3> pts = ToVec3(LoadMesh("golfball").xyz64);
+  const ConvexHull hull = ComputeConvexHull(pts, 1e-12, 8192);
+  EXPECT_FALSE(hull.truncated);
+  EXPECT_LT(hull.vertices.size(), 2000u);
+  ExpectValidHull(hull, pts, "golfball");
+}
+
 TEST(ObbMinimal, NeverLargerThanTheOtherMethods) {
   for (const PointSet& set : StandardSets()) {
     if (set.size() < 4) continue;
@@ -158,6 +172,107 @@ TEST(ObbMinimal, NeverLargerThanTheOtherMethods) {
       EXPECT_LE(minimal, other * (1 + 1e-9) + slack) << set.name << " against " << ObbMethodName(m);
     }
   }
+}
+
+/// The rotation of the unit quaternion (w, x, y, z) / |q|, rows.
+void QuaternionRows(double w, double x, double y, double z, double r[3][3]) {
+  const double l = std::sqrt(w * w + x * x + y * y + z * z);
+  w /= l, x /= l, y /= l, z /= l;
+  const double m[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
+                          {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
+                          {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
+  std::copy(&m[0][0], &m[0][0] + 9, &r[0][0]);
+}
+
+/// The volume of the points' box along the rows of r.
+double GridVolume(const std::vector<Vec3>& pts, const double r[3][3]) {
+  double volume = 1;
+  for (int i = 0; i < 3; ++i) {
+    double lo = 0, hi = 0;
+    for (size_t k = 0; k < pts.size(); ++k) {
+      const double t = r[i][0] * pts[k].x + r[i][1] * pts[k].y + r[i][2] * pts[k].z;
+      lo = k == 0 ? t : std::min(lo, t), hi = k == 0 ? t : std::max(hi, t);
+    }
+    volume *= hi - lo;
+  }
+  return volume;
+}
+
+/// The smallest box over a deterministic grid of rotations: quaternions on
+/// the four faces (one coordinate 1) of the cube [-1, 1]^4, `m` steps per
+/// free coordinate (every rotation within about 2/m of one of them), then
+/// around the best few a local grid of 9^3 offsets, shrinking by 4 three times.
+double RotationGridBest(const std::vector<Vec3>& pts, int m) {
+  struct Q {
+    double v;
+    double q[4];
+  };
+  std::vector<Q> best;  // the 8 smallest
+  auto consider = [&](const double q[4]) {
+    double r[3][3];
+    QuaternionRows(q[0], q[1], q[2], q[3], r);
+    const Q e{GridVolume(pts, r), {q[0], q[1], q[2], q[3]}};
+    if (best.size() < 8 || e.v < best.back().v) {
+      best.insert(std::upper_bound(best.begin(), best.end(), e, [](const Q& a, const Q& b) { return a.v < b.v; }), e);
+      if (best.size() > 8) best.pop_back();
+    }
+  };
+  for (int face = 0; face < 4; ++face) {
+    for (int a = 0; a <= m; ++a) {
+      for (int b = 0; b <= m; ++b) {
+        for (int c = 0; c <= m; ++c) {
+          const double free[3] = {-1 + 2.0 * a / m, -1 + 2.0 * b / m, -1 + 2.0 * c / m};
+          double q[4];
+          for (int i = 0, j = 0; i < 4; ++i) q[i] = i == face ? 1.0 : free[j++];
+          consider(q);
+        }
+      }
+    }
+  }
+  double h = 2.0 / m;
+  for (int round = 0; round < 3; ++round, h *= 0.25) {
+    const std::vector<Q> seeds = best;
+    for (const Q& s : seeds) {
+      for (int a = -4; a <= 4; ++a) {
+        for (int b = -4; b <= 4; ++b) {
+          for (int c = -4; c <= 4; ++c) {
+            const double q[4] = {s.q[0], s.q[1] + a * h / 4, s.q[2] + b * h / 4, s.q[3] + c * h / 4};
+            consider(q);
+          }
+        }
+      }
+    }
+  }
+  return best.front().v;
+}
+
+TEST(ObbMinimal, NeverLargerThanABruteForceRotationGrid) {
+  // Small sets (at most 30 points) and a few shapes whose minimum box has
+  // no face flush with the hull (a tetrahedron, an octahedron, cospherical
+  // points), rotated: "minimal" must be no larger than the best of about
+  // 37,000 grid rotations and the local grids around the best (to rounding).
+  std::vector<PointSet> sets = SmallSets();
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> normal;
+  for (int trial = 0; trial < 6; ++trial) {
+    PointSet s{"random" + std::to_string(4 + 4 * trial), {}};
+    for (int k = 0; k < 4 + 4 * trial; ++k) s.xyz.insert(s.xyz.end(), {normal(rng), 0.5 * normal(rng), 0.2 * normal(rng)});
+    sets.push_back(std::move(s));
+  }
+  sets.push_back({"octahedron", {1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1}});
+  sets.push_back({"tetrahedron", {1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1}});
+  size_t compared = 0;
+  for (const PointSet& set : sets) {
+    if (set.size() < 4) continue;
+    const std::vector<Vec3> pts = ToVec3(set.xyz);
+    const double spread = Range(pts);
+    const double rounding = 1e-12 * spread * spread * spread;  // flat sets: padding, not volume
+    const double grid = RotationGridBest(pts, 16);
+    const double minimal = ComputeObb(PackedView(set.xyz), ObbMethod::kMinimal).Volume();
+    EXPECT_LE(minimal, grid * (1 + 1e-9) + rounding) << set.name << ": minimal / grid = " << minimal / grid;
+    ++compared;
+  }
+  EXPECT_GT(compared, 20u);
 }
 
 }  // namespace
