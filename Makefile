@@ -174,11 +174,13 @@ test-wheel-all: wheel-all
 	  scripts/test_wheel.sh $$(ls -t dist/bvkit-*-$$tag-*manylinux*.whl | head -1) $$py || exit 1; done
 
 # Optional peers for `bvkit bench --peers` and the Open3D interop tests (not in
-# make setup: Open3D is about 900 MB installed; without it those tests skip).
-PEER_APT_PACKAGES := libusb-1.0-0
+# make setup: Open3D is about 900 MB installed; without it those tests skip),
+# and CGAL with Eigen (header-only) for bench/obb_cgal.cc, which CMake builds
+# only where it finds them.
+PEER_APT_PACKAGES := libusb-1.0-0 libcgal-dev libeigen3-dev
 PEER_PIP          := open3d
 
-## peers: Open3D (and the system library it loads) into the venv.
+## peers: Open3D (and the system library it loads) into the venv; CGAL and Eigen for bench/obb_cgal.
 peers: venv
 	@missing=$$(for p in $(PEER_APT_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || echo $$p; done); \
 	if [ -n "$$missing" ]; then \

@@ -61,3 +61,19 @@ if(TARGET bvkit_testing)
   add_executable(bvh_build bvh_build.cc)
   target_link_libraries(bvh_build PRIVATE bvkit::bvkit bvkit_testing)
 endif()
+
+# bvkit's minimal box against CGAL's oriented_bounding_box (docs/obb.md); only
+# where CGAL (header-only) and Eigen are found: `make peers` installs them
+# (Debian libcgal-dev, libeigen3-dev). bvkit itself never links CGAL.
+if(TARGET bvkit_testing)
+  set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+  find_package(CGAL QUIET)
+  find_package(Eigen3 3.1 QUIET NO_MODULE)
+  if(CGAL_FOUND AND TARGET Eigen3::Eigen)
+    add_executable(obb_cgal obb_cgal.cc)
+    target_compile_definitions(obb_cgal PRIVATE CGAL_EIGEN3_ENABLED)
+    target_link_libraries(obb_cgal PRIVATE bvkit::bvkit bvkit_testing CGAL::CGAL Eigen3::Eigen)
+  else()
+    message(STATUS "obb_cgal not built: CGAL or Eigen not found (make peers)")
+  endif()
+endif()

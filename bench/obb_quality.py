@@ -6,8 +6,9 @@ search over orientations (bench/data/obb_best.json, computed once offline by
 ``--compute-best``: a grid of random rotations on the convex hull's vertices,
 the best few refined by a shrinking random local search).
 
-Speed (same run, same input, medians of repeated calls): bvkit's DiTO-26 and
-DiTO-14 against bvkit's own 26-DOP (``bvkit.kdop(p, 26)``), trimesh's
+Speed (same run, same input, medians of repeated calls, CPU time of the
+process; bvkit on one thread): bvkit's DiTO-26, DiTO-14, PCA and minimal
+against bvkit's own 26-DOP (``bvkit.kdop(p, 26)``), trimesh's
 ``bounding_box_oriented`` and a numpy PCA box.
 
     .venv/bin/python bench/obb_quality.py                  # tables (markdown)
@@ -15,12 +16,19 @@ DiTO-14 against bvkit's own 26-DOP (``bvkit.kdop(p, 26)``), trimesh's
     .venv/bin/python bench/obb_quality.py --compute-best   # redo obb_best.json (minutes)
     .venv/bin/python bench/obb_quality.py --rotations 40   # the rotation study only
     .venv/bin/python bench/obb_quality.py --minimal        # "minimal" against the peers
+    .venv/bin/python bench/obb_quality.py --rotations 40 --with-minimal --minimal --speed --docs
+                                    # all three, each table also into its section of docs/obb.md
+
+``--docs [PAGE]`` replaces what lies between ``<!-- obb_quality:KEY -->`` and
+``<!-- /obb_quality:KEY -->`` (KEY: rotations, minimal, speed) with the table
+and a line saying when, on what CPU and at what load it ran.
 
 The minimal-box comparison: bvkit's ``minimal`` against trimesh's
 ``bounding_box_oriented`` and Open3D's ``get_minimal_oriented_bounding_box``
 (each skipped with a message where it is not installed), volumes and times
-in the same run (float64, one call each, Open3D's once), and every bvkit
-method's volume over ``minimal``'s.
+in the same run (float64; CPU seconds of the process, bvkit on one thread,
+the median of ``--trimesh-repeats`` calls, trimesh and Open3D one call each),
+and every bvkit method's volume over ``minimal``'s.
 
 The rotation study: each mesh (float64) under ``--rotations`` uniformly random
 rotations (seed ``--seed``), every method on each rotated copy; per mesh the
@@ -48,6 +56,7 @@ import bvkit
 
 HERE = Path(__file__).resolve().parent
 BEST = HERE / "data" / "obb_best.json"
+DOCS = HERE.parent / "docs" / "obb.md"
 MESHES = ["frog", "chair", "tiger", "bunny", "horse", "golfball", "hand"]
 METHODS = ["dito26", "dito14", "pca", "aabb"]  # "minimal" has its own study (--minimal)
 
@@ -192,12 +201,14 @@ def compute_best(grid: int, starts: int, iterations: int, seed: int) -> dict:
 
 
 def median_ms(fn, repeats: int) -> float:
+    """Median CPU milliseconds of this process per call (after one call to warm up): on a shared,
+    loaded machine the wall clock mostly measures the other processes."""
     fn()  # warm up
     times = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         fn()
-        times.append(time.perf_counter() - t0)
+        times.append(time.process_time() - t0)
     return 1e3 * statistics.median(times)
 
 
@@ -208,16 +219,17 @@ def report(repeats: int, trimesh_repeats: int) -> dict:
         p64 = load(name)
         p = p64.astype(np.float32)
         ref = best[name]["best_volume"]
-        quality[name] = {m: bvkit.obb(p, m).volume / ref for m in METHODS}
+        quality[name] = {m: bvkit.obb(p, m).volume / ref for m in METHODS + ["minimal"]}
         quality[name]["trimesh"] = best[name]["trimesh_volume"] / ref
         axes, lo, hi = numpy_pca_box(p64)
         quality[name]["numpy_pca"] = float(np.prod(hi - lo)) / ref
         speed[name] = {
             "n": len(p),
-            "kdop26_ms": median_ms(lambda: bvkit.kdop(p, 26), repeats),
-            "dito26_ms": median_ms(lambda: bvkit.obb(p, "dito26"), repeats),
-            "dito14_ms": median_ms(lambda: bvkit.obb(p, "dito14"), repeats),
-            "pca_ms": median_ms(lambda: bvkit.obb(p, "pca"), repeats),
+            "kdop26_ms": median_ms(lambda: bvkit.kdop(p, 26, threads=1), repeats),
+            "dito26_ms": median_ms(lambda: bvkit.obb(p, "dito26", threads=1), repeats),
+            "dito14_ms": median_ms(lambda: bvkit.obb(p, "dito14", threads=1), repeats),
+            "pca_ms": median_ms(lambda: bvkit.obb(p, "pca", threads=1), repeats),
+            "minimal_ms": median_ms(lambda: bvkit.obb(p, "minimal", threads=1), trimesh_repeats),
             "numpy_pca_ms": median_ms(lambda: numpy_pca_box(p), repeats),
             "trimesh_ms": median_ms(lambda: trimesh_box(p), trimesh_repeats),
         }
@@ -256,10 +268,21 @@ def rotation_summary(study: dict) -> dict:
     return summary
 
 
-def print_rotation_table(summary: dict, count: int) -> None:
-    cols = ["dito26_over_pca", "dito14_over_dito26", "dito26_max_over_min", "dito14_max_over_min"]
-    extra = [c for c in ("dito26_over_minimal", "minimal_max_over_min") if c in next(iter(summary.values()))]
-    cols += extra
+# The rotation study before the pose work (commit 2725c1d's message: 40
+# rotations, float64, seed 2011, the AVX2 Zen 3 VM). It gives DiTO-26 / PCA
+# per mesh only where above 1 ("others < 1"), and for DiTO-14 only the largest
+# value over the meshes.
+BEFORE = {
+    "dito26_over_pca": {"frog": 1.070, "chair": 1.067, "tiger": 1.059},
+    "dito26_max_over_min": {"frog": 1.180, "chair": 1.074, "tiger": 1.062, "bunny": 1.142, "horse": 1.012,
+                            "golfball": 1.157, "hand": 1.103},
+}
+BEFORE_MAX = {"dito26_over_pca": 1.070, "dito14_over_dito26": 1.181, "dito26_max_over_min": 1.180,
+              "dito14_max_over_min": 1.221}
+GOALS = {"dito26_over_pca": "<= 1.02", "dito14_over_dito26": "<= 1.05", "dito26_max_over_min": "<= 1.05"}
+
+
+def rotation_table(summary: dict, count: int, seed: int) -> str:
     heads = {
         "dito26_over_pca": "max DiTO-26 / PCA",
         "dito14_over_dito26": "max DiTO-14 / DiTO-26",
@@ -268,12 +291,40 @@ def print_rotation_table(summary: dict, count: int) -> None:
         "dito26_over_minimal": "max DiTO-26 / minimal",
         "minimal_max_over_min": "minimal max / min",
     }
-    print(f"Rotation study: {count} random rotations per mesh, float64 input\n")
-    print("| mesh | " + " | ".join(heads[c] for c in cols) + " |")
-    print("|---" * (len(cols) + 1) + "|")
-    for name, row in summary.items():
-        print(f"| {name} | " + " | ".join(f"{row[c]:.3f}" for c in cols) + " |")
-    print("| **max** | " + " | ".join(f"{max(r[c] for r in summary.values()):.3f}" for c in cols) + " |")
+    cols = list(heads)[:4] + [c for c in list(heads)[4:] if c in next(iter(summary.values()))]
+
+    def before(col, name):
+        if name is None:
+            return f"{BEFORE_MAX[col]:.3f}" if col in BEFORE_MAX else ""
+        if col == "dito26_over_pca":
+            return f"{BEFORE[col][name]:.3f}" if name in BEFORE[col] else "< 1"
+        return f"{BEFORE[col][name]:.3f}" if name in BEFORE.get(col, {}) else ""
+
+    lines = [f"{count} random rotations per mesh (seed {seed}), float64 input; for each mesh the largest "
+             "ratio over the rotations (the same rotated input) and the largest volume over the smallest. "
+             "Before: commit 2725c1d's message (per mesh where it gives one).", ""]
+    head, rule = ["mesh"], ["---"]
+    for c in cols:
+        if c in BEFORE_MAX:
+            head += [f"{heads[c]} before", "after"]
+            rule += ["---", "---"]
+        else:
+            head.append(heads[c])
+            rule.append("---")
+    lines.append("| " + " | ".join(head) + " |")
+    lines.append("|" + "|".join(rule) + "|")
+    for name in list(summary) + [None]:
+        cells = [name if name else "**max**"]
+        for c in cols:
+            value = summary[name][c] if name else max(r[c] for r in summary.values())
+            text = f"{value:.3f}" if name else f"**{value:.3f}**"
+            cells += [before(c, name), text] if c in BEFORE_MAX else [text]
+        lines.append("| " + " | ".join(cells) + " |")
+    cells = ["goal"]
+    for c in cols:
+        cells += ["", GOALS.get(c, "")] if c in BEFORE_MAX else [GOALS.get(c, "")]
+    lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
 
 
 def open3d_minimal(points: np.ndarray):
@@ -283,84 +334,122 @@ def open3d_minimal(points: np.ndarray):
     return cloud.get_minimal_oriented_bounding_box()
 
 
+def timed(fn):
+    """(result, wall seconds, this process's CPU seconds) of one call."""
+    w0, c0 = time.perf_counter(), time.process_time()
+    out = fn()
+    return out, time.perf_counter() - w0, time.process_time() - c0
+
+
 def minimal_study(repeats: int) -> dict:
+    """Every method's volume and minimal's against trimesh and Open3D (float64, one thread for
+    bvkit; times in CPU seconds of this process, minimal the median of `repeats` calls)."""
     try:
         import open3d  # noqa: F401
 
         have_open3d = True
-    except ImportError:
+    except ImportError as error:
         have_open3d = False
-        print("open3d not installed: its minimal box is skipped (pip install open3d)", file=sys.stderr)
+        print(f"open3d not importable ({error}): its minimal box is skipped (make peers)", file=sys.stderr)
     out = {}
     for name in MESHES:
         points = load(name)
         row = {"n": len(points)}
         for m in METHODS + ["minimal"]:
             row[m] = bvkit.obb(points, m).volume
-        row["minimal_ms"] = median_ms(lambda: bvkit.obb(points, "minimal"), repeats)
-        t0 = time.perf_counter()
-        tm = trimesh_box(points)
-        row["trimesh_ms"] = 1e3 * (time.perf_counter() - t0)
+        runs = [timed(lambda: bvkit.obb(points, "minimal", threads=1)) for _ in range(repeats)]
+        row["minimal_cpu_s"] = statistics.median(r[2] for r in runs)
+        row["minimal_wall_s"] = statistics.median(r[1] for r in runs)
+        tm, row["trimesh_wall_s"], row["trimesh_cpu_s"] = timed(lambda: trimesh_box(points))
         row["trimesh"] = float(tm.volume)
         if have_open3d:
-            t0 = time.perf_counter()
-            box = open3d_minimal(points)
-            row["open3d_ms"] = 1e3 * (time.perf_counter() - t0)
+            box, row["open3d_wall_s"], row["open3d_cpu_s"] = timed(lambda: open3d_minimal(points))
             row["open3d"] = float(box.volume())
         out[name] = row
         print(name, json.dumps(row), file=sys.stderr, flush=True)
     return out
 
 
-def print_minimal_tables(data: dict) -> None:
+def minimal_tables(data: dict) -> str:
     have_open3d = all("open3d" in r for r in data.values())
-    print("Volume / minimal's volume (float64 input; minimal's own volume in the last column)\n")
     cols = METHODS + ["trimesh"] + (["open3d"] if have_open3d else [])
-    print("| mesh | " + " | ".join(cols) + " | minimal |")
-    print("|---" * (len(cols) + 2) + "|")
+    names = {"dito26": "DiTO-26", "dito14": "DiTO-14", "pca": "PCA", "aabb": "AABB", "trimesh": "trimesh",
+             "open3d": "Open3D"}
+    lines = ["Volume over minimal's (float64 input, the same run; above 1: minimal is smaller)", ""]
+    lines.append("| mesh | " + " | ".join(names[c] for c in cols) + " | minimal's volume |")
+    lines.append("|---" * (len(cols) + 2) + "|")
     for name, r in data.items():
-        print(f"| {name} | " + " | ".join(f"{r[c] / r['minimal']:.4f}" for c in cols) + f" | {r['minimal']:.6g} |")
-    print("\nTime, ms (same run; minimal: median; trimesh and Open3D: one call)\n")
+        lines.append(f"| {name} | " + " | ".join(f"{r[c] / r['minimal']:.4f}" for c in cols)
+                     + f" | {r['minimal']:.6g} |")
+    lines.append("| **min** | " + " | ".join(f"**{min(r[c] / r['minimal'] for r in data.values()):.4f}**"
+                                             for c in cols) + " | |")
+    lines += ["", "Time, CPU seconds of the process (the same run; bvkit one thread, the median of "
+              "its calls; trimesh and Open3D one call each)", ""]
     head = "| mesh | n | minimal | trimesh | trimesh / minimal |"
     if have_open3d:
         head += " Open3D | Open3D / minimal |"
-    print(head)
-    print("|---" * (head.count("|") - 1) + "|")
+    lines += [head, "|---" * (head.count("|") - 1) + "|"]
     for name, r in data.items():
-        line = (f"| {name} | {r['n']} | {r['minimal_ms']:.1f} | {r['trimesh_ms']:.1f} | "
-                f"{r['trimesh_ms'] / r['minimal_ms']:.1f} |")
+        line = (f"| {name} | {r['n']} | {r['minimal_cpu_s']:.3f} | {r['trimesh_cpu_s']:.3f} | "
+                f"{r['trimesh_cpu_s'] / r['minimal_cpu_s']:.1f} |")
         if have_open3d:
-            line += f" {r['open3d_ms']:.1f} | {r['open3d_ms'] / r['minimal_ms']:.1f} |"
-        print(line)
+            line += f" {r['open3d_cpu_s']:.3f} | {r['open3d_cpu_s'] / r['minimal_cpu_s']:.1f} |"
+        lines.append(line)
+    return "\n".join(lines)
 
 
-def print_tables(data: dict) -> None:
+def speed_tables(data: dict) -> str:
     q, s = data["quality"], data["speed"]
-    cols = METHODS + ["numpy_pca", "trimesh"]
-    print("Volume / best known box (bench/data/obb_best.json); float32 input\n")
-    print("| mesh | " + " | ".join(cols) + " | dito26 vs pca |")
-    print("|---" * (len(cols) + 2) + "|")
+    cols = METHODS + ["minimal", "numpy_pca", "trimesh"]
+    lines = ["Volume / best known box (bench/data/obb_best.json); float32 input", ""]
+    lines.append("| mesh | " + " | ".join(cols) + " | dito26 vs pca |")
+    lines.append("|---" * (len(cols) + 2) + "|")
     for name in MESHES:
         row = q[name]
-        print(
-            f"| {name} | "
-            + " | ".join(f"{row[c]:.3f}" for c in cols)
-            + f" | {100 * (row['dito26'] / row['pca'] - 1):+.1f}% |"
-        )
+        lines.append(f"| {name} | " + " | ".join(f"{row[c]:.3f}" for c in cols)
+                     + f" | {100 * (row['dito26'] / row['pca'] - 1):+.1f}% |")
     means = {c: statistics.mean(q[n][c] for n in MESHES) for c in cols}
-    print("| **mean** | " + " | ".join(f"{means[c]:.3f}" for c in cols) + " | |")
-    print("\nTime, median ms (same run); ratios to bvkit's 26-DOP and to the baselines\n")
-    print("| mesh | n | 26-DOP | DiTO-26 | DiTO-14 | bvkit PCA | numpy PCA | trimesh | "
-          "DiTO-26 / 26-DOP | trimesh / DiTO-26 | numpy PCA / DiTO-26 |")
-    print("|---" * 11 + "|")
+    lines.append("| **mean** | " + " | ".join(f"{means[c]:.3f}" for c in cols) + " | |")
+    lines += ["", "Time, median CPU ms of the process (same run; bvkit one thread, numpy and trimesh as they "
+              "run); ratios to bvkit's 26-DOP and to the baselines", ""]
+    lines.append("| mesh | n | 26-DOP | DiTO-26 | DiTO-14 | bvkit PCA | minimal | numpy PCA | trimesh | "
+                 "DiTO-26 / 26-DOP | trimesh / DiTO-26 | numpy PCA / DiTO-26 |")
+    lines.append("|---" * 12 + "|")
     for name in MESHES:
         r = s[name]
-        print(
+        lines.append(
             f"| {name} | {r['n']} | {r['kdop26_ms']:.3f} | {r['dito26_ms']:.3f} | {r['dito14_ms']:.3f} | "
-            f"{r['pca_ms']:.3f} | {r['numpy_pca_ms']:.3f} | {r['trimesh_ms']:.1f} | "
+            f"{r['pca_ms']:.3f} | {r['minimal_ms']:.0f} | {r['numpy_pca_ms']:.3f} | {r['trimesh_ms']:.1f} | "
             f"{r['dito26_ms'] / r['kdop26_ms']:.2f} | {r['trimesh_ms'] / r['dito26_ms']:.0f} | "
             f"{r['numpy_pca_ms'] / r['dito26_ms']:.1f} |"
         )
+    return "\n".join(lines)
+
+
+def machine_line() -> str:
+    """What ran the tables: the date, the CPU, the load and bvkit's best target."""
+    cpu = "?"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    load = " / ".join(f"{x:.1f}" for x in os.getloadavg())
+    return (f"_{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; {cpu}, {os.cpu_count()} CPUs, "
+            f"load average {load} at the end; bvkit targets {', '.join(bvkit.targets())}._")
+
+
+def write_section(doc: Path, key: str, text: str) -> None:
+    """Replaces what lies between `<!-- obb_quality:KEY -->` and `<!-- /obb_quality:KEY -->`."""
+    begin, end = f"<!-- obb_quality:{key} -->", f"<!-- /obb_quality:{key} -->"
+    page = doc.read_text()
+    if begin not in page or end not in page:
+        raise SystemExit(f"{doc}: no {begin} ... {end} section")
+    head, rest = page.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    doc.write_text(f"{head}{begin}\n{text}\n\n{machine_line()}\n{end}{tail}")
 
 
 def main(argv=None) -> int:
@@ -373,9 +462,12 @@ def main(argv=None) -> int:
     parser.add_argument("--repeats", type=int, default=51)
     parser.add_argument("--trimesh-repeats", type=int, default=5)
     parser.add_argument("--json", type=Path, help="also write the numbers here")
-    parser.add_argument("--rotations", type=int, default=0, help="run the rotation study only, with this many")
-    parser.add_argument("--minimal", action="store_true", help="run the minimal-box comparison only")
+    parser.add_argument("--rotations", type=int, default=0, help="run the rotation study, with this many")
+    parser.add_argument("--minimal", action="store_true", help="run the minimal-box comparison")
+    parser.add_argument("--speed", action="store_true", help="run the quality and speed tables")
     parser.add_argument("--with-minimal", action="store_true", help="the rotation study also runs minimal")
+    parser.add_argument("--docs", type=Path, nargs="?", const=DOCS, default=None,
+                        help=f"also write the tables into their sections of this page (default {DOCS})")
     args = parser.parse_args(argv)
     if not meshes_folder().is_dir():
         print(f"meshes not found in {meshes_folder()} (set BVKIT_MESHES)", file=sys.stderr)
@@ -385,23 +477,25 @@ def main(argv=None) -> int:
         result = compute_best(args.grid, args.starts, args.iterations, args.seed)
         BEST.write_text(json.dumps(result, indent=1) + "\n")
         return 0
-    if args.minimal:
-        data = minimal_study(max(3, args.trimesh_repeats))
-        print_minimal_tables(data)
-        if args.json:
-            args.json.write_text(json.dumps(data, indent=1) + "\n")
-        return 0
+    speed = args.speed or not (args.rotations or args.minimal)
+    numbers = {}
+    tables = []  # (docs section, markdown)
     if args.rotations:
         methods = ("dito26", "dito14", "pca") + (("minimal",) if args.with_minimal else ())
-        summary = rotation_summary(rotation_study(args.rotations, args.seed, methods))
-        print_rotation_table(summary, args.rotations)
-        if args.json:
-            args.json.write_text(json.dumps(summary, indent=1) + "\n")
-        return 0
-    data = report(args.repeats, args.trimesh_repeats)
-    print_tables(data)
+        numbers["rotations"] = rotation_summary(rotation_study(args.rotations, args.seed, methods))
+        tables.append(("rotations", rotation_table(numbers["rotations"], args.rotations, args.seed)))
+    if args.minimal:
+        numbers["minimal"] = minimal_study(max(3, args.trimesh_repeats))
+        tables.append(("minimal", minimal_tables(numbers["minimal"])))
+    if speed:
+        numbers["speed"] = report(args.repeats, args.trimesh_repeats)
+        tables.append(("speed", speed_tables(numbers["speed"])))
+    for key, text in tables:
+        print(text + "\n")
+        if args.docs:
+            write_section(args.docs, key, text)
     if args.json:
-        args.json.write_text(json.dumps(data, indent=1) + "\n")
+        args.json.write_text(json.dumps(numbers, indent=1) + "\n")
     return 0
 
 
