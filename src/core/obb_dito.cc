@@ -17,11 +17,12 @@
 // candidates (by area), the rotation about it that minimises the area of
 // the extremal points' 2-D box (rotating calipers over their projected
 // convex hull), O(k log k) per axis; then a descent from the two best
-// refined frames, turning about their other axes in the same way. Scoring on about 26 points over-fits,
-// so the two best distinct refined frames both go to the final pass, which
-// measures them on all points at once and keeps the smaller volume
-// (obb_finish.cc); DiTO's own best frame competes only when fewer than two
-// refined frames exist (degenerate sets). The axis-aligned frame competes
+// refined frames, turning about their other axes in the same way. Scoring
+// on about 26 points over-fits, so three distinct frames go to the final
+// pass (the best descended one and the two best refined ones), which
+// measures them on all points at once and keeps the smallest volume
+// (obb_finish.cc); DiTO's own best frame competes only when fewer than
+// three exist (degenerate sets). The axis-aligned frame competes
 // too, at no cost (its slabs are pass 1's exact box), so no DiTO box is
 // larger than the AABB.
 //
@@ -47,6 +48,9 @@ constexpr size_t kRefined = 8;
 /// frames, at most this many sweeps (docs/obb.md, "Pose").
 constexpr size_t kDescentStarts = 2;
 constexpr int kDescentRounds = 2;
+/// Frames the final pass measures on all points, besides the axis-aligned
+/// one (whose slabs are pass 1's exact box): 9 axes, the kernel's most.
+constexpr size_t kFinalFrames = 3;
 
 Vec3 Normalized(const Vec3& v) {
   const double len = Length(v);
@@ -379,6 +383,7 @@ std::vector<Frame> DitoFrames(const std::vector<Vec3>& input) {
   // candidate axis lies near its axes is reached only by turning about
   // others (docs/obb.md, "Pose").
   const size_t starts = std::min<size_t>(refined_count, kDescentStarts);
+  const size_t plain = refined_count;  // refined[0, plain): the refined frames, by area
   for (size_t s = 0; s < starts; ++s) {
     Scored cur = refined[s];
     for (int round = 0; round < kDescentRounds; ++round) {
@@ -395,25 +400,32 @@ std::vector<Frame> DitoFrames(const std::vector<Vec3>& input) {
     }
     refined[refined_count++] = cur;
   }
-  // The two best distinct frames (by area on the points, the first of
-  // equals first) go to the final pass: scores on ~26 points rank the good
-  // frames high but not reliably first, so it measures both on all points.
-  // DiTO's own frame competes only when fewer than two exist.
-  StableSort(refined, refined_count, [](const Scored& a, const Scored& b) { return a.area < b.area; });
+  // The final pass measures kFinalFrames distinct frames on all points: the
+  // best descended frame (by area on the points, the first of equals
+  // first), then the best refined ones. Scores on ~26 points rank the good
+  // frames high but not reliably first, and a descended frame's lower area
+  // on the points can be a larger box on all of them (tiger's stored pose:
+  // 1.041x PCA with the two best of both kinds, 0.996 with this choice).
+  // DiTO's own frame competes only when fewer exist.
   std::vector<Frame> out;
-  out.reserve(3);
+  out.reserve(kFinalFrames + 1);
   auto add = [&](const Frame& frame, size_t most) {
     bool same = false;
     for (const Frame& o : out) same = same || SameAxes(o, frame);
     if (!same && out.size() < most) out.push_back(frame);
   };
-  for (size_t r = 0; r < refined_count; ++r) add(refined[r].frame, 2);
-  add(dito, 2);
+  size_t descended = plain;
+  for (size_t r = plain + 1; r < refined_count; ++r) {
+    if (refined[r].area < refined[descended].area) descended = r;
+  }
+  if (refined_count > plain) add(refined[descended].frame, kFinalFrames);
+  for (size_t r = 0; r < plain; ++r) add(refined[r].frame, kFinalFrames);
+  add(dito, kFinalFrames);
   // The axis-aligned frame last (it wins only when strictly smaller): its
   // slabs are the exact box of pass 1, so the final pass measures it for
   // free, and the box is never larger than the AABB (frog, where the two
   // refined frames are 3 % larger, and gaussian blobs, up to 9 %).
-  add(Frame{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}, 3);
+  add(Frame{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}, kFinalFrames + 1);
   return out;
 }
 

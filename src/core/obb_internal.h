@@ -48,9 +48,10 @@ ExtremalPoints FindExtremalPoints(const PointsView& points, int k, const Exec& e
 /// DiTO's frames for a small set of points (at most 32: the extremal
 /// points): the candidates scored by surface area over `pts` (ties kept by
 /// the first in a fixed order, so equal inputs give equal frames), the
-/// calipers refinement about the axes of the 8 best, and the two best
-/// distinct refined frames by area (DiTO's best frame when fewer exist;
-/// obb_dito.cc), then the axis-aligned frame. One to three frames, for
+/// calipers refinement about the axes of the 8 best, a short descent from
+/// the two best, and three distinct frames by area (the best descended one,
+/// then the best refined ones; DiTO's best frame when fewer exist;
+/// obb_dito.cc), then the axis-aligned frame. One to four frames, for
 /// FinishObb to choose from.
 std::vector<Frame> DitoFrames(const std::vector<Vec3>& pts);
 
@@ -75,7 +76,8 @@ Frame PcaFrame(const PointsView& points, const Vec3& origin, const Aabb& box);
 void FinalSlabs(const PointsView& points, const NormalSet& set, const Vec3& origin, const ExtremalPoints* ext,
                 const Exec& exec, double* lo, double* hi);
 
-/// The box of all points along one of `frames` (1 to 3): FinalSlabs over all
+/// The box of all points along one of `frames` (1 to 4, at most 9 axes that
+/// are not coordinate axes): FinalSlabs over all
 /// their axes, the frame whose slabs have the smaller volume (the first on a
 /// tie), then the axis rule and the frame form (obb.h).
 Obb FinishObb(const PointsView& points, const std::vector<Frame>& frames, const Vec3& origin, const Exec& exec,
