@@ -266,6 +266,9 @@ def test_meshes(name):
         aabb = float(np.prod(p64.max(axis=0) - p64.min(axis=0)))  # numpy's box
         for method in ("dito14", "dito26"):
             assert bvkit.obb(points, method).volume <= aabb * (1 + 1e-12), method
+        # docs/obb.md: in the stored poses DiTO-26 is no more than 2 % looser than PCA
+        # (tiger was 1.04x while two descended frames held the final pass's slots).
+        assert bvkit.obb(points, "dito26").volume <= 1.02 * bvkit.obb(points, "pca").volume, dtype
 
 
 # ------------------------------------------------------------------ the CLI kinds
