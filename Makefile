@@ -92,8 +92,8 @@ SAN_CMAKE  := -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWI
 # the plain build only.
 ASAN_TESTS := aabb_test kdop_test sphere_test min_sphere_solver_test validation_test normal_sets_test \
               batch_test hostile_test degenerate_test obb_test passes_test finish_test \
-              partial_test obb_minimal_test tri_tri_test bvh_build_test
-TSAN_TESTS := parallel_test batch_test bvh_build_test
+              partial_test obb_minimal_test tri_tri_test bvh_build_test collide_test
+TSAN_TESTS := parallel_test batch_test bvh_build_test collide_test
 FUZZ_SECONDS ?= 45
 
 test-asan: apt

@@ -259,16 +259,16 @@ TEST(Obb, BatchEqualsSingleCalls) {
 
 TEST(Obb, BadInputThrows) {
   std::vector<double> empty;
-  EXPECT_THROW(ComputeObb(PackedView(empty)), InputError);
+  EXPECT_THROW((void)ComputeObb(PackedView(empty)), InputError);
   std::vector<double> nan = {0, 0, 0, 1, std::nan(""), 2};
   for (ObbMethod m : kMethods) {
     for (const std::string& target : AvailableTargets()) {
-      EXPECT_THROW(ComputeObb(PackedView(nan), m, {target, 1}), InputError) << Name(m) << target;
+      EXPECT_THROW((void)ComputeObb(PackedView(nan), m, {target, 1}), InputError) << Name(m) << target;
     }
   }
   std::vector<double> one = {1, 2, 3};
-  EXPECT_THROW(ComputeObb(PackedView(one), ObbMethod::kDito26, {"nosuchtarget", 0}), InputError);
-  EXPECT_THROW(ComputeObb(PackedView(one), ObbMethod::kDito26, {"", -1}), InputError);
+  EXPECT_THROW((void)ComputeObb(PackedView(one), ObbMethod::kDito26, {"nosuchtarget", 0}), InputError);
+  EXPECT_THROW((void)ComputeObb(PackedView(one), ObbMethod::kDito26, {"", -1}), InputError);
 }
 
 TEST(Obb, MeshesContainedExactlyAndOrderFree) {

@@ -340,7 +340,7 @@ void RunOp(const Case& c, int op, uint8_t param, uint8_t h6, uint8_t h7, const O
   try {
     switch (op) {
       case kAabb: {
-        if (expect_error) return expect_throw([&] { ComputeAabb(c.view, opt); }, "aabb");
+        if (expect_error) return expect_throw([&] { (void)ComputeAabb(c.view, opt); }, "aabb");
         const Aabb a = ComputeAabb(c.view, opt), b = ComputeAabb(c.view, ref);
         if (!SameBits(a.lo, b.lo) || !SameBits(a.hi, b.hi)) Fail("aabb differs from the scalar reference");
         CheckContains(a, xyz, 0, n, "aabb");
