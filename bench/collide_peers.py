@@ -1,8 +1,9 @@
 """bvkit.collide against python-fcl (OBBRSS) on a mesh and its shifted copy.
 
 Interleaved rounds, median of 7, one thread, process CPU time of the call
-(python-fcl's includes making its contact objects); the pair sets are compared. Usage: python bench/collide_peers.py [mesh.ply]  (default: hand.ply
-under BVKIT_MESHES). Needs trimesh and python-fcl (pip install python-fcl).
+(python-fcl's includes making its contact objects); the pair sets are compared.
+Usage: python bench/collide_peers.py [mesh.ply]  (default: hand.ply under
+BVKIT_MESHES). Needs trimesh and python-fcl (pip install python-fcl).
 """
 
 from __future__ import annotations
@@ -11,10 +12,9 @@ import os
 import sys
 import time
 
+import bvkit
 import numpy as np
 import trimesh
-
-import bvkit
 
 
 def cpu_ms(f, reps=5):
@@ -27,8 +27,11 @@ def cpu_ms(f, reps=5):
 
 
 def main():
-    path = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.environ.get("BVKIT_MESHES", "/work/shared/meshes"),
-                                                              "hand.ply")
+    path = (
+        sys.argv[1]
+        if len(sys.argv) > 1
+        else os.path.join(os.environ.get("BVKIT_MESHES", "/work/shared/meshes"), "hand.ply")
+    )
     mesh = trimesh.load(path, process=False)
     v, f = np.asarray(mesh.vertices, dtype=np.float64), np.asarray(mesh.faces, dtype=np.int64)
     shift = 0.1 * float((v.max(0) - v.min(0)).max())
@@ -58,8 +61,15 @@ def main():
         print("python-fcl not installed: bvkit only")
     for bv in ("kdop18", "kdop26", "obb:dito26"):
         a, b = bvkit.bvh(v, f, bv=bv, threads=1), bvkit.bvh(v, f, bv=bv, threads=1)
-        rows.append((f"bvkit {bv}", lambda a=a, b=b: bvkit.collide(a, b, transform=(np.eye(3), (shift, 0, 0)), threads=1),
-                     lambda r: {tuple(p) for p in r.tolist()}))
+        rows.append(
+            (
+                f"bvkit {bv}",
+                lambda a=a, b=b: bvkit.collide(
+                    a, b, transform=(np.eye(3), (shift, 0, 0)), threads=1
+                ),
+                lambda r: {tuple(p) for p in r.tolist()},
+            )
+        )
     results = {name: [] for name, _, _ in rows}
     sets = {}
     for _ in range(7):  # interleaved rounds; the call alone is timed, the pair set made after
@@ -71,8 +81,11 @@ def main():
     for name, _, _ in rows:
         t = results[name]
         extra, missing = len(sets[name] - base), len(base - sets[name])
-        print(f"{name:20s} {np.median(t):8.2f} ms ({min(t):.2f}-{max(t):.2f})  {len(sets[name])} pairs"
-              f"  (+{extra} / -{missing} vs bvkit)")
+        print(
+            f"{name:20s} {np.median(t):8.2f} ms ({min(t):.2f}-{max(t):.2f})  "
+            f"{len(sets[name])} pairs"
+            f"  (+{extra} / -{missing} vs bvkit)"
+        )
 
 
 if __name__ == "__main__":

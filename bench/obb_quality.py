@@ -50,9 +50,8 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 import bvkit
+import numpy as np
 
 HERE = Path(__file__).resolve().parent
 BEST = HERE / "data" / "obb_best.json"
@@ -159,8 +158,10 @@ def compute_best(grid: int, starts: int, iterations: int, seed: int) -> dict:
     result = {
         "how": (
             "volume of the smallest box found for each mesh (float64 vertices): the smaller of "
-            "trimesh's bounding_box_oriented and a brute-force search on the convex hull's vertices "
-            f"({grid} uniformly random rotations, seed {seed}; the best {starts}, and trimesh's own "
+            "trimesh's bounding_box_oriented and a brute-force search on the convex hull's "
+            "vertices "
+            f"({grid} uniformly random rotations, seed {seed}; the best {starts}, and "
+            "trimesh's own "
             f"orientation, refined by a random local search of up to {iterations} rounds of 16 "
             "trial rotations with a shrinking step); computed once by "
             "`python bench/obb_quality.py --compute-best`"
@@ -193,7 +194,11 @@ def compute_best(grid: int, starts: int, iterations: int, seed: int) -> dict:
             "seconds": round(time.perf_counter() - t0, 1),
         }
         result["meshes"][name] = entry
-        print(name, json.dumps({k: v for k, v in entry.items() if k != "brute_force_axes"}), flush=True)
+        print(
+            name,
+            json.dumps({k: v for k, v in entry.items() if k != "brute_force_axes"}),
+            flush=True,
+        )
     return result
 
 
@@ -274,12 +279,27 @@ def rotation_summary(study: dict) -> dict:
 # value over the meshes.
 BEFORE = {
     "dito26_over_pca": {"frog": 1.070, "chair": 1.067, "tiger": 1.059},
-    "dito26_max_over_min": {"frog": 1.180, "chair": 1.074, "tiger": 1.062, "bunny": 1.142, "horse": 1.012,
-                            "golfball": 1.157, "hand": 1.103},
+    "dito26_max_over_min": {
+        "frog": 1.180,
+        "chair": 1.074,
+        "tiger": 1.062,
+        "bunny": 1.142,
+        "horse": 1.012,
+        "golfball": 1.157,
+        "hand": 1.103,
+    },
 }
-BEFORE_MAX = {"dito26_over_pca": 1.070, "dito14_over_dito26": 1.181, "dito26_max_over_min": 1.180,
-              "dito14_max_over_min": 1.221}
-GOALS = {"dito26_over_pca": "<= 1.02", "dito14_over_dito26": "<= 1.05", "dito26_max_over_min": "<= 1.05"}
+BEFORE_MAX = {
+    "dito26_over_pca": 1.070,
+    "dito14_over_dito26": 1.181,
+    "dito26_max_over_min": 1.180,
+    "dito14_max_over_min": 1.221,
+}
+GOALS = {
+    "dito26_over_pca": "<= 1.02",
+    "dito14_over_dito26": "<= 1.05",
+    "dito26_max_over_min": "<= 1.05",
+}
 
 
 def rotation_table(summary: dict, count: int, seed: int) -> str:
@@ -300,9 +320,14 @@ def rotation_table(summary: dict, count: int, seed: int) -> str:
             return f"{BEFORE[col][name]:.3f}" if name in BEFORE[col] else "< 1"
         return f"{BEFORE[col][name]:.3f}" if name in BEFORE.get(col, {}) else ""
 
-    lines = [f"{count} random rotations per mesh (seed {seed}), float64 input; for each mesh the largest "
-             "ratio over the rotations (the same rotated input) and the largest volume over the smallest. "
-             "Before: commit 2725c1d's message (per mesh where it gives one).", ""]
+    lines = [
+        f"{count} random rotations per mesh (seed {seed}), float64 input; for each mesh the "
+        "largest "
+        "ratio over the rotations (the same rotated input) and the largest volume over the "
+        "smallest. "
+        "Before: commit 2725c1d's message (per mesh where it gives one).",
+        "",
+    ]
     head, rule = ["mesh"], ["---"]
     for c in cols:
         if c in BEFORE_MAX:
@@ -350,7 +375,10 @@ def minimal_study(repeats: int) -> dict:
         have_open3d = True
     except ImportError as error:
         have_open3d = False
-        print(f"open3d not importable ({error}): its minimal box is skipped (make peers)", file=sys.stderr)
+        print(
+            f"open3d not importable ({error}): its minimal box is skipped (make peers)",
+            file=sys.stderr,
+        )
     out = {}
     for name in MESHES:
         points = load(name)
@@ -373,25 +401,43 @@ def minimal_study(repeats: int) -> dict:
 def minimal_tables(data: dict) -> str:
     have_open3d = all("open3d" in r for r in data.values())
     cols = METHODS + ["trimesh"] + (["open3d"] if have_open3d else [])
-    names = {"dito26": "DiTO-26", "dito14": "DiTO-14", "pca": "PCA", "aabb": "AABB", "trimesh": "trimesh",
-             "open3d": "Open3D"}
+    names = {
+        "dito26": "DiTO-26",
+        "dito14": "DiTO-14",
+        "pca": "PCA",
+        "aabb": "AABB",
+        "trimesh": "trimesh",
+        "open3d": "Open3D",
+    }
     lines = ["Volume over minimal's (float64 input, the same run; above 1: minimal is smaller)", ""]
     lines.append("| mesh | " + " | ".join(names[c] for c in cols) + " | minimal's volume |")
     lines.append("|---" * (len(cols) + 2) + "|")
     for name, r in data.items():
-        lines.append(f"| {name} | " + " | ".join(f"{r[c] / r['minimal']:.4f}" for c in cols)
-                     + f" | {r['minimal']:.6g} |")
-    lines.append("| **min** | " + " | ".join(f"**{min(r[c] / r['minimal'] for r in data.values()):.4f}**"
-                                             for c in cols) + " | |")
-    lines += ["", "Time, CPU seconds of the process (the same run; bvkit one thread, the median of "
-              "its calls; trimesh and Open3D one call each)", ""]
+        lines.append(
+            f"| {name} | "
+            + " | ".join(f"{r[c] / r['minimal']:.4f}" for c in cols)
+            + f" | {r['minimal']:.6g} |"
+        )
+    lines.append(
+        "| **min** | "
+        + " | ".join(f"**{min(r[c] / r['minimal'] for r in data.values()):.4f}**" for c in cols)
+        + " | |"
+    )
+    lines += [
+        "",
+        "Time, CPU seconds of the process (the same run; bvkit one thread, the median of "
+        "its calls; trimesh and Open3D one call each)",
+        "",
+    ]
     head = "| mesh | n | minimal | trimesh | trimesh / minimal |"
     if have_open3d:
         head += " Open3D | Open3D / minimal |"
     lines += [head, "|---" * (head.count("|") - 1) + "|"]
     for name, r in data.items():
-        line = (f"| {name} | {r['n']} | {r['minimal_cpu_s']:.3f} | {r['trimesh_cpu_s']:.3f} | "
-                f"{r['trimesh_cpu_s'] / r['minimal_cpu_s']:.1f} |")
+        line = (
+            f"| {name} | {r['n']} | {r['minimal_cpu_s']:.3f} | {r['trimesh_cpu_s']:.3f} | "
+            f"{r['trimesh_cpu_s'] / r['minimal_cpu_s']:.1f} |"
+        )
         if have_open3d:
             line += f" {r['open3d_cpu_s']:.3f} | {r['open3d_cpu_s'] / r['minimal_cpu_s']:.1f} |"
         lines.append(line)
@@ -406,20 +452,31 @@ def speed_tables(data: dict) -> str:
     lines.append("|---" * (len(cols) + 2) + "|")
     for name in MESHES:
         row = q[name]
-        lines.append(f"| {name} | " + " | ".join(f"{row[c]:.3f}" for c in cols)
-                     + f" | {100 * (row['dito26'] / row['pca'] - 1):+.1f}% |")
+        lines.append(
+            f"| {name} | "
+            + " | ".join(f"{row[c]:.3f}" for c in cols)
+            + f" | {100 * (row['dito26'] / row['pca'] - 1):+.1f}% |"
+        )
     means = {c: statistics.mean(q[n][c] for n in MESHES) for c in cols}
     lines.append("| **mean** | " + " | ".join(f"{means[c]:.3f}" for c in cols) + " | |")
-    lines += ["", "Time, median CPU ms of the process (same run; bvkit one thread, numpy and trimesh as they "
-              "run); ratios to bvkit's 26-DOP and to the baselines", ""]
-    lines.append("| mesh | n | 26-DOP | DiTO-26 | DiTO-14 | bvkit PCA | minimal | numpy PCA | trimesh | "
-                 "DiTO-26 / 26-DOP | trimesh / DiTO-26 | numpy PCA / DiTO-26 |")
+    lines += [
+        "",
+        "Time, median CPU ms of the process (same run; bvkit one thread, numpy and trimesh as they "
+        "run); ratios to bvkit's 26-DOP and to the baselines",
+        "",
+    ]
+    lines.append(
+        "| mesh | n | 26-DOP | DiTO-26 | DiTO-14 | bvkit PCA | minimal | numpy PCA | trimesh | "
+        "DiTO-26 / 26-DOP | trimesh / DiTO-26 | numpy PCA / DiTO-26 |"
+    )
     lines.append("|---" * 12 + "|")
     for name in MESHES:
         r = s[name]
         lines.append(
-            f"| {name} | {r['n']} | {r['kdop26_ms']:.3f} | {r['dito26_ms']:.3f} | {r['dito14_ms']:.3f} | "
-            f"{r['pca_ms']:.3f} | {r['minimal_ms']:.0f} | {r['numpy_pca_ms']:.3f} | {r['trimesh_ms']:.1f} | "
+            f"| {name} | {r['n']} | {r['kdop26_ms']:.3f} | {r['dito26_ms']:.3f} | "
+            f"{r['dito14_ms']:.3f} | "
+            f"{r['pca_ms']:.3f} | {r['minimal_ms']:.0f} | {r['numpy_pca_ms']:.3f} | "
+            f"{r['trimesh_ms']:.1f} | "
             f"{r['dito26_ms'] / r['kdop26_ms']:.2f} | {r['trimesh_ms'] / r['dito26_ms']:.0f} | "
             f"{r['numpy_pca_ms'] / r['dito26_ms']:.1f} |"
         )
@@ -437,8 +494,10 @@ def machine_line() -> str:
     except OSError:
         pass
     load = " / ".join(f"{x:.1f}" for x in os.getloadavg())
-    return (f"_{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; {cpu}, {os.cpu_count()} CPUs, "
-            f"load average {load} at the end; bvkit targets {', '.join(bvkit.targets())}._")
+    return (
+        f"_{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; {cpu}, {os.cpu_count()} CPUs, "
+        f"load average {load} at the end; bvkit targets {', '.join(bvkit.targets())}._"
+    )
 
 
 def write_section(doc: Path, key: str, text: str) -> None:
@@ -462,12 +521,22 @@ def main(argv=None) -> int:
     parser.add_argument("--repeats", type=int, default=51)
     parser.add_argument("--trimesh-repeats", type=int, default=5)
     parser.add_argument("--json", type=Path, help="also write the numbers here")
-    parser.add_argument("--rotations", type=int, default=0, help="run the rotation study, with this many")
+    parser.add_argument(
+        "--rotations", type=int, default=0, help="run the rotation study, with this many"
+    )
     parser.add_argument("--minimal", action="store_true", help="run the minimal-box comparison")
     parser.add_argument("--speed", action="store_true", help="run the quality and speed tables")
-    parser.add_argument("--with-minimal", action="store_true", help="the rotation study also runs minimal")
-    parser.add_argument("--docs", type=Path, nargs="?", const=DOCS, default=None,
-                        help=f"also write the tables into their sections of this page (default {DOCS})")
+    parser.add_argument(
+        "--with-minimal", action="store_true", help="the rotation study also runs minimal"
+    )
+    parser.add_argument(
+        "--docs",
+        type=Path,
+        nargs="?",
+        const=DOCS,
+        default=None,
+        help=f"also write the tables into their sections of this page (default {DOCS})",
+    )
     args = parser.parse_args(argv)
     if not meshes_folder().is_dir():
         print(f"meshes not found in {meshes_folder()} (set BVKIT_MESHES)", file=sys.stderr)
@@ -483,7 +552,9 @@ def main(argv=None) -> int:
     if args.rotations:
         methods = ("dito26", "dito14", "pca") + (("minimal",) if args.with_minimal else ())
         numbers["rotations"] = rotation_summary(rotation_study(args.rotations, args.seed, methods))
-        tables.append(("rotations", rotation_table(numbers["rotations"], args.rotations, args.seed)))
+        tables.append(
+            ("rotations", rotation_table(numbers["rotations"], args.rotations, args.seed))
+        )
     if args.minimal:
         numbers["minimal"] = minimal_study(max(3, args.trimesh_repeats))
         tables.append(("minimal", minimal_tables(numbers["minimal"])))

@@ -51,16 +51,41 @@ DTYPES = ("float32", "float64")
 #: previous one, time_volume kind or None).
 FUNCTIONS = (
     ("aabb", "bvkit.aabb(p)", "_core.aabb_try(p, None, None)", "_core.aabb(p, '', 0)", "aabb"),
-    ("kdop 26", "bvkit.kdop(p, 26)", "_core.kdop_try(p, 26, None, None)",
-     "_core.kdop(p, 26, None, '', 0)", "kdop26"),
-    ("kdop_extremes 26", "bvkit.kdop_extremes(p, 26)", "_core.kdop_extremes_try(p, 26, None, None)",
-     "_core.kdop_extremes(p, 26, None, '', 0)", None),
-    ("sphere epos26", "bvkit.sphere(p, 'epos26')", "_core.sphere_try(p, 'epos26', None, None)",
-     "_core.sphere(p, 'epos26', '', 0)", "epos26"),
-    ("sphere exact", "bvkit.sphere(p, 'exact')", "_core.sphere_try(p, 'exact', None, None)",
-     "_core.sphere(p, 'exact', '', 0)", "exact"),
-    ("obb dito26", "bvkit.obb(p)", "_core.obb_try(p, 'dito26', None, None)",
-     "_core.obb(p, 'dito26', '', 0)", "obb:dito26"),
+    (
+        "kdop 26",
+        "bvkit.kdop(p, 26)",
+        "_core.kdop_try(p, 26, None, None)",
+        "_core.kdop(p, 26, None, '', 0)",
+        "kdop26",
+    ),
+    (
+        "kdop_extremes 26",
+        "bvkit.kdop_extremes(p, 26)",
+        "_core.kdop_extremes_try(p, 26, None, None)",
+        "_core.kdop_extremes(p, 26, None, '', 0)",
+        None,
+    ),
+    (
+        "sphere epos26",
+        "bvkit.sphere(p, 'epos26')",
+        "_core.sphere_try(p, 'epos26', None, None)",
+        "_core.sphere(p, 'epos26', '', 0)",
+        "epos26",
+    ),
+    (
+        "sphere exact",
+        "bvkit.sphere(p, 'exact')",
+        "_core.sphere_try(p, 'exact', None, None)",
+        "_core.sphere(p, 'exact', '', 0)",
+        "exact",
+    ),
+    (
+        "obb dito26",
+        "bvkit.obb(p)",
+        "_core.obb_try(p, 'dito26', None, None)",
+        "_core.obb(p, 'dito26', '', 0)",
+        "obb:dito26",
+    ),
 )
 #: The Python side of bvkit.aabb / kdop / sphere, step by step: (label, statement in
 #: the current package, statement in the previous one). The checked path's steps; the
@@ -72,10 +97,16 @@ BREAKDOWN = (
     ("thread_count(None)", "thread_count(None)", None),
     ("normal_set(26, None)", "normal_set(26, None)", None),
     ("the Aabb from _core's arrays", "aabb_from_core(aabb_t)", "Aabb._from_core(lo, hi)"),
-    ("the Kdop from _core's arrays", "kdop_from_core(kdop_t)",
-     "Kdop._from_core(normals, klo, khi)"),
-    ("the Sphere from _core's arrays", "sphere_from_core(sphere_t, 'epos26')",
-     "Sphere._from_core(lo, 1.0, 'epos26')"),
+    (
+        "the Kdop from _core's arrays",
+        "kdop_from_core(kdop_t)",
+        "Kdop._from_core(normals, klo, khi)",
+    ),
+    (
+        "the Sphere from _core's arrays",
+        "sphere_from_core(sphere_t, 'epos26')",
+        "Sphere._from_core(lo, 1.0, 'epos26')",
+    ),
 )
 SAMPLE_SECONDS = 0.004
 
@@ -99,16 +130,19 @@ def _loop(stmt: str, env: dict):
 
 def worker(samples: int) -> dict:
     """{case: [microseconds per call, one per sample]} for the installed (or sys.path's) bvkit."""
-    import numpy as np
-
     import bvkit
+    import numpy as np
     from bvkit import _core, _options, _points, _volumes
 
     current = hasattr(_core, "aabb_try")
     env = {"bvkit": bvkit, "_core": _core, "np": np}
-    env.update(as_points=_points.as_points, apply_nan_policy=_points.apply_nan_policy,
-               target_name=_options.target_name, thread_count=_options.thread_count,
-               normal_set=_options.normal_set)
+    env.update(
+        as_points=_points.as_points,
+        apply_nan_policy=_points.apply_nan_policy,
+        target_name=_options.target_name,
+        thread_count=_options.thread_count,
+        normal_set=_options.normal_set,
+    )
     # The result constructors: functions of _core's tuple now, classmethods before.
     for name in ("aabb_from_core", "kdop_from_core", "sphere_from_core"):
         env[name] = getattr(_volumes, name, None)
@@ -120,9 +154,16 @@ def worker(samples: int) -> dict:
             local = dict(env, p=p)
             box = bvkit.aabb(p)
             dop = bvkit.kdop(p, 26)
-            local.update(lo=box.lo, hi=box.hi, normals=dop.normals, klo=dop.lo, khi=dop.hi,
-                         aabb_t=(box.lo, box.hi), kdop_t=(dop.normals, dop.lo, dop.hi),
-                         sphere_t=(box.lo, 1.0, None))
+            local.update(
+                lo=box.lo,
+                hi=box.hi,
+                normals=dop.normals,
+                klo=dop.lo,
+                khi=dop.hi,
+                aabb_t=(box.lo, box.hi),
+                kdop_t=(dop.normals, dop.lo, dop.hi),
+                sphere_t=(box.lo, 1.0, None),
+            )
             for name, public, raw_now, raw_before, kind in FUNCTIONS:
                 cases.append(((n, dtype, name, "bvkit"), public, local))
                 cases.append(((n, dtype, name, "raw"), raw_now if current else raw_before, local))
@@ -132,8 +173,9 @@ def worker(samples: int) -> dict:
             cases.append(((n, dtype, "aabb", "numpy"), "p.min(0), p.max(0)", local))
             if n == SIZES[0]:
                 for label, now, before in BREAKDOWN:
-                    cases.append(((n, dtype, label, "step"), now if current else before or now,
-                                  local))
+                    cases.append(
+                        ((n, dtype, label, "step"), now if current else before or now, local)
+                    )
     loops = {}
     for key, stmt, local in cases:
         if isinstance(stmt, tuple):
@@ -148,8 +190,9 @@ def worker(samples: int) -> dict:
                 seconds = _core.time_volume(local["p"], loop[1], "", 0, 200, 20)
                 results[key].append(float(np.median(seconds)) * 1e6)
             elif loop[0] == "cpp1":  # one call at a time, timed in C++, between Python work
-                seconds = [_core.time_volume(local["p"], loop[1], "", 0, 1, 0)[0]
-                           for _ in range(100)]
+                seconds = [
+                    _core.time_volume(local["p"], loop[1], "", 0, 1, 0)[0] for _ in range(100)
+                ]
                 results[key].append(float(np.median(seconds)) * 1e6)
             else:
                 timer, number = loop
@@ -163,7 +206,10 @@ def _run_worker(path: str | None, samples: int) -> dict:
         env["PYTHONPATH"] = os.path.abspath(path) + os.pathsep + env.get("PYTHONPATH", "")
     out = subprocess.run(
         [sys.executable, os.path.abspath(__file__), "--worker", str(samples)],
-        env=env, capture_output=True, text=True, cwd="/",
+        env=env,
+        capture_output=True,
+        text=True,
+        cwd="/",
     )
     if out.returncode != 0:
         sys.exit(f"the worker for {path or 'the installed bvkit'} failed:\n{out.stderr}")
@@ -187,15 +233,20 @@ def _cell(stat) -> str:
 
 def _table(stats: dict, label: str) -> list:
     """One package: every column, and the spread (interquartile range) of the public call."""
-    lines = [f"### {label}", "",
-             "| n | dtype | function | bvkit µs (IQR) | raw _core µs | C++ µs | C++ 1 µs "
-             "| overhead µs | numpy min/max µs |",
-             "|---:|---|---|---:|---:|---:|---:|---:|---:|"]
+    lines = [
+        f"### {label}",
+        "",
+        "| n | dtype | function | bvkit µs (IQR) | raw _core µs | C++ µs | C++ 1 µs "
+        "| overhead µs | numpy min/max µs |",
+        "|---:|---|---|---:|---:|---:|---:|---:|---:|",
+    ]
     for n in SIZES:
         for dtype in DTYPES:
             for name, *_ in FUNCTIONS:
-                bv, raw, cpp, one, npy = (stats.get((n, dtype, name, col))
-                                          for col in ("bvkit", "raw", "C++", "C++ 1", "numpy"))
+                bv, raw, cpp, one, npy = (
+                    stats.get((n, dtype, name, col))
+                    for col in ("bvkit", "raw", "C++", "C++ 1", "numpy")
+                )
                 over = None if cpp is None else (bv[0] - cpp[0],)
                 lines.append(
                     f"| {n} | {dtype} | {name} | {_fmt(bv[0])} ({_fmt(bv[1])}–{_fmt(bv[2])}) "
@@ -208,10 +259,13 @@ def _table(stats: dict, label: str) -> list:
 
 def _comparison(before: dict, after: dict) -> list:
     """Before and after side by side: the public call and its overhead above C++ in each."""
-    lines = ["### before and after (same run)", "",
-             "| n | dtype | function | C++ µs | before µs | after µs | overhead before µs "
-             "| overhead after µs | after / before |",
-             "|---:|---|---|---:|---:|---:|---:|---:|---:|"]
+    lines = [
+        "### before and after (same run)",
+        "",
+        "| n | dtype | function | C++ µs | before µs | after µs | overhead before µs "
+        "| overhead after µs | after / before |",
+        "|---:|---|---|---:|---:|---:|---:|---:|---:|",
+    ]
     for n in SIZES:
         for dtype in DTYPES:
             for name, *_ in FUNCTIONS:
@@ -220,15 +274,21 @@ def _comparison(before: dict, after: dict) -> list:
                 cb, ca = before.get(key + ("C++",)), after.get(key + ("C++",))
                 ob = None if cb is None else (b[0] - cb[0],)
                 oa = None if ca is None else (a[0] - ca[0],)
-                lines.append(f"| {n} | {dtype} | {name} | {_cell(ca)} | {_cell(b)} | {_cell(a)} "
-                             f"| {_cell(ob)} | {_cell(oa)} | {a[0] / b[0]:.2f} |")
+                lines.append(
+                    f"| {n} | {dtype} | {name} | {_cell(ca)} | {_cell(b)} | {_cell(a)} "
+                    f"| {_cell(ob)} | {_cell(oa)} | {a[0] / b[0]:.2f} |"
+                )
     lines.append("")
     return lines
 
 
 def _steps(stats: dict, label: str) -> list:
-    lines = [f"### {label}: the Python side, step by step (n = {SIZES[0]})", "",
-             "| step | float32 µs | float64 µs |", "|---|---:|---:|"]
+    lines = [
+        f"### {label}: the Python side, step by step (n = {SIZES[0]})",
+        "",
+        "| step | float32 µs | float64 µs |",
+        "|---|---:|---:|",
+    ]
     for step, *_ in BREAKDOWN:
         cells = [stats.get((SIZES[0], dtype, step, "step")) for dtype in DTYPES]
         lines.append(f"| `{step}` | " + " | ".join(_fmt(c and c[0]) for c in cells) + " |")
@@ -257,11 +317,16 @@ def main() -> None:
             for key, values in _run_worker(packages[name], args.samples).items():
                 samples[name].setdefault(key, []).extend(values)
         print(f"round {r + 1}/{args.rounds} done", file=sys.stderr)
-    lines = [f"Rounds: {args.rounds} x {args.samples} samples per case; median (interquartile "
-             f"range) of µs per call; process CPU time; {os.cpu_count()} CPUs, load average "
-             f"{os.getloadavg()[0]:.2f} at the end.", ""]
-    stats = {name: {tuple(json.loads(k)): _summary(v) for k, v in samples[name].items()}
-             for name in packages}
+    lines = [
+        f"Rounds: {args.rounds} x {args.samples} samples per case; median (interquartile "
+        f"range) of µs per call; process CPU time; {os.cpu_count()} CPUs, load average "
+        f"{os.getloadavg()[0]:.2f} at the end.",
+        "",
+    ]
+    stats = {
+        name: {tuple(json.loads(k)): _summary(v) for k, v in samples[name].items()}
+        for name in packages
+    }
     if "baseline" in stats:
         lines += _comparison(stats["baseline"], stats["current"])
     for name in packages:

@@ -11,16 +11,14 @@ the volumes bounding the old positions, and pairs may then be missed.
 
 from __future__ import annotations
 
-import numbers
-
 import numpy as np
 
 from . import _core
 from ._bvh import Bvh
 from ._obb import Obb
-from ._volumes import Aabb, Kdop, Sphere
 from ._options import thread_count
 from ._points import as_points
+from ._volumes import Aabb, Kdop, Sphere
 
 __all__ = ["collide", "overlap", "self_collide"]
 
@@ -30,17 +28,23 @@ def _side(x, name):
     if isinstance(x, Bvh):
         tree, vertices = x, x._vertices
         if vertices is None:
-            raise ValueError(f"{name}: this Bvh does not hold its vertices (it was loaded from bytes); "
-                             f"pass ({name}, vertices) instead")
+            raise ValueError(
+                f"{name}: this Bvh does not hold its vertices (it was loaded from bytes); "
+                f"pass ({name}, vertices) instead"
+            )
     elif isinstance(x, tuple) and len(x) == 2 and isinstance(x[0], Bvh):
         tree, vertices = x[0], as_points(x[1], f"{name} vertices")
     else:
-        raise TypeError(f"{name} must be a bvkit.Bvh or a (Bvh, vertices) pair, got {type(x).__name__}")
+        raise TypeError(
+            f"{name} must be a bvkit.Bvh or a (Bvh, vertices) pair, got {type(x).__name__}"
+        )
     if not tree._core.triangles:
         raise ValueError(f"{name}: a Bvh of points; collision needs a Bvh built with faces")
     if vertices.shape[0] != tree._core.vertex_count:
-        raise ValueError(f"{name}: {vertices.shape[0]} vertices given, but the tree was built on "
-                         f"{tree._core.vertex_count}")
+        raise ValueError(
+            f"{name}: {vertices.shape[0]} vertices given, but the tree was built on "
+            f"{tree._core.vertex_count}"
+        )
     return tree._core, vertices
 
 
@@ -64,7 +68,11 @@ def motion_arrays(transform):
         r = _float64(transform[0], (3, 3), "transform's R")
         t = _float64(transform[1], (3,), "transform's t")
         return r.ravel(), t
-    if isinstance(transform, (str, bytes)) or not hasattr(transform, "__len__") and not hasattr(transform, "__array__"):
+    if (
+        isinstance(transform, (str, bytes))
+        or not hasattr(transform, "__len__")
+        and not hasattr(transform, "__array__")
+    ):
         raise TypeError(f"transform must be a 4x4 matrix or (R, t), got {type(transform).__name__}")
     return _float64(transform, (4, 4), "transform").ravel(), None
 
@@ -116,10 +124,17 @@ def overlap(tree, volume):
     elif isinstance(volume, Sphere):
         kind, values = "sphere", [volume.center, [volume.radius]]
     elif isinstance(volume, Obb):
-        kind, values = "obb", [volume.center, np.ravel(volume.axes), volume.half_extents, volume.lo, volume.hi]
+        kind, values = (
+            "obb",
+            [volume.center, np.ravel(volume.axes), volume.half_extents, volume.lo, volume.hi],
+        )
     elif isinstance(volume, Kdop):
         kind, values = "kdop", [np.ravel(volume.normals), volume.lo, volume.hi]
     else:
-        raise TypeError(f"volume must be a bvkit.Aabb, Sphere, Obb or Kdop, got {type(volume).__name__}")
-    flat = np.ascontiguousarray(np.concatenate([np.ravel(np.asarray(v, dtype=np.float64)) for v in values]))
+        raise TypeError(
+            f"volume must be a bvkit.Aabb, Sphere, Obb or Kdop, got {type(volume).__name__}"
+        )
+    flat = np.ascontiguousarray(
+        np.concatenate([np.ravel(np.asarray(v, dtype=np.float64)) for v in values])
+    )
     return _core.overlap(core, vertices, kind, flat)

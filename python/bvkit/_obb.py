@@ -231,7 +231,13 @@ def obb(points, method="dito26", *, target=None, threads=None, nan_policy="raise
 
 
 def obb_batch(
-    points, offsets, method="dito26", *, indices=None, target=None, threads=None,
+    points,
+    offsets,
+    method="dito26",
+    *,
+    indices=None,
+    target=None,
+    threads=None,
     nan_policy="raise",
 ):
     """Oriented boxes of m objects in one call (the batch rules and nan_policy: bvkit._batch).

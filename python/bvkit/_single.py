@@ -13,8 +13,6 @@ docs/python-call-cost.md.
 
 from __future__ import annotations
 
-import numpy as np
-
 from . import _core
 from ._options import RAISE, SPHERE_METHODS, normal_set, target_name, thread_count
 from ._points import apply_nan_policy, as_points

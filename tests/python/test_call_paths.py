@@ -4,11 +4,10 @@ and anything unusual goes the checked way, with its messages."""
 
 from __future__ import annotations
 
+import bvkit
 import numpy as np
 import pytest
 from bv_checks import assert_kdop_contains_exactly, assert_sphere_contains_exactly
-
-import bvkit
 from bvkit import _core
 
 
@@ -87,8 +86,15 @@ def test_results_are_read_only_for_good(rng):
     dop, argmin, argmax = bvkit.kdop_extremes(points)
     ball = bvkit.sphere(points, "exact")
     box = bvkit.obb(points)
-    frozen = [bvkit.aabb(points).lo, dop.normals, dop.lo, ball.center, ball.support, box.axes,
-              box.lo]
+    frozen = [
+        bvkit.aabb(points).lo,
+        dop.normals,
+        dop.lo,
+        ball.center,
+        ball.support,
+        box.axes,
+        box.lo,
+    ]
     for array in frozen:
         assert not array.flags.writeable
         with pytest.raises(ValueError):
@@ -133,9 +139,19 @@ def test_anything_else_takes_the_checked_path(points):
 
 @pytest.mark.parametrize(
     "target, threads",
-    [("", None), ("no-such-target", None), ("scalar\x00", None), (b"scalar", None),
-     ("\ud800", None), (None, 0), (None, -1), (None, True), (None, 2.0), (None, 2**31),
-     (None, np.int64(2))],
+    [
+        ("", None),
+        ("no-such-target", None),
+        ("scalar\x00", None),
+        (b"scalar", None),
+        ("\ud800", None),
+        (None, 0),
+        (None, -1),
+        (None, True),
+        (None, 2.0),
+        (None, 2**31),
+        (None, np.int64(2)),
+    ],
 )
 def test_unusual_options_take_the_checked_path(target, threads):
     points = np.ones((4, 3))
@@ -184,7 +200,6 @@ def test_checked_path_keeps_its_messages():
 def test_fast_path_names_the_first_bad_row():
     points = np.zeros((5, 3))
     points[3, 1] = np.nan
-    for call in (bvkit.aabb, bvkit.kdop, bvkit.sphere, bvkit.obb,
-                 lambda p: bvkit.kdop_extremes(p)):
+    for call in (bvkit.aabb, bvkit.kdop, bvkit.sphere, bvkit.obb, lambda p: bvkit.kdop_extremes(p)):
         with pytest.raises(ValueError, match=r"points\[3\].*not finite"):
             call(points)

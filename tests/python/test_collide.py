@@ -10,10 +10,9 @@ from __future__ import annotations
 
 import threading
 
+import bvkit
 import numpy as np
 import pytest
-
-import bvkit
 from bvkit import _core
 
 VOLUMES = ("aabb", "kdop14", "kdop18", "kdop26", "sphere:epos26", "obb:dito26")
@@ -25,7 +24,9 @@ def sphere_mesh(n, center, radius, seed):
     theta = np.linspace(0, np.pi, n + 1)[1:-1]
     phi = np.linspace(0, 2 * np.pi, n, endpoint=False)
     t, p = np.meshgrid(theta, phi, indexing="ij")
-    ring = np.stack([np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t)], axis=-1).reshape(-1, 3)
+    ring = np.stack([np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t)], axis=-1).reshape(
+        -1, 3
+    )
     vertices = np.vstack([[0, 0, 1], ring, [0, 0, -1]])
     vertices = vertices * (radius * rng.uniform(0.85, 1.15, size=(len(vertices), 1))) + center
     faces = []
@@ -44,20 +45,33 @@ def reference(va, fa, vb, fb, transform=None):
     r = t = None
     if transform is not None:
         if isinstance(transform, tuple):
-            r, t = np.ascontiguousarray(transform[0], float).ravel(), np.ascontiguousarray(transform[1], float)
+            r, t = (
+                np.ascontiguousarray(transform[0], float).ravel(),
+                np.ascontiguousarray(transform[1], float),
+            )
         else:
             r = np.ascontiguousarray(transform, float).ravel()
     as_faces = lambda f: np.ascontiguousarray(f, dtype=np.uint32)  # noqa: E731
-    return _core._reference_collide(np.ascontiguousarray(va, float), as_faces(fa), np.ascontiguousarray(vb, float),
-                                    as_faces(fb), r, t)
+    return _core._reference_collide(
+        np.ascontiguousarray(va, float),
+        as_faces(fa),
+        np.ascontiguousarray(vb, float),
+        as_faces(fb),
+        r,
+        t,
+    )
 
 
 def rotation(rng):
     q = rng.normal(size=4)
     w, x, y, z = q / np.linalg.norm(q)
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 @pytest.fixture(scope="module")
@@ -70,9 +84,20 @@ def meshes():
 def test_reference_on_known_answers():
     # Two triangles crossing, one touching at a vertex, one a hair away.
     va = np.array([[0, 0, 0], [2, 0, 0], [0, 2, 0]], float)
-    vb = np.array([[0.5, 0.5, -1], [0.5, 0.5, 1], [1.5, 1.5, 0],      # crosses
-                   [2, 0, 0], [3, 0, 1], [3, 1, 0],                   # touches at (2, 0, 0)
-                   [2 + 1e-12, 0, 0], [3, 0, 1], [3, 1, 0]], float)   # misses
+    vb = np.array(
+        [
+            [0.5, 0.5, -1],
+            [0.5, 0.5, 1],
+            [1.5, 1.5, 0],  # crosses
+            [2, 0, 0],
+            [3, 0, 1],
+            [3, 1, 0],  # touches at (2, 0, 0)
+            [2 + 1e-12, 0, 0],
+            [3, 0, 1],
+            [3, 1, 0],
+        ],
+        float,
+    )  # misses
     fb = np.arange(9).reshape(3, 3)
     expected = np.array([[0, 0], [0, 1]])
     np.testing.assert_array_equal(reference(va, [[0, 1, 2]], vb, fb), expected)
@@ -110,7 +135,9 @@ def test_mixed_volume_types_and_thread_counts(meshes):
         for bvb in VOLUMES:
             b = bvkit.bvh(vb, fb, bv=bvb)
             for threads in (1, 2, 8):
-                np.testing.assert_array_equal(bvkit.collide(a, b, transform=(r, t), threads=threads), expected)
+                np.testing.assert_array_equal(
+                    bvkit.collide(a, b, transform=(r, t), threads=threads), expected
+                )
 
 
 def test_disjoint_meshes_and_first_hit(meshes):
@@ -135,7 +162,7 @@ def test_self_collide_equals_the_filtered_reference(meshes):
         np.testing.assert_array_equal(bvkit.self_collide(tree), expected)
         # After a refit to moved vertices the tree and the query follow them.
         moved = v.copy()
-        moved[len(va):] += (3.0, 0, 0)
+        moved[len(va) :] += (3.0, 0, 0)
         tree.refit(moved)
         assert bvkit.self_collide(tree).shape == (0, 2)
 
@@ -151,7 +178,9 @@ def test_several_python_threads_on_one_tree(meshes):
     def work(k):
         try:
             for _ in range(5):
-                np.testing.assert_array_equal(bvkit.collide(a, b, transform=motions[k]), expected[k])
+                np.testing.assert_array_equal(
+                    bvkit.collide(a, b, transform=motions[k]), expected[k]
+                )
         except Exception as error:  # reported below
             errors.append(error)
 
@@ -246,7 +275,9 @@ def test_overlap_boxes_exact_and_spheres_bracketed():
             must.append(j)
         if d <= radius + edge / 20 + 1e-9:
             may.append(j)
-    sphere = bvkit.sphere(np.array([center + (radius, 0, 0), center - (radius, 0, 0)]), method="exact")
+    sphere = bvkit.sphere(
+        np.array([center + (radius, 0, 0), center - (radius, 0, 0)]), method="exact"
+    )
     assert abs(sphere.radius - radius) < 1e-12
     for bv in VOLUMES:
         tree = bvkit.bvh(v, f, bv=bv)

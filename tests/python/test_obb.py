@@ -5,14 +5,18 @@ from __future__ import annotations
 
 from fractions import Fraction
 
+import bvkit
 import numpy as np
 import pytest
-
-import bvkit
 from bv_checks import assert_kdop_contains_exactly, meshes_folder, require_meshes
 
 METHODS = ("dito14", "dito26", "pca", "aabb", "minimal")
-ORDER_FREE = ("dito14", "dito26", "aabb", "minimal")  # PCA's sums depend on the order in the last bits
+ORDER_FREE = (
+    "dito14",
+    "dito26",
+    "aabb",
+    "minimal",
+)  # PCA's sums depend on the order in the last bits
 
 
 def _fraction(x) -> Fraction:
@@ -38,7 +42,9 @@ def assert_frame_contains_exactly(box, points, sample: int = 100) -> None:
     t = (p - c) @ a.T
     scale = np.abs(p).sum(axis=1, keepdims=True) + np.abs(c).sum() + h
     undecided = set(np.nonzero(~np.all(np.abs(t) <= h - 1e-9 * scale, axis=1))[0].tolist())
-    undecided.update(np.random.default_rng(0).choice(len(p), size=min(sample, len(p)), replace=False).tolist())
+    undecided.update(
+        np.random.default_rng(0).choice(len(p), size=min(sample, len(p)), replace=False).tolist()
+    )
     af = [[_fraction(v) for v in row] for row in a]
     g = [[sum(af[i][k] * af[j][k] for k in range(3)) for j in range(3)] for i in range(3)]
     det = _det3(g)
@@ -81,7 +87,8 @@ ADVERSARIAL = {
     "duplicates": np.repeat(np.array([[1.0, 2.0, 3.0], [4.0, -1.0, 0.5]]), 50, axis=0),
     "collinear": np.outer(np.arange(60.0), [1.0, 2.0, 3.0]) + [0.1, 0.2, 0.3],
     "flat": np.c_[np.random.default_rng(1).normal(size=(300, 2)), np.full(300, 7.0)],
-    "tilted_flat": np.random.default_rng(2).normal(size=(300, 2)) @ np.array([[1.0, 2.0, 0.5], [-0.3, 0.1, 1.0]]),
+    "tilted_flat": np.random.default_rng(2).normal(size=(300, 2))
+    @ np.array([[1.0, 2.0, 0.5], [-0.3, 0.1, 1.0]]),
     "lattice": np.stack(np.meshgrid(*[np.arange(5.0)] * 3), axis=-1).reshape(-1, 3),
     "far_from_origin": np.random.default_rng(3).uniform(size=(500, 3)) + [1e6, -1e6, 1e6],
     "tiny": np.random.default_rng(4).normal(size=(200, 3)) * 1e-30,
@@ -143,7 +150,9 @@ def test_dito_never_larger_than_the_aabb(method, rng, dtype):
 def test_rotated_box_is_recovered():
     c, s = np.cos(0.4), np.sin(0.4)
     rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    grid = np.stack(np.meshgrid(np.linspace(0, 4, 5), np.linspace(0, 2, 5), np.linspace(0, 1, 5)), -1)
+    grid = np.stack(
+        np.meshgrid(np.linspace(0, 4, 5), np.linspace(0, 2, 5), np.linspace(0, 1, 5)), -1
+    )
     points = grid.reshape(-1, 3) @ rot.T
     for method in ("dito14", "dito26"):
         assert bvkit.obb(points, method).volume == pytest.approx(8.0, rel=1e-9)
@@ -152,7 +161,11 @@ def test_rotated_box_is_recovered():
 
 @pytest.mark.parametrize("method", ORDER_FREE)
 def test_order_does_not_matter(method, rng, dtype):
-    sets = [rng.normal(size=(3000, 3)) * (3, 1, 0.2), ADVERSARIAL["lattice"], ADVERSARIAL["duplicates"]]
+    sets = [
+        rng.normal(size=(3000, 3)) * (3, 1, 0.2),
+        ADVERSARIAL["lattice"],
+        ADVERSARIAL["duplicates"],
+    ]
     for points in sets:
         points = points.astype(dtype)
         want = bvkit.obb(points, method).to_dict()
@@ -302,7 +315,9 @@ def test_cli_compute_render_export(obb_kinds, tmp_path, capsys):
     path = tmp_path / "cloud.npy"
     np.save(path, points)
     assert obb_kinds.parse("obb") is obb_kinds.parse("obb:dito26") is obb_kinds.parse("OBB:DiTO26")
-    argv = ["compute", str(path), "--format", "json"] + [a for m in METHODS for a in ("--bv", f"obb:{m}")]
+    argv = ["compute", str(path), "--format", "json"] + [
+        a for m in METHODS for a in ("--bv", f"obb:{m}")
+    ]
     assert cli.main(argv) == 0
     doc = json.loads(capsys.readouterr().out)
     assert [r["kind"] for r in doc["results"]] == [f"obb:{m}" for m in METHODS]
@@ -320,7 +335,9 @@ def test_cli_compute_render_export(obb_kinds, tmp_path, capsys):
     mesh = trimesh.load(out, process=False)
     box = bvkit.obb(points, "dito14")
     assert mesh.is_watertight and mesh.volume == pytest.approx(box.volume, rel=1e-9)
-    np.testing.assert_allclose(np.sort(mesh.vertices, axis=0), np.sort(box.corners(), axis=0), rtol=1e-6)
+    np.testing.assert_allclose(
+        np.sort(mesh.vertices, axis=0), np.sort(box.corners(), axis=0), rtol=1e-6
+    )
     png = tmp_path / "box.png"
     assert cli.main(["render", str(path), "--bv", "obb", "--panel", "120", "-o", str(png)]) == 0
     assert png.stat().st_size > 1000

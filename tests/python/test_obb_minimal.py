@@ -3,10 +3,9 @@
 
 from __future__ import annotations
 
+import bvkit
 import numpy as np
 import pytest
-
-import bvkit
 from bv_checks import meshes_folder
 from test_obb import ADVERSARIAL, METHODS, assert_valid_obb
 
@@ -75,7 +74,10 @@ def _small_sets(rng):
     yield "tetrahedron", rng.normal(size=(4, 3))
     yield "cloud10", rng.normal(size=(10, 3)) * (3, 1, 0.4)
     yield "cloud25", rng.normal(size=(25, 3))
-    yield "sphere30", (lambda v: v / np.linalg.norm(v, axis=1, keepdims=True))(rng.normal(size=(30, 3)))
+    yield (
+        "sphere30",
+        (lambda v: v / np.linalg.norm(v, axis=1, keepdims=True))(rng.normal(size=(30, 3))),
+    )
     yield "rotated_box", (CUBE * (1.0, 0.5, 0.25)) @ _random_rotations(1, rng)[0].T
     yield "slab", rng.uniform(size=(20, 3)) * (4, 2, 0.1) @ _random_rotations(1, rng)[0].T
     yield "lattice", ADVERSARIAL["lattice"][::7] @ _random_rotations(1, rng)[0].T
@@ -134,6 +136,8 @@ def test_minimal_order_free_and_hostile_inputs(rng):
         perm = rng.permutation(len(points))
         assert bvkit.obb(points[perm], "minimal").to_dict() == box.to_dict()
     # a sphere's minimal box is near the cube of its diameter
-    assert 7.5 < bvkit.obb(sphere, "minimal").volume <= bvkit.obb(sphere, "aabb").volume * (1 + 1e-12)
+    assert (
+        7.5 < bvkit.obb(sphere, "minimal").volume <= bvkit.obb(sphere, "aabb").volume * (1 + 1e-12)
+    )
     assert bvkit.obb(flat, "minimal").half_extents[2] < 1e-12
     assert bvkit.obb(lattice, "minimal").volume == pytest.approx(11.0**3, rel=1e-12)
