@@ -23,7 +23,7 @@ PIP_BUILD    := pip scikit-build-core nanobind numpy build auditwheel patchelf
 PIP_RUNTIME  := trimesh pytest pytest-xdist hypothesis==6.170.40 matplotlib tqdm scipy dask distributed zarr
 
 .PHONY: setup apt venv install build test test-cpp test-python demo clean test-asan test-tsan test-fuzz \
-        wheel wheel-all sdist test-wheel test-wheel-all peers
+        wheel wheel-all sdist test-wheel test-wheel-all peers bvh-peers
 
 # A step's start time in the log (CI time is budgeted: this is where it goes).
 STAMP = @echo "== $@ $$(date +%T)"
@@ -175,16 +175,34 @@ test-wheel-all: wheel-all
 
 # Optional peers for `bvkit bench --peers` and the Open3D interop tests (not in
 # make setup: Open3D is about 900 MB installed; without it those tests skip).
+# The BVH peers (docs/bvh.md, bench/bvh_peers.py, bench/bvh_embree.cc) are
+# benchmark-only: Embree 3 and FCL 0.7 from Debian for the C++ comparison,
+# python-fcl and Coal (whose wheel also carries its C++ headers and library)
+# from PyPI. A peer that does not install is reported and skipped, never fatal.
 PEER_APT_PACKAGES := libusb-1.0-0
 PEER_PIP          := open3d
+BVH_PEER_APT      := libembree-dev libfcl-dev
+BVH_PEER_PIP      := python-fcl coal
 
-## peers: Open3D (and the system library it loads) into the venv.
-peers: venv
+## peers: Open3D (and the system library it loads) into the venv, then the BVH peers (bvh-peers).
+peers: venv bvh-peers
 	@missing=$$(for p in $(PEER_APT_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
 	fi
 	$(PY) -m pip install -q $(PEER_PIP)
+
+## bvh-peers: Embree and FCL (Debian) and python-fcl and Coal (PyPI) for the BVH benchmarks; each optional.
+bvh-peers: venv
+	@missing=$$(for p in $(BVH_PEER_APT); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  for p in $$missing; do \
+	    if apt-cache show $$p >/dev/null 2>&1 || { apt-get update -qq && apt-cache show $$p >/dev/null 2>&1; }; then \
+	      DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$p || echo "bvh-peers: $$p did not install (its benchmark skips)"; \
+	    else echo "bvh-peers: no Debian package $$p here (its benchmark skips)"; fi; \
+	  done; \
+	fi
+	@for p in $(BVH_PEER_PIP); do $(PY) -m pip install -q $$p || echo "bvh-peers: pip $$p did not install (its benchmark skips)"; done
 
 ## demo: the paper's benchmark tables (bvkit bench) on the meshes (or the built-in shapes),
 ## then its Figure 4 (bvkit render) for every mesh and for the largest one, into out/.
