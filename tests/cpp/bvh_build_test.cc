@@ -12,6 +12,7 @@
 #include "bvkit/bvkit.h"
 #include "core/engine.h"
 #include "base/kdop_raw.h"
+#include "bvh/bvh_obb_fit.h"
 #include "core/target_select.h"
 #include "testing/bvh_meshes.h"
 #include "testing/exact.h"
@@ -199,6 +200,45 @@ TEST(BvhBuild, MedianFillsEveryLeafButOne) {
   }
 }
 
+/// The OBB nodes below kObbSearchCorners corners: each is FitSmallObb of its
+/// corners with its parent's axes, computed again node by node (the tree
+/// computes them subtree by subtree, in parallel), and its slab box is no
+/// larger than the exact AABB of its vertices (the axis frame competes) nor,
+/// up to the slabs' padding, than its box along the parent's axes.
+void ExpectSmallObbNodes(const Bvh& t, const PointsView& v) {
+  std::vector<size_t> parent(t.nodes().size(), 0);
+  for (size_t i = 0; i < t.nodes().size(); ++i) {
+    if (!t.nodes()[i].leaf()) parent[i + 1] = parent[t.nodes()[i].right] = i;
+  }
+  size_t small = 0;
+  for (size_t i = 0; i < t.nodes().size(); ++i) {
+    const BvhNode& n = t.nodes()[i];
+    if (3 * n.count >= bvh_internal::kObbSearchCorners) continue;
+    ++small;
+    const Obb& got = t.obbs()[i];
+    const Obb want = bvh_internal::FitSmallObb(v, t.faces().data() + 3 * n.first, 3 * n.count,
+                                               i == 0 ? nullptr : &t.obbs()[parent[i]].axes);
+    ASSERT_EQ(got, want) << "node " << i;
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    double plo[3] = {INFINITY, INFINITY, INFINITY}, phi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (uint32_t k : NodeVertices(t, i)) {
+      const Vec3 p(v.Coord(k, 0), v.Coord(k, 1), v.Coord(k, 2));
+      for (int c = 0; c < 3; ++c) {
+        lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
+        if (i > 0) {
+          const double d = Dot(t.obbs()[parent[i]].axes[c], p);
+          plo[c] = std::min(plo[c], d), phi[c] = std::max(phi[c], d);
+        }
+      }
+    }
+    double box = 1.0, slabs = 1.0, along_parent = 1.0;
+    for (int c = 0; c < 3; ++c) box *= hi[c] - lo[c], slabs *= got.hi[c] - got.lo[c], along_parent *= phi[c] - plo[c];
+    EXPECT_LE(slabs, box * (1 + 1e-12)) << "node " << i;  // the axis rule reorders the product
+    if (i > 0) EXPECT_LE(slabs, along_parent * (1 + 1e-9) + 1e-12) << "node " << i;
+  }
+  EXPECT_GT(small, 0u);
+}
+
 TEST(BvhBuild, SphereAndObbTreesContainTheirVertices) {
   const TriangleMesh mesh = testing::Icosphere(2, 0.3, 11);  // 320 triangles
   const PointsView v = View(mesh.xyz);
@@ -208,8 +248,9 @@ TEST(BvhBuild, SphereAndObbTreesContainTheirVertices) {
     const Bvh t = Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), Opts(bv, "sah", 4));
     ExpectValidStructure(t, &mesh.faces);
     for (size_t i = 0; i < t.nodes().size(); ++i) ASSERT_TRUE(NodeContains(t, i, v));
-    // Each node's volume is the library's single volume of its distinct
-    // vertices in the order of their first corner.
+    // Each sphere node's volume, and each OBB node's of at least
+    // kObbSearchCorners corners (the root here: 960), is the library's single
+    // volume of its distinct vertices in the order of their first corner.
     for (size_t i : {size_t{0}, t.nodes().size() / 2, t.nodes().size() - 1}) {
       std::vector<uint32_t> list;
       for (uint32_t k : NodeVertices(t, i)) {
@@ -218,10 +259,11 @@ TEST(BvhBuild, SphereAndObbTreesContainTheirVertices) {
       const PointsView sub = v.WithIndices(list.data(), list.size());
       if (t.volume().kind == BvhVolume::Kind::kSphere) {
         EXPECT_EQ(t.spheres()[i], ComputeSphere(sub, t.volume().sphere));
-      } else {
+      } else if (3 * t.nodes()[i].count >= bvh_internal::kObbSearchCorners) {
         EXPECT_EQ(t.obbs()[i], ComputeObb(sub, t.volume().obb));
       }
     }
+    if (t.volume().kind == BvhVolume::Kind::kObb) ExpectSmallObbNodes(t, v);
   }
 }
 
@@ -264,21 +306,23 @@ TEST(BvhBuild, AdversarialVertexSets) {
   std::vector<std::vector<double>> sets;
   std::vector<double> same(3 * 64, 0.5);
   sets.push_back(same);
-  std::vector<double> line, plane, huge, tiny, dup;
+  std::vector<double> line, plane, huge, tiny, dup, far;
   for (int i = 0; i < 90; ++i) {
     line.insert(line.end(), {i * 0.1, i * 0.2, -i * 0.3});
     plane.insert(plane.end(), {std::sin(i) * 3, std::cos(i * 1.7), 2.0});
     huge.insert(huge.end(), {1e300 * std::sin(i), -1e300 * std::cos(i), 1.7e308 * (i % 2 ? 1 : -1)});
     tiny.insert(tiny.end(), {1e-310 * i, 5e-324 * (i % 7), -1e-300 * std::cos(i)});
     dup.insert(dup.end(), {double(i % 3), double(i % 3), 1.0});
+    // Far from 0 with a small extent: the OBB slabs' rounding is largest relative to the box.
+    far.insert(far.end(), {1e7 + 1e-3 * std::sin(i), -3e7 + 1e-3 * std::cos(2.1 * i), 5e6 + 1e-4 * i});
   }
-  for (auto* s : {&line, &plane, &huge, &tiny, &dup}) sets.push_back(*s);
+  for (auto* s : {&line, &plane, &huge, &tiny, &dup, &far}) sets.push_back(*s);
   for (const auto& xyz : sets) {
     const size_t n = xyz.size() / 3;
     std::vector<uint32_t> faces;
     for (uint32_t j = 0; j + 2 < n; ++j) faces.insert(faces.end(), {j, j + 1, j + 2});
     const PointsView v = View(xyz);
-    for (const char* bv : {"aabb", "kdop14", "kdop26", "sphere:exact", "obb:dito26"}) {
+    for (const char* bv : {"aabb", "kdop14", "kdop26", "sphere:exact", "obb:dito26", "obb:pca"}) {
       for (const char* split : {"sah", "median"}) {
         SCOPED_TRACE(std::string(bv) + " " + split + " first point " + testing::FormatPoint(xyz[0], xyz[1], xyz[2]));
         const Bvh t = Bvh::BuildTriangles(v, faces.data(), faces.size() / 3, Opts(bv, split, 2));
@@ -308,11 +352,12 @@ TEST(BvhBuild, StridedAndPackedFloatBuffersGiveTheSameTree) {
 TEST(BvhBuild, SameBytesForEveryThreadCountAndTarget) {
   const TriangleMesh mesh = testing::Icosphere(5, 0.3, 1);  // 20,480 triangles: subtree tasks run
   std::vector<float> xyz32(mesh.xyz.begin(), mesh.xyz.end());
-  for (const char* bv : {"aabb", "kdop18", "kdop26", "sphere:epos26"}) {
+  for (const char* bv : {"aabb", "kdop18", "kdop26", "sphere:epos26", "obb:dito26"}) {
     for (const char* split : {"sah", "median"}) {
       for (bool f32 : {true, false}) {
-        const bool sphere = std::string(bv) == "sphere:epos26";
-        if (sphere && (f32 || std::string(split) == "median")) continue;  // one sphere case is enough time
+        // One sphere and one OBB case (small nodes fitted across subtree tasks) are enough time.
+        const bool fitted = std::string(bv) == "sphere:epos26" || std::string(bv) == "obb:dito26";
+        if (fitted && (f32 || std::string(split) == "median")) continue;
         const PointsView v = f32 ? View(xyz32) : View(mesh.xyz);
         const std::vector<uint8_t> want =
             Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), Opts(bv, split, 4, 1, "scalar")).ToBytes();
