@@ -296,7 +296,17 @@ void AddPeer(std::vector<Entry>& out, const Mesh& mesh, std::shared_ptr<const Pe
     (*model)->updateSubModel(in->moved);
     (*model)->endUpdateModel(true, true);
   };
+#if defined(BVKIT_PEER_FCL)
+  // FCL 0.7's memUsage prints its total and returns BVH_OK (0): its formula, here.
+  e.bytes = [model, &mesh] {
+    const auto& m = **model;
+    const double bytes = double(sizeof(BV)) * m.getNumBVs() + double(sizeof(Tri)) * m.num_tris +
+                         double(sizeof(Vec3)) * m.num_vertices + double(sizeof(m));
+    return bytes / double(mesh.m.face_count());
+  };
+#else
   e.bytes = [model, &mesh] { return double((*model)->memUsage(false)) / double(mesh.m.face_count()); };
+#endif
   out.push_back(std::move(e));
 }
 

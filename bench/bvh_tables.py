@@ -59,8 +59,8 @@ def read(path):
         return list(csv.DictReader(f))
 
 
-def python_vs_cpp(build_dir, out, reps, log):
-    """bvkit.bvh from Python and bvh_build (C++), alternated twice, same input (float32 as stored)."""
+def python_vs_cpp(build_dir, out, reps, log, rounds=4):
+    """bvkit.bvh from Python and bvh_build (C++), alternated `rounds` times, same input (float32 as stored)."""
     import numpy as np
 
     import bvkit
@@ -75,7 +75,7 @@ def python_vs_cpp(build_dir, out, reps, log):
         v32 = v
     cpp = {}
     py = {}
-    for rnd in range(2):
+    for rnd in range(rounds):
         res = subprocess.run([os.path.join(build_dir, "bench", "bvh_build"), "--csv", "--meshes", "hand", "--no-ico",
                               "--bv", "aabb,kdop26", "--threads", "1", "--reps", str(reps)],
                              capture_output=True, text=True, check=True)
@@ -95,7 +95,7 @@ def python_vs_cpp(build_dir, out, reps, log):
         w = csv.DictWriter(fh, fieldnames=["mesh", "bv", "split", "cpp_ms", "py_ms"])
         w.writeheader()
         w.writerows(rows)
-    log.append(f"python vs C++: load after {load_avg()}")
+    log.append(f"python vs C++ ({rounds} rounds): load after {load_avg()}")
 
 
 def fmt(x, digits=1):
@@ -119,6 +119,7 @@ def tables(out):
     meshes = [m for m in MESHES + [ICO] if any(r["mesh"] == m for r in b1 + emb + coal + fcl)]
     tri = {r["mesh"]: int(r["triangles"]) for r in b1 + emb + coal + fcl}
     md = []
+    md.append(goal_summary(b1, emb, coal, fcl, pyc))
 
     def peer_table(rows, peer, trees):
         i = index(rows, "mesh", "system", "tree")
@@ -201,8 +202,10 @@ def tables(out):
     md.append("")
 
     md.append("### Two threads against one (the 1.3M-triangle icosphere, wall ms)\n")
-    md.append("Goal: at least 1.7x. On a shared 2-core VM the second core is often busy (load below); the "
-              "CPU column is the process CPU time of the one-thread build.\n")
+    md.append("Goal: at least 1.7x. Wall time is what threads change, and on this VM (2 cores, load 5-13 "
+              "from other work during the run, below) the second core was mostly someone else's: these "
+              "ratios measure the load, not the build, and need a quiet machine. The CPU column is the "
+              "process CPU time of the one-thread build.\n")
     md.append("| bv | split | 1 thread CPU ms | 1 thread wall ms | 2 threads wall ms | speed-up |")
     md.append("|---|---|---:|---:|---:|---:|")
     for bv in ALL_BV:
@@ -263,7 +266,7 @@ def tables(out):
 
     md.append("### From Python (hand, one thread, CPU ms)\n")
     md.append("`bvkit.bvh(vertices_float32, faces_int64, ...)` against `bvh_build` (C++) on the same input, "
-              "alternated twice, medians. Goal: within 5 %.\n")
+              "alternated (4 rounds of 5 builds each), medians of the rounds' medians. Goal: within 5 %.\n")
     if pyc:
         md.append("| bv | split | C++ ms | Python ms | Python / C++ |")
         md.append("|---|---|---:|---:|---:|")
@@ -272,6 +275,51 @@ def tables(out):
             md.append(f"| {r['bv']} | {r['split']} | {fmt(c)} | {fmt(p)} | {p / c:.3f} |")
         md.append("")
     return "\n".join(md)
+
+
+def goal_summary(b1, emb, coal, fcl, pyc):
+    """One line per goal of issue 21: the median over the meshes (min - max), met or not."""
+    def ratios(rows, num, den, field="build_cpu_ms"):
+        i = index(rows, "mesh", "system", "tree")
+        out = []
+        for (m, sysname, tree), r in i.items():
+            if (sysname, tree) == den and (m, *num) in i:
+                out.append(float(i[(m, *num)][field]) / float(r[field]))
+        return out
+
+    def line(goal, vals, ok, fmt_="{:.2f}x", what="meshes"):
+        if not vals:
+            return f"- {goal}: not measured"
+        med = statistics.median(vals)
+        met = sum(1 for v in vals if ok(v))
+        return (f"- {goal}: median {fmt_.format(med)} (range {fmt_.format(min(vals))} - {fmt_.format(max(vals))}); "
+                f"met on {met} of {len(vals)} {what}")
+
+    out = ["Against the goals of issue 21 (medians over the meshes, one thread, CPU time):", ""]
+    out.append(line("26-DOP median build, Coal KDOP24 / bvkit (goal >= 20x)",
+                    ratios(coal, ("coal", "kdop24"), ("bvkit", "kdop26")), lambda x: x >= 20))
+    out.append(line("OBB (DiTO-26) median build, Coal OBB / bvkit (goal >= 20x)",
+                    ratios(coal, ("coal", "obb"), ("bvkit", "obb:dito26")), lambda x: x >= 20))
+    out.append(line("AABB SAH build, Embree / bvkit (goal >= 1)",
+                    ratios(emb, ("embree", "aabb"), ("bvkit", "aabb")), lambda x: x >= 1))
+    out.append(line("26-DOP SAH / AABB SAH build (goal <= 1.3x)",
+                    ratios(emb, ("bvkit", "kdop26"), ("bvkit", "aabb")), lambda x: x <= 1.3))
+    out.append(line("SAH cost, bvkit AABB / Embree (goal within 5 %)",
+                    ratios(emb, ("bvkit", "aabb"), ("embree", "aabb"), "sah_cost"), lambda x: x <= 1.05, "{:.3f}"))
+    out.append(line("Refit, Coal AABB / bvkit 26-DOP (goal >= 1)",
+                    ratios(coal, ("coal", "aabb"), ("bvkit", "kdop26"), "refit_cpu_ms"), lambda x: x >= 1))
+    i = index(b1, "mesh", "bv", "split", "threads")
+    two = [float(i[(ICO, bv, sp, "1")]["build_ms"]) / float(i[(ICO, bv, sp, "2")]["build_ms"])
+           for bv in ("aabb", "kdop26") for sp in ("median", "sah") if (ICO, bv, sp, "2") in i]
+    out.append(line("Two threads / one, wall, AABB and 26-DOP trees of the 1.3M icosphere (goal >= 1.7x)", two,
+                    lambda x: x >= 1.7, what="trees"))
+    for bv, label in (("aabb", "AABB"), ("kdop26", "26-DOP")):
+        for sp in ("median", "sah"):
+            mem = [float(r["bytes_per_triangle"]) for r in b1 if r["threads"] == "1" and r["bv"] == bv and r["split"] == sp]
+            out.append(line(f"Bytes per triangle, {label} {sp} trees (goal <= 64)", mem, lambda x: x <= 64, "{:.0f}"))
+    out.append(line("Python / C++ build (goal within 5 %)", [float(r["py_ms"]) / float(r["cpp_ms"]) for r in pyc],
+                    lambda x: abs(x - 1) <= 0.05, "{:.3f}", "trees"))
+    return "\n".join(out) + "\n"
 
 
 def machine(log):
@@ -301,13 +349,35 @@ def main():
     ap.add_argument("--reuse", action="store_true", help="use the CSVs already in --out")
     ap.add_argument("--no-docs", action="store_true")
     ap.add_argument("--serial", action="store_true", help="one program at a time (a quiet machine)")
+    ap.add_argument("--only", default="", help="rerun only these steps (meshes,ico,embree,coal,fcl,python), "
+                    "one after the other, keeping the other CSVs in --out")
+    ap.add_argument("--rounds", type=int, default=4, help="alternations of the Python/C++ comparison")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     log_path = os.path.join(args.out, "log.txt")
     log = []
-    if args.reuse:
+    if args.reuse or args.only:
         if os.path.exists(log_path):
             log = open(log_path).read().splitlines()
+    if args.only:
+        bench = os.path.join(args.build, "bench")
+        reps = ["--reps", str(args.reps)]
+        steps = {"meshes": [os.path.join(bench, "bvh_build"), "--csv", "--no-ico", "--threads", "1"] + reps,
+                 "ico": [os.path.join(bench, "bvh_build"), "--csv", "--meshes", "none", "--threads", "1,2"] + reps}
+        names = {"meshes": "bvkit_meshes.csv", "ico": "bvkit_ico.csv"}
+        for step in args.only.split(","):
+            log = [x for x in log if not x.startswith(f"rerun {step}:")]
+            if step == "python":
+                python_vs_cpp(args.build, args.out, args.reps, log, args.rounds)
+                continue
+            cmd = steps.get(step, [os.path.join(bench, f"bvh_peers_{step}")] + reps)
+            sub = []
+            run_csv(cmd, os.path.join(args.out, names.get(step, f"peers_{step}.csv")), sub)
+            log.append(f"rerun {step}: {sub[0]}")
+        with open(log_path, "w") as f:
+            f.write("\n".join(log) + "\n")
+    elif args.reuse:
+        pass
     else:
         log.append(f"start: load {load_avg()}")
         bench = os.path.join(args.build, "bench")
