@@ -266,7 +266,10 @@ def tables(out):
 
     md.append("### From Python (hand, one thread, CPU ms)\n")
     md.append("`bvkit.bvh(vertices_float32, faces_int64, ...)` against `bvh_build` (C++) on the same input, "
-              "alternated (4 rounds of 5 builds each), medians of the rounds' medians. Goal: within 5 %.\n")
+              "alternated (4 rounds of 5 builds each), medians of the rounds' medians. Goal: within 5 %. "
+              "Python below 1 is the harness, not Python: bvh_build assigns each new tree over the "
+              "previous one (so each build allocates while the old tree is alive), the Python loop drops "
+              "each tree before the next build.\n")
     if pyc:
         md.append("| bv | split | C++ ms | Python ms | Python / C++ |")
         md.append("|---|---|---:|---:|---:|")
