@@ -78,7 +78,7 @@ test-python: setup
 	cd tests/python && ../../$(PY) -m pytest -q -n $(JOBS)
 
 ## test: everything, C++ then Python, the wheel as a user installs it, then the sanitizer and fuzzing runs.
-test: setup test-cpp test-python test-wheel test-asan test-tsan test-fuzz
+test: setup lint test-cpp test-python test-wheel test-asan test-tsan test-fuzz
 	$(STAMP) done
 
 # Sanitizer builds (cmake/Sanitizers.cmake), each in its own dir, GCC, -O1, only

@@ -20,11 +20,12 @@ import os
 import statistics
 import time
 
+import bvkit
 import numpy as np
 
-import bvkit
-
-MESHES = os.environ.get("BVKIT_MESHES", os.path.join(os.path.dirname(__file__), "..", "..", "shared", "meshes"))
+MESHES = os.environ.get(
+    "BVKIT_MESHES", os.path.join(os.path.dirname(__file__), "..", "..", "shared", "meshes")
+)
 ALL = ["frog", "chair", "tiger", "bunny", "horse", "golfball", "hand"]
 
 
@@ -113,7 +114,15 @@ def fcl_rows(v, f, reps):
         m.addSubModel(v64, f32)
         m.endModel()
 
-    return [("python-fcl OBBRSS", "mean", median_ms(build, reps), Ms([float("nan")], [float("nan")]), float("nan"))]
+    return [
+        (
+            "python-fcl OBBRSS",
+            "mean",
+            median_ms(build, reps),
+            Ms([float("nan")], [float("nan")]),
+            float("nan"),
+        )
+    ]
 
 
 def bvkit_rows(v, f, reps, threads, fitted):
@@ -141,17 +150,33 @@ def main():
     parser.add_argument("--meshes", default=",".join(ALL))
     parser.add_argument("--reps", type=int, default=5)
     parser.add_argument("--threads", type=int, default=1)
-    parser.add_argument("--fitted-below", type=int, default=100000,
-                        help="bvkit's OBB and sphere trees only on meshes of fewer triangles (slow)")
+    parser.add_argument(
+        "--fitted-below",
+        type=int,
+        default=100000,
+        help="bvkit's OBB and sphere trees only on meshes of fewer triangles (slow)",
+    )
     args = parser.parse_args()
-    print(f"one run, threads={args.threads} for bvkit (the peers are single-threaded), medians of {args.reps}")
-    print("| mesh | triangles | tree | split | build CPU ms (wall) | refit CPU ms (wall) | bytes/triangle |")
+    print(
+        f"one run, threads={args.threads} for bvkit (the peers are single-threaded), medians "
+        f"of {args.reps}"
+    )
+    print(
+        "| mesh | triangles | tree | split | build CPU ms (wall) | refit CPU ms (wall) | "
+        "bytes/triangle |"
+    )
     print("|---|---:|---|---|---:|---:|---:|")
     for name in args.meshes.split(","):
         v, f = load(name)
-        for tree, split, b, r, mem in bvkit_rows(v, f, args.reps, args.threads, len(f) < args.fitted_below) + coal_rows(v, f, args.reps) + fcl_rows(
-                v, f, args.reps):
-            print(f"| {name} | {len(f)} | {tree} | {split} | {b:.1f} | {r:.1f} | {mem:.0f} |", flush=True)
+        for tree, split, b, r, mem in (
+            bvkit_rows(v, f, args.reps, args.threads, len(f) < args.fitted_below)
+            + coal_rows(v, f, args.reps)
+            + fcl_rows(v, f, args.reps)
+        ):
+            print(
+                f"| {name} | {len(f)} | {tree} | {split} | {b:.1f} | {r:.1f} | {mem:.0f} |",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

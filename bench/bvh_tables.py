@@ -33,8 +33,20 @@ DOC = os.path.join(ROOT, "docs", "bvh.md")
 BEGIN, END = "<!-- bvh_tables.py: begin -->", "<!-- bvh_tables.py: end -->"
 MESHES = ["frog", "chair", "tiger", "bunny", "horse", "golfball", "hand"]
 ICO = "icosphere_1.3M"
-ALL_BV = ["aabb", "kdop6", "kdop14", "kdop18", "kdop26", "sphere:ritter", "sphere:epos6", "sphere:epos26",
-          "sphere:exact", "obb:dito26", "obb:dito14", "obb:pca"]
+ALL_BV = [
+    "aabb",
+    "kdop6",
+    "kdop14",
+    "kdop18",
+    "kdop26",
+    "sphere:ritter",
+    "sphere:epos6",
+    "sphere:epos26",
+    "sphere:exact",
+    "obb:dito26",
+    "obb:dito14",
+    "obb:pca",
+]
 
 
 def load_avg():
@@ -49,7 +61,10 @@ def run_csv(cmd, out_path, log):
         sys.exit(f"{cmd[0]} failed ({res.returncode}):\n{res.stderr}")
     with open(out_path, "w") as f:
         f.write(res.stdout)
-    log.append(f"{os.path.basename(cmd[0])} {' '.join(cmd[1:])}: {time.time() - t:.0f} s wall, load after {load_avg()}")
+    log.append(
+        f"{os.path.basename(cmd[0])} {' '.join(cmd[1:])}: {time.time() - t:.0f} s wall, load "
+        f"after {load_avg()}"
+    )
 
 
 def read(path):
@@ -60,10 +75,11 @@ def read(path):
 
 
 def python_vs_cpp(build_dir, out, reps, log, rounds=4):
-    """bvkit.bvh from Python and bvh_build (C++), alternated `rounds` times, same input (float32 as stored)."""
+    """bvkit.bvh from Python and bvh_build (C++), alternated `rounds` times, same input "
+    "(float32 as stored)."""
+    import bvkit
     import numpy as np
 
-    import bvkit
     sys.path.insert(0, os.path.join(ROOT, "bench"))
     from bvh_peers import load
 
@@ -76,9 +92,24 @@ def python_vs_cpp(build_dir, out, reps, log, rounds=4):
     cpp = {}
     py = {}
     for rnd in range(rounds):
-        res = subprocess.run([os.path.join(build_dir, "bench", "bvh_build"), "--csv", "--meshes", "hand", "--no-ico",
-                              "--bv", "aabb,kdop26", "--threads", "1", "--reps", str(reps)],
-                             capture_output=True, text=True, check=True)
+        res = subprocess.run(
+            [
+                os.path.join(build_dir, "bench", "bvh_build"),
+                "--csv",
+                "--meshes",
+                "hand",
+                "--no-ico",
+                "--bv",
+                "aabb,kdop26",
+                "--threads",
+                "1",
+                "--reps",
+                str(reps),
+            ],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
         for r in csv.DictReader(io.StringIO(res.stdout)):
             cpp.setdefault((r["bv"], r["split"]), []).append(float(r["build_cpu_ms"]))
         for bv, split in configs:
@@ -123,8 +154,11 @@ def tables(out):
 
     def peer_table(rows, peer, trees):
         i = index(rows, "mesh", "system", "tree")
-        md.append(f"| mesh | triangles | " + " | ".join(
-            f"bvkit {b} ms | {peer} {p} ms | {peer} / bvkit" for b, p in trees) + " |")
+        md.append(
+            "| mesh | triangles | "
+            + " | ".join(f"bvkit {b} ms | {peer} {p} ms | {peer} / bvkit" for b, p in trees)
+            + " |"
+        )
         md.append("|---|---:|" + "---:|---:|---:|" * len(trees))
         ratios = {t: [] for t in trees}
         for m in meshes:
@@ -142,70 +176,109 @@ def tables(out):
         return ratios
 
     md.append("### Median split against Coal and FCL (one thread, CPU ms)\n")
-    md.append("Coal 3.0.3 and FCL 0.7 build with their default split (mean along the longest axis); bvkit "
-              "with `split=\"median\"`. Goal: 26-DOP and OBB (DiTO-26) trees at least 20x faster than Coal's "
-              "KDOP24 and OBB builds.\n")
+    md.append(
+        "Coal 3.0.3 and FCL 0.7 build with their default split (mean along the longest axis); "
+        'bvkit with `split="median"`. Goal: 26-DOP and OBB (DiTO-26) trees at least 20x '
+        "faster than Coal's KDOP24 and OBB builds.\n"
+    )
     trees = [("kdop26", "kdop24"), ("obb:dito26", "obb"), ("aabb", "aabb")]
     if coal:
         r = peer_table(coal, "coal", trees)
         md.append("")
-        md.append("Median over the meshes of Coal / bvkit: " + ", ".join(
-            f"{b} vs {p} {statistics.median(v):.2f}x" for (b, p), v in r.items() if v) + ".\n")
+        md.append(
+            "Median over the meshes of Coal / bvkit: "
+            + ", ".join(f"{b} vs {p} {statistics.median(v):.2f}x" for (b, p), v in r.items() if v)
+            + ".\n"
+        )
     else:
         md.append("Coal not installed (make bvh-peers): skipped.\n")
     if fcl:
         r = peer_table(fcl, "fcl", trees)
         md.append("")
-        md.append("Median over the meshes of FCL / bvkit: " + ", ".join(
-            f"{b} vs {p} {statistics.median(v):.2f}x" for (b, p), v in r.items() if v) + ".\n")
+        md.append(
+            "Median over the meshes of FCL / bvkit: "
+            + ", ".join(f"{b} vs {p} {statistics.median(v):.2f}x" for (b, p), v in r.items() if v)
+            + ".\n"
+        )
     else:
         md.append("FCL not installed (make bvh-peers): skipped.\n")
 
     md.append("### Binned SAH against Embree (one thread, CPU ms), and tree quality\n")
     if emb:
-        md.append("Embree 3.13.5 (Debian), `rtcBuildBVH` with user callbacks, `RTC_BUILD_QUALITY_MEDIUM`, "
-                  "binary, leaves up to 4, device `threads=1`; its time includes the primitive boxes from the "
-                  "triangles (as bvkit's does). SAH cost: the same formula on both trees (inner nodes' area plus "
-                  "leaves' area times primitives, over the root's). Goals: AABB no slower than Embree; 26-DOP "
-                  "SAH at most 1.3x the AABB SAH; SAH cost within 5 % of Embree's.\n")
+        md.append(
+            "Embree 3.13.5 (Debian), `rtcBuildBVH` with user callbacks, "
+            "`RTC_BUILD_QUALITY_MEDIUM`, "
+            "binary, leaves up to 4, device `threads=1`; its time includes the primitive "
+            "boxes from the "
+            "triangles (as bvkit's does). SAH cost: the same formula on both trees (inner "
+            "nodes' area plus "
+            "leaves' area times primitives, over the root's). Goals: AABB no slower than "
+            "Embree; 26-DOP "
+            "SAH at most 1.3x the AABB SAH; SAH cost within 5 % of Embree's.\n"
+        )
         i = index(emb, "mesh", "system", "tree")
-        md.append("| mesh | triangles | bvkit AABB ms | Embree ms | Embree / bvkit | bvkit 26-DOP ms | 26-DOP / AABB | "
-                  "SAH cost bvkit | SAH cost Embree | bvkit / Embree | spread bvkit / Embree |")
+        md.append(
+            "| mesh | triangles | bvkit AABB ms | Embree ms | Embree / bvkit | bvkit 26-DOP "
+            "ms | 26-DOP / AABB | "
+            "SAH cost bvkit | SAH cost Embree | bvkit / Embree | spread bvkit / Embree |"
+        )
         md.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
         rs, ks, qs = [], [], []
         for m in meshes:
-            a, k, e = i.get((m, "bvkit", "aabb")), i.get((m, "bvkit", "kdop26")), i.get((m, "embree", "aabb"))
+            a, k, e = (
+                i.get((m, "bvkit", "aabb")),
+                i.get((m, "bvkit", "kdop26")),
+                i.get((m, "embree", "aabb")),
+            )
             if not (a and k and e):
                 continue
-            ta, tk, te = float(a["build_cpu_ms"]), float(k["build_cpu_ms"]), float(e["build_cpu_ms"])
+            ta, tk, te = (
+                float(a["build_cpu_ms"]),
+                float(k["build_cpu_ms"]),
+                float(e["build_cpu_ms"]),
+            )
             sa, se = float(a["sah_cost"]), float(e["sah_cost"])
             rs.append(te / ta), ks.append(tk / ta), qs.append(sa / se)
-            md.append(f"| {m} | {tri[m]} | {fmt(ta)} | {fmt(te)} | {te / ta:.2f} | {fmt(tk)} | {tk / ta:.2f} | "
-                      f"{sa:.2f} | {se:.2f} | {sa / se:.3f} | {float(a['build_spread']):.2f} / "
-                      f"{float(e['build_spread']):.2f} |")
+            md.append(
+                f"| {m} | {tri[m]} | {fmt(ta)} | {fmt(te)} | {te / ta:.2f} | {fmt(tk)} | "
+                f"{tk / ta:.2f} | "
+                f"{sa:.2f} | {se:.2f} | {sa / se:.3f} | {float(a['build_spread']):.2f} / "
+                f"{float(e['build_spread']):.2f} |"
+            )
         md.append("")
-        md.append(f"Medians over the meshes: Embree / bvkit AABB {statistics.median(rs):.2f}x, 26-DOP / AABB "
-                  f"{statistics.median(ks):.2f}x, SAH cost bvkit / Embree {statistics.median(qs):.3f}.\n")
+        md.append(
+            f"Medians over the meshes: Embree / bvkit AABB {statistics.median(rs):.2f}x, "
+            "26-DOP / AABB "
+            f"{statistics.median(ks):.2f}x, SAH cost bvkit / Embree {statistics.median(qs):.3f}.\n"
+        )
     else:
         md.append("Embree not installed (make bvh-peers): skipped.\n")
 
     md.append("### Every volume type (bvkit, one thread, build CPU ms)\n")
-    md.append("`bvh_build`: medians of 5 (spheres and OBBs on meshes above 50k triangles: 1 run).\n")
+    md.append(
+        "`bvh_build`: medians of 5 (spheres and OBBs on meshes above 50k triangles: 1 run).\n"
+    )
     i = index(b1, "mesh", "bv", "split", "threads")
     md.append("| bv | split | " + " | ".join(meshes) + " |")
     md.append("|---|---|" + "---:|" * len(meshes))
     for bv in ALL_BV:
         for split in ("median", "sah"):
-            cells = [fmt(float(i[(m, bv, split, "1")]["build_cpu_ms"])) if (m, bv, split, "1") in i else "-"
-                     for m in meshes]
+            cells = [
+                fmt(float(i[(m, bv, split, "1")]["build_cpu_ms"]))
+                if (m, bv, split, "1") in i
+                else "-"
+                for m in meshes
+            ]
             md.append(f"| {bv} | {split} | " + " | ".join(cells) + " |")
     md.append("")
 
     md.append("### Two threads against one (the 1.3M-triangle icosphere, wall ms)\n")
-    md.append("Goal: at least 1.7x. Wall time is what threads change, and on this VM (2 cores, load 5-13 "
-              "from other work during the run, below) the second core was mostly someone else's: these "
-              "ratios measure the load, not the build, and need a quiet machine. The CPU column is the "
-              "process CPU time of the one-thread build.\n")
+    md.append(
+        "Goal: at least 1.7x. Wall time is what threads change, and on this VM (2 cores, load 5-13 "
+        "from other work during the run, below) the second core was mostly someone else's: these "
+        "ratios measure the load, not the build, and need a quiet machine. The CPU column is the "
+        "process CPU time of the one-thread build.\n"
+    )
     md.append("| bv | split | 1 thread CPU ms | 1 thread wall ms | 2 threads wall ms | speed-up |")
     md.append("|---|---|---:|---:|---:|---:|")
     for bv in ALL_BV:
@@ -213,63 +286,98 @@ def tables(out):
             a, b = i.get((ICO, bv, split, "1")), i.get((ICO, bv, split, "2"))
             if a and b:
                 wa, wb = float(a["build_ms"]), float(b["build_ms"])
-                md.append(f"| {bv} | {split} | {fmt(float(a['build_cpu_ms']))} | {fmt(wa)} | {fmt(wb)} | "
-                          f"{wa / wb:.2f} |")
+                md.append(
+                    f"| {bv} | {split} | {fmt(float(a['build_cpu_ms']))} | {fmt(wa)} | {fmt(wb)} | "
+                    f"{wa / wb:.2f} |"
+                )
     md.append("")
 
     md.append("### Refit (one thread, CPU ms)\n")
-    md.append("Goal: the 26-DOP refit no slower than Coal's AABB refit (bottom-up, `endUpdateModel(true, true)`). "
-              "bvkit's refit recomputes every volume from the moved vertices (median-split trees).\n")
+    md.append(
+        "Goal: the 26-DOP refit no slower than Coal's AABB refit (bottom-up, "
+        "`endUpdateModel(true, true)`). "
+        "bvkit's refit recomputes every volume from the moved vertices (median-split trees).\n"
+    )
     if coal:
         ic = index(coal, "mesh", "system", "tree")
-        md.append("| mesh | bvkit 26-DOP refit | bvkit AABB refit | Coal AABB refit | Coal / bvkit 26-DOP | "
-                  "Coal KDOP24 refit | Coal OBB refit | bvkit OBB refit |")
+        md.append(
+            "| mesh | bvkit 26-DOP refit | bvkit AABB refit | Coal AABB refit | Coal / bvkit "
+            "26-DOP | "
+            "Coal KDOP24 refit | Coal OBB refit | bvkit OBB refit |"
+        )
         md.append("|---|---:|---:|---:|---:|---:|---:|---:|")
         for m in meshes:
-            k, a, ca = ic.get((m, "bvkit", "kdop26")), ic.get((m, "bvkit", "aabb")), ic.get((m, "coal", "aabb"))
-            ck, co, bo = ic.get((m, "coal", "kdop24")), ic.get((m, "coal", "obb")), ic.get((m, "bvkit", "obb:dito26"))
+            k, a, ca = (
+                ic.get((m, "bvkit", "kdop26")),
+                ic.get((m, "bvkit", "aabb")),
+                ic.get((m, "coal", "aabb")),
+            )
+            ck, co, bo = (
+                ic.get((m, "coal", "kdop24")),
+                ic.get((m, "coal", "obb")),
+                ic.get((m, "bvkit", "obb:dito26")),
+            )
             if not (k and a and ca):
                 continue
             tk, tca = float(k["refit_cpu_ms"]), float(ca["refit_cpu_ms"])
-            md.append(f"| {m} | {fmt(tk, 2)} | {fmt(float(a['refit_cpu_ms']), 2)} | {fmt(tca, 2)} | {tca / tk:.2f} | "
-                      f"{fmt(float(ck['refit_cpu_ms']), 2) if ck else '-'} | "
-                      f"{fmt(float(co['refit_cpu_ms']), 2) if co else '-'} | "
-                      f"{fmt(float(bo['refit_cpu_ms']), 2) if bo else '-'} |")
+            md.append(
+                f"| {m} | {fmt(tk, 2)} | {fmt(float(a['refit_cpu_ms']), 2)} | {fmt(tca, 2)} | "
+                f"{tca / tk:.2f} | "
+                f"{fmt(float(ck['refit_cpu_ms']), 2) if ck else '-'} | "
+                f"{fmt(float(co['refit_cpu_ms']), 2) if co else '-'} | "
+                f"{fmt(float(bo['refit_cpu_ms']), 2) if bo else '-'} |"
+            )
         md.append("")
     md.append("Every type (bvh_build, median and SAH trees):\n")
     md.append("| bv | split | " + " | ".join(meshes) + " |")
     md.append("|---|---|" + "---:|" * len(meshes))
     for bv in ALL_BV:
         for split in ("median", "sah"):
-            cells = [fmt(float(i[(m, bv, split, "1")]["refit_cpu_ms"]), 2) if (m, bv, split, "1") in i else "-"
-                     for m in meshes]
+            cells = [
+                fmt(float(i[(m, bv, split, "1")]["refit_cpu_ms"]), 2)
+                if (m, bv, split, "1") in i
+                else "-"
+                for m in meshes
+            ]
             md.append(f"| {bv} | {split} | " + " | ".join(cells) + " |")
     md.append("")
 
     md.append("### Memory (bytes per triangle, hand)\n")
-    md.append("bvkit: `TreeBytes()` (nodes, volumes, primitive order, and the 12-byte face copy refit reads; "
-              "'without faces' leaves that out). Coal and FCL: `memUsage()` (their vertices, triangles, nodes "
-              "and volumes). Goal: at most 64 for the AABB and 26-DOP trees.\n")
+    md.append(
+        "bvkit: `TreeBytes()` (nodes, volumes, primitive order, and the 12-byte face copy "
+        "refit reads; "
+        "'without faces' leaves that out). Coal and FCL: `memUsage()` (their vertices, "
+        "triangles, nodes "
+        "and volumes). Goal: at most 64 for the AABB and 26-DOP trees.\n"
+    )
     md.append("| tree | split | bytes / triangle | without faces |")
     md.append("|---|---|---:|---:|")
     for bv in ALL_BV:
         for split in ("median", "sah"):
             r = i.get(("hand", bv, split, "1"))
             if r:
-                md.append(f"| bvkit {bv} | {split} | {float(r['bytes_per_triangle']):.1f} | "
-                          f"{float(r['bytes_per_triangle_without_faces']):.1f} |")
+                md.append(
+                    f"| bvkit {bv} | {split} | {float(r['bytes_per_triangle']):.1f} | "
+                    f"{float(r['bytes_per_triangle_without_faces']):.1f} |"
+                )
     for rows, peer in ((coal, "Coal"), (fcl, "FCL")):
         for r in rows:
             if r["mesh"] == "hand" and r["system"] != "bvkit":
-                md.append(f"| {peer} {r['tree']} | {r['split']} | {float(r['bytes_per_triangle']):.1f} | - |")
+                md.append(
+                    f"| {peer} {r['tree']} | {r['split']} | "
+                    f"{float(r['bytes_per_triangle']):.1f} | - |"
+                )
     md.append("")
 
     md.append("### From Python (hand, one thread, CPU ms)\n")
-    md.append("`bvkit.bvh(vertices_float32, faces_int64, ...)` against `bvh_build` (C++) on the same input, "
-              "alternated (4 rounds of 5 builds each), medians of the rounds' medians. Goal: within 5 %. "
-              "Python below 1 is the harness, not Python: bvh_build assigns each new tree over the "
-              "previous one (so each build allocates while the old tree is alive), the Python loop drops "
-              "each tree before the next build.\n")
+    md.append(
+        "`bvkit.bvh(vertices_float32, faces_int64, ...)` against `bvh_build` (C++) on the "
+        "same input, "
+        "alternated (4 rounds of 5 builds each), medians of the rounds' medians. Goal: within 5 %. "
+        "Python below 1 is the harness, not Python: bvh_build assigns each new tree over the "
+        "previous one (so each build allocates while the old tree is alive), the Python loop drops "
+        "each tree before the next build.\n"
+    )
     if pyc:
         md.append("| bv | split | C++ ms | Python ms | Python / C++ |")
         md.append("|---|---|---:|---:|---:|")
@@ -282,6 +390,7 @@ def tables(out):
 
 def goal_summary(b1, emb, coal, fcl, pyc):
     """One line per goal of issue 21: the median over the meshes (min - max), met or not."""
+
     def ratios(rows, num, den, field="build_cpu_ms"):
         i = index(rows, "mesh", "system", "tree")
         out = []
@@ -295,33 +404,95 @@ def goal_summary(b1, emb, coal, fcl, pyc):
             return f"- {goal}: not measured"
         med = statistics.median(vals)
         met = sum(1 for v in vals if ok(v))
-        return (f"- {goal}: median {fmt_.format(med)} (range {fmt_.format(min(vals))} - {fmt_.format(max(vals))}); "
-                f"met on {met} of {len(vals)} {what}")
+        return (
+            f"- {goal}: median {fmt_.format(med)} (range {fmt_.format(min(vals))} - "
+            f"{fmt_.format(max(vals))}); "
+            f"met on {met} of {len(vals)} {what}"
+        )
 
     out = ["Against the goals of issue 21 (medians over the meshes, one thread, CPU time):", ""]
-    out.append(line("26-DOP median build, Coal KDOP24 / bvkit (goal >= 20x)",
-                    ratios(coal, ("coal", "kdop24"), ("bvkit", "kdop26")), lambda x: x >= 20))
-    out.append(line("OBB (DiTO-26) median build, Coal OBB / bvkit (goal >= 20x)",
-                    ratios(coal, ("coal", "obb"), ("bvkit", "obb:dito26")), lambda x: x >= 20))
-    out.append(line("AABB SAH build, Embree / bvkit (goal >= 1)",
-                    ratios(emb, ("embree", "aabb"), ("bvkit", "aabb")), lambda x: x >= 1))
-    out.append(line("26-DOP SAH / AABB SAH build (goal <= 1.3x)",
-                    ratios(emb, ("bvkit", "kdop26"), ("bvkit", "aabb")), lambda x: x <= 1.3))
-    out.append(line("SAH cost, bvkit AABB / Embree (goal within 5 %)",
-                    ratios(emb, ("bvkit", "aabb"), ("embree", "aabb"), "sah_cost"), lambda x: x <= 1.05, "{:.3f}"))
-    out.append(line("Refit, Coal AABB / bvkit 26-DOP (goal >= 1)",
-                    ratios(coal, ("coal", "aabb"), ("bvkit", "kdop26"), "refit_cpu_ms"), lambda x: x >= 1))
+    out.append(
+        line(
+            "26-DOP median build, Coal KDOP24 / bvkit (goal >= 20x)",
+            ratios(coal, ("coal", "kdop24"), ("bvkit", "kdop26")),
+            lambda x: x >= 20,
+        )
+    )
+    out.append(
+        line(
+            "OBB (DiTO-26) median build, Coal OBB / bvkit (goal >= 20x)",
+            ratios(coal, ("coal", "obb"), ("bvkit", "obb:dito26")),
+            lambda x: x >= 20,
+        )
+    )
+    out.append(
+        line(
+            "AABB SAH build, Embree / bvkit (goal >= 1)",
+            ratios(emb, ("embree", "aabb"), ("bvkit", "aabb")),
+            lambda x: x >= 1,
+        )
+    )
+    out.append(
+        line(
+            "26-DOP SAH / AABB SAH build (goal <= 1.3x)",
+            ratios(emb, ("bvkit", "kdop26"), ("bvkit", "aabb")),
+            lambda x: x <= 1.3,
+        )
+    )
+    out.append(
+        line(
+            "SAH cost, bvkit AABB / Embree (goal within 5 %)",
+            ratios(emb, ("bvkit", "aabb"), ("embree", "aabb"), "sah_cost"),
+            lambda x: x <= 1.05,
+            "{:.3f}",
+        )
+    )
+    out.append(
+        line(
+            "Refit, Coal AABB / bvkit 26-DOP (goal >= 1)",
+            ratios(coal, ("coal", "aabb"), ("bvkit", "kdop26"), "refit_cpu_ms"),
+            lambda x: x >= 1,
+        )
+    )
     i = index(b1, "mesh", "bv", "split", "threads")
-    two = [float(i[(ICO, bv, sp, "1")]["build_ms"]) / float(i[(ICO, bv, sp, "2")]["build_ms"])
-           for bv in ("aabb", "kdop26") for sp in ("median", "sah") if (ICO, bv, sp, "2") in i]
-    out.append(line("Two threads / one, wall, AABB and 26-DOP trees of the 1.3M icosphere (goal >= 1.7x)", two,
-                    lambda x: x >= 1.7, what="trees"))
+    two = [
+        float(i[(ICO, bv, sp, "1")]["build_ms"]) / float(i[(ICO, bv, sp, "2")]["build_ms"])
+        for bv in ("aabb", "kdop26")
+        for sp in ("median", "sah")
+        if (ICO, bv, sp, "2") in i
+    ]
+    out.append(
+        line(
+            "Two threads / one, wall, AABB and 26-DOP trees of the 1.3M icosphere (goal >= 1.7x)",
+            two,
+            lambda x: x >= 1.7,
+            what="trees",
+        )
+    )
     for bv, label in (("aabb", "AABB"), ("kdop26", "26-DOP")):
         for sp in ("median", "sah"):
-            mem = [float(r["bytes_per_triangle"]) for r in b1 if r["threads"] == "1" and r["bv"] == bv and r["split"] == sp]
-            out.append(line(f"Bytes per triangle, {label} {sp} trees (goal <= 64)", mem, lambda x: x <= 64, "{:.0f}"))
-    out.append(line("Python / C++ build (goal within 5 %)", [float(r["py_ms"]) / float(r["cpp_ms"]) for r in pyc],
-                    lambda x: abs(x - 1) <= 0.05, "{:.3f}", "trees"))
+            mem = [
+                float(r["bytes_per_triangle"])
+                for r in b1
+                if r["threads"] == "1" and r["bv"] == bv and r["split"] == sp
+            ]
+            out.append(
+                line(
+                    f"Bytes per triangle, {label} {sp} trees (goal <= 64)",
+                    mem,
+                    lambda x: x <= 64,
+                    "{:.0f}",
+                )
+            )
+    out.append(
+        line(
+            "Python / C++ build (goal within 5 %)",
+            [float(r["py_ms"]) / float(r["cpp_ms"]) for r in pyc],
+            lambda x: abs(x - 1) <= 0.05,
+            "{:.3f}",
+            "trees",
+        )
+    )
     return "\n".join(out) + "\n"
 
 
@@ -335,11 +506,16 @@ def machine(log):
                     break
     except OSError:
         pass
-    commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True,
-                            text=True).stdout.strip()
-    lines = [f"Machine: {cpu}, {os.cpu_count()} logical CPUs, {platform.system()} {platform.release()}; "
-             f"commit {commit}; {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}. Load averages (1/5/15 min) "
-             "after each program:", ""]
+    commit = subprocess.run(
+        ["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True, text=True
+    ).stdout.strip()
+    lines = [
+        f"Machine: {cpu}, {os.cpu_count()} logical CPUs, {platform.system()} {platform.release()}; "
+        f"commit {commit}; {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}. Load "
+        "averages (1/5/15 min) "
+        "after each program:",
+        "",
+    ]
     lines += [f"- {x}" for x in log]
     return "\n".join(lines)
 
@@ -352,9 +528,15 @@ def main():
     ap.add_argument("--reuse", action="store_true", help="use the CSVs already in --out")
     ap.add_argument("--no-docs", action="store_true")
     ap.add_argument("--serial", action="store_true", help="one program at a time (a quiet machine)")
-    ap.add_argument("--only", default="", help="rerun only these steps (meshes,ico,embree,coal,fcl,python), "
-                    "one after the other, keeping the other CSVs in --out")
-    ap.add_argument("--rounds", type=int, default=4, help="alternations of the Python/C++ comparison")
+    ap.add_argument(
+        "--only",
+        default="",
+        help="rerun only these steps (meshes,ico,embree,coal,fcl,python), "
+        "one after the other, keeping the other CSVs in --out",
+    )
+    ap.add_argument(
+        "--rounds", type=int, default=4, help="alternations of the Python/C++ comparison"
+    )
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     log_path = os.path.join(args.out, "log.txt")
@@ -365,8 +547,19 @@ def main():
     if args.only:
         bench = os.path.join(args.build, "bench")
         reps = ["--reps", str(args.reps)]
-        steps = {"meshes": [os.path.join(bench, "bvh_build"), "--csv", "--no-ico", "--threads", "1"] + reps,
-                 "ico": [os.path.join(bench, "bvh_build"), "--csv", "--meshes", "none", "--threads", "1,2"] + reps}
+        steps = {
+            "meshes": [os.path.join(bench, "bvh_build"), "--csv", "--no-ico", "--threads", "1"]
+            + reps,
+            "ico": [
+                os.path.join(bench, "bvh_build"),
+                "--csv",
+                "--meshes",
+                "none",
+                "--threads",
+                "1,2",
+            ]
+            + reps,
+        }
         names = {"meshes": "bvkit_meshes.csv", "ico": "bvkit_ico.csv"}
         for step in args.only.split(","):
             log = [x for x in log if not x.startswith(f"rerun {step}:")]
@@ -387,9 +580,17 @@ def main():
         reps = ["--reps", str(args.reps)]
         # Two streams at once (bvkit alone; the peers beside bvkit, then Python): every ratio
         # below comes from one process, so running them side by side changes load, not ratios.
-        stream_a = [([os.path.join(bench, "bvh_build"), "--csv", "--no-ico", "--threads", "1"] + reps, "bvkit_meshes.csv"),
-                    ([os.path.join(bench, "bvh_build"), "--csv", "--meshes", "none", "--threads", "1,2"] + reps,
-                     "bvkit_ico.csv")]
+        stream_a = [
+            (
+                [os.path.join(bench, "bvh_build"), "--csv", "--no-ico", "--threads", "1"] + reps,
+                "bvkit_meshes.csv",
+            ),
+            (
+                [os.path.join(bench, "bvh_build"), "--csv", "--meshes", "none", "--threads", "1,2"]
+                + reps,
+                "bvkit_ico.csv",
+            ),
+        ]
         stream_b = []
         for peer in ("embree", "coal", "fcl"):
             exe = os.path.join(bench, f"bvh_peers_{peer}")
@@ -411,6 +612,7 @@ def main():
             run_stream(stream_a + stream_b, True)
         else:
             import threading
+
             t = threading.Thread(target=run_stream, args=(stream_a, False))
             t.start()
             run_stream(stream_b, True)

@@ -11,21 +11,53 @@ import os
 import pickle
 from fractions import Fraction
 
+import bvkit
 import numpy as np
 import pytest
 
-import bvkit
-
-MESHES = os.environ.get("BVKIT_MESHES", os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared", "meshes"))
+MESHES = os.environ.get(
+    "BVKIT_MESHES", os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared", "meshes")
+)
 
 
 def icosphere(levels=2, perturb=0.2, seed=0, dtype=np.float64):
     t = (1 + 5**0.5) / 2
-    v = [[-1, t, 0], [1, t, 0], [-1, -t, 0], [1, -t, 0], [0, -1, t], [0, 1, t], [0, -1, -t], [0, 1, -t],
-         [t, 0, -1], [t, 0, 1], [-t, 0, -1], [-t, 0, 1]]
-    f = [[0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2],
-         [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5], [2, 4, 11],
-         [6, 2, 10], [8, 6, 7], [9, 8, 1]]
+    v = [
+        [-1, t, 0],
+        [1, t, 0],
+        [-1, -t, 0],
+        [1, -t, 0],
+        [0, -1, t],
+        [0, 1, t],
+        [0, -1, -t],
+        [0, 1, -t],
+        [t, 0, -1],
+        [t, 0, 1],
+        [-t, 0, -1],
+        [-t, 0, 1],
+    ]
+    f = [
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ]
     for _ in range(levels):
         cache = {}
 
@@ -76,11 +108,17 @@ def check_containment(tree, vertices, faces, nodes=None):
     for i in range(tree.node_count) if nodes is None else nodes:
         pts = vertices[node_vertices(tree, i, faces)]
         if "normals" in vol:
-            assert exactly_inside_slabs(vol["normals"], vol["lo"][i], vol["hi"][i], pts), (tree.bv, i)
+            assert exactly_inside_slabs(vol["normals"], vol["lo"][i], vol["hi"][i], pts), (
+                tree.bv,
+                i,
+            )
         elif "radius" in vol:
             assert exactly_inside_sphere(vol["center"][i], vol["radius"][i], pts), (tree.bv, i)
         else:
-            assert exactly_inside_slabs(vol["axes"][i], vol["lo"][i], vol["hi"][i], pts), (tree.bv, i)
+            assert exactly_inside_slabs(vol["axes"][i], vol["lo"][i], vol["hi"][i], pts), (
+                tree.bv,
+                i,
+            )
 
 
 def check_structure(tree, m):
@@ -96,12 +134,14 @@ def check_structure(tree, m):
     assert np.array_equal(n["count"][left] + n["count"][right], n["count"][inner])
     covered = np.zeros(m, dtype=int)
     for i in np.flatnonzero(leaf):
-        covered[n["first"][i]:n["first"][i] + n["count"][i]] += 1
+        covered[n["first"][i] : n["first"][i] + n["count"][i]] += 1
     assert np.all(covered == 1)
     assert np.array_equal(np.sort(tree.primitives), np.arange(m))
 
 
-@pytest.mark.parametrize("bv", ["aabb", "kdop14", "kdop26", "sphere:epos26", "sphere:exact", "obb:dito26"])
+@pytest.mark.parametrize(
+    "bv", ["aabb", "kdop14", "kdop26", "sphere:epos26", "sphere:exact", "obb:dito26"]
+)
 @pytest.mark.parametrize("split", ["sah", "median"])
 def test_structure_and_exact_containment(bv, split):
     v, f = icosphere(2, 0.3, 1)
