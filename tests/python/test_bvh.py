@@ -14,6 +14,7 @@ from fractions import Fraction
 import bvkit
 import numpy as np
 import pytest
+from bvkit._meshes import _icosphere
 
 MESHES = os.environ.get(
     "BVKIT_MESHES", os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared", "meshes")
@@ -21,62 +22,12 @@ MESHES = os.environ.get(
 
 
 def icosphere(levels=2, perturb=0.2, seed=0, dtype=np.float64):
-    t = (1 + 5**0.5) / 2
-    v = [
-        [-1, t, 0],
-        [1, t, 0],
-        [-1, -t, 0],
-        [1, -t, 0],
-        [0, -1, t],
-        [0, 1, t],
-        [0, -1, -t],
-        [0, 1, -t],
-        [t, 0, -1],
-        [t, 0, 1],
-        [-t, 0, -1],
-        [-t, 0, 1],
-    ]
-    f = [
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ]
-    for _ in range(levels):
-        cache = {}
-
-        def mid(a, b):
-            key = (min(a, b), max(a, b))
-            if key not in cache:
-                cache[key] = len(v)
-                v.append([(v[a][c] + v[b][c]) / 2 for c in range(3)])
-            return cache[key]
-
-        nf = []
-        for a, b, c in f:
-            ab, bc, ca = mid(a, b), mid(b, c), mid(c, a)
-            nf += [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]
-        f = nf
-    v = np.array(v)
+    """The subdivided icosahedron (bvkit's to_trimesh sphere mesh), each vertex moved
+    radially by a random factor in [1 - perturb, 1 + perturb] (seeded)."""
+    v, f = _icosphere(levels)
     rng = np.random.default_rng(seed)
-    v *= (rng.uniform(1 - perturb, 1 + perturb, len(v)) / np.linalg.norm(v, axis=1))[:, None]
-    return v.astype(dtype), np.array(f, dtype=np.int64)
+    v = v * rng.uniform(1 - perturb, 1 + perturb, len(v))[:, None]
+    return v.astype(dtype), f
 
 
 def node_vertices(tree, i, faces_or_none):
