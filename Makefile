@@ -94,6 +94,14 @@ ASAN_TESTS := aabb_test kdop_test sphere_test min_sphere_solver_test validation_
               batch_test hostile_test degenerate_test obb_test passes_test finish_test \
               partial_test obb_minimal_test tri_tri_test bvh_build_test collide_test
 TSAN_TESTS := parallel_test batch_test bvh_build_test collide_test
+# A binary's tests under a sanitizer can be narrowed to a gtest filter, for CI
+# time: the BVH tests' seven shared meshes and every-target byte comparison
+# (1m44 under ASan) run in the plain build; TSan gets the tests that run the
+# BVH build, fit and refit and the collision traversal on several threads.
+SAN_FILTER_asan_bvh_build_test := -Shared/*:BvhBuild.SameBytesForEveryThreadCountAndTarget
+SAN_FILTER_tsan_bvh_build_test := BvhBuild.SameBytesWithParallelBinning:BvhBuild.SphereAndObbTreesContainTheirVertices:BvhRefit.*
+SAN_FILTER_tsan_collide_test   := Collide.ThreadCounts*
+san_filter = --gtest_filter='$(if $(SAN_FILTER_$(1)_$(2)),$(SAN_FILTER_$(1)_$(2)),*)'
 FUZZ_SECONDS ?= 45
 
 test-asan: apt
@@ -102,18 +110,19 @@ test-asan: apt
 	cmake --build build/asan -j $(JOBS) --target $(ASAN_TESTS)
 	@# JOBS binaries at a time (each mostly single-threaded), each into its own
 	@# log; a failing binary's log is printed and fails the step.
-	@mkdir -p build/asan/logs; printf '%s\n' $(ASAN_TESTS) | xargs -P $(JOBS) -I{} sh -c \
-	  'if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-	      build/asan/tests/cpp/{} --gtest_brief=1 >build/asan/logs/{}.log 2>&1; then echo "asan: {} passed"; \
-	   else echo "asan: {} FAILED"; cat build/asan/logs/{}.log; exit 255; fi'
+	@mkdir -p build/asan/logs; printf '%s\n' $(foreach t,$(ASAN_TESTS),"$(t) $(call san_filter,asan,$(t))") | \
+	  xargs -d '\n' -P $(JOBS) -I{} sh -c 'set -- {}; \
+	  if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	      build/asan/tests/cpp/$$1 --gtest_brief=1 "$$2" >build/asan/logs/$$1.log 2>&1; then echo "asan: $$1 passed"; \
+	   else echo "asan: $$1 FAILED"; cat build/asan/logs/$$1.log; exit 255; fi'
 
 test-tsan: apt
 	$(STAMP)
 	cmake -S . -B build/tsan $(SAN_CMAKE) -DBVKIT_SANITIZE=thread >/dev/null
 	cmake --build build/tsan -j $(JOBS) --target $(TSAN_TESTS)
-	@for t in $(TSAN_TESTS); do echo "tsan: $$t"; \
+	@$(foreach t,$(TSAN_TESTS),echo "tsan: $(t)" && \
 	  TSAN_OPTIONS="halt_on_error=1 history_size=7 report_atomic_races=0 suppressions=$(abspath tests/sanitizers/tsan.supp)" \
-	  build/tsan/tests/cpp/$$t --gtest_brief=1 || exit 1; done
+	  build/tsan/tests/cpp/$(t) --gtest_brief=1 $(call san_filter,tsan,$(t)) &&) true
 
 # The libFuzzer target: clang, -fsanitize=fuzzer,address,undefined on the target
 # and the exact checkers, linked against build/cpp's library (tests/fuzz/README.md
