@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bvkit/bvkit.h"
@@ -79,6 +80,10 @@ Options MakeOptions(const std::string& target, int threads);
 /// from 1 to 2**31 - 1. Anything else gives nullopt: the Python layer then
 /// checks it with its own messages (bvkit/_options.py).
 std::optional<Options> PlainOptions(nb::handle target, nb::handle threads);
+/// The text of an exact str (an embedded NUL stays in it, so it matches no
+/// name); nullopt for anything else, including a str that is not UTF-8
+/// encodable (lone surrogates). The view lives as long as the str.
+std::optional<std::string_view> PlainStr(nb::handle object);
 
 
 /// Numpy arrays owning a copy of the values: shape (3,), (n, 3) or (n,).

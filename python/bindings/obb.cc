@@ -51,18 +51,12 @@ nb::tuple ObbOf(const PointsArray& points, const std::string& method_name,
 /// The method a str names (exactly: an embedded NUL is no match); nullopt for
 /// anything else.
 std::optional<ObbMethod> PlainObbMethod(nb::handle name) {
-  if (!PyUnicode_CheckExact(name.ptr())) return std::nullopt;
-  Py_ssize_t size = 0;
-  const char* utf8 = PyUnicode_AsUTF8AndSize(name.ptr(), &size);
-  if (utf8 == nullptr) {
-    PyErr_Clear();  // not UTF-8 encodable (lone surrogates): not a method name
-    return std::nullopt;
-  }
-  const std::string_view text(utf8, static_cast<size_t>(size));
+  const std::optional<std::string_view> text = PlainStr(name);
+  if (!text) return std::nullopt;
   for (int m = static_cast<int>(ObbMethod::kDito14); m <= static_cast<int>(ObbMethod::kMinimal);
        ++m) {
     const auto method = static_cast<ObbMethod>(m);
-    if (text == ObbMethodName(method)) return method;
+    if (*text == ObbMethodName(method)) return method;
   }
   return std::nullopt;
 }

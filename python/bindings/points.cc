@@ -156,18 +156,24 @@ Options MakeOptions(const std::string& target, int threads) {
   return options;
 }
 
+std::optional<std::string_view> PlainStr(nb::handle object) {
+  if (!PyUnicode_CheckExact(object.ptr())) return std::nullopt;
+  Py_ssize_t size = 0;
+  const char* utf8 = PyUnicode_AsUTF8AndSize(object.ptr(), &size);
+  if (utf8 == nullptr) {
+    PyErr_Clear();  // not UTF-8 encodable (lone surrogates): not a name
+    return std::nullopt;
+  }
+  return std::string_view(utf8, static_cast<size_t>(size));
+}
+
 std::optional<Options> PlainOptions(nb::handle target, nb::handle threads) {
   static const std::vector<std::string> available = AvailableTargets();  // fixed per process
   Options options;
   if (!target.is_none()) {
-    if (!PyUnicode_CheckExact(target.ptr())) return std::nullopt;
-    Py_ssize_t size = 0;
-    const char* name = PyUnicode_AsUTF8AndSize(target.ptr(), &size);
-    if (name == nullptr) {
-      PyErr_Clear();  // not UTF-8 encodable (lone surrogates): not a target name
-      return std::nullopt;
-    }
-    options.target.assign(name, static_cast<size_t>(size));
+    const std::optional<std::string_view> name = PlainStr(target);
+    if (!name) return std::nullopt;
+    options.target.assign(name->data(), name->size());
     if (std::find(available.begin(), available.end(), options.target) == available.end()) {
       return std::nullopt;
     }

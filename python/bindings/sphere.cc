@@ -41,18 +41,12 @@ nb::tuple SphereOf(const PointsArray& points, const std::string& method_name,
 /// The method a str names (exactly: an embedded NUL is no match); nullopt for
 /// anything else.
 std::optional<SphereMethod> PlainSphereMethod(nb::handle name) {
-  if (!PyUnicode_CheckExact(name.ptr())) return std::nullopt;
-  Py_ssize_t size = 0;
-  const char* utf8 = PyUnicode_AsUTF8AndSize(name.ptr(), &size);
-  if (utf8 == nullptr) {
-    PyErr_Clear();  // not UTF-8 encodable (lone surrogates): not a method name
-    return std::nullopt;
-  }
-  const std::string_view text(utf8, static_cast<size_t>(size));
+  const std::optional<std::string_view> text = PlainStr(name);
+  if (!text) return std::nullopt;
   for (int m = static_cast<int>(SphereMethod::kRitter); m <= static_cast<int>(SphereMethod::kExact);
        ++m) {
     const auto method = static_cast<SphereMethod>(m);
-    if (text == SphereMethodName(method)) return method;
+    if (*text == SphereMethodName(method)) return method;
   }
   return std::nullopt;
 }
