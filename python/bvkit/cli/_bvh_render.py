@@ -123,15 +123,7 @@ def render_level(
     else:
         ax.scatter(shown[:, 0], shown[:, 1], shown[:, 2], s=0.3, depthshade=False, zorder=1)
     ax.add_collection3d(Line3DCollection(lines, colors=[_LINE_RGB], linewidths=0.5, zorder=2))
-    every = np.concatenate([shown] + lines) if lines else shown
-    center = (every.min(axis=0) + every.max(axis=0)) / 2
-    half = float(np.max(every.max(axis=0) - every.min(axis=0))) / 2 or 1.0
-    ax.set_xlim(center[0] - half, center[0] + half)
-    ax.set_ylim(center[1] - half, center[1] + half)
-    ax.set_zlim(center[2] - half, center[2] + half)
-    ax.set_box_aspect((1, 1, 1), zoom=1.15)
-    ax.view_init(elev=elev, azim=azim)
-    ax.set_axis_off()
+    _render.frame_axes(ax, np.concatenate([shown] + lines) if lines else shown, elev, azim)
     ax.set_title(
         f"{inp.name}: {tree.bv} tree ({split}), level {level}: {len(nodes)} nodes",
         fontsize=9,

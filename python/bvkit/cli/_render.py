@@ -83,6 +83,19 @@ def _light(elev: float, azim: float) -> np.ndarray:
     return np.array([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)])
 
 
+def frame_axes(ax, every, elev, azim) -> None:
+    """A cube of axes around the points `every` (so that no axis is stretched), seen from
+    (elev, azim), without the axes themselves."""
+    center = (every.min(axis=0) + every.max(axis=0)) / 2
+    half = float(np.max(every.max(axis=0) - every.min(axis=0))) / 2 or 1.0
+    ax.set_xlim(center[0] - half, center[0] + half)
+    ax.set_ylim(center[1] - half, center[1] + half)
+    ax.set_zlim(center[2] - half, center[2] + half)
+    ax.set_box_aspect((1, 1, 1), zoom=1.15)
+    ax.view_init(elev=elev, azim=azim)
+    ax.set_axis_off()
+
+
 def render(
     inputs,
     kinds,
@@ -149,15 +162,7 @@ def render(
             ax.add_collection3d(
                 Line3DCollection(lines, colors=[_LINE_RGB], linewidths=0.7, zorder=2)
             )
-            every = np.concatenate([shown] + lines)
-            center = (every.min(axis=0) + every.max(axis=0)) / 2
-            half = float(np.max(every.max(axis=0) - every.min(axis=0))) / 2 or 1.0
-            ax.set_xlim(center[0] - half, center[0] + half)
-            ax.set_ylim(center[1] - half, center[1] + half)
-            ax.set_zlim(center[2] - half, center[2] + half)
-            ax.set_box_aspect((1, 1, 1), zoom=1.15)
-            ax.view_init(elev=elev, azim=azim)
-            ax.set_axis_off()
+            frame_axes(ax, np.concatenate([shown] + lines), elev, azim)
             ax.set_title(f"{inp.name}: {kind.label}", fontsize=9, pad=0)
     fig.subplots_adjust(left=0, right=1, bottom=0.01, top=1 - 0.12 / rows, wspace=0, hspace=0.02)
     _save_png(fig, out_path, dpi)
