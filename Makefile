@@ -20,9 +20,9 @@ APT_PACKAGES := build-essential cmake ninja-build pkg-config libhwy-dev libtbb-d
 PIP_BUILD    := pip scikit-build-core nanobind numpy build auditwheel patchelf
 # hypothesis pinned: the property tests are derandomized (strategies.py), and
 # only a fixed version generates the same examples in every run and on CI.
-PIP_RUNTIME  := ruff==0.17.8 trimesh pytest pytest-xdist hypothesis==6.170.40 matplotlib tqdm scipy dask distributed zarr
+PIP_RUNTIME  := ruff==0.17.8 clang-format==23.1.3 trimesh pytest pytest-xdist hypothesis==6.170.40 matplotlib tqdm scipy dask distributed zarr
 
-.PHONY: setup apt venv install lint stubs build test test-cpp test-python demo clean test-asan test-tsan test-fuzz \
+.PHONY: setup apt venv install lint format stubs build test test-cpp test-python demo clean test-asan test-tsan test-fuzz \
         wheel wheel-all sdist test-wheel test-wheel-all peers bvh-peers
 
 # A step's start time in the log (CI time is budgeted: this is where it goes).
@@ -50,12 +50,20 @@ install: venv
 	$(STAMP)
 	$(PY) -m pip install -q --no-build-isolation --no-deps .
 
-## lint: ruff (pyproject.toml's rules) and its formatter, checking only.
+## lint: ruff (pyproject.toml's rules) and its formatter, and clang-format
+## (.clang-format) over the tracked C++ files, checking only; `make format` rewrites.
 LINT_PATHS := python tests/python tests/fuzz bench scripts
+CXX_SOURCES = $(shell git ls-files '*.cc' '*.h' 2>/dev/null)
 lint: venv
 	$(STAMP)
 	$(VENV)/bin/ruff check $(LINT_PATHS)
 	$(VENV)/bin/ruff format --check $(LINT_PATHS)
+	@echo "clang-format --dry-run -Werror over $(words $(CXX_SOURCES)) C++ files"
+	@$(VENV)/bin/clang-format --dry-run -Werror $(CXX_SOURCES)
+
+format: venv
+	$(VENV)/bin/ruff format $(LINT_PATHS)
+	$(VENV)/bin/clang-format -i $(CXX_SOURCES)
 
 ## stubs: regenerate python/bvkit/_core.pyi from the installed extension (test_stubs.py checks it).
 stubs: install

@@ -28,8 +28,7 @@ void BestCompilerKdop26(const float* xyz, size_t n, float lo[13], float hi[13]) 
   }
   for (size_t i = 0; i < n; ++i) {
     const float x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
-    const float p[13] = {x,         y,         z,     x + y + z, x + y - z, x - y + z, x - y - z,
-                         x + y,     x - y,     x + z, x - z,     y + z,     y - z};
+    const float p[13] = {x, y, z, x + y + z, x + y - z, x - y + z, x - y - z, x + y, x - y, x + z, x - z, y + z, y - z};
     for (int j = 0; j < 13; ++j) {
       l[j] = std::min(l[j], p[j]);
       h[j] = std::max(h[j], p[j]);

@@ -54,9 +54,9 @@ struct Input {
 int main(int argc, char** argv) {
   int reps = 5;
   std::vector<std::string> meshes = bvkit::testing::MeshNames();
-  std::vector<std::string> volumes = {"aabb",          "kdop6",        "kdop14",        "kdop18",      "kdop26",
-                                      "sphere:ritter", "sphere:epos6", "sphere:epos26", "sphere:exact", "obb:dito26",
-                                      "obb:dito14",    "obb:pca"};
+  std::vector<std::string> volumes = {"aabb",         "kdop6",         "kdop14",       "kdop18",
+                                      "kdop26",       "sphere:ritter", "sphere:epos6", "sphere:epos26",
+                                      "sphere:exact", "obb:dito26",    "obb:dito14",   "obb:pca"};
   std::vector<std::string> splits = {"median", "sah"};
   std::vector<int> threads = {1, 2};
   bool ico = true, csv = false, obb_quality = false;
@@ -64,14 +64,21 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
     if (a == "--reps") reps = std::atoi(next().c_str());
-    else if (a == "--meshes") { const std::string m = next(); meshes = m == "none" ? std::vector<std::string>{} : SplitList(m); }
-    else if (a == "--bv") volumes = SplitList(next());
+    else if (a == "--meshes") {
+      const std::string m = next();
+      meshes = m == "none" ? std::vector<std::string>{} : SplitList(m);
+    } else if (a == "--bv") volumes = SplitList(next());
     else if (a == "--splits") splits = SplitList(next());
-    else if (a == "--threads") { threads.clear(); for (auto& t : SplitList(next())) threads.push_back(std::atoi(t.c_str())); }
-    else if (a == "--no-ico") ico = false;
+    else if (a == "--threads") {
+      threads.clear();
+      for (auto& t : SplitList(next())) threads.push_back(std::atoi(t.c_str()));
+    } else if (a == "--no-ico") ico = false;
     else if (a == "--csv") csv = true;
     else if (a == "--obb-quality") obb_quality = true;
-    else { std::fprintf(stderr, "unknown argument %s\n", a.c_str()); return 2; }
+    else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
   }
   std::vector<Input> inputs;
   for (const std::string& m : meshes) inputs.push_back({m, bvkit::testing::LoadTriangleMesh(m)});
@@ -111,9 +118,13 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (csv) {
-    std::printf("mesh,triangles,bv,split,threads,build_ms,build_cpu_ms,refit_ms,refit_cpu_ms,bytes_per_triangle,bytes_per_triangle_without_faces,nodes,sah_cost\n");
+    std::printf(
+        "mesh,triangles,bv,split,threads,build_ms,build_cpu_ms,refit_ms,refit_cpu_ms,bytes_per_triangle,bytes_per_"
+        "triangle_without_faces,nodes,sah_cost\n");
   } else {
-    std::printf("| mesh | triangles | bv | split | threads | build ms | build CPU ms | refit ms | refit CPU ms | bytes/tri | without faces | nodes | SAH cost |\n");
+    std::printf(
+        "| mesh | triangles | bv | split | threads | build ms | build CPU ms | refit ms | refit CPU ms | bytes/tri | "
+        "without faces | nodes | SAH cost |\n");
     std::printf("|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   }
   for (Input& in : inputs) {
@@ -128,9 +139,8 @@ int main(int argc, char** argv) {
       moved64[i] = mesh.xyz[i] * 1.01 + 1e-3 * double(i % 7);
       moved32[i] = static_cast<float>(moved64[i]);
     }
-    const bvkit::PointsView moved = mesh.float32
-                                        ? bvkit::PointsView::Interleaved(moved32.data(), mesh.vertex_count())
-                                        : bvkit::PointsView::Interleaved(moved64.data(), mesh.vertex_count());
+    const bvkit::PointsView moved = mesh.float32 ? bvkit::PointsView::Interleaved(moved32.data(), mesh.vertex_count())
+                                                 : bvkit::PointsView::Interleaved(moved64.data(), mesh.vertex_count());
     for (const std::string& bv : volumes) {
       const bool slow = bv.rfind("sphere", 0) == 0 || bv.rfind("obb", 0) == 0;
       const int r = slow && mesh.face_count() > 50000 ? 1 : reps;
@@ -161,12 +171,13 @@ int main(int argc, char** argv) {
           const double bare = double(tree.TreeBytes() - 4 * tree.faces().size()) / double(mesh.face_count());
           const double sah = tree.slab_count() > 0 ? tree.SahCost() : 0.0;
           if (csv) {
-            std::printf("%s,%zu,%s,%s,%d,%.3f,%.3f,%.3f,%.3f,%.1f,%.1f,%zu,%.2f\n", in.name.c_str(), mesh.face_count(), bv.c_str(),
-                        split.c_str(), t, build * 1e3, build_cpu * 1e3, refit * 1e3, refit_cpu_median * 1e3, bytes, bare, tree.nodes().size(), sah);
+            std::printf("%s,%zu,%s,%s,%d,%.3f,%.3f,%.3f,%.3f,%.1f,%.1f,%zu,%.2f\n", in.name.c_str(), mesh.face_count(),
+                        bv.c_str(), split.c_str(), t, build * 1e3, build_cpu * 1e3, refit * 1e3, refit_cpu_median * 1e3,
+                        bytes, bare, tree.nodes().size(), sah);
           } else {
-            std::printf("| %s | %zu | %s | %s | %d | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %zu | %.2f |\n", in.name.c_str(),
-                        mesh.face_count(), bv.c_str(), split.c_str(), t, build * 1e3, build_cpu * 1e3, refit * 1e3, refit_cpu_median * 1e3, bytes, bare,
-                        tree.nodes().size(), sah);
+            std::printf("| %s | %zu | %s | %s | %d | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %zu | %.2f |\n",
+                        in.name.c_str(), mesh.face_count(), bv.c_str(), split.c_str(), t, build * 1e3, build_cpu * 1e3,
+                        refit * 1e3, refit_cpu_median * 1e3, bytes, bare, tree.nodes().size(), sah);
           }
           std::fflush(stdout);
         }

@@ -33,12 +33,12 @@
 #include <embree3/rtcore_builder.h>
 #define PEER_NAME "embree"
 #elif defined(BVKIT_PEER_FCL)
-#include <fcl/math/bv/utility.h>  // fit(), which BVH_model-inl.h calls
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/math/bv/AABB.h>
 #include <fcl/math/bv/OBB.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/math/bv/kDOP.h>
+#include <fcl/math/bv/utility.h>  // fit(), which BVH_model-inl.h calls
 #define PEER_NAME "fcl"
 #elif defined(BVKIT_PEER_COAL)
 #include <coal/BV/AABB.h>
@@ -113,7 +113,9 @@ void AddBvkit(std::vector<Entry>& out, const Mesh& mesh, const std::string& bv, 
   o.options.threads = 1;
   Entry e;
   e.system = "bvkit", e.tree = bv, e.split = split;
-  e.build = [&mesh, tree, o] { *tree = bvkit::Bvh::BuildTriangles(mesh.view(), mesh.m.faces.data(), mesh.m.face_count(), o); };
+  e.build = [&mesh, tree, o] {
+    *tree = bvkit::Bvh::BuildTriangles(mesh.view(), mesh.m.faces.data(), mesh.m.face_count(), o);
+  };
   e.refit = [&mesh, tree] { tree->Refit(mesh.moved(), bvkit::Options{"", 1}); };
   e.bytes = [&mesh, tree] { return double(tree->TreeBytes()) / double(mesh.m.face_count()); };
   if (o.volume.kind == bvkit::BvhVolume::Kind::kAabb || o.volume.kind == bvkit::BvhVolume::Kind::kKdop) {
@@ -343,21 +345,30 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
     if (a == "--reps") reps = std::atoi(next().c_str());
-    else if (a == "--meshes") { const std::string m = next(); names = m == "none" ? std::vector<std::string>{} : SplitList(m); }
-    else if (a == "--no-ico") ico = false;
-    else { std::fprintf(stderr, "unknown argument %s\n", a.c_str()); return 2; }
+    else if (a == "--meshes") {
+      const std::string m = next();
+      names = m == "none" ? std::vector<std::string>{} : SplitList(m);
+    } else if (a == "--no-ico") ico = false;
+    else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
   }
   std::vector<std::unique_ptr<Mesh>> meshes;
-  for (const std::string& n : names) meshes.push_back(std::make_unique<Mesh>(Mesh{n, bvkit::testing::LoadTriangleMesh(n), {}, {}}));
-  if (ico) meshes.push_back(std::make_unique<Mesh>(Mesh{"icosphere_1.3M", bvkit::testing::Icosphere(8, 0.02, 1), {}, {}}));
-  std::printf("mesh,triangles,system,tree,split,build_cpu_ms,build_wall_ms,build_spread,refit_cpu_ms,refit_wall_ms,"
-              "bytes_per_triangle,sah_cost,reps\n");
+  for (const std::string& n : names)
+    meshes.push_back(std::make_unique<Mesh>(Mesh{n, bvkit::testing::LoadTriangleMesh(n), {}, {}}));
+  if (ico)
+    meshes.push_back(std::make_unique<Mesh>(Mesh{"icosphere_1.3M", bvkit::testing::Icosphere(8, 0.02, 1), {}, {}}));
+  std::printf(
+      "mesh,triangles,system,tree,split,build_cpu_ms,build_wall_ms,build_spread,refit_cpu_ms,refit_wall_ms,"
+      "bytes_per_triangle,sah_cost,reps\n");
   for (auto& mp : meshes) {
     Mesh& mesh = *mp;
     // float32 for every system (the shared meshes store float; chair's doubles are rounded, the same input for all).
     mesh.xyz32.assign(mesh.m.xyz.begin(), mesh.m.xyz.end());
     mesh.moved32.resize(mesh.xyz32.size());
-    for (size_t i = 0; i < mesh.xyz32.size(); ++i) mesh.moved32[i] = static_cast<float>(mesh.m.xyz[i] * 1.01 + 1e-3 * double(i % 7));
+    for (size_t i = 0; i < mesh.xyz32.size(); ++i)
+      mesh.moved32[i] = static_cast<float>(mesh.m.xyz[i] * 1.01 + 1e-3 * double(i % 7));
     std::vector<Entry> entries;
     AddBvkitEntries(entries, mesh);
     AddPeers(entries, mesh);
@@ -383,8 +394,9 @@ int main(int argc, char** argv) {
       const double sah = e.sah ? e.sah() : NAN;
       const double bytes = e.bytes ? e.bytes() : NAN;
       std::printf("%s,%zu,%s,%s,%s,%.3f,%.3f,%.3f,%.3f,%.3f,%.1f,%.3f,%d\n", mesh.name.c_str(), mesh.m.face_count(),
-                  e.system.c_str(), e.tree.c_str(), e.split.c_str(), 1e3 * Median(e.build_cpu), 1e3 * Median(e.build_wall),
-                  Spread(e.build_cpu), 1e3 * Median(e.refit_cpu), 1e3 * Median(e.refit_wall), bytes, sah, reps);
+                  e.system.c_str(), e.tree.c_str(), e.split.c_str(), 1e3 * Median(e.build_cpu),
+                  1e3 * Median(e.build_wall), Spread(e.build_cpu), 1e3 * Median(e.refit_cpu),
+                  1e3 * Median(e.refit_wall), bytes, sah, reps);
     }
     std::fflush(stdout);
   }

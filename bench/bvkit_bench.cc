@@ -121,7 +121,7 @@ struct Loaded {
   AlignedArray<float> f[3];  // xyz32, stride32: f[0]; soa32: f[0..2]
   AlignedArray<double> d;    // xyz64
   bvkit::PointsView view;
-  size_t bytes = 0;          // bytes of the layout's buffers
+  size_t bytes = 0;  // bytes of the layout's buffers
 };
 
 /// One slot: benchmarks run in registration order (data set, then layout
@@ -183,10 +183,10 @@ struct Algo {
 };
 
 constexpr Algo kAlgos[] = {
-    {"aabb", Algo::kAabb, 6},       {"kdop14", Algo::kKdop, 14}, {"kdop18", Algo::kKdop, 18},
-    {"kdop26", Algo::kKdop, 26},    {"kdop98", Algo::kKdop, 98}, {"kdop26_extremes", Algo::kKdopExtremes, 26},
-    {"ritter", Algo::kRitter, 0},   {"epos6", Algo::kEpos, 6},   {"epos14", Algo::kEpos, 14},
-    {"epos26", Algo::kEpos, 26},    {"epos98", Algo::kEpos, 98}, {"exact", Algo::kExact, 0},
+    {"aabb", Algo::kAabb, 6},     {"kdop14", Algo::kKdop, 14}, {"kdop18", Algo::kKdop, 18},
+    {"kdop26", Algo::kKdop, 26},  {"kdop98", Algo::kKdop, 98}, {"kdop26_extremes", Algo::kKdopExtremes, 26},
+    {"ritter", Algo::kRitter, 0}, {"epos6", Algo::kEpos, 6},   {"epos14", Algo::kEpos, 14},
+    {"epos26", Algo::kEpos, 26},  {"epos98", Algo::kEpos, 98}, {"exact", Algo::kExact, 0},
 };
 
 bvkit::SphereMethod EposMethod(int k) {
@@ -257,9 +257,7 @@ template <typename Fn>
 void Guarded(benchmark::State& state, Fn&& fn) {
   try {
     fn();
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-  }
+  } catch (const std::exception& e) { state.SkipWithError(e.what()); }
 }
 
 void RunAlgo(benchmark::State& state, const Algo& algo, const std::string& target, const DataSpec& spec,
@@ -374,9 +372,9 @@ void RegisterThreads(const std::vector<DataSpec>& data) {
   // memory bandwidth), the same sizes on 1M points (cache-resident, like the
   // 1M single call it is compared with), and the small-object curve: 1M points
   // in objects of 4, 8, 16, 32 points (one object per lane in the kernel).
-  for (const BatchCase& c : {BatchCase{100000, 64, 256}, BatchCase{250000, 4, 32}, BatchCase{100000, 16, 64},
-                             BatchCase{6250, 64, 256}, BatchCase{250000, 4, 4}, BatchCase{125000, 8, 8},
-                             BatchCase{62500, 16, 16}, BatchCase{31250, 32, 32}}) {
+  for (const BatchCase& c :
+       {BatchCase{100000, 64, 256}, BatchCase{250000, 4, 32}, BatchCase{100000, 16, 64}, BatchCase{6250, 64, 256},
+        BatchCase{250000, 4, 4}, BatchCase{125000, 8, 8}, BatchCase{62500, 16, 16}, BatchCase{31250, 32, 32}}) {
     for (int threads : {1, 2}) {
       const std::string name = "batch_kdop26/" + best + "@" + std::to_string(threads) + "/objects_" +
                                std::to_string(c.objects) + "_" + std::to_string(c.min_size) + "_" +

@@ -29,11 +29,11 @@
 #include <string>
 #include <vector>
 
+#include "base/kdop_raw.h"
+#include "base/sphere_growth.h"
 #include "bvkit/bvkit.h"
 #include "core/algorithms.h"
 #include "core/engine.h"
-#include "base/kdop_raw.h"
-#include "base/sphere_growth.h"
 #include "testing/meshes.h"
 #include "timing.h"
 
@@ -95,18 +95,19 @@ void SphereRows(const std::string& name, const bvkit::PointsView& view, const bv
     // pass has tens of them, a few ns each).
     const std::vector<bvkit::Vec3> violators = Violators(pts, initial.center, initial.radius);
     auto replay = [&](auto update) {
-      return MedianSeconds(reps, [&] {
-        for (int i = 0; i < 1000; ++i) {
-          bvkit::Vec3 c = initial.center;
-          double r = initial.radius;
-          for (const bvkit::Vec3& p : violators) update(c, r, p);
-          g_sink = r;
-        }
-      }) / 1000;
+      return MedianSeconds(reps,
+                           [&] {
+                             for (int i = 0; i < 1000; ++i) {
+                               bvkit::Vec3 c = initial.center;
+                               double r = initial.radius;
+                               for (const bvkit::Vec3& p : violators) update(c, r, p);
+                               g_sink = r;
+                             }
+                           }) /
+             1000;
     };
-    const double rigorous = replay([](bvkit::Vec3& c, double& r, const bvkit::Vec3& p) {
-      bvkit::internal::GrowToContain(c, r, p);
-    });
+    const double rigorous =
+        replay([](bvkit::Vec3& c, double& r, const bvkit::Vec3& p) { bvkit::internal::GrowToContain(c, r, p); });
     const double plain = replay(PlainUpdate);
     const double unguaranteed = api - std::max(0.0, rigorous - plain);
     std::printf("%-9s %-6s %9.1f %11.3f %11.3f %9.4f %5zu\n", name.c_str(), bvkit::SphereMethodName(m), api * 1e6,
@@ -138,18 +139,22 @@ int main(int argc, char** argv) {
       const bvkit::internal::KdopRaw raw = bvkit::internal::KdopPass(view, set, false, exec);
       std::vector<double> lo(set.size()), hi(set.size());
       // The finish is a few hundred ns: time 1000 of them per sample.
-      const double fin = MedianSeconds(reps, [&] {
-        for (int i = 0; i < 1000; ++i) {
-          bvkit::internal::FinishKdopInto(raw, set, view.type, lo.data(), hi.data());
-          g_sink = hi[0];
-        }
-      }) / 1000;
-      const double plain = MedianSeconds(reps, [&] {
-        for (int i = 0; i < 1000; ++i) {
-          UnroundedFinish(raw, set, lo.data(), hi.data());
-          g_sink = hi[0];
-        }
-      }) / 1000;
+      const double fin = MedianSeconds(reps,
+                                       [&] {
+                                         for (int i = 0; i < 1000; ++i) {
+                                           bvkit::internal::FinishKdopInto(raw, set, view.type, lo.data(), hi.data());
+                                           g_sink = hi[0];
+                                         }
+                                       }) /
+                         1000;
+      const double plain = MedianSeconds(reps,
+                                         [&] {
+                                           for (int i = 0; i < 1000; ++i) {
+                                             UnroundedFinish(raw, set, lo.data(), hi.data());
+                                             g_sink = hi[0];
+                                           }
+                                         }) /
+                           1000;
       const double unguaranteed = api - std::max(0.0, fin - plain);
       std::printf("%-9s %-6d %9.1f %11.3f %11.3f %9.4f\n", name.c_str(), k, api * 1e6, fin * 1e6, plain * 1e6,
                   api / unguaranteed);

@@ -62,8 +62,9 @@ int Run(int argc, char** argv) {
   opt.threads = 1;
   std::printf("obb_cgal: %d rounds, float64, one thread; CPU seconds (medians), volumes along each box's axes\n\n",
               rounds);
-  std::printf("| mesh | n | minimal s | CGAL s | CGAL / minimal time | CGAL / minimal volume (median) "
-              "| (min, max over the rounds) |\n|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| mesh | n | minimal s | CGAL s | CGAL / minimal time | CGAL / minimal volume (median) "
+      "| (min, max over the rounds) |\n|---|---|---|---|---|---|---|\n");
   for (const std::string& name : bvkit::testing::MeshNames()) {
     const std::vector<double>& xyz = bvkit::testing::LoadMesh(name).xyz64;
     const size_t n = xyz.size() / 3;

@@ -47,8 +47,8 @@ double SumD(const double* p, size_t n) { return SumImpl(p, n); }
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-#include "kernels/dispatch.h"  // BVKIT_DISPATCH: call any compiled target, not only the best
 #include "bench/stream_kernels.h"
+#include "kernels/dispatch.h"  // BVKIT_DISPATCH: call any compiled target, not only the best
 
 namespace bvkit_bench {
 

@@ -58,8 +58,8 @@ int main(int argc, char** argv) {
         for (int k = 0; k < 4; ++k) warm.push_back(Seconds(pair));
       }
       const double m1 = Median(t1), mf = Median(first), mw = Median(warm);
-      std::printf("| %zu | %s | %.3f | %.3f | %.3f | %.2fx | %.2fx |\n", n, algo, 1e3 * m1, 1e3 * mf, 1e3 * mw,
-                  m1 / mf, m1 / mw);
+      std::printf("| %zu | %s | %.3f | %.3f | %.3f | %.2fx | %.2fx |\n", n, algo, 1e3 * m1, 1e3 * mf, 1e3 * mw, m1 / mf,
+                  m1 / mw);
     }
   }
   return 0;

@@ -24,8 +24,8 @@ void ComputeAabbBatch(const PointsView& points, const int64_t* offsets, size_t m
 
 /// lo, hi: m x normals.size() doubles each (signed distances along the unit
 /// normals). Cost O(total points x k).
-void ComputeKdopBatch(const PointsView& points, const int64_t* offsets, size_t m, const NormalSet& normals,
-                      double* lo, double* hi, const Options& options = {});
+void ComputeKdopBatch(const PointsView& points, const int64_t* offsets, size_t m, const NormalSet& normals, double* lo,
+                      double* hi, const Options& options = {});
 
 /// centers: m x 3, radii: m. Cost O(total points) (expected, for kExact).
 void ComputeSphereBatch(const PointsView& points, const int64_t* offsets, size_t m, SphereMethod method,

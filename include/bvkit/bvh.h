@@ -29,8 +29,8 @@ namespace bvkit {
 struct BvhVolume {
   enum class Kind : uint8_t { kAabb, kKdop, kSphere, kObb };
   Kind kind = Kind::kKdop;
-  int k = 26;                                  ///< kKdop: 6, 14, 18, 26 or 98; 0 with custom normals
-  std::vector<Vec3> normals;                   ///< kKdop with k == 0: the caller's directions
+  int k = 26;                                   ///< kKdop: 6, 14, 18, 26 or 98; 0 with custom normals
+  std::vector<Vec3> normals;                    ///< kKdop with k == 0: the caller's directions
   SphereMethod sphere = SphereMethod::kEpos26;  ///< kSphere
   ObbMethod obb = ObbMethod::kDito26;           ///< kObb
 
@@ -96,7 +96,7 @@ class Bvh {
   const BvhVolume& volume() const;
   BvhSplit split() const;
   size_t leaf_size() const;
-  size_t vertex_count() const;      ///< vertices (or points) the tree was built on
+  size_t vertex_count() const;  ///< vertices (or points) the tree was built on
   size_t primitive_count() const;
   const std::vector<BvhNode>& nodes() const;
   /// Original primitive indices in tree order (a permutation).

@@ -46,8 +46,8 @@ class NormalSet {
 };
 
 struct Kdop {
-  std::vector<Vec3> normals;  ///< unit normals, one per slab
-  std::vector<double> lo, hi; ///< signed distances along each normal
+  std::vector<Vec3> normals;   ///< unit normals, one per slab
+  std::vector<double> lo, hi;  ///< signed distances along each normal
 
   int k() const { return static_cast<int>(2 * normals.size()); }
   /// Whether p satisfies every slab, evaluated in double (the exact check is in

@@ -15,6 +15,8 @@ struct IntNormal {
   int8_t x, y, z;
 };
 
+// One line a family of directions, as the comments name them.
+// clang-format off
 inline constexpr IntNormal kNormals98[49] = {
     // axes (6-DOP)
     {1, 0, 0}, {0, 1, 0}, {0, 0, 1},
@@ -32,17 +34,17 @@ inline constexpr IntNormal kNormals98[49] = {
     {2, 2, 1}, {1, 2, 2}, {2, 1, 2}, {2, -2, 1}, {2, 2, -1}, {2, -2, -1},
     {1, -2, 2}, {1, 2, -2}, {1, -2, -2}, {2, -1, 2}, {2, 1, -2}, {2, -1, -2},
 };
+// clang-format on
 
 /// A fixed set: where its directions start in kNormals98 (axes first, always).
 struct FixedNormalSet {
-  int k;            ///< number of planes (2 per direction)
+  int k;  ///< number of planes (2 per direction)
   const IntNormal* table;
-  size_t count;     ///< directions (k / 2)
+  size_t count;  ///< directions (k / 2)
 };
 
-inline constexpr IntNormal kNormals18[9] = {{1, 0, 0}, {0, 1, 0},  {0, 0, 1},
-                                            {1, 1, 0}, {1, -1, 0}, {1, 0, 1},
-                                            {1, 0, -1}, {0, 1, 1}, {0, 1, -1}};
+inline constexpr IntNormal kNormals18[9] = {{1, 0, 0}, {0, 1, 0},  {0, 0, 1}, {1, 1, 0}, {1, -1, 0},
+                                            {1, 0, 1}, {1, 0, -1}, {0, 1, 1}, {0, 1, -1}};
 
 /// The k of every fixed set (those FixedSetForK knows), smallest first.
 inline constexpr int kFixedSetKs[] = {6, 14, 18, 26, 98};

@@ -28,8 +28,8 @@ namespace bvkit {
 struct Obb {
   Vec3 center;
   std::array<Vec3, 3> axes{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};  ///< rows, right-handed
-  Vec3 half_extents{-1, -1, -1};  ///< negative: empty
-  std::array<double, 3> lo{}, hi{};  ///< the slab form along the same axes
+  Vec3 half_extents{-1, -1, -1};                                          ///< negative: empty
+  std::array<double, 3> lo{}, hi{};                                       ///< the slab form along the same axes
 
   bool Empty() const { return half_extents.x < 0.0; }
   /// 8 h0 h1 h2, in double (rounded to nearest).
@@ -80,13 +80,14 @@ const char* ObbMethodName(ObbMethod method);
 /// Degenerate input (one point, duplicates, collinear, coplanar) gives a
 /// valid box with zero half-extents (up to the ~1e-16 relative padding)
 /// where the points have no extent. docs/obb.md has the details.
-[[nodiscard]] Obb ComputeObb(const PointsView& points, ObbMethod method = ObbMethod::kDito26, const Options& options = {});
+[[nodiscard]] Obb ComputeObb(const PointsView& points, ObbMethod method = ObbMethod::kDito26,
+                             const Options& options = {});
 
 /// Boxes of m objects (the batch rules of bvkit/batch.h): centers m x 3,
 /// axes m x 9 (row-major 3 x 3 per object), half_extents m x 3. Row i equals
 /// ComputeObb on object i bit for bit. Empty objects: center 0, identity
 /// axes, half-extents -1.
-void ComputeObbBatch(const PointsView& points, const int64_t* offsets, size_t m, ObbMethod method,
-                     double* centers, double* axes, double* half_extents, const Options& options = {});
+void ComputeObbBatch(const PointsView& points, const int64_t* offsets, size_t m, ObbMethod method, double* centers,
+                     double* axes, double* half_extents, const Options& options = {});
 
 }  // namespace bvkit

@@ -31,8 +31,7 @@ class AabbPartial {
   AabbPartial() = default;
   /// One pass over `chunk` (validated like ComputeAabb; an empty chunk gives
   /// an empty partial). `first_position` only names rows in error messages.
-  [[nodiscard]] static AabbPartial Of(const PointsView& chunk, size_t first_position = 0,
-                                      const Options& options = {});
+  [[nodiscard]] static AabbPartial Of(const PointsView& chunk, size_t first_position = 0, const Options& options = {});
   void Merge(const AabbPartial& other) { box_.Merge(other.box_); }
   bool empty() const { return box_.Empty(); }
   /// ComputeAabb of all the merged points; throws InputError when empty.
@@ -116,8 +115,8 @@ class KdopPartial {
 class SphereGrowthPartial {
  public:
   SphereGrowthPartial() = default;
-  [[nodiscard]] static SphereGrowthPartial Of(const PointsView& chunk, const Sphere& initial,
-                                              size_t first_position, const Options& options = {});
+  [[nodiscard]] static SphereGrowthPartial Of(const PointsView& chunk, const Sphere& initial, size_t first_position,
+                                              const Options& options = {});
   /// Throws InputError for partials of different initial spheres or overlapping positions.
   void Merge(const SphereGrowthPartial& other);
   /// The sphere after the growth pass: ComputeSphere's result over the whole set.

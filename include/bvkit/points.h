@@ -79,8 +79,7 @@ struct PointsView {
   }
 
  private:
-  static PointsView Make(const void* x, const void* y, const void* z, size_t n, ptrdiff_t stride,
-                         ScalarType t) {
+  static PointsView Make(const void* x, const void* y, const void* z, size_t n, ptrdiff_t stride, ScalarType t) {
     PointsView v;
     v.base[0] = x, v.base[1] = y, v.base[2] = z;
     v.count = n, v.stride = stride, v.type = t;

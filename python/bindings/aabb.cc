@@ -37,8 +37,7 @@ nb::object AabbTry(nb::handle points, nb::handle target, nb::handle threads) {
 void RegisterAabb(nb::module_& m) {
   m.def("aabb", &AabbOf, nb::arg("points"), nb::arg("target") = "", nb::arg("threads") = 0,
         "(lo, hi) of the axis-aligned box of an (n, 3) float32/float64 array. Exact, O(n).");
-  m.def("aabb_try", &AabbTry, nb::arg("points").none(), nb::arg("target").none(),
-        nb::arg("threads").none(),
+  m.def("aabb_try", &AabbTry, nb::arg("points").none(), nb::arg("target").none(), nb::arg("threads").none(),
         "As aabb for plain arguments: a numpy array of native, aligned float32/float64 of\n"
         "shape (n, 3), n >= 1; target None or an available name; threads None or an int\n"
         "from 1 to 2**31 - 1. None for anything else, which the caller then checks.");

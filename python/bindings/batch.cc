@@ -47,9 +47,7 @@ PointsView BatchView(const PointsArray& points, const std::optional<IndicesArray
   PointsView view = PointsFromArray(points);
   if (!indices) return view;
   const IndicesArray& idx = *indices;
-  if (idx.shape(0) > 1 && idx.stride(0) != 1) {
-    throw nb::value_error("indices must be a contiguous array");
-  }
+  if (idx.shape(0) > 1 && idx.stride(0) != 1) { throw nb::value_error("indices must be a contiguous array"); }
   if (idx.dtype() == nb::dtype<int64_t>()) {
     return view.WithIndices(static_cast<const int64_t*>(idx.data()), idx.shape(0));
   }
@@ -63,9 +61,7 @@ PointsView BatchView(const PointsArray& points, const std::optional<IndicesArray
 /// for m == 0 (it has nothing to compute); this keeps the documented rule
 /// "offsets ends at the number of points" for that case too.
 size_t ObjectCount(const OffsetsArray& offsets, const PointsView& view) {
-  if (offsets.shape(0) == 0) {
-    throw nb::value_error("offsets must have at least one entry (m + 1 for m objects)");
-  }
+  if (offsets.shape(0) == 0) { throw nb::value_error("offsets must have at least one entry (m + 1 for m objects)"); }
   const size_t m = offsets.shape(0) - 1;
   if (m == 0) {
     const int64_t end = offsets.data()[0];
@@ -79,8 +75,7 @@ size_t ObjectCount(const OffsetsArray& offsets, const PointsView& view) {
 }
 
 nb::tuple AabbBatchOf(const PointsArray& points, const OffsetsArray& offsets,
-                      const std::optional<IndicesArray>& indices, const std::string& target,
-                      int threads) {
+                      const std::optional<IndicesArray>& indices, const std::string& target, int threads) {
   const PointsView view = BatchView(points, indices);
   const size_t m = ObjectCount(offsets, view);
   const Options options = MakeOptions(target, threads);
@@ -94,9 +89,8 @@ nb::tuple AabbBatchOf(const PointsArray& points, const OffsetsArray& offsets,
 }
 
 nb::tuple KdopBatchOf(const PointsArray& points, const OffsetsArray& offsets,
-                      const std::optional<IndicesArray>& indices, int k,
-                      const std::optional<NormalsArray>& normals, const std::string& target,
-                      int threads) {
+                      const std::optional<IndicesArray>& indices, int k, const std::optional<NormalsArray>& normals,
+                      const std::string& target, int threads) {
   const PointsView view = BatchView(points, indices);
   const size_t m = ObjectCount(offsets, view);
   const NormalSet set = MakeNormalSet(k, normals);
@@ -135,19 +129,17 @@ DoubleArray KdopNormalsOf(int k, const std::optional<NormalsArray>& normals) {
 }  // namespace
 
 void RegisterBatch(nb::module_& m) {
-  m.def("aabb_batch", &AabbBatchOf, nb::arg("points"), nb::arg("offsets"),
-        nb::arg("indices") = nb::none(), nb::arg("target") = "", nb::arg("threads") = 0,
+  m.def("aabb_batch", &AabbBatchOf, nb::arg("points"), nb::arg("offsets"), nb::arg("indices") = nb::none(),
+        nb::arg("target") = "", nb::arg("threads") = 0,
         "(lo (m, 3), hi (m, 3)) of the boxes of m objects: object i is the points at positions\n"
         "offsets[i]:offsets[i+1] (int64 offsets, (m + 1,)) of points, or of points[indices] when\n"
         "indices (int64 or uint32, contiguous) is given. Empty objects: lo = inf, hi = -inf.");
-  m.def("kdop_batch", &KdopBatchOf, nb::arg("points"), nb::arg("offsets"),
-        nb::arg("indices") = nb::none(), nb::arg("k") = 26, nb::arg("normals") = nb::none(),
-        nb::arg("target") = "", nb::arg("threads") = 0,
+  m.def("kdop_batch", &KdopBatchOf, nb::arg("points"), nb::arg("offsets"), nb::arg("indices") = nb::none(),
+        nb::arg("k") = 26, nb::arg("normals") = nb::none(), nb::arg("target") = "", nb::arg("threads") = 0,
         "(lo (m, d), hi (m, d)) of the k-DOPs of m objects (as aabb_batch) over the fixed set for\n"
         "k (d = k / 2) or over `normals` ((d, 3) float64). Empty objects: lo = inf, hi = -inf.");
-  m.def("sphere_batch", &SphereBatchOf, nb::arg("points"), nb::arg("offsets"),
-        nb::arg("indices") = nb::none(), nb::arg("method") = "epos26", nb::arg("target") = "",
-        nb::arg("threads") = 0,
+  m.def("sphere_batch", &SphereBatchOf, nb::arg("points"), nb::arg("offsets"), nb::arg("indices") = nb::none(),
+        nb::arg("method") = "epos26", nb::arg("target") = "", nb::arg("threads") = 0,
         "(centers (m, 3), radii (m,)) of bounding spheres of m objects (as aabb_batch).\n"
         "Empty objects: center 0, radius -1.");
   m.def("kdop_normals", &KdopNormalsOf, nb::arg("k") = 26, nb::arg("normals") = nb::none(),

@@ -85,7 +85,6 @@ std::optional<Options> PlainOptions(nb::handle target, nb::handle threads);
 /// encodable (lone surrogates). The view lives as long as the str.
 std::optional<std::string_view> PlainStr(nb::handle object);
 
-
 /// Numpy arrays owning a copy of the values: shape (3,), (n, 3) or (n,).
 DoubleArray ToArray(const Vec3& v);
 DoubleArray ToArray(const std::vector<Vec3>& rows);

@@ -29,8 +29,8 @@ nb::ndarray<nb::numpy, T> Owned(std::vector<T> values, std::initializer_list<siz
   return nb::ndarray<nb::numpy, T>(data, shape.size(), shape.begin(), owner);
 }
 
-BvhOptions MakeBvhOptions(const std::string& bv, const std::optional<NormalsArray>& normals,
-                          const std::string& split, size_t leaf_size, const std::string& target, int threads) {
+BvhOptions MakeBvhOptions(const std::string& bv, const std::optional<NormalsArray>& normals, const std::string& split,
+                          size_t leaf_size, const std::string& target, int threads) {
   BvhOptions o;
   if (normals) {
     auto v = normals->view();
@@ -61,8 +61,8 @@ Bvh BuildTriangles(const PointsArray& vertices, const FacesArray& faces, const s
     const int32_t* f = static_cast<const int32_t*>(faces.data());
     for (size_t k = 0; k < 3 * m; ++k) {
       if (f[k] < 0) {
-        throw InputError("faces[" + std::to_string(k / 3) + ", " + std::to_string(k % 3) + "] = " +
-                         std::to_string(f[k]) + " is negative");
+        throw InputError("faces[" + std::to_string(k / 3) + ", " + std::to_string(k % 3) +
+                         "] = " + std::to_string(f[k]) + " is negative");
       }
     }
     return Bvh::BuildTriangles(view, reinterpret_cast<const uint32_t*>(f), m, options);
@@ -116,7 +116,8 @@ nb::dict Volumes(const Bvh& t) {
     d["normals"] = Owned(std::move(normals), {t.slab_count(), 3});
   } else if (!t.spheres().empty()) {
     std::vector<double> center, radius;
-    for (const Sphere& s : t.spheres()) center.insert(center.end(), {s.center.x, s.center.y, s.center.z}), radius.push_back(s.radius);
+    for (const Sphere& s : t.spheres())
+      center.insert(center.end(), {s.center.x, s.center.y, s.center.z}), radius.push_back(s.radius);
     d["center"] = Owned(std::move(center), {n, 3});
     d["radius"] = Owned(std::move(radius), {n});
   } else {

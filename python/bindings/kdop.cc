@@ -18,8 +18,7 @@ namespace {
 using BoundsArray = nb::ndarray<const double, nb::ndim<1>, nb::device::cpu>;
 
 /// (unit normals (m, 3), lo (m,), hi (m,)), read-only float64 arrays.
-nb::tuple KdopResult(const PointsView& view, const NormalSet& set, const Options& options,
-                     nb::object normals) {
+nb::tuple KdopResult(const PointsView& view, const NormalSet& set, const Options& options, nb::object normals) {
   Kdop kdop;
   {
     nb::gil_scoped_release release;
@@ -31,8 +30,7 @@ nb::tuple KdopResult(const PointsView& view, const NormalSet& set, const Options
 }
 
 /// As KdopResult, plus argmin and argmax (writeable int64 (m,)).
-nb::tuple KdopExtremesResult(const PointsView& view, const NormalSet& set,
-                             const Options& options, nb::object normals) {
+nb::tuple KdopExtremesResult(const PointsView& view, const NormalSet& set, const Options& options, nb::object normals) {
   KdopExtremes extremes;
   {
     nb::gil_scoped_release release;
@@ -60,15 +58,12 @@ nb::object FixedNormals(int k) {
 
 nb::tuple KdopOf(const PointsArray& points, int k, const std::optional<NormalsArray>& normals,
                  const std::string& target, int threads) {
-  return KdopResult(PointsFromArray(points), MakeNormalSet(k, normals),
-                    MakeOptions(target, threads), {});
+  return KdopResult(PointsFromArray(points), MakeNormalSet(k, normals), MakeOptions(target, threads), {});
 }
 
-nb::tuple KdopExtremesOf(const PointsArray& points, int k,
-                         const std::optional<NormalsArray>& normals, const std::string& target,
-                         int threads) {
-  return KdopExtremesResult(PointsFromArray(points), MakeNormalSet(k, normals),
-                            MakeOptions(target, threads), {});
+nb::tuple KdopExtremesOf(const PointsArray& points, int k, const std::optional<NormalsArray>& normals,
+                         const std::string& target, int threads) {
+  return KdopExtremesResult(PointsFromArray(points), MakeNormalSet(k, normals), MakeOptions(target, threads), {});
 }
 
 /// k when it is an int (not a bool) naming a fixed set; 0 otherwise.
@@ -89,8 +84,7 @@ nb::object KdopTry(nb::handle points, nb::handle k_value, nb::handle target, nb:
   return KdopResult(plain.view(), NormalSet::FixedRef(k), *options, FixedNormals(k));
 }
 
-nb::object KdopExtremesTry(nb::handle points, nb::handle k_value, nb::handle target,
-                           nb::handle threads) {
+nb::object KdopExtremesTry(nb::handle points, nb::handle k_value, nb::handle target, nb::handle threads) {
   const int k = PlainFixedK(k_value);
   const std::optional<Options> options = PlainOptions(target, threads);
   if (k == 0 || !options) return nb::none();
@@ -101,9 +95,7 @@ nb::object KdopExtremesTry(nb::handle points, nb::handle k_value, nb::handle tar
 
 nb::tuple PolytopeOf(const NormalsArray& normals, const BoundsArray& lo, const BoundsArray& hi) {
   const size_t m = normals.shape(0);
-  if (lo.shape(0) != m || hi.shape(0) != m) {
-    throw nb::value_error("normals, lo and hi must have the same length");
-  }
+  if (lo.shape(0) != m || hi.shape(0) != m) { throw nb::value_error("normals, lo and hi must have the same length"); }
   Kdop kdop;
   kdop.normals = RowsOf(normals);
   auto lo_view = lo.view();
@@ -119,29 +111,26 @@ nb::tuple PolytopeOf(const NormalsArray& normals, const BoundsArray& lo, const B
   }
   std::vector<size_t> corners;
   corners.reserve(3 * polytope.triangles.size());
-  for (const auto& triangle : polytope.triangles) {
-    corners.insert(corners.end(), triangle.begin(), triangle.end());
-  }
+  for (const auto& triangle : polytope.triangles) { corners.insert(corners.end(), triangle.begin(), triangle.end()); }
   return nb::make_tuple(ToArray(polytope.vertices), ToIndexArray(corners, 3));
 }
 
 }  // namespace
 
 void RegisterKdop(nb::module_& m) {
-  m.def("kdop", &KdopOf, nb::arg("points"), nb::arg("k") = 26, nb::arg("normals") = nb::none(),
-        nb::arg("target") = "", nb::arg("threads") = 0,
+  m.def("kdop", &KdopOf, nb::arg("points"), nb::arg("k") = 26, nb::arg("normals") = nb::none(), nb::arg("target") = "",
+        nb::arg("threads") = 0,
         "(unit normals (m, 3), lo (m,), hi (m,)) of the k-DOP of an (n, 3) array over the fixed\n"
         "set for k, or over `normals` (an (m, 3) float64 array) when given. O(n k).");
-  m.def("kdop_extremes", &KdopExtremesOf, nb::arg("points"), nb::arg("k") = 26,
-        nb::arg("normals") = nb::none(), nb::arg("target") = "", nb::arg("threads") = 0,
+  m.def("kdop_extremes", &KdopExtremesOf, nb::arg("points"), nb::arg("k") = 26, nb::arg("normals") = nb::none(),
+        nb::arg("target") = "", nb::arg("threads") = 0,
         "As kdop, plus argmin and argmax (int64, (m,)): the rows realising each bound.");
-  m.def("kdop_try", &KdopTry, nb::arg("points").none(), nb::arg("k").none(),
-        nb::arg("target").none(), nb::arg("threads").none(),
+  m.def("kdop_try", &KdopTry, nb::arg("points").none(), nb::arg("k").none(), nb::arg("target").none(),
+        nb::arg("threads").none(),
         "As kdop for plain arguments (as aabb_try) and k an int naming a fixed set; None\n"
         "for anything else. The normals array is shared by every such result for k.");
-  m.def("kdop_extremes_try", &KdopExtremesTry, nb::arg("points").none(), nb::arg("k").none(),
-        nb::arg("target").none(), nb::arg("threads").none(),
-        "As kdop_extremes, the way kdop_try is kdop.");
+  m.def("kdop_extremes_try", &KdopExtremesTry, nb::arg("points").none(), nb::arg("k").none(), nb::arg("target").none(),
+        nb::arg("threads").none(), "As kdop_extremes, the way kdop_try is kdop.");
   m.def("kdop_polytope", &PolytopeOf, nb::arg("normals"), nb::arg("lo"), nb::arg("hi"),
         "(vertices (V, 3), triangles (F, 3) int64) of the intersection of the slabs.\n"
         "O(m^4) in the number m of directions; for display and export.");

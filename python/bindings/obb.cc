@@ -35,15 +35,12 @@ nb::tuple ObbResult(const PointsView& view, ObbMethod method, const Options& opt
     obb = ComputeObb(view, method, options);
   }
   // One (7, 3) buffer: center, the three axes, half_extents, lo, hi.
-  const nb::object rows = FrozenRows({obb.center, obb.axes[0], obb.axes[1], obb.axes[2],
-                                      obb.half_extents, Vec3(obb.lo[0], obb.lo[1], obb.lo[2]),
-                                      Vec3(obb.hi[0], obb.hi[1], obb.hi[2])});
-  return nb::make_tuple(RowView(rows, 0), RowsView(rows, 1, 4), RowView(rows, 4), RowView(rows, 5),
-                        RowView(rows, 6));
+  const nb::object rows = FrozenRows({obb.center, obb.axes[0], obb.axes[1], obb.axes[2], obb.half_extents,
+                                      Vec3(obb.lo[0], obb.lo[1], obb.lo[2]), Vec3(obb.hi[0], obb.hi[1], obb.hi[2])});
+  return nb::make_tuple(RowView(rows, 0), RowsView(rows, 1, 4), RowView(rows, 4), RowView(rows, 5), RowView(rows, 6));
 }
 
-nb::tuple ObbOf(const PointsArray& points, const std::string& method_name,
-                const std::string& target, int threads) {
+nb::tuple ObbOf(const PointsArray& points, const std::string& method_name, const std::string& target, int threads) {
   const PointsView view = PointsFromArray(points);
   return ObbResult(view, ParseObbMethod(method_name), MakeOptions(target, threads));
 }
@@ -53,16 +50,14 @@ nb::tuple ObbOf(const PointsArray& points, const std::string& method_name,
 std::optional<ObbMethod> PlainObbMethod(nb::handle name) {
   const std::optional<std::string_view> text = PlainStr(name);
   if (!text) return std::nullopt;
-  for (int m = static_cast<int>(ObbMethod::kDito14); m <= static_cast<int>(ObbMethod::kMinimal);
-       ++m) {
+  for (int m = static_cast<int>(ObbMethod::kDito14); m <= static_cast<int>(ObbMethod::kMinimal); ++m) {
     const auto method = static_cast<ObbMethod>(m);
     if (*text == ObbMethodName(method)) return method;
   }
   return std::nullopt;
 }
 
-nb::object ObbTry(nb::handle points, nb::handle method_name, nb::handle target,
-                  nb::handle threads) {
+nb::object ObbTry(nb::handle points, nb::handle method_name, nb::handle target, nb::handle threads) {
   const std::optional<ObbMethod> method = PlainObbMethod(method_name);
   const std::optional<Options> options = PlainOptions(target, threads);
   if (!method || !options) return nb::none();
@@ -86,9 +81,8 @@ PointsView BatchView(const PointsArray& points, const std::optional<IndicesArray
   throw nb::type_error("indices must be an int64 or uint32 array");
 }
 
-nb::tuple ObbBatchOf(const PointsArray& points, const OffsetsArray& offsets,
-                     const std::optional<IndicesArray>& indices, const std::string& method_name,
-                     const std::string& target, int threads) {
+nb::tuple ObbBatchOf(const PointsArray& points, const OffsetsArray& offsets, const std::optional<IndicesArray>& indices,
+                     const std::string& method_name, const std::string& target, int threads) {
   const PointsView view = BatchView(points, indices);
   if (offsets.shape(0) == 0) throw nb::value_error("offsets must have at least one entry (m + 1 for m objects)");
   const size_t m = offsets.shape(0) - 1;
@@ -110,19 +104,19 @@ nb::tuple ObbBatchOf(const PointsArray& points, const OffsetsArray& offsets,
 }  // namespace
 
 void RegisterObb(nb::module_& m) {
-  m.def("obb", &ObbOf, nb::arg("points"), nb::arg("method") = "dito26", nb::arg("target") = "",
-        nb::arg("threads") = 0,
+  m.def("obb", &ObbOf, nb::arg("points"), nb::arg("method") = "dito26", nb::arg("target") = "", nb::arg("threads") = 0,
         "(center (3,), axes (3, 3) rows, half_extents (3,), lo (3,), hi (3,)) of an oriented\n"
         "bounding box of an (n, 3) array by method dito14, dito26, pca, aabb or minimal.");
-  m.def("obb_try", &ObbTry, nb::arg("points").none(), nb::arg("method").none(),
-        nb::arg("target").none(), nb::arg("threads").none(),
+  m.def("obb_try", &ObbTry, nb::arg("points").none(), nb::arg("method").none(), nb::arg("target").none(),
+        nb::arg("threads").none(),
         "As obb for plain arguments (as aabb_try) and a method name; None for anything else.");
   m.def("obb_batch", &ObbBatchOf, nb::arg("points"), nb::arg("offsets"), nb::arg("indices") = nb::none(),
         nb::arg("method") = "dito26", nb::arg("target") = "", nb::arg("threads") = 0,
         "(centers (m, 3), axes (m, 3, 3), half_extents (m, 3)) of the boxes of m objects (as\n"
         "aabb_batch). Empty objects: center 0, identity axes, half_extents -1.");
-  m.def("obb_methods", [] { return std::vector<std::string>{"dito14", "dito26", "pca", "aabb", "minimal"}; },
-        "The names accepted as method=.");
+  m.def(
+      "obb_methods", [] { return std::vector<std::string>{"dito14", "dito26", "pca", "aabb", "minimal"}; },
+      "The names accepted as method=.");
 }
 
 }  // namespace bvkit::python

@@ -31,13 +31,16 @@ Sphere SphereOf(const VecArray& center, double radius) {
 
 nb::tuple SphereTuple(const Sphere& s) { return nb::make_tuple(ToArray(s.center), s.radius); }
 
-nb::bytes BytesOf(const std::vector<uint8_t>& b) { return nb::bytes(reinterpret_cast<const char*>(b.data()), b.size()); }
+nb::bytes BytesOf(const std::vector<uint8_t>& b) {
+  return nb::bytes(reinterpret_cast<const char*>(b.data()), b.size());
+}
 
 /// to_bytes / from_bytes and pickling, for every partial type.
 template <class T>
 void AddBytes(nb::class_<T>& cls) {
-  cls.def("to_bytes", [](const T& p) { return BytesOf(p.ToBytes()); },
-          "The partial as bytes (a versioned, checksummed format).");
+  cls.def(
+      "to_bytes", [](const T& p) { return BytesOf(p.ToBytes()); },
+      "The partial as bytes (a versioned, checksummed format).");
   cls.def_static(
       "from_bytes", [](nb::bytes b) { return T::FromBytes(b.c_str(), b.size()); }, nb::arg("data"),
       "The partial from to_bytes' output; ValueError on a truncated, corrupted or foreign buffer.");
@@ -92,15 +95,17 @@ void RegisterPartials(nb::module_& m) {
       .def_prop_ro("empty", &KdopPartial::empty)
       .def_prop_ro("needs_wide", &KdopPartial::needs_wide)
       .def_prop_ro("has_extremes", &KdopPartial::has_extremes)
-      .def("finish", [](const KdopPartial& p) {
-        const Kdop kdop = p.Finish();
-        return nb::make_tuple(ToArray(kdop.normals), ToArray(kdop.lo), ToArray(kdop.hi));
-      })
-      .def("finish_extremes", [](const KdopPartial& p) {
-        const KdopExtremes e = p.FinishExtremes();
-        return nb::make_tuple(ToArray(e.kdop.normals), ToArray(e.kdop.lo), ToArray(e.kdop.hi),
-                              ToIndexArray(e.argmin), ToIndexArray(e.argmax));
-      })
+      .def("finish",
+           [](const KdopPartial& p) {
+             const Kdop kdop = p.Finish();
+             return nb::make_tuple(ToArray(kdop.normals), ToArray(kdop.lo), ToArray(kdop.hi));
+           })
+      .def("finish_extremes",
+           [](const KdopPartial& p) {
+             const KdopExtremes e = p.FinishExtremes();
+             return nb::make_tuple(ToArray(e.kdop.normals), ToArray(e.kdop.lo), ToArray(e.kdop.hi),
+                                   ToIndexArray(e.argmin), ToIndexArray(e.argmax));
+           })
       .def("epos_initial", [](const KdopPartial& p) { return SphereTuple(EposInitialSphere(p)); })
       .def("ritter_initial", [](const KdopPartial& p) { return SphereTuple(RitterInitialSphere(p)); });
   AddBytes(kdop);
@@ -157,8 +162,10 @@ void RegisterPartials(nb::module_& m) {
             return Released([&] { return s.Scan(view, first, options); });
           },
           nb::arg("points"), nb::arg("first") = 0, nb::arg("target") = "", nb::arg("threads") = 0)
-      .def("advance", [](MinimumSphereSearch& s, const FarPointsPartial& all) { return Released([&] { return s.Advance(all); }); },
-           nb::arg("all"))
+      .def(
+          "advance",
+          [](MinimumSphereSearch& s, const FarPointsPartial& all) { return Released([&] { return s.Advance(all); }); },
+          nb::arg("all"))
       .def_prop_ro("done", &MinimumSphereSearch::done)
       .def_prop_ro("rounds", &MinimumSphereSearch::rounds)
       .def("result", [](const MinimumSphereSearch& s) {

@@ -56,8 +56,7 @@ void InitNumpyHandles() {
 nb::object FromBuffer(nb::object buffer, PyObject* dtype = nullptr) {
   PyObject* args[3] = {nullptr, buffer.ptr(), dtype};
   const size_t nargs = dtype == nullptr ? 1 : 2;
-  PyObject* array = PyObject_Vectorcall(g_numpy.frombuffer, args + 1,
-                                        nargs | PY_VECTORCALL_ARGUMENTS_OFFSET, nullptr);
+  PyObject* array = PyObject_Vectorcall(g_numpy.frombuffer, args + 1, nargs | PY_VECTORCALL_ARGUMENTS_OFFSET, nullptr);
   if (array == nullptr) throw nb::python_error();
   return nb::steal(array);
 }
@@ -66,16 +65,15 @@ nb::object FromBuffer(nb::object buffer, PyObject* dtype = nullptr) {
 nb::object BufferOf(const void* data, size_t size, bool writeable) {
   const char* bytes = static_cast<const char*>(data);
   const auto length = static_cast<Py_ssize_t>(size);
-  PyObject* buffer = writeable ? PyByteArray_FromStringAndSize(bytes, length)
-                               : PyBytes_FromStringAndSize(bytes, length);
+  PyObject* buffer =
+      writeable ? PyByteArray_FromStringAndSize(bytes, length) : PyBytes_FromStringAndSize(bytes, length);
   if (buffer == nullptr) throw nb::python_error();
   return nb::steal(buffer);
 }
 
 nb::object IndexArrayOf(const std::vector<size_t>& indices, bool writeable) {
   const std::vector<int64_t> values(indices.begin(), indices.end());
-  return FromBuffer(BufferOf(values.data(), values.size() * sizeof(int64_t), writeable),
-                    g_numpy.int64);
+  return FromBuffer(BufferOf(values.data(), values.size() * sizeof(int64_t), writeable), g_numpy.int64);
 }
 
 }  // namespace
@@ -128,9 +126,7 @@ PointsView PointsFromArray(const PointsArray& array) {
   // nanobind strides count elements; PointsView counts bytes.
   const auto itemsize = static_cast<ptrdiff_t>(view.ScalarSize());
   const char* first = static_cast<const char*>(array.data());
-  for (int c = 0; c < 3; ++c) {
-    view.base[c] = first + c * static_cast<ptrdiff_t>(array.stride(1)) * itemsize;
-  }
+  for (int c = 0; c < 3; ++c) { view.base[c] = first + c * static_cast<ptrdiff_t>(array.stride(1)) * itemsize; }
   view.count = array.shape(0);
   view.stride = static_cast<ptrdiff_t>(array.stride(0)) * itemsize;
   return view;
@@ -174,9 +170,7 @@ std::optional<Options> PlainOptions(nb::handle target, nb::handle threads) {
     const std::optional<std::string_view> name = PlainStr(target);
     if (!name) return std::nullopt;
     options.target.assign(name->data(), name->size());
-    if (std::find(available.begin(), available.end(), options.target) == available.end()) {
-      return std::nullopt;
-    }
+    if (std::find(available.begin(), available.end(), options.target) == available.end()) { return std::nullopt; }
   }
   if (!threads.is_none()) {
     if (!PyLong_CheckExact(threads.ptr())) return std::nullopt;  // bool is a subclass: excluded
@@ -235,8 +229,7 @@ nb::object RowView(const nb::object& rows, size_t i) {
 }
 
 nb::object RowsView(const nb::object& rows, size_t i, size_t end) {
-  PyObject* slice =
-      PySequence_GetSlice(rows.ptr(), static_cast<Py_ssize_t>(i), static_cast<Py_ssize_t>(end));
+  PyObject* slice = PySequence_GetSlice(rows.ptr(), static_cast<Py_ssize_t>(i), static_cast<Py_ssize_t>(end));
   if (slice == nullptr) throw nb::python_error();
   return nb::steal(slice);
 }
@@ -263,9 +256,9 @@ void RegisterPoints(nb::module_& m) {
       [](const PointsArray& points) {
         const PointsView view = PointsFromArray(points);
         nb::dict info;
-        info["base"] = nb::make_tuple(reinterpret_cast<uintptr_t>(view.base[0]),
-                                      reinterpret_cast<uintptr_t>(view.base[1]),
-                                      reinterpret_cast<uintptr_t>(view.base[2]));
+        info["base"] =
+            nb::make_tuple(reinterpret_cast<uintptr_t>(view.base[0]), reinterpret_cast<uintptr_t>(view.base[1]),
+                           reinterpret_cast<uintptr_t>(view.base[2]));
         info["count"] = view.count;
         info["stride"] = view.stride;
         info["dtype"] = view.type == ScalarType::kFloat32 ? "float32" : "float64";

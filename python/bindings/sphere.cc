@@ -21,8 +21,7 @@ nb::tuple SphereResult(const PointsView& view, SphereMethod method, const Option
       nb::gil_scoped_release release;
       exact = ComputeMinimumSphere(view, options);
     }
-    return nb::make_tuple(FrozenArray(exact.sphere.center), exact.sphere.radius,
-                          FrozenIndices(exact.support));
+    return nb::make_tuple(FrozenArray(exact.sphere.center), exact.sphere.radius, FrozenIndices(exact.support));
   }
   Sphere sphere;
   {
@@ -32,8 +31,7 @@ nb::tuple SphereResult(const PointsView& view, SphereMethod method, const Option
   return nb::make_tuple(FrozenArray(sphere.center), sphere.radius, nb::none());
 }
 
-nb::tuple SphereOf(const PointsArray& points, const std::string& method_name,
-                   const std::string& target, int threads) {
+nb::tuple SphereOf(const PointsArray& points, const std::string& method_name, const std::string& target, int threads) {
   const PointsView view = PointsFromArray(points);
   return SphereResult(view, ParseSphereMethod(method_name), MakeOptions(target, threads));
 }
@@ -43,16 +41,14 @@ nb::tuple SphereOf(const PointsArray& points, const std::string& method_name,
 std::optional<SphereMethod> PlainSphereMethod(nb::handle name) {
   const std::optional<std::string_view> text = PlainStr(name);
   if (!text) return std::nullopt;
-  for (int m = static_cast<int>(SphereMethod::kRitter); m <= static_cast<int>(SphereMethod::kExact);
-       ++m) {
+  for (int m = static_cast<int>(SphereMethod::kRitter); m <= static_cast<int>(SphereMethod::kExact); ++m) {
     const auto method = static_cast<SphereMethod>(m);
     if (*text == SphereMethodName(method)) return method;
   }
   return std::nullopt;
 }
 
-nb::object SphereTry(nb::handle points, nb::handle method_name, nb::handle target,
-                     nb::handle threads) {
+nb::object SphereTry(nb::handle points, nb::handle method_name, nb::handle target, nb::handle threads) {
   const std::optional<SphereMethod> method = PlainSphereMethod(method_name);
   const std::optional<Options> options = PlainOptions(target, threads);
   if (!method || !options) return nb::none();
@@ -64,13 +60,13 @@ nb::object SphereTry(nb::handle points, nb::handle method_name, nb::handle targe
 }  // namespace
 
 void RegisterSphere(nb::module_& m) {
-  m.def("sphere", &SphereOf, nb::arg("points"), nb::arg("method") = "epos26",
-        nb::arg("target") = "", nb::arg("threads") = 0,
+  m.def("sphere", &SphereOf, nb::arg("points"), nb::arg("method") = "epos26", nb::arg("target") = "",
+        nb::arg("threads") = 0,
         "(center (3,), radius, support) of a bounding sphere of an (n, 3) array; method is\n"
         "\"ritter\", \"epos6\", \"epos14\", \"epos26\", \"epos98\" or \"exact\" (support: int64\n"
         "indices of the points that determine the exact sphere; None for the others).");
-  m.def("sphere_try", &SphereTry, nb::arg("points").none(), nb::arg("method").none(),
-        nb::arg("target").none(), nb::arg("threads").none(),
+  m.def("sphere_try", &SphereTry, nb::arg("points").none(), nb::arg("method").none(), nb::arg("target").none(),
+        nb::arg("threads").none(),
         "As sphere for plain arguments (as aabb_try) and a method name; None for anything\n"
         "else.");
 }

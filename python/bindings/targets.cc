@@ -22,8 +22,7 @@ std::vector<int> FixedKdopSizes() {
 
 std::vector<std::string> SphereMethodNames() {
   std::vector<std::string> names;
-  for (int m = static_cast<int>(SphereMethod::kRitter); m <= static_cast<int>(SphereMethod::kExact);
-       ++m) {
+  for (int m = static_cast<int>(SphereMethod::kRitter); m <= static_cast<int>(SphereMethod::kExact); ++m) {
     names.push_back(SphereMethodName(static_cast<SphereMethod>(m)));
   }
   return names;

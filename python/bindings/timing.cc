@@ -37,8 +37,7 @@ bool ObbKind(const std::string& kind, ObbMethod* method) {
 /// 98), a sphere method ("ritter", "epos6", ..., "exact") or an oriented box
 /// ("obb:dito26", "obb:dito14", "obb:pca", "obb:aabb"). Returns a value of the
 /// result, for g_sink.
-double ComputeOnce(const PointsView& view, const std::string& kind, const NormalSet* normals,
-                   const Options& options) {
+double ComputeOnce(const PointsView& view, const std::string& kind, const NormalSet* normals, const Options& options) {
   if (kind == "aabb") return ComputeAabb(view, options).hi.x;
   ObbMethod method;
   if (ObbKind(kind, &method)) return ComputeObb(view, method, options).half_extents.x;
@@ -61,8 +60,8 @@ double ReferenceOnce(const PointsView& view, const std::string& kind, const Norm
   return reference::ComputeEpos(view, k).radius;
 }
 
-DoubleArray TimeVolume(const PointsArray& points, const std::string& kind,
-                       const std::string& target, int threads, int reps, int warmup) {
+DoubleArray TimeVolume(const PointsArray& points, const std::string& kind, const std::string& target, int threads,
+                       int reps, int warmup) {
   if (reps < 1) throw InputError("reps must be at least 1, got " + std::to_string(reps));
   if (warmup < 0) throw InputError("warmup must be >= 0, got " + std::to_string(warmup));
   const PointsView view = PointsFromArray(points);
@@ -74,9 +73,7 @@ DoubleArray TimeVolume(const PointsArray& points, const std::string& kind,
     int k = 0;
     try {
       k = std::stoi(kind.substr(4));
-    } catch (const std::exception&) {
-      throw InputError("unknown volume kind '" + kind + "'");
-    }
+    } catch (const std::exception&) { throw InputError("unknown volume kind '" + kind + "'"); }
     normals = NormalSet::Fixed(k);  // throws InputError for a k without a fixed set
     kdop_normals = &normals;
   } else if (ObbMethod method; ObbKind(kind, &method)) {
@@ -94,8 +91,7 @@ DoubleArray TimeVolume(const PointsArray& points, const std::string& kind,
     // The reference does not validate: one public call first rejects bad input.
     if (seq) g_sink = ComputeAabb(view, options).hi.x;
     auto once = [&] {
-      return seq ? ReferenceOnce(view, kind, kdop_normals)
-                 : ComputeOnce(view, kind, kdop_normals, options);
+      return seq ? ReferenceOnce(view, kind, kdop_normals) : ComputeOnce(view, kind, kdop_normals, options);
     };
     for (int i = 0; i < warmup; ++i) g_sink = once();
     for (int i = 0; i < reps; ++i) {
@@ -111,8 +107,8 @@ DoubleArray TimeVolume(const PointsArray& points, const std::string& kind,
 }  // namespace
 
 void RegisterTiming(nb::module_& m) {
-  m.def("time_volume", &TimeVolume, nb::arg("points"), nb::arg("kind"), nb::arg("target") = "",
-        nb::arg("threads") = 0, nb::arg("reps") = 20, nb::arg("warmup") = 1,
+  m.def("time_volume", &TimeVolume, nb::arg("points"), nb::arg("kind"), nb::arg("target") = "", nb::arg("threads") = 0,
+        nb::arg("reps") = 20, nb::arg("warmup") = 1,
         "Seconds per call (float64 array of length reps) of the volume `kind` (\"aabb\",\n"
         "\"kdop6\" .. \"kdop98\", a sphere method, or \"obb:METHOD\") on an (n, 3) array:\n"
         "`warmup` untimed calls, then `reps` timed ones (steady_clock, GIL released), through\n"

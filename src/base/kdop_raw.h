@@ -97,7 +97,7 @@ struct FinishPlan {
     int axis_component = 0;
     bool axis_negative = false;
     Vec3 unit;
-    double inverse_length = 1.0;  // RN(1 / s)
+    double inverse_length = 1.0;   // RN(1 / s)
     double slack_per_reach = 0.0;  // >= gamma_4(uT) |e|_1 / s + |u - e/s|_1 + 8u
   };
   ScalarType type = ScalarType::kFloat64;

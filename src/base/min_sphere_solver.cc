@@ -195,16 +195,13 @@ struct Frame {
     const Vec3 unscaled(std::ldexp(c.x, -shift), std::ldexp(c.y, -shift), std::ldexp(c.z, -shift));
     return (unscaled + origin) * (1.0 / pre_scale);
   }
-  double GlobalLength(double local_length) const {
-    return std::ldexp(local_length, -shift) * (1.0 / pre_scale);
-  }
+  double GlobalLength(double local_length) const { return std::ldexp(local_length, -shift) * (1.0 / pre_scale); }
 };
 
 // The largest |coordinate| of d_i = points[i] * pre_scale - origin, and in
 // *farthest the i with the largest |d_i|^2, or with the largest coordinate
 // when the squares overflow or underflow (only a heuristic for the pivot).
-double MaxOffset(const Vec3* points, size_t n, double pre_scale, const Vec3& origin,
-                 size_t* farthest) {
+double MaxOffset(const Vec3* points, size_t n, double pre_scale, const Vec3& origin, size_t* farthest) {
   double max_offset = 0.0, max_d_sq = 0.0;
   size_t max_offset_index = 0, max_d_sq_index = 0;
   for (size_t i = 0; i < n; ++i) {
@@ -280,8 +277,7 @@ class SeenSupports {
 
 class PivotSolver {
  public:
-  PivotSolver(const Vec3* points, size_t n, const Frame& frame)
-      : points_(points), n_(n), frame_(frame) {}
+  PivotSolver(const Vec3* points, size_t n, const Frame& frame) : points_(points), n_(n), frame_(frame) {}
 
   // Runs the pivot loop. Returns the ball and sets *squared_radius to a
   // squared radius that encloses every point (in the scaled frame).

@@ -17,9 +17,9 @@ namespace bvkit::internal {
 
 struct SolvedSphere {
   Vec3 center;
-  double radius = -1.0;          ///< the solver's radius (not yet rounded outward)
-  std::vector<size_t> support;   ///< indices into the input array, 1..4 of them
-  size_t pivot_rounds = 0;       ///< how many pivot iterations ran (for tests and benches)
+  double radius = -1.0;         ///< the solver's radius (not yet rounded outward)
+  std::vector<size_t> support;  ///< indices into the input array, 1..4 of them
+  size_t pivot_rounds = 0;      ///< how many pivot iterations ran (for tests and benches)
 };
 
 /// Minimum sphere of points[0..n). n >= 1. Callers translate the points to a

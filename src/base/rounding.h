@@ -50,7 +50,7 @@ inline double UpperDistance(const Vec3& p, const Vec3& c) {
   if (m > 0x1p500 || m < 0x1p-500) {
     int e;
     std::frexp(m, &e);
-    scale = std::ldexp(1.0, e - 1);  // 2^(e-1): 2^e itself overflows for m near the double maximum
+    scale = std::ldexp(1.0, e - 1);         // 2^(e-1): 2^e itself overflows for m near the double maximum
     dx /= scale, dy /= scale, dz /= scale;  // exact: power of two
   }
   // |true diff| <= |d|(1+u); squares, two additions and sqrt add < 6u.
@@ -67,7 +67,8 @@ inline double UpperDistance(const Vec3& p, const Vec3& c) {
 inline int SafeScaleExponent(const Vec3* pts, size_t n) {
   double m = 0.0;
   for (size_t i = 0; i < n; ++i) {
-    m = MaxIgnoringNaN(m, MaxIgnoringNaN(std::fabs(pts[i].x), MaxIgnoringNaN(std::fabs(pts[i].y), std::fabs(pts[i].z))));
+    m = MaxIgnoringNaN(m,
+                       MaxIgnoringNaN(std::fabs(pts[i].x), MaxIgnoringNaN(std::fabs(pts[i].y), std::fabs(pts[i].z))));
   }
   return m > 0x1p1000 ? 24 : 0;
 }

@@ -7,10 +7,10 @@
 #include <limits>
 #include <vector>
 
-#include "bvkit/points.h"
-#include "bvkit/sphere.h"
 #include "base/rounding.h"
 #include "base/visit.h"
+#include "bvkit/points.h"
+#include "bvkit/sphere.h"
 
 namespace bvkit::internal {
 

@@ -44,13 +44,12 @@ decltype(auto) Visit(const PointsView& v, F&& f) {
                         static_cast<const char*>(v.base[2])};
     switch (v.index_type) {
       case IndexType::kUint32:
-        return f(TypedPoints<T, ListIndex<uint32_t>>{{b[0], b[1], b[2]}, v.stride,
-                 {static_cast<const uint32_t*>(v.indices)}, v.size()});
+        return f(TypedPoints<T, ListIndex<uint32_t>>{
+            {b[0], b[1], b[2]}, v.stride, {static_cast<const uint32_t*>(v.indices)}, v.size()});
       case IndexType::kInt64:
-        return f(TypedPoints<T, ListIndex<int64_t>>{{b[0], b[1], b[2]}, v.stride,
-                 {static_cast<const int64_t*>(v.indices)}, v.size()});
-      default:
-        return f(TypedPoints<T, DirectIndex>{{b[0], b[1], b[2]}, v.stride, {}, v.size()});
+        return f(TypedPoints<T, ListIndex<int64_t>>{
+            {b[0], b[1], b[2]}, v.stride, {static_cast<const int64_t*>(v.indices)}, v.size()});
+      default: return f(TypedPoints<T, DirectIndex>{{b[0], b[1], b[2]}, v.stride, {}, v.size()});
     }
   };
   return v.type == ScalarType::kFloat32 ? with_type(float{}) : with_type(double{});

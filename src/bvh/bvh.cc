@@ -159,8 +159,7 @@ void ComputeVolumes(State& s, const PointsView& vertices, const internal::Exec& 
 }
 
 template <typename Index>
-Bvh BuildTrianglesImpl(const PointsView& vertices, const Index* faces, size_t face_count,
-                       const BvhOptions& options) {
+Bvh BuildTrianglesImpl(const PointsView& vertices, const Index* faces, size_t face_count, const BvhOptions& options) {
   const internal::Exec exec = Prepare(vertices, options.options, "vertices");
   CheckOptions(options);
   if (face_count == 0) throw InputError("faces is empty");
@@ -301,8 +300,7 @@ std::vector<uint32_t> Bvh::Depths() const {
 size_t Bvh::TreeBytes() const {
   const State& s = *state_;
   return s.nodes.size() * sizeof(BvhNode) + s.primitives.size() * 4 + s.faces.size() * 4 +
-         (s.lo.size() + s.hi.size()) * sizeof(float) + s.spheres.size() * sizeof(Sphere) +
-         s.obbs.size() * sizeof(Obb);
+         (s.lo.size() + s.hi.size()) * sizeof(float) + s.spheres.size() * sizeof(Sphere) + s.obbs.size() * sizeof(Obb);
 }
 
 double Bvh::SahCost() const {

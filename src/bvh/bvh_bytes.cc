@@ -201,9 +201,7 @@ Bvh Bvh::FromBytes(const uint8_t* data, size_t size) {
       s.plan32 = internal::MakeFinishPlan(s.normals, ScalarType::kFloat32);
       s.plan64 = internal::MakeFinishPlan(s.normals, ScalarType::kFloat64);
     }
-  } catch (const InputError& e) {
-    Corrupt(e.what());
-  }
+  } catch (const InputError& e) { Corrupt(e.what()); }
   if (slab_tree) s.slab_normals = s.normals.unit();
   if (slabs != s.slab_count) Corrupt("slab count");
   r.GetArray(s.nodes, n, "nodes");

@@ -117,8 +117,7 @@ void NodeVertexList(const Bvh::State& s, size_t i, std::vector<uint32_t>& list, 
   });
 }
 
-void FitNode(Bvh::State& s, const PointsView& vertices, size_t i, const Options& options,
-             std::vector<uint32_t>& list) {
+void FitNode(Bvh::State& s, const PointsView& vertices, size_t i, const Options& options, std::vector<uint32_t>& list) {
   thread_local std::vector<uint32_t> seen;
   thread_local uint32_t stamp = 0;
   NodeVertexList(s, i, list, seen, stamp);
@@ -223,7 +222,8 @@ void ComputeFittedVolumes(Bvh::State& s, const PointsView& vertices, const Optio
   if (roots.empty()) return;
   std::vector<uint32_t> parent(nodes, 0);
   for (size_t i = 0; i < nodes; ++i) {
-    if (!s.nodes[i].leaf()) parent[i + 1] = static_cast<uint32_t>(i), parent[s.nodes[i].right] = static_cast<uint32_t>(i);
+    if (!s.nodes[i].leaf())
+      parent[i + 1] = static_cast<uint32_t>(i), parent[s.nodes[i].right] = static_cast<uint32_t>(i);
   }
   const uint32_t* order = s.triangles ? s.faces.data() : s.primitives.data();
   ForRange(options.threads, UseThreads(options.threads, nodes, 4096), roots.size(), 1, [&](size_t r) {

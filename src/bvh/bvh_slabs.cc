@@ -17,9 +17,9 @@
 #include <utility>
 #include <vector>
 
+#include "base/kdop_raw.h"
 #include "bvh/bvh_parallel.h"
 #include "bvh/bvh_state.h"
-#include "base/kdop_raw.h"
 
 namespace bvkit::bvh_internal {
 namespace {
@@ -66,8 +66,7 @@ inline void ReadVertex(const PointsView& v, size_t i, int scale_exp, T& x, T& y,
 }
 
 template <const IntNormal* kTable, typename T, size_t... D>
-void ProjectFixed(const PointsView& v, size_t begin, size_t end, const Frame<T>& f, T* out,
-                  std::index_sequence<D...>) {
+void ProjectFixed(const PointsView& v, size_t begin, size_t end, const Frame<T>& f, T* out, std::index_sequence<D...>) {
   for (size_t i = begin; i < end; ++i) {
     T x, y, z, rx, ry, rz;
     ReadVertex(v, i, f.scale_exp, x, y, z, rx, ry, rz);
@@ -83,8 +82,7 @@ void ProjectFixed(const PointsView& v, size_t begin, size_t end, const Frame<T>&
 }
 
 template <typename T>
-void ProjectCustom(const PointsView& v, size_t begin, size_t end, const Frame<T>& f, const NormalSet& normals,
-                   T* out) {
+void ProjectCustom(const PointsView& v, size_t begin, size_t end, const Frame<T>& f, const NormalSet& normals, T* out) {
   const size_t m = f.directions;
   for (size_t i = begin; i < end; ++i) {
     T x, y, z, rx, ry, rz;
@@ -125,9 +123,13 @@ typedef double VecD __attribute__((vector_size(16), may_alias));
 template <typename T>
 using Vec = std::conditional_t<sizeof(T) == 4, VecF, VecD>;
 template <typename V>
-inline V VMin(V a, V b) { return b < a ? b : a; }
+inline V VMin(V a, V b) {
+  return b < a ? b : a;
+}
 template <typename V>
-inline V VMax(V a, V b) { return a < b ? b : a; }
+inline V VMax(V a, V b) {
+  return a < b ? b : a;
+}
 
 /// Node i's raw row pair: minima at raw[2 W i], maxima at raw[2 W i + W].
 template <size_t W, typename T>

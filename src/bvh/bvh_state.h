@@ -3,23 +3,23 @@
 // bvh_fitted.cc for spheres and OBBs), and the byte form (bvh_bytes.cc).
 #pragma once
 
-#include <cstddef>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <limits>
 #include <vector>
 
+#include "base/kdop_raw.h"
 #include "bvkit/bvh.h"
 #include "core/engine.h"
-#include "base/kdop_raw.h"
 
 namespace bvkit {
 
 /// The refit workspace: kept so that a refit allocates nothing once warm.
 struct BvhWorkspace {
-  std::vector<float> proj32, raw32;    ///< per-vertex projections and per-node raw rows (float input)
-  std::vector<double> proj64, raw64;   ///< the same in double (float64 input, or the wide mode)
+  std::vector<float> proj32, raw32;              ///< per-vertex projections and per-node raw rows (float input)
+  std::vector<double> proj64, raw64;             ///< the same in double (float64 input, or the wide mode)
   std::vector<double> finished_lo, finished_hi;  ///< per-node double bounds before float rounding
   std::vector<uint32_t> index_scratch;           ///< sphere/OBB trees: a node's vertex list
 };
@@ -35,12 +35,12 @@ struct Bvh::State {
   std::vector<uint32_t> primitives;  ///< original indices in tree order
   std::vector<uint32_t> faces;       ///< 3 corners per primitive in tree order (triangles only)
 
-  NormalSet normals;                 ///< k-DOP trees (the 6-DOP's axes for AABB trees)
+  NormalSet normals;                    ///< k-DOP trees (the 6-DOP's axes for AABB trees)
   internal::FinishPlan plan32, plan64;  ///< k-DOP trees: the finish's constants per precision
   std::vector<Vec3> slab_normals;
   Vec3 origin;
   size_t slab_count = 0;
-  std::vector<float> lo, hi;         ///< AABB and k-DOP trees: nodes x slab_count
+  std::vector<float> lo, hi;  ///< AABB and k-DOP trees: nodes x slab_count
   std::vector<Sphere> spheres;
   std::vector<Obb> obbs;
 

@@ -123,8 +123,8 @@ TreeFacts MakeTreeFacts(const Bvh& tree, const char* name) {
     }
   } else {
     for (const Obb& o : tree.obbs()) {
-      const double m = MaxAbs(o.center) + std::fabs(o.half_extents.x) + std::fabs(o.half_extents.y) +
-                       std::fabs(o.half_extents.z);
+      const double m =
+          MaxAbs(o.center) + std::fabs(o.half_extents.x) + std::fabs(o.half_extents.y) + std::fabs(o.half_extents.z);
       finite = finite && std::isfinite(m);
       mag = std::max(mag, m);
     }

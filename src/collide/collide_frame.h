@@ -32,9 +32,9 @@ Cone Decompose(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3
 /// Per-tree facts the node tests need.
 struct TreeFacts {
   BvhVolume::Kind kind = BvhVolume::Kind::kAabb;
-  bool slabs = false;    ///< AABB or k-DOP
+  bool slabs = false;       ///< AABB or k-DOP
   int axis[3] = {0, 1, 2};  ///< slab trees: the slabs along +x, +y, +z (the node's box)
-  double magnitude = 0;  ///< bound on |coordinate| of every point of every node volume
+  double magnitude = 0;     ///< bound on |coordinate| of every point of every node volume
   bool finite = true;
 };
 

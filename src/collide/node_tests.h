@@ -124,7 +124,7 @@ struct SlabBGetter {
 };
 struct BallGetter {
   const Sphere* spheres;
-  const RigidMotion* m;  ///< nullptr on a's side
+  const RigidMotion* m;                                                           ///< nullptr on a's side
   double Size(size_t i) const { return 2 * std::sqrt(3.0) * spheres[i].radius; }  // comparable to a box's extent sum
   Ball operator()(size_t i) const {
     const Sphere& s = spheres[i];
@@ -172,8 +172,7 @@ inline void Proj(const CollideFrame&, const Ball& v, const Vec3& w, double& mid,
 }
 inline void Proj(const CollideFrame&, const Box& v, const Vec3& w, double& mid, double& ext) {
   mid = Dot(w, v.c);
-  ext = v.h[0] * std::fabs(Dot(w, v.ax[0])) + v.h[1] * std::fabs(Dot(w, v.ax[1])) +
-        v.h[2] * std::fabs(Dot(w, v.ax[2]));
+  ext = v.h[0] * std::fabs(Dot(w, v.ax[0])) + v.h[1] * std::fabs(Dot(w, v.ax[1])) + v.h[2] * std::fabs(Dot(w, v.ax[2]));
 }
 
 inline bool Apart(double l1, double h1, double l2, double h2, double tau) { return l1 > h2 + tau || l2 > h1 + tau; }

@@ -14,7 +14,9 @@ struct Box {
   Vec3 lo, hi;
 };
 
-Vec3 Vertex(const double* xyz, uint32_t i) { return {xyz[3 * size_t{i}], xyz[3 * size_t{i} + 1], xyz[3 * size_t{i} + 2]}; }
+Vec3 Vertex(const double* xyz, uint32_t i) {
+  return {xyz[3 * size_t{i}], xyz[3 * size_t{i} + 1], xyz[3 * size_t{i} + 2]};
+}
 
 Box TriangleBox(const Vec3 t[3]) {
   Box b{t[0], t[0]};

@@ -19,8 +19,8 @@ std::string Format(double v) {
 
 RigidMotion RigidMotionFromRt(const double r[9], const double t[3]) {
   for (int i = 0; i < 9; ++i) {
-    if (!std::isfinite(r[i])) throw InputError("transform: R[" + std::to_string(i / 3) + "][" +
-                                               std::to_string(i % 3) + "] is not finite");
+    if (!std::isfinite(r[i]))
+      throw InputError("transform: R[" + std::to_string(i / 3) + "][" + std::to_string(i % 3) + "] is not finite");
   }
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(t[i])) throw InputError("transform: t[" + std::to_string(i) + "] is not finite");

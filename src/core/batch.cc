@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
+#include "base/sphere_growth.h"
 #include "bvkit/errors.h"
 #include "core/algorithms.h"
 #include "core/batch_objects.h"
-#include "base/sphere_growth.h"
 #include "kernels/batch_kernels.h"
 
 namespace bvkit {
@@ -107,9 +107,9 @@ void ValidateOffsets(const PointsView& points, const int64_t* offsets, size_t m)
   }
   for (size_t i = 0; i < m; ++i) {
     if (offsets[i + 1] < offsets[i]) {
-      throw InputError("offsets must be non-decreasing: offsets[" + std::to_string(i + 1) + "] = " +
-                       std::to_string(offsets[i + 1]) + " < offsets[" + std::to_string(i) + "] = " +
-                       std::to_string(offsets[i]));
+      throw InputError("offsets must be non-decreasing: offsets[" + std::to_string(i + 1) +
+                       "] = " + std::to_string(offsets[i + 1]) + " < offsets[" + std::to_string(i) +
+                       "] = " + std::to_string(offsets[i]));
     }
   }
   if (offsets[m] != n) {
@@ -154,8 +154,8 @@ void ComputeAabbBatch(const PointsView& points, const int64_t* offsets, size_t m
       body, empty);
 }
 
-void ComputeKdopBatch(const PointsView& points, const int64_t* offsets, size_t m, const NormalSet& normals,
-                      double* lo, double* hi, const Options& options) {
+void ComputeKdopBatch(const PointsView& points, const int64_t* offsets, size_t m, const NormalSet& normals, double* lo,
+                      double* hi, const Options& options) {
   const size_t k = normals.size();
   const internal::FinishPlan plan = internal::MakeFinishPlan(normals, points.type);
   auto body = [&](size_t i, const PointsView& obj, const internal::Exec& exec) {

@@ -46,8 +46,7 @@ inline Exec PrepareBatch(const PointsView& points, const int64_t* offsets, const
 /// points): one thread unless it is large. An InputError names the row in
 /// the caller's numbering.
 template <typename Body, typename Empty>
-void RunObject(const PointsView& points, const int64_t* offsets, size_t i, const Exec& exec, Body& body,
-               Empty& empty) {
+void RunObject(const PointsView& points, const int64_t* offsets, size_t i, const Exec& exec, Body& body, Empty& empty) {
   const size_t begin = static_cast<size_t>(offsets[i]), end = static_cast<size_t>(offsets[i + 1]);
   if (begin == end) return empty(i);
   Exec single = exec;

@@ -2,11 +2,11 @@
 // passes (core/engine.h), finish.
 #include "bvkit/compute.h"
 
+#include "base/kdop_raw.h"
 #include "bvkit/errors.h"
+#include "core/algorithms.h"
 #include "core/engine.h"
 #include "core/exact_sphere.h"
-#include "base/kdop_raw.h"
-#include "core/algorithms.h"
 #include "core/validate.h"
 
 namespace bvkit {
@@ -37,8 +37,7 @@ SphereMethod ParseSphereMethod(const std::string& name) {
   for (const auto& m : kMethods) {
     if (name == m.name) return m.method;
   }
-  throw InputError("unknown sphere method '" + name +
-                   "'; use one of ritter, epos6, epos14, epos26, epos98, exact");
+  throw InputError("unknown sphere method '" + name + "'; use one of ritter, epos6, epos14, epos26, epos98, exact");
 }
 
 const char* SphereMethodName(SphereMethod method) {

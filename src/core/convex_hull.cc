@@ -184,8 +184,8 @@ class Quickhull {
       }
       if (ok) {
         auto find = [&](uint32_t a) -> size_t {
-          const auto it = std::lower_bound(horizon.begin(), horizon.end(), a,
-                                           [](const Edge& e, uint32_t v) { return e.a < v; });
+          const auto it =
+              std::lower_bound(horizon.begin(), horizon.end(), a, [](const Edge& e, uint32_t v) { return e.a < v; });
           return it != horizon.end() && it->a == a ? static_cast<size_t>(it - horizon.begin()) : horizon.size();
         };
         size_t j = 0;

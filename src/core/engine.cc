@@ -2,8 +2,8 @@
 
 #include <algorithm>
 
-#include "core/kdop_merge.h"
 #include "base/sphere_growth.h"
+#include "core/kdop_merge.h"
 #include "core/validate.h"
 #include "kernels/kdop_kernels.h"
 #include "parallel/chunks.h"
@@ -52,8 +52,8 @@ void MergeRaw(KdopRaw& acc, KdopRaw& part, size_t offset) {
 KdopRaw WideIfNeeded(KdopRaw raw, const PointsView& points, const NormalSet& normals, bool extremes,
                      const Vec3& origin) {
   if (!NeedsWidePass(raw.box, points.type)) return raw;
-  KdopRaw wide = reference::ComputeKdopRawWide(points, normals, extremes, origin,
-                                               points.type == ScalarType::kFloat64 ? 8 : 0);
+  KdopRaw wide =
+      reference::ComputeKdopRawWide(points, normals, extremes, origin, points.type == ScalarType::kFloat64 ? 8 : 0);
   wide.exact_box = raw.box;
   return wide;
 }
@@ -111,7 +111,8 @@ Aabb AabbPass(const PointsView& points, const Exec& exec) {
   RunChunks(plan, n, [&](size_t c, size_t begin, size_t end) {
     const PointsView sub = SubView(points, begin, end);
     bool flag = false;
-    parts[c] = exec.target.scalar ? reference::ComputeAabb(sub) : kernels::ComputeAabb(sub, exec.target.hwy_target, &flag);
+    parts[c] =
+        exec.target.scalar ? reference::ComputeAabb(sub) : kernels::ComputeAabb(sub, exec.target.hwy_target, &flag);
     flags[c] = flag;
   });
   if (std::find(flags.begin(), flags.end(), 1) != flags.end()) ValidateFinite(points);
@@ -131,8 +132,8 @@ void GrowthPassExec(const PointsView& points, Vec3& center, double& radius, cons
     if (!BoxesCover(boxes, n, 0)) return kernels::GrowthPass(points, center, radius, exec.target.hwy_target);
     // The parts in order: the same updates as one pass over all points.
     for (const LaneBoxes& part : boxes) {
-      kernels::GrowthPass(SubView(points, part.begin, part.begin + part.points), center, radius,
-                          exec.target.hwy_target, &part);
+      kernels::GrowthPass(SubView(points, part.begin, part.begin + part.points), center, radius, exec.target.hwy_target,
+                          &part);
     }
     return;
   }
@@ -159,15 +160,15 @@ void GrowthPassExec(const PointsView& points, Vec3& center, double& radius, cons
   }
 }
 
-kernels::FarPoints FarPointsPass(const PointsView& points, const Vec3& center, double r, double tolerance,
-                                 size_t keep, const Exec& exec, const std::vector<LaneBoxes>& boxes) {
+kernels::FarPoints FarPointsPass(const PointsView& points, const Vec3& center, double r, double tolerance, size_t keep,
+                                 const Exec& exec, const std::vector<LaneBoxes>& boxes) {
   const size_t n = points.size();
   const ChunkPlan plan = PlanChunks(n, exec.threads, kSerialBelowSphere);
   const auto find = [&](size_t begin, size_t end, const LaneBoxes* part_boxes) {
     const PointsView sub = SubView(points, begin, end);
-    kernels::FarPoints found =
-        exec.target.scalar ? kernels::FindFarPointsScalar(sub, center, r, tolerance, keep)
-                           : kernels::FindFarPoints(sub, center, r, tolerance, keep, exec.target.hwy_target, part_boxes);
+    kernels::FarPoints found = exec.target.scalar ? kernels::FindFarPointsScalar(sub, center, r, tolerance, keep)
+                                                  : kernels::FindFarPoints(sub, center, r, tolerance, keep,
+                                                                           exec.target.hwy_target, part_boxes);
     for (size_t& k : found.violators) k += begin;
     return found;
   };
@@ -194,9 +195,8 @@ kernels::FarPoints FarPointsPass(const PointsView& points, const Vec3& center, d
     for (size_t i = 0; i < part.violators.size(); ++i) all.push_back({part.violator_distances[i], part.violators[i]});
   }
   // The same total order as one pass keeps: farthest first, earlier on ties.
-  std::sort(all.begin(), all.end(), [](const Entry& a, const Entry& b) {
-    return a.dist > b.dist || (a.dist == b.dist && a.k < b.k);
-  });
+  std::sort(all.begin(), all.end(),
+            [](const Entry& a, const Entry& b) { return a.dist > b.dist || (a.dist == b.dist && a.k < b.k); });
   if (all.size() > keep) all.resize(keep);
   for (const auto& e : all) out.violators.push_back(e.k), out.violator_distances.push_back(e.dist);
   return out;

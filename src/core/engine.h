@@ -6,10 +6,10 @@
 
 #include <vector>
 
+#include "base/kdop_raw.h"
 #include "bvkit/aabb.h"
 #include "bvkit/kdop.h"
 #include "bvkit/points.h"
-#include "base/kdop_raw.h"
 #include "core/target_select.h"
 #include "kernels/sphere_kernels.h"
 
@@ -49,7 +49,7 @@ void GrowthPassExec(const PointsView& points, Vec3& center, double& radius, cons
 
 /// One distance pass of the exact solver (kernels::FindFarPoints), merged
 /// over chunks in a fixed order.
-kernels::FarPoints FarPointsPass(const PointsView& points, const Vec3& center, double r, double tolerance,
-                                 size_t keep, const Exec& exec, const std::vector<LaneBoxes>& boxes = {});
+kernels::FarPoints FarPointsPass(const PointsView& points, const Vec3& center, double r, double tolerance, size_t keep,
+                                 const Exec& exec, const std::vector<LaneBoxes>& boxes = {});
 
 }  // namespace bvkit::internal

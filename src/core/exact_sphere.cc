@@ -3,9 +3,9 @@
 #include <algorithm>
 
 #include "base/kdop_raw.h"
-#include "core/partial_access.h"
 #include "base/min_sphere_solver.h"
 #include "base/sphere_growth.h"
+#include "core/partial_access.h"
 
 namespace bvkit::internal {
 

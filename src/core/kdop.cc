@@ -2,9 +2,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "base/rounding.h"
 #include "bvkit/errors.h"
 #include "bvkit/kdop.h"
-#include "base/rounding.h"
 
 namespace bvkit {
 
@@ -21,8 +21,8 @@ void Kdop::ExpandBy(const Vec3& p) {
     const Vec3& n = normals[d];
     const double f = Dot(n, p);
     // Three products and two sums: error < 3u (|n.x p.x| + |n.y p.y| + |n.z p.z|).
-    const double err = 4 * internal::kUnitRoundoff *
-                       (std::fabs(n.x * p.x) + std::fabs(n.y * p.y) + std::fabs(n.z * p.z));
+    const double err =
+        4 * internal::kUnitRoundoff * (std::fabs(n.x * p.x) + std::fabs(n.y * p.y) + std::fabs(n.z * p.z));
     lo[d] = std::min(lo[d], internal::PadDown(f - err));
     hi[d] = std::max(hi[d], internal::PadUp(f + err));
   }

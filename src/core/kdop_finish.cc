@@ -34,8 +34,9 @@ Kdop FinishKdop(const KdopRaw& raw, const NormalSet& normals, ScalarType type) {
 }
 
 bool NeedsWidePass(const Aabb& box, ScalarType type) {
-  const double limit = (type == ScalarType::kFloat32 ? double(std::numeric_limits<float>::max())
-                                                     : std::numeric_limits<double>::max()) / 16;
+  const double limit =
+      (type == ScalarType::kFloat32 ? double(std::numeric_limits<float>::max()) : std::numeric_limits<double>::max()) /
+      16;
   for (int c = 0; c < 3; ++c) {
     if (std::fabs(box.lo[c]) > limit || std::fabs(box.hi[c]) > limit) return true;
   }
@@ -134,7 +135,8 @@ void FinishKdopInto(const KdopRaw& raw, const FinishPlan& plan, double* out_lo, 
     const Vec3& u = dir.unit;
     const double inv_s = dir.inverse_length;
     const double u_dot_o = Dot(u, raw.origin);
-    const double u_dot_o_err = 4 * kUnitRoundoff *
+    const double u_dot_o_err =
+        4 * kUnitRoundoff *
         (std::fabs(u.x * raw.origin.x) + std::fabs(u.y * raw.origin.y) + std::fabs(u.z * raw.origin.z));
     // Gradual underflow: each of the projection's 8 rounded operations (3
     // subtractions, 3 products, 2 sums) may also err by half the input
@@ -143,7 +145,7 @@ void FinishKdopInto(const KdopRaw& raw, const FinishPlan& plan, double* out_lo, 
     // |e|_1 / s <= sqrt(3) (1 + u) and s >= 1 that is below 8 subnormals.
     // When every point is the origin, all projections are exactly 0.
     const bool one_point = raw.box.lo == raw.origin && raw.box.hi == raw.origin;
-    const double tiny_t = one_point ? 0.0
+    const double tiny_t = one_point                           ? 0.0
                           : plan.type == ScalarType::kFloat32 ? double(std::numeric_limits<float>::denorm_min())
                                                               : kTiny;
     const double slack = PadUp(dir.slack_per_reach * reach) + PadUp(u_dot_o_err) + 8 * tiny_t;

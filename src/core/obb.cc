@@ -3,11 +3,11 @@
 #include <limits>
 #include <string>
 
+#include "base/sphere_growth.h"
 #include "bvkit/errors.h"
 #include "core/algorithms.h"
 #include "core/batch_objects.h"
 #include "core/obb_internal.h"
-#include "base/sphere_growth.h"
 
 namespace bvkit {
 namespace {

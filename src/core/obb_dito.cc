@@ -239,7 +239,7 @@ struct Search {
   const Cloud& pts;
   Frame best;
   double best_area = 0.0;
-  size_t count = 0;              // candidates so far, in order (for the refinement)
+  size_t count = 0;  // candidates so far, in order (for the refinement)
   Frame all[kMaxCandidates];
   double extents[kMaxCandidates][3];  // along each of its axes
   double areas[kMaxCandidates];
@@ -330,7 +330,8 @@ std::vector<Frame> DitoFrames(const std::vector<Vec3>& input) {
   // differences and squares then neither overflow nor underflow, and the
   // frame (a set of directions) does not change.
   double big = 0.0;
-  for (const Vec3& p : input) big = std::fmax(big, std::fmax(std::fabs(p.x), std::fmax(std::fabs(p.y), std::fabs(p.z))));
+  for (const Vec3& p : input)
+    big = std::fmax(big, std::fmax(std::fabs(p.x), std::fmax(std::fabs(p.y), std::fabs(p.z))));
   int e = 0;
   if (big > 0.0) std::frexp(big, &e);
   const bool by_multiply = e > -1000 && e < 1000;  // then 2^-e is a normal double: the same as ldexp

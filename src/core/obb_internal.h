@@ -10,9 +10,9 @@
 #include <array>
 #include <vector>
 
+#include "base/kdop_raw.h"
 #include "bvkit/obb.h"
 #include "core/engine.h"
-#include "base/kdop_raw.h"
 #include "kernels/obb_kernels.h"
 #include "parallel/chunks.h"
 
@@ -20,7 +20,6 @@ namespace bvkit::internal {
 
 /// Three directions (rows), unit and orthogonal up to rounding.
 using Frame = std::array<Vec3, 3>;
-
 
 /// An origin for the passes that does not depend on the order of the points:
 /// 0, or the centre of `box` rounded to the input precision when the points

@@ -30,8 +30,8 @@
 // frames only choose directions: FinishObb measures them on all points.
 #include <algorithm>
 #include <array>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 
 #include "core/convex_hull.h"
@@ -152,8 +152,8 @@ struct Scored {
 /// The best frame with first axis u over `pts` (hull vertices, or the
 /// silhouette's): the minimum-area rectangle of their projection; volume
 /// from `height` (the extent along u). False when the projection is a point.
-bool BestAround(const Vec3& u, const std::vector<Vec3>& pts, double height, std::vector<P2>& proj,
-                std::vector<P2>& h2, Scored& out) {
+bool BestAround(const Vec3& u, const std::vector<Vec3>& pts, double height, std::vector<P2>& proj, std::vector<P2>& h2,
+                Scored& out) {
   Vec3 v, w;
   Complete(u, v, w);
   proj.resize(pts.size());
@@ -202,7 +202,8 @@ class HullSearch {
     for (size_t f = 0; f < nf; ++f) nx_[f] = hull.normals[f].x, ny_[f] = hull.normals[f].y, nz_[f] = hull.normals[f].z;
     const size_t nv = hull.vertices.size();
     vx_.resize(nv), vy_.resize(nv), vz_.resize(nv), stamp_.assign(nv, 0);
-    for (size_t v = 0; v < nv; ++v) vx_[v] = hull.vertices[v].x, vy_[v] = hull.vertices[v].y, vz_[v] = hull.vertices[v].z;
+    for (size_t v = 0; v < nv; ++v)
+      vx_[v] = hull.vertices[v].x, vy_[v] = hull.vertices[v].y, vz_[v] = hull.vertices[v].z;
   }
 
   /// Extent of the hull vertices along u.
@@ -309,7 +310,7 @@ Scored Descend(Scored cur, HullSearch& hull) {
   };
   axes_sweep();
   int moves = 0;
-  const double dirs[13][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, -1, 0}, {1, 0, 1}, {1, 0, -1},
+  const double dirs[13][3] = {{1, 0, 0}, {0, 1, 0},  {0, 0, 1}, {1, 1, 0},  {1, -1, 0}, {1, 0, 1}, {1, 0, -1},
                               {0, 1, 1}, {0, 1, -1}, {1, 1, 1}, {1, 1, -1}, {1, -1, 1}, {-1, 1, 1}};
   for (double step = 0x1p-4; step > 0x1p-30 && moves < kMaxMoves; step *= 0.5) {
     bool moved = false;

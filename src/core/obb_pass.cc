@@ -22,8 +22,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/obb_internal.h"
 #include "base/sphere_growth.h"
+#include "core/obb_internal.h"
 #include "core/validate.h"
 #include "kernels/obb_kernels.h"
 #include "parallel/chunks.h"
@@ -114,13 +114,13 @@ ExtremalPoints FindExtremalPoints(const PointsView& points, int k, const Exec& e
   std::vector<std::vector<Vec3>> best(out.plan.chunks, std::vector<Vec3>(2 * m));
   std::vector<std::vector<char>> found(out.plan.chunks, std::vector<char>(2 * m));
   RunChunks(out.plan, n, [&](size_t c, size_t begin, size_t end) {
-    kernels::ObbAttainers(SubView(points, begin, end), k, raw, out.blocks[c], target, best[c].data(),
-                          found[c].data());
+    kernels::ObbAttainers(SubView(points, begin, end), k, raw, out.blocks[c], target, best[c].data(), found[c].data());
   });
   for (size_t j = 0; j < 2 * m; ++j) {
     bool any = false;
     for (size_t c = 0; c < out.plan.chunks; ++c) {
-      if (found[c][j] && (!any || kernels::ObbLexLess(best[c][j], out.points[j]))) out.points[j] = best[c][j], any = true;
+      if (found[c][j] && (!any || kernels::ObbLexLess(best[c][j], out.points[j])))
+        out.points[j] = best[c][j], any = true;
     }
     if (!any) throw std::logic_error("bvkit: an OBB extreme was attained by no point");  // cannot happen
   }
@@ -162,8 +162,8 @@ void FinalSlabs(const PointsView& points, const NormalSet& set, const Vec3& orig
   const size_t count = eval.size();
   std::vector<std::vector<double>> plo(ext.plan.chunks, seed_lo), phi(ext.plan.chunks, seed_hi);
   RunChunks(ext.plan, points.size(), [&](size_t c, size_t begin, size_t end) {
-    kernels::ObbAxesPass(SubView(points, begin, end), eval.data(), count, ext.origin, ext.blocks[c],
-                         KernelTarget(exec), plo[c].data(), phi[c].data());
+    kernels::ObbAxesPass(SubView(points, begin, end), eval.data(), count, ext.origin, ext.blocks[c], KernelTarget(exec),
+                         plo[c].data(), phi[c].data());
   });
   for (size_t q = 0; q < count; ++q) {
     double l = plo[0][q], h = phi[0][q];

@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/obb_internal.h"
 #include "base/visit.h"
+#include "core/obb_internal.h"
 
 namespace bvkit::internal {
 namespace {
@@ -71,7 +71,6 @@ Frame EigenFrame(const double matrix[3][3]) {
   return {u0, u1, Cross(u0, u1)};
 }
 
-
 Frame PcaFrame(const PointsView& points, const Vec3& origin, const Aabb& box) {
   const size_t n = points.size();
   double reach = 0.0;  // sets the power-of-two scale
@@ -82,7 +81,7 @@ Frame PcaFrame(const PointsView& points, const Vec3& origin, const Aabb& box) {
   if (!(reach > 0.0) || !std::isfinite(reach)) return identity;
   int e;
   std::frexp(reach, &e);
-  e = std::max(e, -1000);  // 2^-e must stay finite
+  e = std::max(e, -1000);                    // 2^-e must stay finite
   const double scale = std::ldexp(1.0, -e);  // a power of two: the products below are exact scalings
   double s[3] = {0, 0, 0}, ss[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
   reference::Visit(points, [&](const auto& p) {

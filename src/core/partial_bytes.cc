@@ -108,8 +108,6 @@ void ByteReader::End() const {
   if (at_ != end_) Fail("trailing bytes after the payload");
 }
 
-void ByteReader::Fail(const std::string& why) const {
-  throw InputError(std::string(what_) + ".FromBytes: " + why);
-}
+void ByteReader::Fail(const std::string& why) const { throw InputError(std::string(what_) + ".FromBytes: " + why); }
 
 }  // namespace bvkit::internal

@@ -5,14 +5,14 @@
 #include <limits>
 #include <string>
 
+#include "base/kdop_raw.h"
+#include "base/sphere_growth.h"
 #include "bvkit/errors.h"
 #include "bvkit/partial.h"
 #include "core/kdop_merge.h"
-#include "base/kdop_raw.h"
 #include "core/partial_access.h"
 #include "core/partial_bytes.h"
 #include "core/passes.h"
-#include "base/sphere_growth.h"
 #include "core/validate.h"
 #include "parallel/chunks.h"
 
@@ -147,7 +147,8 @@ void KdopPartial::Merge(const KdopPartial& other) {
   }
   if (other.normals_.size() == 0) return;
   if (!SameNormals(normals_, other.normals_)) throw InputError("KdopPartial.Merge: the normal sets differ");
-  if (type_ != other.type_) throw InputError("KdopPartial.Merge: one partial is of float32 points, the other of float64");
+  if (type_ != other.type_)
+    throw InputError("KdopPartial.Merge: one partial is of float32 points, the other of float64");
   if (!internal::SameBits(origin_, other.origin_)) throw InputError("KdopPartial.Merge: the origins differ");
   if (extremes_ != other.extremes_) throw InputError("KdopPartial.Merge: only one partial has extremes");
   if (wide_ != other.wide_) throw InputError("KdopPartial.Merge: only one partial was made wide");
@@ -175,8 +176,9 @@ internal::KdopRaw PartialAccess::Raw(const KdopPartial& p) {
 Kdop KdopPartial::Finish() const {
   if (normals_.size() == 0 || empty()) throw InputError("KdopPartial.Finish: no points were merged (points is empty)");
   if (needs_wide()) {
-    throw InputError("KdopPartial.Finish: coordinates come within 1/16 of the float maximum; make every "
-                     "chunk's partial again with wide=true");
+    throw InputError(
+        "KdopPartial.Finish: coordinates come within 1/16 of the float maximum; make every "
+        "chunk's partial again with wide=true");
   }
   return internal::FinishKdop(PartialAccess::Raw(*this), normals_, type_);
 }
@@ -191,8 +193,9 @@ KdopExtremes KdopPartial::FinishExtremes() const {
 
 bool KdopPartial::operator==(const KdopPartial& o) const {
   return SameNormals(normals_, o.normals_) && type_ == o.type_ && internal::SameBits(origin_, o.origin_) &&
-         extremes_ == o.extremes_ && wide_ == o.wide_ && bounds_.min == o.bounds_.min && bounds_.max == o.bounds_.max && bounds_.argmin == o.bounds_.argmin &&
-         bounds_.argmax == o.bounds_.argmax && bounds_.argmin_points == o.bounds_.argmin_points && bounds_.argmax_points == o.bounds_.argmax_points &&
+         extremes_ == o.extremes_ && wide_ == o.wide_ && bounds_.min == o.bounds_.min && bounds_.max == o.bounds_.max &&
+         bounds_.argmin == o.bounds_.argmin && bounds_.argmax == o.bounds_.argmax &&
+         bounds_.argmin_points == o.bounds_.argmin_points && bounds_.argmax_points == o.bounds_.argmax_points &&
          box_ == o.box_ && exact_box_ == o.exact_box_;
 }
 
@@ -259,7 +262,8 @@ KdopPartial KdopPartial::FromBytes(const void* data, size_t size) {
   out.bounds_.min.resize(m), out.bounds_.max.resize(m);
   for (size_t d = 0; d < m; ++d) out.bounds_.min[d] = r.F64(), out.bounds_.max[d] = r.F64();
   if (out.extremes_) {
-    out.bounds_.argmin.resize(m), out.bounds_.argmax.resize(m), out.bounds_.argmin_points.resize(m), out.bounds_.argmax_points.resize(m);
+    out.bounds_.argmin.resize(m), out.bounds_.argmax.resize(m), out.bounds_.argmin_points.resize(m),
+        out.bounds_.argmax_points.resize(m);
     for (size_t d = 0; d < m; ++d) {
       out.bounds_.argmin[d] = r.U64(), out.bounds_.argmax[d] = r.U64();
       out.bounds_.argmin_points[d] = r.Point(), out.bounds_.argmax_points[d] = r.Point();
@@ -271,7 +275,8 @@ KdopPartial KdopPartial::FromBytes(const void* data, size_t size) {
   // The values a pass can produce: an empty partial, or finite bounds with min <= max.
   if (!out.empty()) {
     for (size_t d = 0; d < m; ++d) {
-      if (!(out.bounds_.min[d] <= out.bounds_.max[d]) || std::isnan(out.bounds_.min[d]) || std::isnan(out.bounds_.max[d])) {
+      if (!(out.bounds_.min[d] <= out.bounds_.max[d]) || std::isnan(out.bounds_.min[d]) ||
+          std::isnan(out.bounds_.max[d])) {
         r.Fail("direction " + std::to_string(d) + " has min > max or NaN");
       }
     }
@@ -284,7 +289,8 @@ KdopPartial KdopPartial::FromBytes(const void* data, size_t size) {
     }
     for (const auto* side : {&out.bounds_.argmin_points, &out.bounds_.argmax_points}) {
       for (const Vec3& p : *side) {
-        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) r.Fail("an extremal point is not finite");
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+          r.Fail("an extremal point is not finite");
       }
     }
   } else {

@@ -6,13 +6,13 @@
 #include <limits>
 #include <string>
 
+#include "base/sphere_growth.h"
 #include "bvkit/errors.h"
 #include "bvkit/partial.h"
 #include "core/exact_sphere.h"
 #include "core/partial_access.h"
 #include "core/partial_bytes.h"
 #include "core/passes.h"
-#include "base/sphere_growth.h"
 
 namespace bvkit {
 namespace {
@@ -62,7 +62,8 @@ void ReadPositioned(ByteReader& r, std::vector<size_t>& pos, std::vector<Vec3>& 
   for (size_t i = 0; i < n; ++i) {
     pos[i] = r.U64();
     pts[i] = r.Point();
-    if (!std::isfinite(pts[i].x) || !std::isfinite(pts[i].y) || !std::isfinite(pts[i].z)) r.Fail("a point is not finite");
+    if (!std::isfinite(pts[i].x) || !std::isfinite(pts[i].y) || !std::isfinite(pts[i].z))
+      r.Fail("a point is not finite");
     if (strictly_increasing && i > 0 && pos[i] <= pos[i - 1]) r.Fail("positions are not increasing");
   }
 }
@@ -80,13 +81,13 @@ SphereGrowthPartial SphereGrowthPartial::Of(const PointsView& chunk, const Spher
   out.initial_ = initial;
   if (chunk.size() == 0) return out;
   const internal::Exec exec = internal::PrepareChunk(chunk, first_position, options);
-  const std::vector<size_t> local =
-      internal::ChunkGrowthCandidates(chunk, initial.center, initial.radius, exec.target);
+  const std::vector<size_t> local = internal::ChunkGrowthCandidates(chunk, initial.center, initial.radius, exec.target);
   // A NaN or infinite point never passes the inside test, so it is collected:
   // checking the candidates checks the chunk.
   for (size_t k : local) {
     const Vec3 p = internal::PointAt(chunk, k);
-    if (!std::isfinite(p.x + p.y + p.z)) internal::ValidateFinite(chunk, k, k + 1, chunk.indexed() ? 0 : first_position);
+    if (!std::isfinite(p.x + p.y + p.z))
+      internal::ValidateFinite(chunk, k, k + 1, chunk.indexed() ? 0 : first_position);
     out.positions_.push_back(first_position + k);
     out.points_.push_back(p);
   }
@@ -166,12 +167,15 @@ void FarPointsPartial::Merge(const FarPointsPartial& other) {
   // The farthest first, the lower position on ties: the order one pass keeps.
   std::vector<size_t> order(distances_.size() + other.distances_.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  const auto dist = [&](size_t i) { return i < distances_.size() ? distances_[i] : other.distances_[i - distances_.size()]; };
-  const auto pos = [&](size_t i) { return i < positions_.size() ? positions_[i] : other.positions_[i - positions_.size()]; };
+  const auto dist = [&](size_t i) {
+    return i < distances_.size() ? distances_[i] : other.distances_[i - distances_.size()];
+  };
+  const auto pos = [&](size_t i) {
+    return i < positions_.size() ? positions_[i] : other.positions_[i - positions_.size()];
+  };
   const auto pt = [&](size_t i) { return i < points_.size() ? points_[i] : other.points_[i - points_.size()]; };
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    return dist(a) > dist(b) || (dist(a) == dist(b) && pos(a) < pos(b));
-  });
+  std::sort(order.begin(), order.end(),
+            [&](size_t a, size_t b) { return dist(a) > dist(b) || (dist(a) == dist(b) && pos(a) < pos(b)); });
   if (order.size() > keep_) order.resize(keep_);
   std::vector<double> d;
   std::vector<size_t> p;
@@ -242,8 +246,9 @@ MinimumSphereSearch::MinimumSphereSearch(const KdopPartial& extremes26, int roun
     throw InputError("MinimumSphereSearch: needs a non-empty 26-DOP KdopPartial made with extremes");
   }
   if (extremes26.needs_wide()) {
-    throw InputError("MinimumSphereSearch: coordinates come within 1/16 of the float maximum; make the "
-                     "26-DOP partials with wide=true");
+    throw InputError(
+        "MinimumSphereSearch: coordinates come within 1/16 of the float maximum; make the "
+        "26-DOP partials with wide=true");
   }
   std::vector<std::pair<size_t, Vec3>> ids;
   for (size_t d = 0; d < extremes26.argmin().size(); ++d) {

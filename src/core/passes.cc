@@ -2,10 +2,10 @@
 
 #include <numeric>
 
-#include "bvkit/errors.h"
 #include "base/min_sphere_solver.h"
 #include "base/rounding.h"
 #include "base/sphere_growth.h"
+#include "bvkit/errors.h"
 #include "core/validate.h"
 #include "kernels/kdop_kernels.h"
 #include "reference/reference.h"
@@ -18,9 +18,7 @@ bool AnyNonFinite(const PointsView& chunk) {
   try {
     ValidateFinite(chunk);
     return false;
-  } catch (const InputError&) {
-    return true;
-  }
+  } catch (const InputError&) { return true; }
 }
 
 }  // namespace
@@ -84,8 +82,8 @@ CandidateSphere SolveCandidates(const PointsView& candidates) {
   return SolveCandidates(pts);
 }
 
-kernels::FarPoints ChunkFarPoints(const PointsView& chunk, const Vec3& center, double r, double tolerance,
-                                  size_t keep, const ResolvedTarget& target) {
+kernels::FarPoints ChunkFarPoints(const PointsView& chunk, const Vec3& center, double r, double tolerance, size_t keep,
+                                  const ResolvedTarget& target) {
   if (target.scalar) return kernels::FindFarPointsScalar(chunk, center, r, tolerance, keep);
   return kernels::FindFarPoints(chunk, center, r, tolerance, keep, target.hwy_target);
 }

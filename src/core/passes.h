@@ -8,15 +8,14 @@
 #include <cstddef>
 #include <vector>
 
+#include "base/kdop_raw.h"
 #include "bvkit/points.h"
 #include "bvkit/sphere.h"
 #include "core/exact_sphere.h"
-#include "base/kdop_raw.h"
 #include "core/target_select.h"
 #include "kernels/sphere_kernels.h"
 
 namespace bvkit::internal {
-
 
 /// Raw k-DOP of `chunk` relative to `origin` (the whole set's first point),
 /// on `target`: what KdopPass computes for one of its chunks. Sets
@@ -57,7 +56,7 @@ void GrowthOver(const PointsView& points, Vec3& center, double& radius, const Re
 CandidateSphere SolveCandidates(const PointsView& candidates);
 
 /// FarPointsPass for one chunk (positions relative to the chunk). O(n).
-kernels::FarPoints ChunkFarPoints(const PointsView& chunk, const Vec3& center, double r, double tolerance,
-                                  size_t keep, const ResolvedTarget& target);
+kernels::FarPoints ChunkFarPoints(const PointsView& chunk, const Vec3& center, double r, double tolerance, size_t keep,
+                                  const ResolvedTarget& target);
 
 }  // namespace bvkit::internal

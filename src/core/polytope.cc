@@ -57,17 +57,14 @@ struct Cluster {
   int merged_into = -1;        // -1 while live
 };
 
-bool IsFinite(const Vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
+bool IsFinite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 // Solves rows[k] . x = rhs[k] by Cramer's rule; false if singular.
 bool Solve3(const Vec3 rows[3], const double rhs[3], Vec3* x) {
   const Vec3 c12 = Cross(rows[1], rows[2]);
   const double det = Dot(rows[0], c12);
   if (det == 0.0 || !std::isfinite(det)) return false;
-  const Vec3 sum = c12 * rhs[0] + Cross(rows[2], rows[0]) * rhs[1] +
-                   Cross(rows[0], rows[1]) * rhs[2];
+  const Vec3 sum = c12 * rhs[0] + Cross(rows[2], rows[0]) * rhs[1] + Cross(rows[0], rows[1]) * rhs[2];
   *x = sum * (1.0 / det);
   return IsFinite(*x);
 }
@@ -75,9 +72,7 @@ bool Solve3(const Vec3 rows[3], const double rhs[3], Vec3* x) {
 // A unit vector perpendicular to the unit vector n.
 Vec3 Perpendicular(const Vec3& n) {
   const double ax = std::fabs(n.x), ay = std::fabs(n.y), az = std::fabs(n.z);
-  const Vec3 axis = (ax <= ay && ax <= az) ? Vec3{1, 0, 0}
-                    : (ay <= az)           ? Vec3{0, 1, 0}
-                                           : Vec3{0, 0, 1};
+  const Vec3 axis = (ax <= ay && ax <= az) ? Vec3{1, 0, 0} : (ay <= az) ? Vec3{0, 1, 0} : Vec3{0, 0, 1};
   const Vec3 p = Cross(axis, n);
   return p * (1.0 / Length(p));
 }
@@ -124,9 +119,7 @@ Polytope KdopPolytope(const Kdop& kdop) {
     }
   }
   const double trace_third = static_cast<double>(dirs) / 3.0;
-  if (Dot(rows[0], Cross(rows[1], rows[2])) <= 1e-12 * trace_third * trace_third * trace_third) {
-    return result;
-  }
+  if (Dot(rows[0], Cross(rows[1], rows[2])) <= 1e-12 * trace_third * trace_third * trace_third) { return result; }
   Vec3 origin;
   if (!Solve3(rows, rhs, &origin)) return result;
 
@@ -136,8 +129,8 @@ Polytope KdopPolytope(const Kdop& kdop) {
     magnitude = std::max(magnitude, std::max(std::fabs(lo[i]), std::fabs(hi[i])));
   }
   if (!std::isfinite(scale) || !std::isfinite(magnitude)) return result;
-  const double feasible_tol = kFeasibleRelScale * scale + kFeasibleRelMagnitude * magnitude +
-                              std::numeric_limits<double>::min();
+  const double feasible_tol =
+      kFeasibleRelScale * scale + kFeasibleRelMagnitude * magnitude + std::numeric_limits<double>::min();
   const double merge_tol = kMergeFactor * feasible_tol;
   // Error of a triple's solution per unit of 1/|det| (Cramer's rule on offsets
   // of size scale + magnitude, a few roundings each).
@@ -161,9 +154,7 @@ Polytope KdopPolytope(const Kdop& kdop) {
 
   std::vector<Vec3> cross(num_planes * num_planes);
   for (size_t a = 0; a < num_planes; ++a) {
-    for (size_t b = 0; b < num_planes; ++b) {
-      cross[a * num_planes + b] = Cross(planes[a].normal, planes[b].normal);
-    }
+    for (size_t b = 0; b < num_planes; ++b) { cross[a * num_planes + b] = Cross(planes[a].normal, planes[b].normal); }
   }
 
   // Every non-singular triple whose intersection satisfies all half-spaces
@@ -180,8 +171,8 @@ Polytope KdopPolytope(const Kdop& kdop) {
         if (c / 2 == a / 2 || c / 2 == b / 2) continue;
         const double det = Dot(ab, planes[c].normal);
         if (!(std::fabs(det) >= kMinDet)) continue;
-        const Vec3 sum = cross[b * num_planes + c] * planes[a].offset +
-                         cross[c * num_planes + a] * planes[b].offset + ab * planes[c].offset;
+        const Vec3 sum = cross[b * num_planes + c] * planes[a].offset + cross[c * num_planes + a] * planes[b].offset +
+                         ab * planes[c].offset;
         const Vec3 x = sum * (1.0 / det);
         const double tol = feasible_tol + solve_error / std::fabs(det);
         // The plane that rejected the last candidate is likely to reject this one.
@@ -198,8 +189,7 @@ Polytope KdopPolytope(const Kdop& kdop) {
 
         near.clear();
         for (size_t k = 0; k < clusters.size(); ++k) {
-          if (clusters[k].merged_into < 0 &&
-              LengthSquared(x - clusters[k].representative) <= merge_tol * merge_tol) {
+          if (clusters[k].merged_into < 0 && LengthSquared(x - clusters[k].representative) <= merge_tol * merge_tol) {
             near.push_back(static_cast<int>(k));
           }
         }

@@ -1,8 +1,8 @@
 // Sphere value-type operations, rounded outward (see base/sphere_growth.h).
 #include <algorithm>
 
-#include "bvkit/sphere.h"
 #include "base/sphere_growth.h"
+#include "bvkit/sphere.h"
 
 namespace bvkit {
 
@@ -15,8 +15,8 @@ void Sphere::Merge(const Sphere& other) {
     return;
   }
   const double d = internal::UpperDistance(center, other.center);
-  if (d + other.radius <= radius) return;          // other inside this
-  if (d + radius <= other.radius) {                // this inside other
+  if (d + other.radius <= radius) return;  // other inside this
+  if (d + radius <= other.radius) {        // this inside other
     *this = other;
     return;
   }

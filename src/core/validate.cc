@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <string>
 
-#include "bvkit/errors.h"
 #include "base/visit.h"
+#include "bvkit/errors.h"
 
 namespace bvkit::internal {
 namespace {
@@ -19,8 +19,9 @@ std::string FormatPoint(double x, double y, double z) {
 void CheckIndices(const PointsView& v) {
   for (size_t k = 0; k < v.index_count; ++k) {
     // Signed, so that a negative int64 index is reported as such.
-    const int64_t i = v.index_type == IndexType::kInt64 ? static_cast<const int64_t*>(v.indices)[k]
-                                                        : static_cast<int64_t>(static_cast<const uint32_t*>(v.indices)[k]);
+    const int64_t i = v.index_type == IndexType::kInt64
+                          ? static_cast<const int64_t*>(v.indices)[k]
+                          : static_cast<int64_t>(static_cast<const uint32_t*>(v.indices)[k]);
     if (i < 0 || static_cast<uint64_t>(i) >= v.count) {
       throw InputError("indices[" + std::to_string(k) + "] = " + std::to_string(i) + " is out of range for " +
                        std::to_string(v.count) + " points");

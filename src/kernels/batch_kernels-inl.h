@@ -210,8 +210,8 @@ struct BatchKdop {
   /// non-decreasing), one per lane; lanes past count repeat the last object.
   /// Lane j goes to column entry j (mn[d * stride + j], ...): contiguous.
   template <typename Reader>
-  static void Shared(D d, const Reader& reader, const int64_t* offsets, size_t i0, const uint32_t* objs,
-                    size_t count, double* mn, double* mx, size_t stride, double* origin, uint8_t* status) {
+  static void Shared(D d, const Reader& reader, const int64_t* offsets, size_t i0, const uint32_t* objs, size_t count,
+                     double* mn, double* mx, size_t stride, double* origin, uint8_t* status) {
     constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(T);
     constexpr size_t kMaxSteps = kLaneObjectsBelow * kMaxLanes;
     const size_t N = hn::Lanes(d);
@@ -306,31 +306,31 @@ void BatchKdopT(const PointsView& v, const int64_t* offsets, size_t i0, size_t i
   switch (v.index_type) {
     case IndexType::kUint32: {
       const PointReader<T, Layout::kGather, uint32_t> r{v, static_cast<const uint32_t*>(v.indices)};
-      return B::template Run<Layout::kGather>(d, v, r, offsets, i0, i1, max_points, mn, mx, stride, origin,
-                                              slot_object, status);
+      return B::template Run<Layout::kGather>(d, v, r, offsets, i0, i1, max_points, mn, mx, stride, origin, slot_object,
+                                              status);
     }
     case IndexType::kInt64: {
       const PointReader<T, Layout::kGather, int64_t> r{v, static_cast<const int64_t*>(v.indices)};
-      return B::template Run<Layout::kGather>(d, v, r, offsets, i0, i1, max_points, mn, mx, stride, origin,
-                                              slot_object, status);
+      return B::template Run<Layout::kGather>(d, v, r, offsets, i0, i1, max_points, mn, mx, stride, origin, slot_object,
+                                              status);
     }
     case IndexType::kNone: break;
   }
   switch (DetectLayout<T>(v)) {
     case Layout::kPacked: {
       const PointReader<T, Layout::kPacked, void> r{v, nullptr};
-      return B::template Run<Layout::kPacked>(d, v, r, offsets, i0, i1, max_points, mn, mx, stride, origin,
-                                              slot_object, status);
+      return B::template Run<Layout::kPacked>(d, v, r, offsets, i0, i1, max_points, mn, mx, stride, origin, slot_object,
+                                              status);
     }
     case Layout::kSoa: {
       const PointReader<T, Layout::kSoa, void> r{v, nullptr};
-      return B::template Run<Layout::kSoa>(d, v, r, offsets, i0, i1, max_points, mn, mx, stride, origin,
-                                              slot_object, status);
+      return B::template Run<Layout::kSoa>(d, v, r, offsets, i0, i1, max_points, mn, mx, stride, origin, slot_object,
+                                           status);
     }
     case Layout::kGather: {
       const PointReader<T, Layout::kGather, void> r{v, nullptr};
-      return B::template Run<Layout::kGather>(d, v, r, offsets, i0, i1, max_points, mn, mx, stride, origin,
-                                              slot_object, status);
+      return B::template Run<Layout::kGather>(d, v, r, offsets, i0, i1, max_points, mn, mx, stride, origin, slot_object,
+                                              status);
     }
   }
 }
@@ -339,16 +339,16 @@ template <typename T>
 void BatchKdopByK(const PointsView& v, const int64_t* offsets, size_t i0, size_t i1, int fixed_k, size_t max_points,
                   double* mn, double* mx, size_t stride, double* origin, uint32_t* slot_object, uint8_t* status) {
   switch (fixed_k) {
-    case 6: return BatchKdopT<T, kNormals98, 3>(v, offsets, i0, i1, max_points, mn, mx, stride, origin,
-                                                     slot_object, status);
-    case 14: return BatchKdopT<T, kNormals98, 7>(v, offsets, i0, i1, max_points, mn, mx, stride, origin,
-                                                     slot_object, status);
-    case 18: return BatchKdopT<T, kNormals18, 9>(v, offsets, i0, i1, max_points, mn, mx, stride, origin,
-                                                     slot_object, status);
-    case 26: return BatchKdopT<T, kNormals98, 13>(v, offsets, i0, i1, max_points, mn, mx, stride, origin,
-                                                     slot_object, status);
-    case 98: return BatchKdopT<T, kNormals98, 49>(v, offsets, i0, i1, max_points, mn, mx, stride, origin,
-                                                     slot_object, status);
+    case 6:
+      return BatchKdopT<T, kNormals98, 3>(v, offsets, i0, i1, max_points, mn, mx, stride, origin, slot_object, status);
+    case 14:
+      return BatchKdopT<T, kNormals98, 7>(v, offsets, i0, i1, max_points, mn, mx, stride, origin, slot_object, status);
+    case 18:
+      return BatchKdopT<T, kNormals18, 9>(v, offsets, i0, i1, max_points, mn, mx, stride, origin, slot_object, status);
+    case 26:
+      return BatchKdopT<T, kNormals98, 13>(v, offsets, i0, i1, max_points, mn, mx, stride, origin, slot_object, status);
+    case 98:
+      return BatchKdopT<T, kNormals98, 49>(v, offsets, i0, i1, max_points, mn, mx, stride, origin, slot_object, status);
     default: break;
   }
 }

@@ -10,9 +10,8 @@ namespace bvkit {
 namespace kernels {
 namespace HWY_NAMESPACE {
 
-void BatchKdopImpl(const PointsView& v, const int64_t* offsets, size_t i0, size_t i1, int fixed_k,
-                   size_t max_points, double* mn, double* mx, size_t stride, double* origin, uint32_t* slot_object,
-                   uint8_t* status) {
+void BatchKdopImpl(const PointsView& v, const int64_t* offsets, size_t i0, size_t i1, int fixed_k, size_t max_points,
+                   double* mn, double* mx, size_t stride, double* origin, uint32_t* slot_object, uint8_t* status) {
   if (v.type == ScalarType::kFloat32) {
     return BatchKdopByK<float>(v, offsets, i0, i1, fixed_k, max_points, mn, mx, stride, origin, slot_object, status);
   }

@@ -12,8 +12,8 @@
 #include <limits>
 #include <vector>
 
-#include "bvkit/kdop.h"
 #include "base/kdop_raw.h"
+#include "bvkit/kdop.h"
 #include "hwy/aligned_allocator.h"
 #include "hwy/highway.h"
 #include "kernels/extremes_resolve-inl.h"
@@ -79,8 +79,9 @@ void CustomKdop(D d, const PointsView& v, const NormalSet& normals, bool extreme
       for (size_t i = 0; i < m; ++i) track->Merge(d, i, hn::Load(d, mn + i * N), hn::Load(d, mx + i * N), block);
       reset_fn();
     }
-  } sink{d, a, b, c, axis, mn_mem.get(), mx_mem.get(), hn::Set(d, x0), hn::Set(d, y0), hn::Set(d, z0),
-         hn::Zero(d), m, N, extremes, &track, reset};
+  } sink{
+      d,           a, b, c,        axis,   mn_mem.get(), mx_mem.get(), hn::Set(d, x0), hn::Set(d, y0), hn::Set(d, z0),
+      hn::Zero(d), m, N, extremes, &track, reset};
   const size_t vectors = StreamPoints(d, v, sink);
   *maybe_nonfinite = !hn::AllTrue(d, hn::Eq(sink.probe, hn::Zero(d)));
   std::vector<double> all_min(m), all_max(m);

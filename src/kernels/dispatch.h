@@ -34,8 +34,8 @@ inline size_t TableIndex(int64_t target) {
 #if HWY_IDE || ((HWY_TARGETS & (HWY_TARGETS - 1)) == 0)
 #define BVKIT_DISPATCH(FUNC, target) HWY_STATIC_DISPATCH(FUNC)
 #else
-#define BVKIT_DISPATCH(FUNC, target)                                                                \
-  (*(HWY_DISPATCH_TABLE(FUNC)[(target) == HWY_EMU128 || (target) == HWY_SCALAR                       \
-                                  ? HWY_MAX_DYNAMIC_TARGETS + 1                                       \
-                                  : ::bvkit::kernels::TableIndex(target)]))
+#define BVKIT_DISPATCH(FUNC, target)                                                       \
+  (*(HWY_DISPATCH_TABLE(                                                                   \
+      FUNC)[(target) == HWY_EMU128 || (target) == HWY_SCALAR ? HWY_MAX_DYNAMIC_TARGETS + 1 \
+                                                             : ::bvkit::kernels::TableIndex(target)]))
 #endif

@@ -29,8 +29,8 @@ namespace hn = hwy::HWY_NAMESPACE;
 /// lanes (ascending): sequence order is vector, then lane. Positions from n
 /// on (the tail's padding) are skipped; 0 when none attains it.
 template <class Attains>
-HWY_INLINE size_t EarliestInBlock(size_t begin, size_t vectors, size_t lanes, const size_t* candidates,
-                                  size_t count, size_t n, const Attains& attains) {
+HWY_INLINE size_t EarliestInBlock(size_t begin, size_t vectors, size_t lanes, const size_t* candidates, size_t count,
+                                  size_t n, const Attains& attains) {
   for (size_t j = 0; j < vectors; ++j) {
     for (size_t c = 0; c < count; ++c) {
       const size_t k = begin + j * lanes + candidates[c];
@@ -86,10 +86,9 @@ void ResolveExtremes(const PointsView& v, const std::vector<Vec3>& eval, const s
         if (run[l] == value && static_cast<size_t>(blk[l]) == block) candidates[count++] = l;
       }
       const Coefficients<T> c(eval[dir]);
-      const size_t found = EarliestInBlock(block * block_points, block_vectors, lanes, candidates, count, n,
-                                           [&](size_t k) {
-                                             return ProjectScalar<T>(v, k, c.e, axis[dir], ox, oy, oz) == value;
-                                           });
+      const size_t found =
+          EarliestInBlock(block * block_points, block_vectors, lanes, candidates, count, n,
+                          [&](size_t k) { return ProjectScalar<T>(v, k, c.e, axis[dir], ox, oy, oz) == value; });
       (side == 0 ? raw.argmin : raw.argmax)[dir] = found;
       (side == 0 ? raw.min : raw.max)[dir] = static_cast<double>(value);
     }
@@ -102,8 +101,7 @@ void ResolveExtremes(const PointsView& v, const std::vector<Vec3>& eval, const s
 /// bound is attained by one of its points; the tail's padding repeats point
 /// 0, in block 0), which a scan of that block then finds.
 template <class D>
-void ResolveAxesFromBoxes(D d, const PointsView& v, const ExtremeTrack<hn::TFromD<D>>& track,
-                          internal::KdopRaw& raw) {
+void ResolveAxesFromBoxes(D d, const PointsView& v, const ExtremeTrack<hn::TFromD<D>>& track, internal::KdopRaw& raw) {
   using T = hn::TFromD<D>;
   using V = hn::Vec<D>;
   const size_t N = hn::Lanes(d), n = v.size(), box_points = track.BoxVectors() * N;
@@ -204,9 +202,8 @@ void ResolvePrefix(D d, const PointsView& v, const std::vector<Vec3>& eval, cons
       size_t candidates[kMaxLanes];
       const size_t count = CandidateLanes(d, hn::Eq(record(first), wanted), candidates);
       const Coefficients<T> c(eval[dir]);
-      found = EarliestInBlock(first * block_vectors * N, block_vectors, N, candidates, count, n, [&](size_t k) {
-        return ProjectScalar<T>(v, k, c.e, false, ox, oy, oz) == value;
-      });
+      found = EarliestInBlock(first * block_vectors * N, block_vectors, N, candidates, count, n,
+                              [&](size_t k) { return ProjectScalar<T>(v, k, c.e, false, ox, oy, oz) == value; });
     }
     (is_min ? raw.argmin : raw.argmax)[dir] = found;
     (is_min ? raw.min : raw.max)[dir] = static_cast<double>(value);

@@ -122,8 +122,8 @@ struct ExtremeTrack {
   size_t BoxVectors() const { return box_mask + 1; }
   size_t BoxOf(size_t vi) const { return vi >> box_shift; }
   template <class D>
-  HWY_INLINE void StoreBox(D d, size_t box, hn::Vec<D> lx, hn::Vec<D> ly, hn::Vec<D> lz, hn::Vec<D> hx,
-                           hn::Vec<D> hy, hn::Vec<D> hz) {
+  HWY_INLINE void StoreBox(D d, size_t box, hn::Vec<D> lx, hn::Vec<D> ly, hn::Vec<D> lz, hn::Vec<D> hx, hn::Vec<D> hy,
+                           hn::Vec<D> hz) {
     const size_t N = hn::Lanes(d);
     T* HWY_RESTRICT b = boxes.get() + 6 * N * box;
     // Plain stores, not non-temporal ones: the growth pass reads the boxes

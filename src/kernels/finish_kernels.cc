@@ -59,8 +59,8 @@ void FinishColumnsImpl(const internal::FinishPlan& plan, const internal::KdopRaw
   HWY_ALIGN double buf[kMaxLanes];
   HWY_ALIGN double lane_lo[kMaxLanes];
   HWY_ALIGN double lane_hi[kMaxLanes];
-  const double tiny = plan.type == ScalarType::kFloat32 ? double(std::numeric_limits<float>::denorm_min())
-                                                        : internal::kTiny;
+  const double tiny =
+      plan.type == ScalarType::kFloat32 ? double(std::numeric_limits<float>::denorm_min()) : internal::kTiny;
   const V zero = hn::Zero(d);
   const V four_u = hn::Set(d, 4 * internal::kUnitRoundoff);
   const V eight_tiny = hn::Set(d, 8 * tiny);
@@ -108,9 +108,8 @@ void FinishColumnsImpl(const internal::FinishPlan& plan, const internal::KdopRaw
         const V px = hn::Mul(ux, o[0]), py = hn::Mul(uy, o[1]), pz = hn::Mul(uz, o[2]);
         const V u_dot_o = hn::Add(hn::Add(px, py), pz);
         const V u_dot_o_err = hn::Mul(four_u, hn::Add(hn::Add(hn::Abs(px), hn::Abs(py)), hn::Abs(pz)));
-        const V slack = hn::Add(hn::Add(FinPadUp(d, hn::Mul(hn::Set(d, dir.slack_per_reach), reach)),
-                                        FinPadUp(d, u_dot_o_err)),
-                                tiny8);
+        const V slack = hn::Add(
+            hn::Add(FinPadUp(d, hn::Mul(hn::Set(d, dir.slack_per_reach), reach)), FinPadUp(d, u_dot_o_err)), tiny8);
         const V mn_s = hn::Mul(mn, inv_s), mx_s = hn::Mul(mx, inv_s);
         const V l = hn::Add(u_dot_o, mn_s);
         const V h = hn::Add(u_dot_o, mx_s);
@@ -144,8 +143,8 @@ namespace bvkit::kernels {
 
 HWY_EXPORT(FinishColumnsImpl);
 
-void FinishKdopColumns(const internal::FinishPlan& plan, const internal::KdopRawColumns& raws, double* lo,
-                       double* hi, size_t row_stride, int64_t target) {
+void FinishKdopColumns(const internal::FinishPlan& plan, const internal::KdopRawColumns& raws, double* lo, double* hi,
+                       size_t row_stride, int64_t target) {
   BVKIT_DISPATCH(FinishColumnsImpl, target)(plan, raws, lo, hi, row_stride);
 }
 

@@ -13,7 +13,7 @@
 namespace bvkit::kernels {
 
 /// FinishKdopBatch on SIMD target `target` (a HWY_* bit compiled in).
-void FinishKdopColumns(const internal::FinishPlan& plan, const internal::KdopRawColumns& raws, double* lo,
-                       double* hi, size_t row_stride, int64_t target);
+void FinishKdopColumns(const internal::FinishPlan& plan, const internal::KdopRawColumns& raws, double* lo, double* hi,
+                       size_t row_stride, int64_t target);
 
 }  // namespace bvkit::kernels

@@ -15,8 +15,8 @@
 #include <limits>
 #include <utility>
 
-#include "bvkit/normal_sets.h"
 #include "base/kdop_raw.h"
+#include "bvkit/normal_sets.h"
 #include "hwy/highway.h"
 #include "kernels/extremes_track-inl.h"
 #include "kernels/kdop_project-inl.h"
@@ -35,8 +35,8 @@ namespace hn = hwy::HWY_NAMESPACE;
 /// (docs/tuning.md).
 inline constexpr size_t kRegisterAccumulators =
     (HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_SSE4 || HWY_TARGET == HWY_SSSE3) ? 8
-    : (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL)                        ? 26
-                                                                                    : 0;
+    : (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL)                       ? 26
+                                                                                  : 0;
 
 /// Whether a pass over kCount directions folds each projection into its
 /// bounds as soon as it is computed, instead of computing all projections
@@ -187,8 +187,7 @@ struct FixedSink {
   }
   template <size_t... G>
   HWY_INLINE void DrainGroups(D d, std::index_sequence<G...>) {
-    (GroupPass<G * kCount / kGroups>(
-         d, std::make_index_sequence<(G + 1) * kCount / kGroups - G * kCount / kGroups>()),
+    (GroupPass<G * kCount / kGroups>(d, std::make_index_sequence<(G + 1) * kCount / kGroups - G * kCount / kGroups>()),
      ...);
   }
   /// Runs the buffered vectors through every group (grouped sinks only).
@@ -273,8 +272,7 @@ struct FixedSink {
   }
   template <size_t... Dir>
   HWY_INLINE void ReduceAll(D d, internal::KdopRaw& raw, std::index_sequence<Dir...>) {
-    ((raw.min[Dir] = hn::GetLane(hn::MinOfLanes(d, mn[Dir])),
-      raw.max[Dir] = hn::GetLane(hn::MaxOfLanes(d, mx[Dir]))),
+    ((raw.min[Dir] = hn::GetLane(hn::MinOfLanes(d, mn[Dir])), raw.max[Dir] = hn::GetLane(hn::MaxOfLanes(d, mx[Dir]))),
      ...);
   }
 };

@@ -13,9 +13,9 @@
 #define BVKIT_KDOP_ENTRY_INL_H_
 #endif
 
+#include "base/kdop_raw.h"
 #include "bvkit/kdop.h"
 #include "bvkit/points.h"
-#include "base/kdop_raw.h"
 #include "hwy/highway.h"
 #include "kernels/kdop_kernels-inl.h"
 

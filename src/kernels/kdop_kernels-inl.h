@@ -19,9 +19,9 @@
 #include <utility>
 #include <vector>
 
+#include "base/kdop_raw.h"
 #include "bvkit/kdop.h"
 #include "bvkit/normal_sets.h"
-#include "base/kdop_raw.h"
 #include "hwy/highway.h"
 #include "kernels/custom_kdop-inl.h"
 #include "kernels/extremes_resolve-inl.h"
@@ -46,8 +46,8 @@ void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::Kdo
   raw.max.resize(kCount);
   using Sink = FixedSink<D, kTable, kCount, kExtremes>;
   constexpr bool kPrefix = kExtremes && !Sink::kGrouped;
-  ExtremeTrack<T> track(kExtremes && !kPrefix ? kCount : 0, N,
-                        kPrefix ? PrefixShift(v.size()) : BlockShift(v.size()), 3);
+  ExtremeTrack<T> track(kExtremes && !kPrefix ? kCount : 0, N, kPrefix ? PrefixShift(v.size()) : BlockShift(v.size()),
+                        3);
   if constexpr (kPrefix) track.RecordPrefix(v.size(), N, kCount);
   if constexpr (kExtremes) track.RecordBoxes(v.size(), N, Sink::kGrouped ? track.shift : kBoxShift);
   Sink sink(d, x0, y0, z0, &track);
@@ -68,7 +68,8 @@ void FixedKdop(D d, const PointsView& v, const NormalSet& normals, internal::Kdo
     internal::LaneBoxes boxes;
     boxes.points = v.size(), boxes.lanes = N, boxes.box_vectors = track.BoxVectors(), boxes.target = HWY_TARGET;
     boxes.values = track.box_values;
-    if constexpr (sizeof(T) == 4) boxes.f = std::move(track.boxes); else boxes.d = std::move(track.boxes);
+    if constexpr (sizeof(T) == 4) boxes.f = std::move(track.boxes);
+    else boxes.d = std::move(track.boxes);
     raw.lane_boxes.push_back(std::move(boxes));
   } else {
     sink.ReduceAll(d, raw, std::make_index_sequence<kCount>());
@@ -83,8 +84,8 @@ void KdopRawT(const PointsView& v, const NormalSet& normals, bool extremes, inte
   const hn::ScalableTag<T> d;
   if (!normals.is_fixed()) return CustomKdop(d, v, normals, extremes, *raw, bad);
   switch (normals.fixed_k()) {
-#define BVKIT_FIXED_CASE(K, TABLE, COUNT)                                          \
-  case K:                                                                          \
+#define BVKIT_FIXED_CASE(K, TABLE, COUNT)                                                  \
+  case K:                                                                                  \
     return extremes ? FixedKdop<decltype(d), TABLE, COUNT, true>(d, v, normals, *raw, bad) \
                     : FixedKdop<decltype(d), TABLE, COUNT, false>(d, v, normals, *raw, bad);
     BVKIT_FIXED_CASE(6, kNormals98, 3)

@@ -5,8 +5,8 @@
 
 namespace bvkit::kernels {
 
-internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& normals, bool want_extremes,
-                                 int64_t target, const Vec3& origin, bool* maybe_nonfinite) {
+internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& normals, bool want_extremes, int64_t target,
+                                 const Vec3& origin, bool* maybe_nonfinite) {
   internal::KdopRaw raw;
   if (points.type == ScalarType::kFloat32) {
     KdopRawDispatch<float>(points, normals, want_extremes, origin, target, &raw, maybe_nonfinite);

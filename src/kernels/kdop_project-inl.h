@@ -42,11 +42,16 @@ template <int A, int B, int C, class V>
 HWY_INLINE V ProjectInt(V x, V y, V z) {
   if constexpr (A != 0) {
     const V s = FirstTerm<A>(x);
-    const V t = [&] { if constexpr (B != 0) return AddTerm<B>(s, y); else return s; }();
-    if constexpr (C != 0) return AddTerm<C>(t, z); else return t;
+    const V t = [&] {
+      if constexpr (B != 0) return AddTerm<B>(s, y);
+      else return s;
+    }();
+    if constexpr (C != 0) return AddTerm<C>(t, z);
+    else return t;
   } else if constexpr (B != 0) {
     const V t = FirstTerm<B>(y);
-    if constexpr (C != 0) return AddTerm<C>(t, z); else return t;
+    if constexpr (C != 0) return AddTerm<C>(t, z);
+    else return t;
   } else {
     return FirstTerm<C>(z);
   }

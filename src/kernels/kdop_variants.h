@@ -5,17 +5,17 @@
 
 #include <cstdint>
 
+#include "base/kdop_raw.h"
 #include "bvkit/kdop.h"
 #include "bvkit/points.h"
 #include "bvkit/vec3.h"
-#include "base/kdop_raw.h"
 
 namespace bvkit::kernels {
 
 /// ComputeKdopRaw for points of type T (float, double) on `target`, into *raw.
 template <typename T>
-void KdopRawDispatch(const PointsView& v, const NormalSet& normals, bool extremes, const Vec3& origin,
-                     int64_t target, internal::KdopRaw* raw, bool* bad);
+void KdopRawDispatch(const PointsView& v, const NormalSet& normals, bool extremes, const Vec3& origin, int64_t target,
+                     internal::KdopRaw* raw, bool* bad);
 template <>
 void KdopRawDispatch<float>(const PointsView& v, const NormalSet& normals, bool extremes, const Vec3& origin,
                             int64_t target, internal::KdopRaw* raw, bool* bad);

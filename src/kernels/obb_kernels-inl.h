@@ -42,11 +42,13 @@ inline constexpr size_t kObbBlockVectors = 8;
 
 template <typename T>
 HWY_INLINE std::vector<T>& BlockStore(ObbBlocks& b) {
-  if constexpr (sizeof(T) == 4) return b.f; else return b.d;
+  if constexpr (sizeof(T) == 4) return b.f;
+  else return b.d;
 }
 template <typename T>
 HWY_INLINE const std::vector<T>& BlockStore(const ObbBlocks& b) {
-  if constexpr (sizeof(T) == 4) return b.f; else return b.d;
+  if constexpr (sizeof(T) == 4) return b.f;
+  else return b.d;
 }
 
 // ------------------------------------------------------------------ pass 1
@@ -63,8 +65,8 @@ struct BlocksSink {
 
   V ox, oy, oz, probe;
   V mn[kCount], mx[kCount];
-  T* box;      // 6 arrays of `stride`
-  T* sup;      // 2 kCount arrays of `sup_stride`: min of direction d, then max
+  T* box;  // 6 arrays of `stride`
+  T* sup;  // 2 kCount arrays of `sup_stride`: min of direction d, then max
   size_t stride, sup_stride;
 
   template <size_t... Dir>
@@ -192,12 +194,12 @@ HWY_INLINE hn::Vec<hn::RebindToSigned<D>> LexKey(D, hn::Vec<D> v) {
 
 /// Per lane: whether (x, y, z) comes before (bx, by, bz) in ObbLexLess's order.
 template <class D>
-HWY_INLINE hn::Mask<D> LexLessLanes(D d, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D> z, hn::Vec<D> bx,
-                                    hn::Vec<D> by, hn::Vec<D> bz) {
+HWY_INLINE hn::Mask<D> LexLessLanes(D d, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D> z, hn::Vec<D> bx, hn::Vec<D> by,
+                                    hn::Vec<D> bz) {
   const auto kx = LexKey(d, x), ky = LexKey(d, y), kz = LexKey(d, z);
   const auto bkx = LexKey(d, bx), bky = LexKey(d, by), bkz = LexKey(d, bz);
-  const auto less = hn::Or(hn::Lt(kx, bkx), hn::And(hn::Eq(kx, bkx), hn::Or(hn::Lt(ky, bky),
-                                                                           hn::And(hn::Eq(ky, bky), hn::Lt(kz, bkz)))));
+  const auto less = hn::Or(
+      hn::Lt(kx, bkx), hn::And(hn::Eq(kx, bkx), hn::Or(hn::Lt(ky, bky), hn::And(hn::Eq(ky, bky), hn::Lt(kz, bkz)))));
   return hn::RebindMask(d, less);
 }
 
@@ -213,7 +215,7 @@ struct AttainSink {
   using V = hn::Vec<D>;
   static constexpr IntNormal kE = kNormals98[Dir];
   V ox, oy, oz, target;
-  V bx, by, bz;       // per lane: the smallest attaining point so far
+  V bx, by, bz;      // per lane: the smallest attaining point so far
   hn::Mask<D> seen;  // per lane: whether there is one
 
   HWY_INLINE V Project(V x, V y, V z) const {
@@ -289,8 +291,8 @@ HWY_INLINE void AttainDirection(D d, const PointsView& v, const internal::KdopRa
 }
 
 template <class D, size_t kCount, size_t... Dir>
-HWY_INLINE void AttainAll(D d, const PointsView& v, const internal::KdopRaw& raw, const ObbBlocks& blocks,
-                          Vec3* best, char* found, std::index_sequence<Dir...>) {
+HWY_INLINE void AttainAll(D d, const PointsView& v, const internal::KdopRaw& raw, const ObbBlocks& blocks, Vec3* best,
+                          char* found, std::index_sequence<Dir...>) {
   (AttainDirection<D, kCount, Dir>(d, v, raw, blocks, best, found), ...);
 }
 
@@ -360,8 +362,8 @@ struct CornerTerms {
 /// relative to the origin), in order; lanes past the last block repeat
 /// block 0 (the stride's padding).
 template <class D, class Body>
-HWY_INLINE void ForEachBlockVector(D d, const hn::TFromD<D>* box, const ObbBlocks& blocks, hn::Vec<D> ox,
-                                   hn::Vec<D> oy, hn::Vec<D> oz, Body&& body) {
+HWY_INLINE void ForEachBlockVector(D d, const hn::TFromD<D>* box, const ObbBlocks& blocks, hn::Vec<D> ox, hn::Vec<D> oy,
+                                   hn::Vec<D> oz, Body&& body) {
   const size_t s = blocks.stride;
   for (size_t b = 0; b < blocks.count; b += hn::Lanes(d)) {
     const hn::Vec<D> q[6] = {hn::Sub(hn::LoadU(d, box + b), ox),         hn::Sub(hn::LoadU(d, box + s + b), oy),
@@ -399,8 +401,8 @@ struct AxesSink {
 };
 
 template <class D, size_t kCount>
-void AxesPassK(D d, const PointsView& v, const Vec3* eval, size_t count, const Vec3& origin,
-               const ObbBlocks& blocks, double* lo, double* hi) {
+void AxesPassK(D d, const PointsView& v, const Vec3* eval, size_t count, const Vec3& origin, const ObbBlocks& blocks,
+               double* lo, double* hi) {
   using T = hn::TFromD<D>;
   using V = hn::Vec<D>;
   const size_t N = hn::Lanes(d);
@@ -468,8 +470,7 @@ void AxesPassK(D d, const PointsView& v, const Vec3* eval, size_t count, const V
 // ------------------------------------------------------------------ entries
 
 template <typename T>
-void KdopBlocksT(const PointsView& v, int k, const Vec3& origin, internal::KdopRaw* raw, ObbBlocks* blocks,
-                 bool* bad) {
+void KdopBlocksT(const PointsView& v, int k, const Vec3& origin, internal::KdopRaw* raw, ObbBlocks* blocks, bool* bad) {
   const hn::ScalableTag<T> d;
   if (k == 14) return KdopBlocks<decltype(d), 7>(d, v, origin, *raw, *blocks, bad);
   return KdopBlocks<decltype(d), 13>(d, v, origin, *raw, *blocks, bad);
@@ -504,8 +505,8 @@ void AxesPassT(const PointsView& v, const Vec3* eval, size_t count, const Vec3& 
   return AxesPassK<decltype(d), 9>(d, v, eval, count, origin, blocks, lo, hi);
 }
 
-void ObbAxesPassImpl(const PointsView& v, const Vec3* eval, size_t count, const Vec3* origin,
-                     const ObbBlocks* blocks, double* lo, double* hi) {
+void ObbAxesPassImpl(const PointsView& v, const Vec3* eval, size_t count, const Vec3* origin, const ObbBlocks* blocks,
+                     double* lo, double* hi) {
   if (count == 0) return;
   if (v.type == ScalarType::kFloat32) return AxesPassT<float>(v, eval, count, *origin, *blocks, lo, hi);
   return AxesPassT<double>(v, eval, count, *origin, *blocks, lo, hi);

@@ -18,9 +18,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "base/kdop_raw.h"
 #include "bvkit/points.h"
 #include "bvkit/vec3.h"
-#include "base/kdop_raw.h"
 
 namespace bvkit::kernels {
 

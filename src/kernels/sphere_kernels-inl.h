@@ -56,8 +56,8 @@ struct InsideFilter {
 /// Squared distances of a vector of points to (cx, cy, cz), in the reference's
 /// order: (dx*dx + dy*dy) + dz*dz.
 template <class D>
-HWY_INLINE hn::Vec<D> SquaredDistance(D d, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D> z, hn::Vec<D> cx,
-                                      hn::Vec<D> cy, hn::Vec<D> cz) {
+HWY_INLINE hn::Vec<D> SquaredDistance(D d, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D> z, hn::Vec<D> cx, hn::Vec<D> cy,
+                                      hn::Vec<D> cz) {
   (void)d;
   const auto dx = hn::Sub(x, cx), dy = hn::Sub(y, cy), dz = hn::Sub(z, cz);
   return hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
@@ -117,9 +117,7 @@ void StreamUnlessCleared(D d, const PointsView& v, const internal::LaneBoxes* bo
   struct Shifted {
     Sink& sink;
     size_t offset;
-    HWY_INLINE void Add(D d, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D> z, size_t vi) {
-      sink.Add(d, x, y, z, vi + offset);
-    }
+    HWY_INLINE void Add(D d, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D> z, size_t vi) { sink.Add(d, x, y, z, vi + offset); }
   };
   const auto cleared = [&](size_t s) {
     return LaneBoxesInside(d, b + 6 * N * s, sink.cx, sink.cy, sink.cz, sink.threshold);

@@ -43,8 +43,7 @@ FarPoints FindFarPoints(const PointsView& points, const Vec3& center, double r, 
   return out;
 }
 
-FarPoints FindFarPointsScalar(const PointsView& points, const Vec3& center, double r, double tolerance,
-                              size_t keep) {
+FarPoints FindFarPointsScalar(const PointsView& points, const Vec3& center, double r, double tolerance, size_t keep) {
   FarPointsCollector collect(center, r, tolerance, keep);
   for (size_t k = 0; k < points.size(); ++k) collect.Visit(k, internal::PointAt(points, k));
   return collect.Finish();

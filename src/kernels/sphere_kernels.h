@@ -12,9 +12,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "base/kdop_raw.h"
 #include "bvkit/points.h"
 #include "bvkit/sphere.h"
-#include "base/kdop_raw.h"
 
 namespace bvkit::kernels {
 
@@ -49,7 +49,6 @@ std::vector<size_t> CollectOutsideScalar(const PointsView& points, const Vec3& c
 
 /// Scalar version of FindFarPoints, with identical results (the oracle for the
 /// kernel and the path of the "scalar" target).
-FarPoints FindFarPointsScalar(const PointsView& points, const Vec3& center, double r, double tolerance,
-                              size_t keep);
+FarPoints FindFarPointsScalar(const PointsView& points, const Vec3& center, double r, double tolerance, size_t keep);
 
 }  // namespace bvkit::kernels

@@ -48,8 +48,7 @@ HWY_INLINE T LoadScalar(const void* base, size_t i, ptrdiff_t stride) {
 /// Copies points [first, first + count) of the view's sequence into SoA
 /// arrays, padded to `padded` entries with the view's first point.
 template <typename T, typename Index>
-HWY_INLINE void SwizzleIndexed(const PointsView& v, const Index* list, size_t first, size_t count, T* x, T* y,
-                               T* z) {
+HWY_INLINE void SwizzleIndexed(const PointsView& v, const Index* list, size_t first, size_t count, T* x, T* y, T* z) {
   for (size_t k = 0; k < count; ++k) {
     const size_t i = static_cast<size_t>(list[first + k]);
     x[k] = LoadScalar<T>(v.base[0], i, v.stride);
@@ -62,12 +61,8 @@ template <typename T>
 HWY_INLINE void Swizzle(const PointsView& v, size_t first, size_t count, size_t padded, T* x, T* y, T* z) {
   // One loop per indexing kind: no per-point switch.
   switch (v.index_type) {
-    case IndexType::kUint32:
-      SwizzleIndexed(v, static_cast<const uint32_t*>(v.indices), first, count, x, y, z);
-      break;
-    case IndexType::kInt64:
-      SwizzleIndexed(v, static_cast<const int64_t*>(v.indices), first, count, x, y, z);
-      break;
+    case IndexType::kUint32: SwizzleIndexed(v, static_cast<const uint32_t*>(v.indices), first, count, x, y, z); break;
+    case IndexType::kInt64: SwizzleIndexed(v, static_cast<const int64_t*>(v.indices), first, count, x, y, z); break;
     case IndexType::kNone: {
       const char* px = static_cast<const char*>(v.base[0]) + static_cast<ptrdiff_t>(first) * v.stride;
       const char* py = static_cast<const char*>(v.base[1]) + static_cast<ptrdiff_t>(first) * v.stride;
@@ -127,8 +122,7 @@ HWY_INLINE void KeepInRegister(V& v) {
 /// coordinate (six per vector) replace Highway 1.0.3's generic byte-shuffle
 /// LoadInterleaved3 (about twenty operations, all on the shuffle port).
 template <class D>
-HWY_INLINE void LoadXyz(D d, const hn::TFromD<D>* HWY_RESTRICT p, hn::Vec<D>& x, hn::Vec<D>& y,
-                        hn::Vec<D>& z) {
+HWY_INLINE void LoadXyz(D d, const hn::TFromD<D>* HWY_RESTRICT p, hn::Vec<D>& x, hn::Vec<D>& y, hn::Vec<D>& z) {
 #if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
   using T = hn::TFromD<D>;
   if constexpr (sizeof(hn::Vec<D>) == 64) {

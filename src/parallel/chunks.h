@@ -19,7 +19,8 @@ inline PointsView SubView(const PointsView& v, size_t begin, size_t end) {
     s.indices = static_cast<const char*>(v.indices) + begin * width;
     s.index_count = end - begin;
   } else {
-    for (int c = 0; c < 3; ++c) s.base[c] = static_cast<const char*>(v.base[c]) + static_cast<ptrdiff_t>(begin) * v.stride;
+    for (int c = 0; c < 3; ++c)
+      s.base[c] = static_cast<const char*>(v.base[c]) + static_cast<ptrdiff_t>(begin) * v.stride;
     s.count = end - begin;
   }
   return s;

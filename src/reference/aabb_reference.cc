@@ -1,8 +1,8 @@
 // AABB, the paper's FindAABB "Seq": one branchless min/max pass.
 #include <algorithm>
 
-#include "reference/reference.h"
 #include "base/visit.h"
+#include "reference/reference.h"
 
 namespace bvkit::reference {
 

@@ -11,9 +11,9 @@
 #include <limits>
 #include <utility>
 
-#include "reference/reference.h"
 #include "base/sphere_growth.h"
 #include "base/visit.h"
+#include "reference/reference.h"
 
 namespace bvkit::reference {
 namespace {
@@ -184,8 +184,7 @@ internal::KdopRaw ComputeKdopRawWide(const PointsView& points, const NormalSet& 
   internal::KdopRaw raw = Visit(points, [&](const auto& typed) {
     const Widened<std::decay_t<decltype(typed)>> p{typed, typed.size, scale_exp};
     if (!normals.is_fixed()) return CustomKdop(p, normals, want_extremes, o);
-    return want_extremes ? FixedKdopForK<true>(p, normals.fixed_k(), o)
-                         : FixedKdopForK<false>(p, normals.fixed_k(), o);
+    return want_extremes ? FixedKdopForK<true>(p, normals.fixed_k(), o) : FixedKdopForK<false>(p, normals.fixed_k(), o);
   });
   raw.in_double = true;
   raw.scale_exp = scale_exp;

@@ -15,7 +15,8 @@ MinimumSphere ComputeMinimumSphere(const PointsView& points) {
   MinimumSphere result;
   result.sphere.center = solved.center;
   double r = 0.0;
-  for (size_t k = 0; k < n; ++k) r = std::max(r, internal::UpperDistance(internal::PointAt(points, k), result.sphere.center));
+  for (size_t k = 0; k < n; ++k)
+    r = std::max(r, internal::UpperDistance(internal::PointAt(points, k), result.sphere.center));
   result.sphere.radius = r;
   for (size_t s : solved.support) result.support.push_back(points.BufferIndex(s));
   return result;

@@ -2,11 +2,11 @@
 // fast path. Plain loops, compiled without auto-vectorisation.
 #pragma once
 
+#include "base/kdop_raw.h"
 #include "bvkit/aabb.h"
 #include "bvkit/kdop.h"
 #include "bvkit/points.h"
 #include "bvkit/sphere.h"
-#include "base/kdop_raw.h"
 
 namespace bvkit::reference {
 
@@ -15,8 +15,7 @@ Aabb ComputeAabb(const PointsView& points);
 
 /// Raw k-DOP extents (see KdopRaw) with the {0, +-1, +-2} shortcut for
 /// integer normals; with `want_extremes`, the first point attaining each bound.
-internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& normals,
-                                 bool want_extremes);
+internal::KdopRaw ComputeKdopRaw(const PointsView& points, const NormalSet& normals, bool want_extremes);
 /// The same with an explicit local origin (a point of the set, so exact in the
 /// input precision): chunks of one view share the view's origin, which makes
 /// their raw results merge into exactly the whole view's.

@@ -27,7 +27,8 @@ Sphere RitterInitialSphere(const PointsView& points, const KdopRaw& raw) {
 namespace bvkit::reference {
 
 Sphere ComputeRitter(const PointsView& points) {
-  Sphere s = internal::RitterInitialSphere(points, ComputeKdopRaw(points, NormalSet::FixedRef(6), /*want_extremes=*/true));
+  Sphere s =
+      internal::RitterInitialSphere(points, ComputeKdopRaw(points, NormalSet::FixedRef(6), /*want_extremes=*/true));
   internal::GrowthPass(points, s.center, s.radius);
   return s;
 }

@@ -37,8 +37,7 @@ Aabb BruteAabb(const std::vector<double>& xyz) {
 }
 
 std::string Describe(const Aabb& b) {
-  return "lo " + testing::FormatPoint(b.lo.x, b.lo.y, b.lo.z) + " hi " +
-         testing::FormatPoint(b.hi.x, b.hi.y, b.hi.z);
+  return "lo " + testing::FormatPoint(b.lo.x, b.lo.y, b.lo.z) + " hi " + testing::FormatPoint(b.hi.x, b.hi.y, b.hi.z);
 }
 
 /// Every target and a few thread counts agree with the brute force exactly.
@@ -50,8 +49,8 @@ void CheckAllTargets(const LaidOut& pts) {
       options.target = target;
       options.threads = threads;
       const Aabb got = ComputeAabb(pts.view(), options);
-      EXPECT_EQ(got, want) << pts.name() << " target " << target << " threads " << threads << ": got "
-                           << Describe(got) << ", want " << Describe(want);
+      EXPECT_EQ(got, want) << pts.name() << " target " << target << " threads " << threads << ": got " << Describe(got)
+                           << ", want " << Describe(want);
       EXPECT_TRUE(AllExactlyInside(got, pts.seen())) << pts.name() << " target " << target;
     }
   }
@@ -112,8 +111,8 @@ TEST(ComputeAabb, ExtremeInTheTail) {
     set.xyz[3 * (n - 1) + 1] = 7.0;
     set.xyz[3 * (n - 1) + 2] = -9.0;
     set.name = "tail" + std::to_string(n);
-    for (Layout layout : {Layout::kPacked32, Layout::kPacked64, Layout::kStride16F32, Layout::kSoa32,
-                          Layout::kIndexU32F64}) {
+    for (Layout layout :
+         {Layout::kPacked32, Layout::kPacked64, Layout::kStride16F32, Layout::kSoa32, Layout::kIndexU32F64}) {
       CheckAllTargets(testing::LayOut(set, layout));
     }
   }

@@ -100,7 +100,9 @@ void ExpectKdopBatchEqualsSingle(const PointsView& view, const std::vector<int64
   ComputeAabbBatch(view, off.data(), m, lo.data(), hi.data(), o);
   Options single = o;
   single.threads = 1;
-  auto object = [&](size_t i) { return ObjectView(view, static_cast<size_t>(off[i]), static_cast<size_t>(off[i + 1])); };
+  auto object = [&](size_t i) {
+    return ObjectView(view, static_cast<size_t>(off[i]), static_cast<size_t>(off[i + 1]));
+  };
   for (size_t i = 0; i < m; ++i) {
     if (off[i] == off[i + 1]) {
       ASSERT_EQ(lo[3 * i], std::numeric_limits<double>::infinity()) << what;
@@ -264,10 +266,10 @@ TEST(Batch, RejectsBadOffsets) {
   auto run = [&](std::vector<int64_t> off) {
     ComputeAabbBatch(view, off.data(), off.size() - 1, lo.data(), hi.data());
   };
-  EXPECT_THROW(run({0, 50, 40, 100}), InputError);   // unsorted
-  EXPECT_THROW(run({0, 50, 99}), InputError);        // does not end at n
-  EXPECT_THROW(run({0, 50, 101}), InputError);       // past the end
-  EXPECT_THROW(run({-1, 50, 100}), InputError);      // negative
+  EXPECT_THROW(run({0, 50, 40, 100}), InputError);  // unsorted
+  EXPECT_THROW(run({0, 50, 99}), InputError);       // does not end at n
+  EXPECT_THROW(run({0, 50, 101}), InputError);      // past the end
+  EXPECT_THROW(run({-1, 50, 100}), InputError);     // negative
   try {
     run({0, 60, 30, 100});
     FAIL();

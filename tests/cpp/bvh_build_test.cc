@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "bvkit/bvkit.h"
-#include "core/engine.h"
 #include "base/kdop_raw.h"
 #include "bvh/bvh_obb_fit.h"
+#include "bvkit/bvkit.h"
+#include "core/engine.h"
 #include "core/target_select.h"
 #include "testing/bvh_meshes.h"
 #include "testing/exact.h"
@@ -106,8 +106,8 @@ Kdop ObbSlabs(const Obb& obb) {
       case BvhVolume::Kind::kObb: in = testing::ExactlyInKdop(ObbSlabs(t.obbs()[i]), x, y, z); break;
     }
     if (!in) {
-      return ::testing::AssertionFailure() << t.volume().Name() << " node " << i << " misses vertex " << k << " "
-                                           << testing::FormatPoint(x, y, z);
+      return ::testing::AssertionFailure()
+             << t.volume().Name() << " node " << i << " misses vertex " << k << " " << testing::FormatPoint(x, y, z);
     }
   }
   return ::testing::AssertionSuccess();
@@ -124,9 +124,9 @@ Kdop ObbSlabs(const Obb& obb) {
     const Aabb box = ComputeAabb(sub);
     for (int c = 0; c < 3; ++c) lo[c] = box.lo[c], hi[c] = box.hi[c];
   } else {
-    const NormalSet normals =
-        t.volume().k == 0 ? NormalSet::Custom(t.volume().normals.data(), t.volume().normals.size())
-                          : NormalSet::Fixed(t.volume().k);
+    const NormalSet normals = t.volume().k == 0
+                                  ? NormalSet::Custom(t.volume().normals.data(), t.volume().normals.size())
+                                  : NormalSet::Fixed(t.volume().k);
     const internal::Exec exec{internal::ResolveTarget("scalar"), 1};
     const internal::KdopRaw raw = internal::KdopPassAt(sub, normals, false, t.origin(), exec);
     internal::FinishKdopInto(raw, normals, v.type, lo.data(), hi.data());
@@ -142,9 +142,9 @@ Kdop ObbSlabs(const Obb& obb) {
     }();
     const float got_lo = t.slab_lo()[i * m + d], got_hi = t.slab_hi()[i * m + d];
     if (std::memcmp(&got_lo, &want_lo, 4) != 0 || std::memcmp(&got_hi, &want_hi, 4) != 0) {
-      return ::testing::AssertionFailure() << t.volume().Name() << " node " << i << " slab " << d << ": tree ["
-                                           << got_lo << ", " << got_hi << "], from scratch [" << want_lo << ", "
-                                           << want_hi << "]";
+      return ::testing::AssertionFailure()
+             << t.volume().Name() << " node " << i << " slab " << d << ": tree [" << got_lo << ", " << got_hi
+             << "], from scratch [" << want_lo << ", " << want_hi << "]";
     }
   }
   return ::testing::AssertionSuccess();
@@ -188,7 +188,8 @@ TEST(BvhBuild, IcosphereStructureContainmentAndScratchForEveryVolumeAndSplit) {
 TEST(BvhBuild, MedianFillsEveryLeafButOne) {
   const TriangleMesh mesh = testing::Icosphere(3, 0.1, 3);
   for (size_t leaf : {1, 3, 4, 8}) {
-    const Bvh t = Bvh::BuildTriangles(View(mesh.xyz), mesh.faces.data(), mesh.face_count(), Opts("aabb", "median", leaf));
+    const Bvh t =
+        Bvh::BuildTriangles(View(mesh.xyz), mesh.faces.data(), mesh.face_count(), Opts("aabb", "median", leaf));
     size_t partial = 0, leaves = 0;
     for (const BvhNode& n : t.nodes()) {
       if (!n.leaf()) continue;
@@ -343,8 +344,8 @@ TEST(BvhBuild, StridedAndPackedFloatBuffersGiveTheSameTree) {
   std::vector<int64_t> faces64(mesh.faces.begin(), mesh.faces.end());
   for (const char* bv : {"aabb", "kdop26"}) {
     const Bvh a = Bvh::BuildTriangles(View(packed), mesh.faces.data(), mesh.face_count(), Opts(bv));
-    const Bvh b = Bvh::BuildTriangles(PointsView::Interleaved(strided.data(), mesh.vertex_count(), 32),
-                                      faces64.data(), mesh.face_count(), Opts(bv));
+    const Bvh b = Bvh::BuildTriangles(PointsView::Interleaved(strided.data(), mesh.vertex_count(), 32), faces64.data(),
+                                      mesh.face_count(), Opts(bv));
     EXPECT_EQ(a.ToBytes(), b.ToBytes()) << bv;
   }
 }
@@ -364,7 +365,8 @@ TEST(BvhBuild, SameBytesForEveryThreadCountAndTarget) {
         for (const std::string& target : internal::AvailableTargetNames()) {
           for (int threads : {1, 2, 8, 0}) {
             SCOPED_TRACE(std::string(bv) + " " + split + " " + target + " threads " + std::to_string(threads));
-            const Bvh t = Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), Opts(bv, split, 4, threads, target));
+            const Bvh t =
+                Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), Opts(bv, split, 4, threads, target));
             ASSERT_EQ(t.ToBytes(), want);
           }
         }

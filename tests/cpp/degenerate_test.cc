@@ -26,9 +26,9 @@
 
 #include <gtest/gtest.h>
 
+#include "base/min_sphere_solver.h"
 #include "bvkit/compute.h"
 #include "bvkit/targets.h"
-#include "base/min_sphere_solver.h"
 #include "testing/exact.h"
 #include "testing/point_sets.h"
 
@@ -40,8 +40,8 @@ using testing::AllExactlyInside;
 struct KnownSet {
   std::string name;
   std::vector<double> xyz;
-  Vec3 center;     ///< the exact center (exactly representable for these sets)
-  mpq_class r2;    ///< the exact squared radius
+  Vec3 center;   ///< the exact center (exactly representable for these sets)
+  mpq_class r2;  ///< the exact squared radius
   bool float32 = false;
   /// r <= limit_factor R: 1 (+1e-14) where the exact center is a double; 2 for
   /// the 1-ulp box, whose center is no double: moving it to the nearest one
@@ -74,9 +74,7 @@ std::vector<double> CosphericalPoints(long m, size_t limit) {
         if (rest < 0) continue;
         const long d = std::lround(std::sqrt(double(rest)));
         if (d * d != rest) continue;
-        for (long dd : {d, -d}) {
-          add(a * a + b * b - c * c - dd * dd, 2 * (a * dd + b * c), 2 * (b * dd - a * c));
-        }
+        for (long dd : {d, -d}) { add(a * a + b * b - c * c - dd * dd, 2 * (a * dd + b * c), 2 * (b * dd - a * c)); }
       }
     }
   }
@@ -93,7 +91,8 @@ std::vector<KnownSet> KnownSets() {
   {  // two distinct points repeated: the midpoint, half the distance
     KnownSet s{"two_repeated", {}, {0.5, 2, -1}, 0};
     for (int i = 0; i < 999; ++i) {
-      if (i % 7 < 3) s.xyz.insert(s.xyz.end(), {-1, 4, -3}); else s.xyz.insert(s.xyz.end(), {2, 0, 1});
+      if (i % 7 < 3) s.xyz.insert(s.xyz.end(), {-1, 4, -3});
+      else s.xyz.insert(s.xyz.end(), {2, 0, 1});
     }
     s.r2 = mpq_class(9 + 16 + 16, 4);
     sets.push_back(s);
@@ -162,12 +161,13 @@ std::vector<KnownSet> KnownSets() {
   {  // float32, 1e7 from the origin (1 ulp there is 1): the cube 1e7 + [0, 20]^3 and points inside
     KnownSet s{"offset_1e7_f32", {}, {1e7 + 10, -1e7 + 10, 1e7 + 10}, 300, true};
     for (int corner = 0; corner < 8; ++corner) {
-      s.xyz.insert(s.xyz.end(), {1e7 + 20.0 * (corner & 1), -1e7 + 20.0 * (corner >> 1 & 1),
-                                 1e7 + 20.0 * (corner >> 2 & 1)});
+      s.xyz.insert(s.xyz.end(),
+                   {1e7 + 20.0 * (corner & 1), -1e7 + 20.0 * (corner >> 1 & 1), 1e7 + 20.0 * (corner >> 2 & 1)});
     }
     testing::Rng rng(9);
     for (int i = 0; i < 20000; ++i) {
-      s.xyz.insert(s.xyz.end(), {1e7 + double(rng.Below(21)), -1e7 + double(rng.Below(21)), 1e7 + double(rng.Below(21))});
+      s.xyz.insert(s.xyz.end(),
+                   {1e7 + double(rng.Below(21)), -1e7 + double(rng.Below(21)), 1e7 + double(rng.Below(21))});
     }
     sets.push_back(s);
   }
@@ -177,7 +177,8 @@ std::vector<KnownSet> KnownSets() {
 /// r^2 >= R^2 exactly and r <= factor R (1 + 1e-14) + tiny.
 ::testing::AssertionResult RadiusMatches(double r, const mpq_class& r2, double factor) {
   const mpq_class rq = Q(r);
-  if (rq * rq < r2) return ::testing::AssertionFailure() << "radius " << r << " below the exact " << std::sqrt(r2.get_d());
+  if (rq * rq < r2)
+    return ::testing::AssertionFailure() << "radius " << r << " below the exact " << std::sqrt(r2.get_d());
   const double exact = std::sqrt(r2.get_d());
   if (r > factor * exact * (1 + 1e-14) + 1e-300) {
     return ::testing::AssertionFailure() << "radius " << r << " exceeds the exact " << exact << " by "
@@ -205,8 +206,8 @@ TEST_P(Degenerate, ExactSphereIsTheKnownOne) {
   const auto t0 = std::chrono::steady_clock::now();
   const MinimumSphere exact = ComputeMinimumSphere(view, {"scalar", 1});
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("[ degenerate ] %s: n = %zu, exact sphere r = %.17g in %.1f ms (scalar, 1 thread)\n",
-              set.name.c_str(), set.xyz.size() / 3, exact.sphere.radius, ms);
+  std::printf("[ degenerate ] %s: n = %zu, exact sphere r = %.17g in %.1f ms (scalar, 1 thread)\n", set.name.c_str(),
+              set.xyz.size() / 3, exact.sphere.radius, ms);
   EXPECT_TRUE(RadiusMatches(exact.sphere.radius, set.r2, set.limit_factor)) << set.name;
   EXPECT_TRUE(AllExactlyInside(exact.sphere, set.xyz)) << set.name;
   if (!std::isnan(set.center.x)) {
@@ -256,7 +257,7 @@ TEST_P(Degenerate, SolverStaysWithinItsRoundBound) {
 }
 
 std::string SetName(const ::testing::TestParamInfo<int>& info) {
-  static const char* names[] = {"all_equal",        "two_repeated", "collinear",   "coplanar",       "cocircular",
+  static const char* names[] = {"all_equal",        "two_repeated", "collinear",   "coplanar",      "cocircular",
                                 "cospherical_100k", "lattice_50",   "one_ulp_box", "offset_1e7_f32"};
   return names[info.param];
 }

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "bvkit/bvkit.h"
 #include "base/kdop_raw.h"
+#include "bvkit/bvkit.h"
 #include "core/target_select.h"
 
 namespace bvkit::internal {
@@ -71,9 +71,9 @@ double Draw(std::mt19937_64& rng, double limit, bool float_grid) {
   switch (kind(rng)) {
     case 0: v = 0.0; break;
     case 1: v = -0.0; break;
-    case 2: v = unit(rng) * 0x1p-1060; break;  // double subnormal
+    case 2: v = unit(rng) * 0x1p-1060; break;                                              // double subnormal
     case 3: v = unit(rng) * double(std::numeric_limits<float>::denorm_min()) * 64; break;  // float subnormal range
-    case 4: v = unit(rng) * limit; break;  // huge
+    case 4: v = unit(rng) * limit; break;                                                  // huge
     case 5: v = unit(rng) * 1e-30; break;
     default: v = unit(rng) * 100.0; break;
   }
@@ -96,9 +96,9 @@ Columns RandomColumns(size_t count, size_t m, ScalarType type, uint64_t seed) {
     for (int k = 0; k < 3; ++k) {
       double o = Draw(rng, limit, f32);
       double a = Draw(rng, limit, f32), b = Draw(rng, limit, f32);
-      if (s == 0) a = b = o;                                                  // one point: box == origin
-      if (s == 1) a = o, b = o == 0.0 ? -o : o;                               // +-0 against the origin
-      if (s == 2) a = o - 0x1p-1070, b = o + 0x1p-1070;                       // subnormal extent
+      if (s == 0) a = b = o;                             // one point: box == origin
+      if (s == 1) a = o, b = o == 0.0 ? -o : o;          // +-0 against the origin
+      if (s == 2) a = o - 0x1p-1070, b = o + 0x1p-1070;  // subnormal extent
       if (a > b) std::swap(a, b);
       c.box_lo[k * count + j] = std::min(a, o);
       c.box_hi[k * count + j] = std::max(b, o);
@@ -141,8 +141,8 @@ void ExpectBatchEqualsOneByOne(const NormalSet& normals, ScalarType type, const 
             const double wh = skipped ? sentinel : want_hi[j * m + d];
             ASSERT_TRUE(SameBits(lo[row * m + d], wl) && SameBits(hi[row * m + d], wh))
                 << what << " " << name << " count " << count << " variant " << variant << " object " << j
-                << " direction " << d << ": " << lo[row * m + d] << " vs " << wl << ", " << hi[row * m + d]
-                << " vs " << wh;
+                << " direction " << d << ": " << lo[row * m + d] << " vs " << wl << ", " << hi[row * m + d] << " vs "
+                << wh;
           }
         }
       }

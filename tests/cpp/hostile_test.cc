@@ -71,9 +71,9 @@ class HugeView {
   float* data_ = nullptr;
 };
 
-#define BVKIT_SKIP_HUGE_UNDER_SANITIZERS()                                                          \
-  do {                                                                                              \
-    if (BVKIT_UNDER_SANITIZER_VALUE) GTEST_SKIP() << "2^31 points: too slow under a sanitizer";     \
+#define BVKIT_SKIP_HUGE_UNDER_SANITIZERS()                                                      \
+  do {                                                                                          \
+    if (BVKIT_UNDER_SANITIZER_VALUE) GTEST_SKIP() << "2^31 points: too slow under a sanitizer"; \
   } while (0)
 #ifdef BVKIT_UNDER_SANITIZER
 #define BVKIT_UNDER_SANITIZER_VALUE true
@@ -175,12 +175,13 @@ TEST(Extremes, EveryVolumeContainsEveryPoint) {
       const Options o{target, 0};
       SCOPED_TRACE(std::string(set.name) + " " + target);
       EXPECT_TRUE(AllExactlyInside(ComputeAabb(v, o), seen));
-      for (int k : {6, 14, 18, 26, 98}) EXPECT_TRUE(AllExactlyInside(ComputeKdop(v, NormalSet::Fixed(k), o), seen)) << k;
+      for (int k : {6, 14, 18, 26, 98})
+        EXPECT_TRUE(AllExactlyInside(ComputeKdop(v, NormalSet::Fixed(k), o), seen)) << k;
       for (SphereMethod m : {SphereMethod::kRitter, SphereMethod::kEpos6, SphereMethod::kEpos14, SphereMethod::kEpos26,
                              SphereMethod::kEpos98, SphereMethod::kExact}) {
         const Sphere s = ComputeSphere(v, m, o);
-        EXPECT_FALSE(std::isnan(s.radius) || std::isnan(s.center.x) || std::isnan(s.center.y) ||
-                     std::isnan(s.center.z)) << SphereMethodName(m);
+        EXPECT_FALSE(std::isnan(s.radius) || std::isnan(s.center.x) || std::isnan(s.center.y) || std::isnan(s.center.z))
+            << SphereMethodName(m);
         EXPECT_TRUE(AllExactlyInside(s, seen)) << SphereMethodName(m);
       }
     }
@@ -205,10 +206,18 @@ TEST(Extremes, SlabBeyondTheDoubleRangeKeepsAFiniteInnerBound) {
 // frame put it at -inf (every EPOS method and the exact sphere). Any finite
 // center with an infinite radius is a valid answer; an infinite center is not.
 TEST(Extremes, CenterOnTheDoubleBoundaryStaysFinite) {
-  std::vector<double> p = {7.0312499999999999e+37, 0.4609375, 9.531250000000001e+299,  //
-                           -kDblMax, -8.8281250000000008e+29, -kDblMax,             //
-                           kDblMax, 6.0937499999999998e-39, -kDblMax,               //
-                           -kDblMax, kDblMax, -kDblMax};
+  std::vector<double> p = {7.0312499999999999e+37,
+                           0.4609375,
+                           9.531250000000001e+299,  //
+                           -kDblMax,
+                           -8.8281250000000008e+29,
+                           -kDblMax,  //
+                           kDblMax,
+                           6.0937499999999998e-39,
+                           -kDblMax,  //
+                           -kDblMax,
+                           kDblMax,
+                           -kDblMax};
   for (int i = 0; i < 21; ++i) p.insert(p.end(), {-kDblMax, -kDblMax, -kDblMax});
   p.insert(p.end(), {0, 0, 0, 0, 0, 0});
   for (const std::string& target : AvailableTargets()) {

@@ -80,8 +80,8 @@ void Measure(const std::vector<double>& xyz, double* extent, double* magnitude) 
     *magnitude = std::max(*magnitude, std::fabs(xyz[i]));
   }
   // In long double: hi - lo overflows double for sets spanning +-1e308.
-  const long double side = std::max({(long double)hi[0] - lo[0], (long double)hi[1] - lo[1],
-                                     (long double)hi[2] - lo[2]});
+  const long double side =
+      std::max({(long double)hi[0] - lo[0], (long double)hi[1] - lo[1], (long double)hi[2] - lo[2]});
   *extent = static_cast<double>(std::min(side, (long double)std::numeric_limits<double>::max()));
 }
 
@@ -211,7 +211,8 @@ ExpectedExtremes ExpectedExtremesT(const NormalSet& normals, const LaidOut& pts,
 ExpectedExtremes ExpectedFor(const NormalSet& normals, const LaidOut& pts) {
   double m = 0.0;
   for (double v : pts.seen()) m = std::max(m, std::fabs(v));
-  const double limit = (pts.float32() ? double(std::numeric_limits<float>::max()) : std::numeric_limits<double>::max()) / 16;
+  const double limit =
+      (pts.float32() ? double(std::numeric_limits<float>::max()) : std::numeric_limits<double>::max()) / 16;
   if (m <= limit) {
     return pts.float32() ? ExpectedExtremesT<float>(normals, pts, 0) : ExpectedExtremesT<double>(normals, pts, 0);
   }
@@ -455,8 +456,8 @@ TEST(KdopValue, ExpandByKeepsContainment) {
         const size_t j = rng.Below(set.size());
         for (int c = 0; c < 3; ++c) {
           const double base = set.xyz[3 * j + c];
-          p[c] = i % 3 == 0 ? base : (i % 3 == 1 ? base + rng.Uniform(-1, 1) * 1e-3 * reach
-                                                 : rng.Uniform(-3, 3) * reach);
+          p[c] =
+              i % 3 == 0 ? base : (i % 3 == 1 ? base + rng.Uniform(-1, 1) * 1e-3 * reach : rng.Uniform(-3, 3) * reach);
         }
         kdop.ExpandBy(Vec3(p[0], p[1], p[2]));
         all.insert(all.end(), p, p + 3);

@@ -10,8 +10,8 @@
 #include <memory>
 #include <numeric>
 
-#include "bvkit/bvkit.h"
 #include "base/sphere_growth.h"
+#include "bvkit/bvkit.h"
 #include "kernels/kdop_kernels.h"
 #include "kernels/sphere_kernels.h"
 #include "reference/reference.h"
@@ -90,7 +90,7 @@ void ExpectSkippingChangesNothing(const PointsView& view, int64_t target, const 
 }
 
 const std::vector<Layout>& TestLayouts() {
-  static const std::vector<Layout> layouts = {Layout::kPacked32,   Layout::kPacked64,    Layout::kStride24F32,
+  static const std::vector<Layout> layouts = {Layout::kPacked32,    Layout::kPacked64,   Layout::kStride24F32,
                                               Layout::kStride48F64, Layout::kSoa32,      Layout::kUnaligned32,
                                               Layout::kReversed64,  Layout::kIndexU32F32};
   return layouts;

@@ -75,8 +75,7 @@ QVec Sub(const QVec& a, const QVec& b) { return {a.x - b.x, a.y - b.y, a.z - b.z
 mpq_class QDot(const QVec& a, const QVec& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 
 // Solves a x = b (k x k) by Gaussian elimination; false when singular.
-bool SolveExact(std::vector<std::vector<mpq_class>> a, std::vector<mpq_class> b,
-                std::vector<mpq_class>* x) {
+bool SolveExact(std::vector<std::vector<mpq_class>> a, std::vector<mpq_class> b, std::vector<mpq_class>* x) {
   const size_t k = b.size();
   for (size_t col = 0; col < k; ++col) {
     size_t pivot = col;
@@ -137,8 +136,7 @@ mpz_class ZDot(const ZVec& a, const ZVec& b) { return a[0] * b[0] + a[1] * b[1] 
 // affine hull): center = c / d, squared radius = r / d^2, with d != 0. The
 // center is q0 + sum mu_i Q_i, Q_i = q_i - q0, where 2 (Q_i . Q_j) mu = Q_i . Q_i
 // is solved by Cramer's rule (adjugate over determinant). False if singular.
-bool ExactCircumsphere(const IntPoints& ip, const size_t* t, int k, mpz_class* d, ZVec* c,
-                       mpz_class* r) {
+bool ExactCircumsphere(const IntPoints& ip, const size_t* t, int k, mpz_class* d, ZVec* c, mpz_class* r) {
   const ZVec& q0 = ip.ints[t[0]];
   const int m = k - 1;
   ZVec q[3];
@@ -206,8 +204,7 @@ void ForEachSubset(size_t n, Visit visit) {
 // midpoint, the cross-product formula for triangles, Cramer's rule for
 // tetrahedra (unlike the solver's Gram-Schmidt). False when the points are
 // dependent up to `min_sine` (a relative area or volume threshold).
-bool DoubleCircumsphere(const Points& p, const size_t* t, int k, double min_sine, Vec3* center,
-                        double* r_sq) {
+bool DoubleCircumsphere(const Points& p, const size_t* t, int k, double min_sine, Vec3* center, double* r_sq) {
   const Vec3& a = p[t[0]];
   Vec3 off;
   if (k == 1) {
@@ -225,8 +222,7 @@ bool DoubleCircumsphere(const Points& p, const size_t* t, int k, double min_sine
     const Vec3 u = p[t[1]] - a, w = p[t[2]] - a, v = p[t[3]] - a;
     const double det = Dot(u, Cross(w, v));
     if (!(std::fabs(det) > min_sine * Length(u) * Length(w) * Length(v))) return false;
-    off = (Cross(w, v) * LengthSquared(u) + Cross(v, u) * LengthSquared(w) +
-           Cross(u, w) * LengthSquared(v)) *
+    off = (Cross(w, v) * LengthSquared(u) + Cross(v, u) * LengthSquared(w) + Cross(u, w) * LengthSquared(v)) *
           (0.5 / det);
   }
   *center = a + off;
@@ -271,9 +267,7 @@ OracleBall ExactOracle(const Points& p) {
   });
   OracleBall ball;
   if (!found) return ball;
-  for (int j = 0; j < 3; ++j) {
-    ball.center[j] = std::ldexp(mpq_class(best_c[j], best_d).get_d(), ip.exponent);
-  }
+  for (int j = 0; j < 3; ++j) { ball.center[j] = std::ldexp(mpq_class(best_c[j], best_d).get_d(), ip.exponent); }
   ball.radius = std::ldexp(std::sqrt(mpq_class(best_r, best_d_sq).get_d()), ip.exponent);
   return ball;
 }
@@ -364,8 +358,8 @@ void ExpectBall(const SolvedSphere& s, const Vec3& center, double radius, double
 }
 
 // Radius to 1e-12 relative, center to center_tolerance times the extent.
-void ExpectMatchesOracle(const Points& p, const SolvedSphere& s, const OracleBall& oracle,
-                         const std::string& what, double center_tolerance = 1e-9) {
+void ExpectMatchesOracle(const Points& p, const SolvedSphere& s, const OracleBall& oracle, const std::string& what,
+                         double center_tolerance = 1e-9) {
   SCOPED_TRACE(what);
   ASSERT_GE(oracle.radius, 0.0);
   EXPECT_LE(std::fabs(s.radius - oracle.radius), 1e-12 * oracle.radius)
@@ -432,9 +426,8 @@ enum class Dist {
 };
 
 const char* DistName(Dist d) {
-  static const char* kNames[] = {"cube",   "ball",      "sphere",     "gauss",
-                                 "clustered", "tiny-clusters", "slab", "planar",
-                                 "collinear", "duplicated", "grid", "corner-clusters"};
+  static const char* kNames[] = {"cube", "ball",   "sphere",    "gauss",      "clustered", "tiny-clusters",
+                                 "slab", "planar", "collinear", "duplicated", "grid",      "corner-clusters"};
   return kNames[static_cast<int>(d)];
 }
 
@@ -518,8 +511,7 @@ Points IntegerSpherePoints(int64_t n_sq) {
   out.erase(std::unique(out.begin(), out.end()), out.end());
   Points p;
   for (const auto& t : out) {
-    p.push_back(Vec3(static_cast<double>(t[0]), static_cast<double>(t[1]),
-                     static_cast<double>(t[2])));
+    p.push_back(Vec3(static_cast<double>(t[0]), static_cast<double>(t[1]), static_cast<double>(t[2])));
   }
   return p;
 }
@@ -534,8 +526,9 @@ Points Lattice(int k) {
   return p;
 }
 
-Points CubeCorners() { return {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0},
-                               {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}}; }
+Points CubeCorners() {
+  return {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
+}
 
 // Points on a Fibonacci lattice of the unit sphere, normalised: |p| = 1 to
 // within an ulp or two, as close to co-spherical as doubles allow.
@@ -562,29 +555,26 @@ void Shuffle(std::vector<T>* v, uint64_t seed) {
 // 1. Brute-force oracles.
 
 TEST(MinSphereSolverOracle, RandomSetsMatchDoubleBruteForce) {
-  const Dist kGeneral[] = {Dist::kCube, Dist::kBall, Dist::kSphere, Dist::kGauss,
+  const Dist kGeneral[] = {Dist::kCube,      Dist::kBall, Dist::kSphere, Dist::kGauss,
                            Dist::kClustered, Dist::kSlab, Dist::kPlanar};
   for (uint64_t seed = 0; seed < 280; ++seed) {
     const Dist dist = kGeneral[seed % 7];
     const size_t n = 1 + (seed * 7919) % 40;
     const Points p = TranslatedByFirst(Generate(dist, n, seed));
-    const std::string what = std::string(DistName(dist)) + " n=" + std::to_string(n) +
-                             " seed=" + std::to_string(seed);
+    const std::string what = std::string(DistName(dist)) + " n=" + std::to_string(n) + " seed=" + std::to_string(seed);
     const SolvedSphere s = SolveAndCheck(p, what);
     ExpectMatchesOracle(p, s, DoubleOracle(p), what);
   }
 }
 
 TEST(MinSphereSolverOracle, DegenerateSetsMatchExactBruteForce) {
-  const Dist kDegenerate[] = {Dist::kGrid,         Dist::kDuplicated, Dist::kCollinear,
-                              Dist::kPlanar,       Dist::kTinyClusters, Dist::kSphere,
-                              Dist::kCornerClusters};
+  const Dist kDegenerate[] = {Dist::kGrid,         Dist::kDuplicated, Dist::kCollinear,     Dist::kPlanar,
+                              Dist::kTinyClusters, Dist::kSphere,     Dist::kCornerClusters};
   for (uint64_t seed = 0; seed < 140; ++seed) {
     const Dist dist = kDegenerate[seed % 7];
     const size_t n = 1 + (seed * 104729) % 14;
     const Points p = TranslatedByFirst(Generate(dist, n, 1000 + seed));
-    const std::string what = std::string(DistName(dist)) + " n=" + std::to_string(n) +
-                             " seed=" + std::to_string(seed);
+    const std::string what = std::string(DistName(dist)) + " n=" + std::to_string(n) + " seed=" + std::to_string(seed);
     const SolvedSphere s = SolveAndCheck(p, what);
     ExpectMatchesOracle(p, s, ExactOracle(p), what);
   }
@@ -600,8 +590,7 @@ TEST(MinSphereSolverOracle, UntranslatedTinySetsKeepRelativeAccuracy) {
     const OracleBall oracle = DoubleOracle(local);
     const SolvedSphere s = SolveMinimumSphere(p.data(), p.size());
     EXPECT_LE(std::fabs(s.radius - oracle.radius), 1e-12 * oracle.radius) << "seed " << seed;
-    EXPECT_LE(Distance(s.center, oracle.center + p[0]), 1e-9 * Extent(p) + 4e-16 * Length(p[0]))
-        << "seed " << seed;
+    EXPECT_LE(Distance(s.center, oracle.center + p[0]), 1e-9 * Extent(p) + 4e-16 * Length(p[0])) << "seed " << seed;
   }
 }
 
@@ -617,8 +606,8 @@ TEST(MinSphereSolverOracle, TiesMatchExactBruteForce) {
     const size_t n = 4 + seed % 11;
     Points p(n);
     for (Vec3& q : p) q = source[rng() % source.size()];
-    const std::string what = std::string(seed % 2 ? "sphere" : "lattice") +
-                             " subset n=" + std::to_string(n) + " seed=" + std::to_string(seed);
+    const std::string what = std::string(seed % 2 ? "sphere" : "lattice") + " subset n=" + std::to_string(n) +
+                             " seed=" + std::to_string(seed);
     const SolvedSphere s = SolveAndCheck(p, what);
     ExpectMatchesOracle(p, s, ExactOracle(p), what);
   }
@@ -641,8 +630,14 @@ TEST(MinSphereSolverOracle, NearTiesMatchExactBruteForce) {
             x = direction * (1.0 + noise * u(rng));
             break;
           }
-          case 1: x = Draw3(u, rng); x.z *= noise; break;
-          default: x = Draw3(u, rng); x.y *= noise, x.z *= noise; break;
+          case 1:
+            x = Draw3(u, rng);
+            x.z *= noise;
+            break;
+          default:
+            x = Draw3(u, rng);
+            x.y *= noise, x.z *= noise;
+            break;
         }
       }
       p = TranslatedByFirst(p);
@@ -664,85 +659,91 @@ TEST(MinSphereSolverOracle, RoundingDecidedCasesMatchExactBruteForce) {
   // tolerance on "outside" (1e-13 on r^2) leaves the center free to ~1e-7
   // while the radius stays exact to 1e-13. The center is checked to 1e-6.
   const std::vector<Points> cases = {
-      {// rejected push
-       {0.97191142601299962, -0.2353469353643205, -2.0901175491566146e-07},
-       {-0.60838656584466422, 0.79364084225784148, -9.7896027222285305e-07},
-       {-0.98217539452909042, 0.18796673743411493, 8.937691183053087e-07},
-       {0.11773948684618314, -0.99304451724844511, -4.0806002052813069e-07},
-       {-0.99315103877884692, 0.11683755463247812, -3.6643503602235559e-08},
-       {0.76043537737858613, 0.64941360998295017, -4.8555603159815827e-07},
-       {0.12046612595632429, 0.99271743839678517, 1.945755763454764e-07},
-       {-0.59584915165149077, -0.8030963755840258, -6.1242388023295086e-07},
-       {0.9394713784483425, 0.34262739101883144, -4.4525773587572571e-07},
-       {-0.061935649193078653, 0.99808014475743978, -2.998175646937833e-07},
-       {-0.94235239311881369, 0.33462212596187479, -7.0039304119722988e-07},
-       {-0.99965303519240267, 0.026340258742404817, 9.5767108425073413e-07},
+      {
+          // rejected push
+          {0.97191142601299962, -0.2353469353643205, -2.0901175491566146e-07},
+          {-0.60838656584466422, 0.79364084225784148, -9.7896027222285305e-07},
+          {-0.98217539452909042, 0.18796673743411493, 8.937691183053087e-07},
+          {0.11773948684618314, -0.99304451724844511, -4.0806002052813069e-07},
+          {-0.99315103877884692, 0.11683755463247812, -3.6643503602235559e-08},
+          {0.76043537737858613, 0.64941360998295017, -4.8555603159815827e-07},
+          {0.12046612595632429, 0.99271743839678517, 1.945755763454764e-07},
+          {-0.59584915165149077, -0.8030963755840258, -6.1242388023295086e-07},
+          {0.9394713784483425, 0.34262739101883144, -4.4525773587572571e-07},
+          {-0.061935649193078653, 0.99808014475743978, -2.998175646937833e-07},
+          {-0.94235239311881369, 0.33462212596187479, -7.0039304119722988e-07},
+          {-0.99965303519240267, 0.026340258742404817, 9.5767108425073413e-07},
       },
-      {// certificate fallback
-       {0.8976074249827688, -0.44079576973446916, -9.8565728033818741e-07},
-       {-0.97908770000552359, -0.20343862882425717, 7.1175881382274332e-07},
-       {-0.48754551833113319, 0.87309757046691328, 7.1512601281299902e-07},
-       {0.91826493389224584, -0.39596655311259471, -5.8084336465521046e-07},
-       {-0.84108427176147915, 0.54090410221726204, -2.5925791365139693e-07},
-       {-0.64298628743498043, -0.76587768877972984, -8.0244532410818402e-07},
-       {0.45138234725124843, 0.89233064308582022, 7.9470972802260225e-07},
+      {
+          // certificate fallback
+          {0.8976074249827688, -0.44079576973446916, -9.8565728033818741e-07},
+          {-0.97908770000552359, -0.20343862882425717, 7.1175881382274332e-07},
+          {-0.48754551833113319, 0.87309757046691328, 7.1512601281299902e-07},
+          {0.91826493389224584, -0.39596655311259471, -5.8084336465521046e-07},
+          {-0.84108427176147915, 0.54090410221726204, -2.5925791365139693e-07},
+          {-0.64298628743498043, -0.76587768877972984, -8.0244532410818402e-07},
+          {0.45138234725124843, 0.89233064308582022, 7.9470972802260225e-07},
       },
-      {// certificate fallback
-       {0.91346688749223492, -0.4069130686709983, 9.6737845144557079e-07},
-       {-0.95704207442082434, -0.28994907792280583, 9.6335297079691574e-07},
-       {-0.91547357855788747, 0.402378089565542, -8.9527196096029815e-07},
-       {0.0090266426617126357, 0.99995925903121563, 3.8604671209422281e-07},
-       {-0.53639615814707275, 0.8439663272459752, -1.7939699845307067e-07},
-       {-0.68108899342528517, -0.73220064397331142, 8.5963447144276254e-07},
-       {0.99998451191794246, 0.0055656018753064392, -9.4594696109851608e-07},
-       {0.34826721040040276, -0.9373953009056113, 1.3150672482720017e-07},
-       {-0.96206924575342168, 0.27280536353862667, 3.1922019843182258e-07},
-       {0.13244995810785803, 0.99118969354873065, 5.4862767550416052e-07},
-       {-0.43145126238653891, 0.90213624701874273, 7.320185032297754e-07},
-       {0.427718931874702, -0.90391178514054349, -6.3885822780800656e-07},
-       {-0.89566007468146913, -0.44473928387492956, -2.5678893651790502e-07},
+      {
+          // certificate fallback
+          {0.91346688749223492, -0.4069130686709983, 9.6737845144557079e-07},
+          {-0.95704207442082434, -0.28994907792280583, 9.6335297079691574e-07},
+          {-0.91547357855788747, 0.402378089565542, -8.9527196096029815e-07},
+          {0.0090266426617126357, 0.99995925903121563, 3.8604671209422281e-07},
+          {-0.53639615814707275, 0.8439663272459752, -1.7939699845307067e-07},
+          {-0.68108899342528517, -0.73220064397331142, 8.5963447144276254e-07},
+          {0.99998451191794246, 0.0055656018753064392, -9.4594696109851608e-07},
+          {0.34826721040040276, -0.9373953009056113, 1.3150672482720017e-07},
+          {-0.96206924575342168, 0.27280536353862667, 3.1922019843182258e-07},
+          {0.13244995810785803, 0.99118969354873065, 5.4862767550416052e-07},
+          {-0.43145126238653891, 0.90213624701874273, 7.320185032297754e-07},
+          {0.427718931874702, -0.90391178514054349, -6.3885822780800656e-07},
+          {-0.89566007468146913, -0.44473928387492956, -2.5678893651790502e-07},
       },
-      {// certificate fallback
-       {-0.58013886878461174, -0.81451758294423027, 6.0842207353700893e-07},
-       {-0.79803493910588785, -0.60261118141490022, -8.3191154121761988e-07},
-       {0.35072059861845362, 0.93648014485343656, 1.8754377296356117e-07},
-       {0.95136376477693974, -0.3080697762998631, 3.7077538198524306e-07},
-       {0.91220147527108564, 0.40974195356743121, 6.2365450750115127e-07},
-       {-0.72029799044916498, 0.69366476410071065, 1.4993553277330029e-07},
-       {0.85371922338361994, -0.52073360523905965, -4.4256054983102164e-07},
-       {0.65589300992143251, -0.75485386634513818, -4.9418471712011775e-07},
-       {0.19277673205920368, -0.98124264663566985, 9.5486121979243129e-07},
-       {0.9999993800555379, 0.0011135028244099582, -4.7611658407152023e-07},
+      {
+          // certificate fallback
+          {-0.58013886878461174, -0.81451758294423027, 6.0842207353700893e-07},
+          {-0.79803493910588785, -0.60261118141490022, -8.3191154121761988e-07},
+          {0.35072059861845362, 0.93648014485343656, 1.8754377296356117e-07},
+          {0.95136376477693974, -0.3080697762998631, 3.7077538198524306e-07},
+          {0.91220147527108564, 0.40974195356743121, 6.2365450750115127e-07},
+          {-0.72029799044916498, 0.69366476410071065, 1.4993553277330029e-07},
+          {0.85371922338361994, -0.52073360523905965, -4.4256054983102164e-07},
+          {0.65589300992143251, -0.75485386634513818, -4.9418471712011775e-07},
+          {0.19277673205920368, -0.98124264663566985, 9.5486121979243129e-07},
+          {0.9999993800555379, 0.0011135028244099582, -4.7611658407152023e-07},
       },
-      {// rejected push
-       {-0.99944895172113846, 0.03319326593629144, 8.3152148910669907e-08},
-       {0.99710534793889494, 0.076032395146116663, 5.7016534627075168e-07},
-       {0.82303640327024774, 0.56798862567130171, -6.4059451628743043e-07},
-       {0.69167882718991558, 0.72220523400013026, 2.5523024985582853e-07},
-       {0.22463145307554497, -0.97444379534643721, 6.1753756567925543e-07},
-       {-0.7687178726831172, 0.63958801756876504, -9.3042751108145225e-07},
-       {-0.73857471886769166, 0.67417162848158352, 8.0323967345193426e-08},
-       {-0.32796169948485898, -0.94469102021295992, 8.8074784969345267e-07},
-       {0.56275837735521084, 0.82662144220709044, 3.5888404983962572e-07},
-       {0.8835121598522131, 0.46840822302055868, -8.0073991912549204e-07},
-       {0.99833741722039038, -0.057640275656177367, -2.8169671563616535e-07},
-       {0.97754303796321595, 0.21073587480456818, -8.7135611089478651e-07},
-       {-0.2416603140260164, 0.97036090843811673, 2.7309084597722256e-07},
+      {
+          // rejected push
+          {-0.99944895172113846, 0.03319326593629144, 8.3152148910669907e-08},
+          {0.99710534793889494, 0.076032395146116663, 5.7016534627075168e-07},
+          {0.82303640327024774, 0.56798862567130171, -6.4059451628743043e-07},
+          {0.69167882718991558, 0.72220523400013026, 2.5523024985582853e-07},
+          {0.22463145307554497, -0.97444379534643721, 6.1753756567925543e-07},
+          {-0.7687178726831172, 0.63958801756876504, -9.3042751108145225e-07},
+          {-0.73857471886769166, 0.67417162848158352, 8.0323967345193426e-08},
+          {-0.32796169948485898, -0.94469102021295992, 8.8074784969345267e-07},
+          {0.56275837735521084, 0.82662144220709044, 3.5888404983962572e-07},
+          {0.8835121598522131, 0.46840822302055868, -8.0073991912549204e-07},
+          {0.99833741722039038, -0.057640275656177367, -2.8169671563616535e-07},
+          {0.97754303796321595, 0.21073587480456818, -8.7135611089478651e-07},
+          {-0.2416603140260164, 0.97036090843811673, 2.7309084597722256e-07},
       },
-      {// rejected push
-       {-0.30477747345311673, 0.95242358836577268, 8.4076190034252279e-07},
-       {-0.82006788173814249, 0.57226625738507064, -2.7295511978359156e-07},
-       {0.92288989857442905, -0.38506393639145192, -6.4150630942014648e-07},
-       {0.80140453334540929, 0.59812270809042756, 4.952755133686146e-07},
-       {0.18020791447216422, -0.98362854145332379, 6.6489092302908116e-07},
-       {-0.79530044266862843, 0.60621547810253384, -2.0010540358083882e-07},
-       {0.98717131753427201, -0.15966461673661325, -3.7131410342919309e-07},
-       {-0.014866273057195218, 0.99988949085655909, 9.9372716198763223e-07},
-       {-0.58224157175912183, 0.81301583755512863, 1.8911097579968028e-07},
-       {0.40564170636356994, -0.91403216905011131, 7.2862193640147472e-07},
-       {0.15427723750750003, 0.98802759778614202, -5.4954807519254075e-07},
-       {0.14177449930402031, 0.98989898037481294, 3.6362108277170988e-07},
-       {0.41293482893181338, -0.91076057614229988, 1.9166332483455427e-07},
+      {
+          // rejected push
+          {-0.30477747345311673, 0.95242358836577268, 8.4076190034252279e-07},
+          {-0.82006788173814249, 0.57226625738507064, -2.7295511978359156e-07},
+          {0.92288989857442905, -0.38506393639145192, -6.4150630942014648e-07},
+          {0.80140453334540929, 0.59812270809042756, 4.952755133686146e-07},
+          {0.18020791447216422, -0.98362854145332379, 6.6489092302908116e-07},
+          {-0.79530044266862843, 0.60621547810253384, -2.0010540358083882e-07},
+          {0.98717131753427201, -0.15966461673661325, -3.7131410342919309e-07},
+          {-0.014866273057195218, 0.99988949085655909, 9.9372716198763223e-07},
+          {-0.58224157175912183, 0.81301583755512863, 1.8911097579968028e-07},
+          {0.40564170636356994, -0.91403216905011131, 7.2862193640147472e-07},
+          {0.15427723750750003, 0.98802759778614202, -5.4954807519254075e-07},
+          {0.14177449930402031, 0.98989898037481294, 3.6362108277170988e-07},
+          {0.41293482893181338, -0.91076057614229988, 1.9166332483455427e-07},
       },
   };
   for (size_t i = 0; i < cases.size(); ++i) {
@@ -931,8 +932,7 @@ TEST(MinSphereSolverDegenerate, TinyAndHugeExtents) {
   for (double scale : {1e-150, 1e150}) {
     Points corners = CubeCorners();
     for (Vec3& c : corners) c = c * scale;
-    ExpectBall(SolveAndCheck(corners), Vec3(0.5, 0.5, 0.5) * scale, std::sqrt(3.0) / 2 * scale,
-               1e-14);
+    ExpectBall(SolveAndCheck(corners), Vec3(0.5, 0.5, 0.5) * scale, std::sqrt(3.0) / 2 * scale, 1e-14);
   }
 }
 

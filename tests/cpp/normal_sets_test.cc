@@ -91,9 +91,7 @@ TEST(NormalTables, ComponentsInZeroOneTwo) {
   for (const IntNormal* table : {kNormals98, kNormals18}) {
     const size_t count = table == kNormals98 ? 49 : 9;
     for (size_t i = 0; i < count; ++i) {
-      for (int c : ToDir(table[i])) {
-        EXPECT_TRUE(c == 0 || c == 1 || c == -1 || c == 2 || c == -2) << "entry " << i;
-      }
+      for (int c : ToDir(table[i])) { EXPECT_TRUE(c == 0 || c == 1 || c == -1 || c == 2 || c == -2) << "entry " << i; }
       const Dir d = ToDir(table[i]);
       EXPECT_FALSE(d[0] == 0 && d[1] == 0 && d[2] == 0) << "entry " << i;
     }
@@ -102,8 +100,7 @@ TEST(NormalTables, ComponentsInZeroOneTwo) {
 
 // Distinct lines: no repeated, parallel (2,2,2 vs 1,1,1) or antipodal (d, -d) entries.
 TEST(NormalTables, DirectionsDistinctNoAntipodes) {
-  for (const auto& [name, dirs] : {std::pair{"98", Table(kNormals98, 49)},
-                                   std::pair{"18", Table(kNormals18, 9)}}) {
+  for (const auto& [name, dirs] : {std::pair{"98", Table(kNormals98, 49)}, std::pair{"18", Table(kNormals18, 9)}}) {
     for (size_t i = 0; i < dirs.size(); ++i) {
       for (size_t j = i + 1; j < dirs.size(); ++j) {
         const Dir neg = {-dirs[j][0], -dirs[j][1], -dirs[j][2]};
@@ -120,9 +117,9 @@ TEST(NormalTables, DirectionsDistinctNoAntipodes) {
 // three EPOS-98 groups of 12, so each prefix is a named fixed set.
 TEST(NormalTables, GroupsInDocumentedOrder) {
   const std::vector<Dir> t = Table(kNormals98, 49);
-  const std::vector<std::pair<Dir, std::pair<int, int>>> groups = {
-      {kAxis, {0, 3}},     {kCorner, {3, 7}},     {kEdge, {7, 13}},
-      {{0, 1, 2}, {13, 25}}, {{1, 1, 2}, {25, 37}}, {{1, 2, 2}, {37, 49}}};
+  const std::vector<std::pair<Dir, std::pair<int, int>>> groups = {{kAxis, {0, 3}},       {kCorner, {3, 7}},
+                                                                   {kEdge, {7, 13}},      {{0, 1, 2}, {13, 25}},
+                                                                   {{1, 1, 2}, {25, 37}}, {{1, 2, 2}, {37, 49}}};
   for (const auto& [type, range] : groups) {
     for (int i = range.first; i < range.second; ++i) EXPECT_EQ(Type(t[i]), type) << "entry " << i;
   }
@@ -206,19 +203,15 @@ TEST(NormalSetFixed, UnitNormalsMatchTheTable) {
 }
 
 TEST(NormalSetFixed, RejectsOtherK) {
-  for (int k : {7, 0, -6, 8, 12, 20, 100}) {
-    EXPECT_THROW(NormalSet::Fixed(k), InputError) << k;
-  }
+  for (int k : {7, 0, -6, 8, 12, 20, 100}) { EXPECT_THROW(NormalSet::Fixed(k), InputError) << k; }
   try {
     NormalSet::Fixed(7);
     FAIL() << "no exception";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("7"), std::string::npos) << e.what();
-  }
+  } catch (const InputError& e) { EXPECT_NE(std::string(e.what()).find("7"), std::string::npos) << e.what(); }
 }
 
 TEST(NormalSetCustom, Normalises) {
-  const std::vector<Vec3> dirs = {{3, 4, 0}, {0, 0, -2}, {1, 1, 1}, {1e300, -1e300, 1e300},
+  const std::vector<Vec3> dirs = {{3, 4, 0},           {0, 0, -2},     {1, 1, 1}, {1e300, -1e300, 1e300},
                                   {1e-300, 2e-300, 0}, {0.1, 0.2, 0.3}};
   const NormalSet set = NormalSet::Custom(dirs.data(), dirs.size());
   ASSERT_EQ(set.size(), dirs.size());
@@ -229,9 +222,7 @@ TEST(NormalSetCustom, Normalises) {
     EXPECT_LE(std::fabs(LengthLd(u) - 1.0L), 4e-16L) << i;
     // long double has the range for 1e300^2 and 1e-300^2.
     const long double len = LengthLd(dirs[i]);
-    for (int c = 0; c < 3; ++c) {
-      EXPECT_NEAR(u[c], static_cast<double>(dirs[i][c] / len), 4e-16) << i << " " << c;
-    }
+    for (int c = 0; c < 3; ++c) { EXPECT_NEAR(u[c], static_cast<double>(dirs[i][c] / len), 4e-16) << i << " " << c; }
   }
   EXPECT_NEAR(set.unit()[0].x, 0.6, 1.2e-16);
   EXPECT_NEAR(set.unit()[0].y, 0.8, 1.2e-16);
@@ -259,8 +250,8 @@ TEST(NormalSetCustom, RejectsBadInput) {
   const Vec3 good(1, 0, 0);
   EXPECT_THROW(NormalSet::Custom(&good, 0), InputError);
   EXPECT_THROW(NormalSet::Custom(nullptr, 0), InputError);
-  for (const Vec3& bad : {Vec3(0, 0, 0), Vec3(-0.0, 0, -0.0), Vec3(nan, 0, 1), Vec3(0, nan, 0),
-                          Vec3(inf, 0, 0), Vec3(0, 0, -inf)}) {
+  for (const Vec3& bad :
+       {Vec3(0, 0, 0), Vec3(-0.0, 0, -0.0), Vec3(nan, 0, 1), Vec3(0, nan, 0), Vec3(inf, 0, 0), Vec3(0, 0, -inf)}) {
     const std::vector<Vec3> dirs = {good, bad};
     try {
       NormalSet::Custom(dirs.data(), dirs.size());

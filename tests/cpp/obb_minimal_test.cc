@@ -256,7 +256,8 @@ TEST(ObbMinimal, NeverLargerThanABruteForceRotationGrid) {
   std::normal_distribution<double> normal;
   for (int trial = 0; trial < 6; ++trial) {
     PointSet s{"random" + std::to_string(4 + 4 * trial), {}};
-    for (int k = 0; k < 4 + 4 * trial; ++k) s.xyz.insert(s.xyz.end(), {normal(rng), 0.5 * normal(rng), 0.2 * normal(rng)});
+    for (int k = 0; k < 4 + 4 * trial; ++k)
+      s.xyz.insert(s.xyz.end(), {normal(rng), 0.5 * normal(rng), 0.2 * normal(rng)});
     sets.push_back(std::move(s));
   }
   sets.push_back({"octahedron", {1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1}});

@@ -71,8 +71,8 @@ std::string Name(ObbMethod m) { return ObbMethodName(m); }
       const mpq_class t = det3(m) / det;
       const mpq_class h(obb.half_extents[i]);
       if (t > h || t < -h) {
-        return ::testing::AssertionFailure() << "point " << k << " " << FormatPoint(p[0], p[1], p[2])
-                                             << " outside the frame along axis " << i;
+        return ::testing::AssertionFailure()
+               << "point " << k << " " << FormatPoint(p[0], p[1], p[2]) << " outside the frame along axis " << i;
       }
     }
   }
@@ -90,9 +90,7 @@ Kdop SlabsOf(const Obb& obb) {
 void ExpectValidObb(const Obb& obb, const std::vector<double>& seen, const std::string& what) {
   SCOPED_TRACE(what);
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      EXPECT_NEAR(Dot(obb.axes[i], obb.axes[j]), i == j ? 1.0 : 0.0, 1e-14) << i << j;
-    }
+    for (int j = 0; j < 3; ++j) { EXPECT_NEAR(Dot(obb.axes[i], obb.axes[j]), i == j ? 1.0 : 0.0, 1e-14) << i << j; }
     EXPECT_GE(obb.half_extents[i], 0.0);
   }
   EXPECT_GT(Dot(Cross(obb.axes[0], obb.axes[1]), obb.axes[2]), 0.5);  // right-handed
@@ -306,7 +304,10 @@ struct Records {
   std::vector<char> bytes;
   size_t n = 0, stride = 0, skew = 0;
   Records(const std::vector<double>& xyz, size_t stride_bytes, size_t skew_bytes)
-      : bytes(xyz.size() / 3 * stride_bytes + skew_bytes + 64, 0), n(xyz.size() / 3), stride(stride_bytes), skew(skew_bytes) {
+      : bytes(xyz.size() / 3 * stride_bytes + skew_bytes + 64, 0),
+        n(xyz.size() / 3),
+        stride(stride_bytes),
+        skew(skew_bytes) {
     for (size_t k = 0; k < n; ++k) {
       for (int c = 0; c < 3; ++c) {
         const T v = static_cast<T>(xyz[3 * k + c]);
@@ -327,7 +328,8 @@ struct Records {
 
 template <typename T>
 const std::vector<T>& BlockStore(const kernels::ObbBlocks& b) {
-  if constexpr (sizeof(T) == 4) return b.f; else return b.d;
+  if constexpr (sizeof(T) == 4) return b.f;
+  else return b.d;
 }
 
 std::vector<int64_t> KernelTargets() {
@@ -485,9 +487,11 @@ TEST(ObbKernels, EveryTargetMatchesTheScalarOracles) {
   for (size_t n = 0; n <= 70; ++n) {
     const std::vector<double> xyz = KernelPoints(n, n + 1);
     for (size_t stride : {12, 16, 24, 32, 48}) {
-      CheckKernels<float>(xyz, stride, stride % 8 == 0 ? 4 : 0, Vec3(), 26, "f32 n " + std::to_string(n) + " stride " + std::to_string(stride));
+      CheckKernels<float>(xyz, stride, stride % 8 == 0 ? 4 : 0, Vec3(), 26,
+                          "f32 n " + std::to_string(n) + " stride " + std::to_string(stride));
       if (stride >= 24) {
-        CheckKernels<double>(xyz, stride, 4, Vec3(), n % 2 ? 14 : 26, "f64 n " + std::to_string(n) + " stride " + std::to_string(stride));
+        CheckKernels<double>(xyz, stride, 4, Vec3(), n % 2 ? 14 : 26,
+                             "f64 n " + std::to_string(n) + " stride " + std::to_string(stride));
       }
     }
   }

@@ -100,8 +100,8 @@ TEST(PaperTable4, Horse) {
 // the exact radius.
 TEST(PaperTable4, AllMeshesTable) {
   BVKIT_SKIP_OR_FAIL_IF_NO_MESHES();
-  std::printf("%-9s %7s %-6s %8s %8s %8s %8s %8s %8s\n", "mesh", "n", "source", "exact", "epos6", "epos14",
-              "epos26", "epos98", "ritter");
+  std::printf("%-9s %7s %-6s %8s %8s %8s %8s %8s %8s\n", "mesh", "n", "source", "exact", "epos6", "epos14", "epos26",
+              "epos98", "ritter");
   for (const std::string& name : testing::MeshNames()) {
     const testing::Mesh& mesh = testing::LoadMesh(name);
     std::map<SphereMethod, double> r = Radii(PaperScaled(mesh));
@@ -110,9 +110,7 @@ TEST(PaperTable4, AllMeshesTable) {
     const PaperRow& p = PaperTable4().at(name);
     std::printf("\n%-9s %7s %-6s %.5f %.5f %.5f %.5f %8s %.5f%s\n", "", "", "paper", p.exact, p.epos6, p.epos14,
                 p.epos26, "-", p.ritter, name == "horse" ? "" : "  (substitute mesh)");
-    for (SphereMethod m : kColumns) {
-      EXPECT_GE(r[m], r[SphereMethod::kExact]) << name << " " << SphereMethodName(m);
-    }
+    for (SphereMethod m : kColumns) { EXPECT_GE(r[m], r[SphereMethod::kExact]) << name << " " << SphereMethodName(m); }
   }
   std::fflush(stdout);
 }

@@ -5,8 +5,8 @@
 
 #include <thread>
 
-#include "bvkit/bvkit.h"
 #include "base/sphere_growth.h"
+#include "bvkit/bvkit.h"
 #include "testing/all_volumes.h"
 #include "testing/meshes.h"
 #include "testing/point_sets.h"

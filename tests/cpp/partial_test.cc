@@ -87,16 +87,18 @@ void CheckAllPartials(const PointsView& view, const std::string& name, Rng& rng,
     const std::vector<size_t> cuts = RandomCuts(view.size(), rng);
     const std::string what = name + " trial " + std::to_string(t) + " chunks " + std::to_string(cuts.size() - 1);
     // AABB
-    const Aabb box = RandomMerge(PartialsOver(view, cuts, [&](const PointsView& c, size_t at) {
-                                   return AabbPartial::Of(c, at);
-                                 }), rng).Finish();
+    const Aabb box =
+        RandomMerge(PartialsOver(view, cuts, [&](const PointsView& c, size_t at) { return AabbPartial::Of(c, at); }),
+                    rng)
+            .Finish();
     EXPECT_EQ(box, ComputeAabb(view)) << what;
     // k-DOPs, with and without extremes
     for (const NormalSet* set : {&NormalSet::FixedRef(6), &NormalSet::FixedRef(14), &NormalSet::FixedRef(26),
                                  &NormalSet::FixedRef(98), &custom}) {
-      const KdopPartial merged = RandomMerge(PartialsOver(view, cuts, [&](const PointsView& c, size_t at) {
-                                               return KdopPartial::Of(c, *set, origin, at, true);
-                                             }), rng);
+      const KdopPartial merged = RandomMerge(
+          PartialsOver(view, cuts,
+                       [&](const PointsView& c, size_t at) { return KdopPartial::Of(c, *set, origin, at, true); }),
+          rng);
       ASSERT_FALSE(merged.needs_wide()) << what;
       const KdopExtremes got = merged.FinishExtremes();
       const KdopExtremes want = ComputeKdopExtremes(view, *set);
@@ -104,36 +106,48 @@ void CheckAllPartials(const PointsView& view, const std::string& name, Rng& rng,
       // positions: sequence positions; the view here is not indexed
       EXPECT_EQ(got.argmin, want.argmin) << what << " k=" << set->k();
       EXPECT_EQ(got.argmax, want.argmax) << what << " k=" << set->k();
-      const Kdop plain = RandomMerge(PartialsOver(view, cuts, [&](const PointsView& c, size_t at) {
-                                       return KdopPartial::Of(c, *set, origin, at, false);
-                                     }), rng).Finish();
+      const Kdop plain =
+          RandomMerge(
+              PartialsOver(view, cuts,
+                           [&](const PointsView& c, size_t at) { return KdopPartial::Of(c, *set, origin, at, false); }),
+              rng)
+              .Finish();
       ExpectSameKdop(plain, ComputeKdop(view, *set), what + " no extremes k=" + std::to_string(set->k()));
     }
     // EPOS and Ritter: the k-DOP pass, the initial sphere, the growth pass.
-    for (SphereMethod method : {SphereMethod::kRitter, SphereMethod::kEpos6, SphereMethod::kEpos26,
-                                SphereMethod::kEpos98}) {
-      const int k = method == SphereMethod::kRitter ? 6
-                    : method == SphereMethod::kEpos6 ? 6
-                    : method == SphereMethod::kEpos26 ? 26 : 98;
-      const KdopPartial extremes = RandomMerge(PartialsOver(view, cuts, [&](const PointsView& c, size_t at) {
-                                                 return KdopPartial::Of(c, NormalSet::FixedRef(k), origin, at, true);
-                                               }), rng);
+    for (SphereMethod method :
+         {SphereMethod::kRitter, SphereMethod::kEpos6, SphereMethod::kEpos26, SphereMethod::kEpos98}) {
+      const int k = method == SphereMethod::kRitter   ? 6
+                    : method == SphereMethod::kEpos6  ? 6
+                    : method == SphereMethod::kEpos26 ? 26
+                                                      : 98;
+      const KdopPartial extremes =
+          RandomMerge(PartialsOver(view, cuts,
+                                   [&](const PointsView& c, size_t at) {
+                                     return KdopPartial::Of(c, NormalSet::FixedRef(k), origin, at, true);
+                                   }),
+                      rng);
       const Sphere initial =
           method == SphereMethod::kRitter ? RitterInitialSphere(extremes) : EposInitialSphere(extremes);
-      const Sphere got = RandomMerge(PartialsOver(view, cuts, [&](const PointsView& c, size_t at) {
-                                       return SphereGrowthPartial::Of(c, initial, at);
-                                     }), rng).Finish();
+      const Sphere got =
+          RandomMerge(
+              PartialsOver(view, cuts,
+                           [&](const PointsView& c, size_t at) { return SphereGrowthPartial::Of(c, initial, at); }),
+              rng)
+              .Finish();
       ExpectSameSphere(got, ComputeSphere(view, method), what + " " + SphereMethodName(method));
     }
     // The exact sphere: the core-set loop driven chunk by chunk.
-    MinimumSphereSearch search(RandomMerge(PartialsOver(view, cuts, [&](const PointsView& c, size_t at) {
-                                             return KdopPartial::Of(c, NormalSet::FixedRef(26), origin, at, true);
-                                           }), rng));
+    MinimumSphereSearch search(RandomMerge(PartialsOver(view, cuts,
+                                                        [&](const PointsView& c, size_t at) {
+                                                          return KdopPartial::Of(c, NormalSet::FixedRef(26), origin, at,
+                                                                                 true);
+                                                        }),
+                                           rng));
     while (!search.done()) {
       ASSERT_LT(search.rounds(), 200) << what;
-      search.Advance(RandomMerge(PartialsOver(view, cuts, [&](const PointsView& c, size_t at) {
-                                   return search.Scan(c, at);
-                                 }), rng));
+      search.Advance(RandomMerge(
+          PartialsOver(view, cuts, [&](const PointsView& c, size_t at) { return search.Scan(c, at); }), rng));
     }
     const MinimumSphere got = search.Result();
     const MinimumSphere want = ComputeMinimumSphere(view);
@@ -181,9 +195,12 @@ TEST(Partials, IndexedViewsNamePositionsInTheView) {
   const PointsView view = laid.view();
   Rng rng(5);
   const std::vector<size_t> cuts = RandomCuts(view.size(), rng);
-  const KdopPartial merged = RandomMerge(PartialsOver(view, cuts, [&](const PointsView& c, size_t at) {
-                                           return KdopPartial::Of(c, NormalSet::FixedRef(26), First(view), at, true);
-                                         }), rng);
+  const KdopPartial merged =
+      RandomMerge(PartialsOver(view, cuts,
+                               [&](const PointsView& c, size_t at) {
+                                 return KdopPartial::Of(c, NormalSet::FixedRef(26), First(view), at, true);
+                               }),
+                  rng);
   const KdopExtremes want = ComputeKdopExtremes(view, NormalSet::FixedRef(26));
   ExpectSameKdop(merged.Finish(), want.kdop, "indexed");
   for (size_t d = 0; d < want.argmin.size(); ++d) {
@@ -202,9 +219,11 @@ void CheckWidePass(double scale) {
   const PointsView view = PackedView(xyz);
   const std::vector<size_t> cuts = {0, 100, 100, 250, 300};
   const auto make = [&](bool wide) {
-    return RandomMerge(PartialsOver(view, cuts, [&](const PointsView& c, size_t at) {
-                         return KdopPartial::Of(c, NormalSet::FixedRef(26), First(view), at, true, wide);
-                       }), rng);
+    return RandomMerge(PartialsOver(view, cuts,
+                                    [&](const PointsView& c, size_t at) {
+                                      return KdopPartial::Of(c, NormalSet::FixedRef(26), First(view), at, true, wide);
+                                    }),
+                       rng);
   };
   const KdopPartial narrow = make(false);
   EXPECT_TRUE(narrow.needs_wide());

@@ -57,8 +57,10 @@ KdopRaw MergedRaw(const Chunked& c, const NormalSet& normals, bool extremes, boo
     }
     acc.box.Merge(part.box);
     for (size_t d = 0; d < acc.min.size(); ++d) {  // chunks in order: strict wins keep the lowest
-      if (part.min[d] < acc.min[d]) acc.min[d] = part.min[d], extremes ? (void)(acc.argmin[d] = part.argmin[d]) : void();
-      if (part.max[d] > acc.max[d]) acc.max[d] = part.max[d], extremes ? (void)(acc.argmax[d] = part.argmax[d]) : void();
+      if (part.min[d] < acc.min[d])
+        acc.min[d] = part.min[d], extremes ? (void)(acc.argmin[d] = part.argmin[d]) : void();
+      if (part.max[d] > acc.max[d])
+        acc.max[d] = part.max[d], extremes ? (void)(acc.argmax[d] = part.argmax[d]) : void();
     }
   }
   return acc;
@@ -114,12 +116,13 @@ MinimumSphere ChunkedExact(const Chunked& c) {
     double upper = 0.0;
     std::vector<std::pair<double, size_t>> far;  // (-distance, position): the merge order
     for (const auto& [offset, chunk] : c.chunks) {
-      const kernels::FarPoints f = internal::ChunkFarPoints(chunk, cand.sphere.center, cand.sphere.radius,
-                                                            internal::kCoreSetTolerance,
-                                                            internal::kCoreSetAddPerRound, target);
+      const kernels::FarPoints f =
+          internal::ChunkFarPoints(chunk, cand.sphere.center, cand.sphere.radius, internal::kCoreSetTolerance,
+                                   internal::kCoreSetAddPerRound, target);
       count += f.violator_count;
       upper = std::max(upper, f.max_upper_distance);
-      for (size_t i = 0; i < f.violators.size(); ++i) far.push_back({-f.violator_distances[i], f.violators[i] + offset});
+      for (size_t i = 0; i < f.violators.size(); ++i)
+        far.push_back({-f.violator_distances[i], f.violators[i] + offset});
     }
     if (count == 0) {
       MinimumSphere out;

@@ -91,8 +91,7 @@ double Diameter(const Polytope& poly) {
              << "edge " << edge.first << "->" << edge.second << " used " << count << " times";
     }
     if (directed.count({edge.second, edge.first}) == 0) {
-      return ::testing::AssertionFailure()
-             << "edge " << edge.first << "->" << edge.second << " has no twin";
+      return ::testing::AssertionFailure() << "edge " << edge.first << "->" << edge.second << " has no twin";
     }
   }
   return ::testing::AssertionSuccess();
@@ -107,8 +106,7 @@ int EulerCharacteristic(const Polytope& poly) {
       used.insert(t[e]);
     }
   }
-  return static_cast<int>(used.size()) - static_cast<int>(edges.size()) +
-         static_cast<int>(poly.triangles.size());
+  return static_cast<int>(used.size()) - static_cast<int>(edges.size()) + static_cast<int>(poly.triangles.size());
 }
 
 // Divergence theorem, about the vertex centroid (less cancellation).
@@ -118,8 +116,7 @@ double Volume(const Polytope& poly) {
   c = c * (1.0 / static_cast<double>(poly.vertices.size()));
   double six_v = 0.0;
   for (const auto& t : poly.triangles) {
-    six_v += Dot(poly.vertices[t[0]] - c,
-                 Cross(poly.vertices[t[1]] - c, poly.vertices[t[2]] - c));
+    six_v += Dot(poly.vertices[t[0]] - c, Cross(poly.vertices[t[1]] - c, poly.vertices[t[2]] - c));
   }
   return six_v / 6.0;
 }
@@ -150,8 +147,7 @@ void ExpectPointsInside(const std::vector<Vec3>& points, const Polytope& poly, d
     const double length = Length(n);
     if (length <= 1e-9 * diameter * diameter) continue;  // sliver: normal not meaningful
     for (const Vec3& p : points) {
-      ASSERT_LE(Dot(n, p - a) / length, tol)
-          << "triangle " << t[0] << " " << t[1] << " " << t[2];
+      ASSERT_LE(Dot(n, p - a) / length, tol) << "triangle " << t[0] << " " << t[1] << " " << t[2];
     }
   }
 }
@@ -176,8 +172,7 @@ TEST(KdopPolytope, AabbShapedSixDopIsABox) {
   EXPECT_EQ(EulerCharacteristic(poly), 2);
   EXPECT_NEAR(Volume(poly), 2.0 * 2.5 * 4.0, 1e-12);
   for (int corner = 0; corner < 8; ++corner) {
-    const Vec3 expected((corner & 1) ? 3.0 : 1.0, (corner & 2) ? 0.5 : -2.0,
-                        (corner & 4) ? 4.0 : 0.0);
+    const Vec3 expected((corner & 1) ? 3.0 : 1.0, (corner & 2) ? 0.5 : -2.0, (corner & 4) ? 4.0 : 0.0);
     int found = 0;
     for (const Vec3& v : poly.vertices) found += Length(v - expected) < 1e-12;
     EXPECT_EQ(found, 1) << "corner " << corner;
@@ -237,9 +232,7 @@ TEST(KdopPolytope, LooseAxesAndCornerPlanesGiveAnOctahedron) {
 
 TEST(KdopPolytope, CubeCornersGiveTheCubeForEveryFixedSet) {
   std::vector<Vec3> corners;
-  for (int c = 0; c < 8; ++c) {
-    corners.push_back({c & 1 ? 1.0 : -1.0, c & 2 ? 1.0 : -1.0, c & 4 ? 1.0 : -1.0});
-  }
+  for (int c = 0; c < 8; ++c) { corners.push_back({c & 1 ? 1.0 : -1.0, c & 2 ? 1.0 : -1.0, c & 4 ? 1.0 : -1.0}); }
   for (int k : kFixedKs) {
     SCOPED_TRACE(k);
     const Polytope poly = KdopPolytope(KdopOf(corners, UnitNormals(k)));
@@ -261,16 +254,12 @@ std::vector<Vec3> Cloud(Shape shape, size_t n, uint64_t seed) {
   while (points.size() < n) {
     Vec3 p;
     switch (shape) {
-      case Shape::kBox:
-        p = {uniform(rng), uniform(rng), uniform(rng)};
-        break;
+      case Shape::kBox: p = {uniform(rng), uniform(rng), uniform(rng)}; break;
       case Shape::kBall:
         p = {uniform(rng), uniform(rng), uniform(rng)};
         if (LengthSquared(p) > 1.0) continue;
         break;
-      case Shape::kGaussian:
-        p = {gauss(rng), gauss(rng), gauss(rng)};
-        break;
+      case Shape::kGaussian: p = {gauss(rng), gauss(rng), gauss(rng)}; break;
       case Shape::kFarAnisotropic:
         p = {1000.0 + 5.0 * uniform(rng), -2000.0 + 0.1 * uniform(rng), 3000.0 + uniform(rng)};
         break;
@@ -313,9 +302,7 @@ void CheckCloud(const std::vector<Vec3>& points, int k, double pad) {
     size = std::max(size, kdop.hi[axis] - kdop.lo[axis]);
   }
   double magnitude = 0.0;
-  for (const Vec3& p : points) {
-    magnitude = std::max({magnitude, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
-  }
+  for (const Vec3& p : points) { magnitude = std::max({magnitude, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)}); }
   const double tol = 1e-9 * size + 1e-12 * magnitude;
   ExpectVerticesOnKdop(kdop, poly, tol);
   ExpectPointsInside(points, poly, 1e-7 * size + 1e-11 * magnitude);
@@ -327,8 +314,7 @@ void CheckCloud(const std::vector<Vec3>& points, int k, double pad) {
 }
 
 TEST(KdopPolytope, RandomCloudsGiveClosedContainingPolytopes) {
-  const Shape shapes[] = {Shape::kBox, Shape::kBall, Shape::kGaussian, Shape::kFarAnisotropic,
-                          Shape::kGrid};
+  const Shape shapes[] = {Shape::kBox, Shape::kBall, Shape::kGaussian, Shape::kFarAnisotropic, Shape::kGrid};
   const size_t sizes[] = {4, 5, 8, 20, 200, 2000};
   uint64_t seed = 1;
   for (Shape shape : shapes) {
@@ -337,8 +323,8 @@ TEST(KdopPolytope, RandomCloudsGiveClosedContainingPolytopes) {
         for (int rep = 0; rep < 3; ++rep, ++seed) {
           const std::vector<Vec3> points = Cloud(shape, n, seed);
           if (IsCoplanar(points)) continue;  // a grid draw may be flat; tested elsewhere
-          SCOPED_TRACE(::testing::Message() << "shape " << static_cast<int>(shape) << " n " << n
-                                            << " k " << k << " seed " << seed);
+          SCOPED_TRACE(::testing::Message()
+                       << "shape " << static_cast<int>(shape) << " n " << n << " k " << k << " seed " << seed);
           CheckCloud(points, k, rep == 2 ? 0x1p-50 : 0.0);
           if (::testing::Test::HasFatalFailure()) return;
         }
@@ -358,8 +344,7 @@ TEST(KdopPolytope, VolumeMatchesMonteCarloEstimate) {
     const int samples = 400000;
     int inside = 0;
     for (int s = 0; s < samples; ++s) inside += InKdop(kdop, {ux(rng), uy(rng), uz(rng)});
-    const double box =
-        (kdop.hi[0] - kdop.lo[0]) * (kdop.hi[1] - kdop.lo[1]) * (kdop.hi[2] - kdop.lo[2]);
+    const double box = (kdop.hi[0] - kdop.lo[0]) * (kdop.hi[1] - kdop.lo[1]) * (kdop.hi[2] - kdop.lo[2]);
     EXPECT_NEAR(volume, box * inside / samples, 0.01 * box);
   }
 }
@@ -368,8 +353,7 @@ TEST(KdopPolytope, NinetyEightDopIsFast) {
   const Kdop kdop = KdopOf(Cloud(Shape::kGaussian, 5000, 3), UnitNormals(98));
   const auto start = std::chrono::steady_clock::now();
   const Polytope poly = KdopPolytope(kdop);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_TRUE(IsClosed(poly));
   EXPECT_LT(seconds, 2.0);  // a few milliseconds expected; generous for debug builds
 }

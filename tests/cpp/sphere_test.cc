@@ -44,8 +44,7 @@ long double DotLd(const P3& a, const P3& b) { return a[0] * b[0] + a[1] * b[1] +
 long double Dist(const P3& a, const P3& b) { return std::sqrt(DotLd(Sub(a, b), Sub(a, b))); }
 
 bool SameBits(const Sphere& a, const Sphere& b) {
-  return std::memcmp(&a.center, &b.center, sizeof(Vec3)) == 0 &&
-         std::memcmp(&a.radius, &b.radius, sizeof(double)) == 0;
+  return std::memcmp(&a.center, &b.center, sizeof(Vec3)) == 0 && std::memcmp(&a.radius, &b.radius, sizeof(double)) == 0;
 }
 
 /// Solves the symmetric system G x = b (size m <= 3) by Gaussian elimination
@@ -199,8 +198,8 @@ Sphere CheckLayout(const LaidOut& pts) {
     if (target == "scalar") continue;
     const MinimumSphere other = ComputeMinimumSphere(pts.view(), {target});
     if (SameBits(other.sphere, ms.sphere) && other.support == ms.support) continue;
-    ADD_FAILURE() << what << " target " << target << ": minimum sphere differs from scalar (r "
-                  << other.sphere.radius << " vs " << ms.sphere.radius << ")";
+    ADD_FAILURE() << what << " target " << target << ": minimum sphere differs from scalar (r " << other.sphere.radius
+                  << " vs " << ms.sphere.radius << ")";
     EXPECT_TRUE(AllExactlyInside(other.sphere, pts.seen())) << what << " target " << target;
     CheckSupport(other, pts, what + " target " + target);
   }
@@ -227,9 +226,7 @@ Sphere CheckLayout(const LaidOut& pts) {
 
 TEST(ComputeSphere, ContainsEveryPointOnEverySetAndLayout) {
   for (const PointSet& set : testing::StandardSets()) {
-    for (Layout layout : testing::AllLayouts()) {
-      CheckLayout(testing::LayOut(set, layout));
-    }
+    for (Layout layout : testing::AllLayouts()) { CheckLayout(testing::LayOut(set, layout)); }
   }
 }
 
@@ -237,12 +234,10 @@ TEST(ComputeSphere, ContainsEveryPointOnMeshes) {
   BVKIT_SKIP_OR_FAIL_IF_NO_MESHES();
   for (const std::string& name : testing::MeshNames()) {
     const testing::Mesh& mesh = testing::LoadMesh(name);
-    for (Layout layout : testing::MeshLayouts()) {
-      CheckLayout(testing::LayOut(mesh.xyz64, name, layout));
-    }
+    for (Layout layout : testing::MeshLayouts()) { CheckLayout(testing::LayOut(mesh.xyz64, name, layout)); }
     // Other layouts of the same points in the same order: the same bits.
-    for (const auto& [layout, twin] : {std::pair{Layout::kStride32F32, Layout::kPacked32},
-                                       std::pair{Layout::kSoa64, Layout::kPacked64}}) {
+    for (const auto& [layout, twin] :
+         {std::pair{Layout::kStride32F32, Layout::kPacked32}, std::pair{Layout::kSoa64, Layout::kPacked64}}) {
       const LaidOut pts = testing::LayOut(mesh.xyz64, name, layout);
       const LaidOut ref = testing::LayOut(mesh.xyz64, name, twin);
       for (SphereMethod method : kMethods) {
@@ -261,8 +256,8 @@ TEST(ComputeMinimumSphere, SupportIndicesAreBufferRows) {
   const PointSet set = testing::UniformBall(50, 4);
   for (Layout layout : {Layout::kIndexU32F64, Layout::kIndexI64F32}) {
     const LaidOut pts = testing::LayOut(set, layout);
-    const LaidOut twin = testing::LayOut(pts.seen(), set.name + "(twin)",
-                                         pts.float32() ? Layout::kPacked32 : Layout::kPacked64);
+    const LaidOut twin =
+        testing::LayOut(pts.seen(), set.name + "(twin)", pts.float32() ? Layout::kPacked32 : Layout::kPacked64);
     for (const std::string& target : AvailableTargets()) {
       const MinimumSphere indexed = ComputeMinimumSphere(pts.view(), {target});
       const MinimumSphere packed = ComputeMinimumSphere(twin.view(), {target});
@@ -398,8 +393,9 @@ TEST(SphereValue, ExpandByKeepsContainment) {
       double p[3];
       for (int c = 0; c < 3; ++c) {
         const double base = set.xyz[3 * j + c];
-        p[c] = i % 3 == 0 ? base : (i % 3 == 1 ? base + rng.Uniform(-1, 1) * 1e-6 * reach
-                                               : s.center[c] + rng.Uniform(-1, 1) * reach);
+        p[c] = i % 3 == 0
+                   ? base
+                   : (i % 3 == 1 ? base + rng.Uniform(-1, 1) * 1e-6 * reach : s.center[c] + rng.Uniform(-1, 1) * reach);
       }
       s.ExpandBy(Vec3(p[0], p[1], p[2]));
       all.insert(all.end(), p, p + 3);

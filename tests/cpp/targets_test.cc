@@ -96,7 +96,6 @@ TEST(Targets, SharedMeshes) {
   }
 }
 
-
 // --------------------------------------------- fixed-set passes, hostile sets
 //
 // The fixed-set k-DOP passes on every target against the scalar reference's
@@ -134,8 +133,8 @@ void ExpectRawMatchesReference(const PointsView& view, const std::string& what) 
       for (int64_t target : kernels::SupportedTargets()) {
         bool bad = false;
         const internal::KdopRaw raw = kernels::ComputeKdopRaw(view, normals, extremes, target, origin, &bad);
-        const std::string where = what + " k=" + std::to_string(k) + (extremes ? " extremes" : "") + " on " +
-                                  kernels::TargetName(target);
+        const std::string where =
+            what + " k=" + std::to_string(k) + (extremes ? " extremes" : "") + " on " + kernels::TargetName(target);
         EXPECT_EQ(RawDiff(ref, raw), "") << where << ": against the reference";
         EXPECT_FALSE(bad) << where << ": non-finite flag on finite points";
       }
@@ -218,7 +217,8 @@ TEST(FixedPasses, AdversarialOrdersAndTies) {
   // a lattice (many points on every extreme plane), and the first point the
   // unique extreme of everything.
   const std::vector<float> ball = Floats(UniformBall(20000, 5).xyz);
-  for (int how : {0, 1, 2}) ExpectRawMatchesReference(PackedView(Reordered(ball, how)), "ball order " + std::to_string(how));
+  for (int how : {0, 1, 2})
+    ExpectRawMatchesReference(PackedView(Reordered(ball, how)), "ball order " + std::to_string(how));
   ExpectRawMatchesReference(PackedView(Floats(AllEqual(3000).xyz)), "all equal");
   const std::vector<float> lattice = Floats(Lattice(14).xyz);
   ExpectRawMatchesReference(PackedView(lattice), "lattice");

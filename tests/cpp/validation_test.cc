@@ -136,7 +136,8 @@ TEST(Validation, UnknownTarget) {
     } catch (const InputError& e) {
       const std::string msg = e.what();
       EXPECT_NE(msg.find("avx9"), std::string::npos) << name << ": " << msg;
-      EXPECT_NE(msg.find("scalar"), std::string::npos) << name << ": the message should list the valid targets: " << msg;
+      EXPECT_NE(msg.find("scalar"), std::string::npos)
+          << name << ": the message should list the valid targets: " << msg;
     }
   }
 }

@@ -64,8 +64,18 @@ bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 enum Layout { kPacked, kStrided, kSoa, kReversed, kStrideZero, kOverlap, kIndexU32, kIndexI64 };
-enum Op { kAabb, kKdopFixed, kKdopCustom, kKdopExtremes, kSphere, kMinSphere, kBatchAabb, kBatchKdop, kBatchSphere,
-          kOpCount };
+enum Op {
+  kAabb,
+  kKdopFixed,
+  kKdopCustom,
+  kKdopExtremes,
+  kSphere,
+  kMinSphere,
+  kBatchAabb,
+  kBatchKdop,
+  kBatchSphere,
+  kOpCount
+};
 
 /// One generated case: the buffer, the view into it, and what the view sees.
 struct Case {
@@ -73,8 +83,8 @@ struct Case {
   std::vector<uint32_t> idx32;
   std::vector<int64_t> idx64;
   PointsView view;
-  std::vector<double> seen;        // the seen points, x y z, exactly
-  std::vector<size_t> seen_rows;   // their buffer rows
+  std::vector<double> seen;       // the seen points, x y z, exactly
+  std::vector<size_t> seen_rows;  // their buffer rows
   bool bad_index = false;
   bool non_finite = false;
   size_t first_bad_row = 0;
@@ -151,7 +161,7 @@ Case MakeCase(Reader& r, uint8_t h0, uint8_t h1, uint8_t h7) {
   size_t record = 3 * s;
   if (layout == kStrided) stride = static_cast<ptrdiff_t>((3 + h1 % 6) * s), record = static_cast<size_t>(stride);
   if (layout == kStrideZero) count = n == 0 ? 0 : 1 + (static_cast<size_t>(h1) << 6);  // one point, many times
-  if (layout == kOverlap) stride = static_cast<ptrdiff_t>((1 + h1 % 2) * s);  // records overlap
+  if (layout == kOverlap) stride = static_cast<ptrdiff_t>((1 + h1 % 2) * s);           // records overlap
   const size_t offset = misaligned ? 4 : 0;
   const size_t total = offset + (layout == kSoa ? 3 * n * s : n * record) + 3 * s;
   c.storage.assign(total / 8 + 2, 0);
@@ -328,9 +338,7 @@ void RunOp(const Case& c, int op, uint8_t param, uint8_t h6, uint8_t h7, const O
   auto expect_throw = [&](auto&& call, const char* what) {
     try {
       call();
-    } catch (const InputError&) {
-      return;
-    }
+    } catch (const InputError&) { return; }
     Fail(std::string(what) + ": expected InputError" + (c.non_finite ? " (non-finite point)" : "") +
          (c.bad_index ? " (bad index)" : ""));
   };
@@ -350,11 +358,15 @@ void RunOp(const Case& c, int op, uint8_t param, uint8_t h6, uint8_t h7, const O
       case kKdopCustom:
       case kKdopExtremes: {
         bool bad_normals = false;
-        const NormalSet set = op == kKdopCustom ? MakeNormals(param, &bad_normals) : NormalSet::Fixed(kFixed[param % 5]);
+        const NormalSet set =
+            op == kKdopCustom ? MakeNormals(param, &bad_normals) : NormalSet::Fixed(kFixed[param % 5]);
         if (bad_normals) return;  // the Custom() error path is checked in MakeNormals' caller below
         if (expect_error) {
-          return expect_throw([&] { op == kKdopExtremes ? (void)ComputeKdopExtremes(c.view, set, opt)
-                                                        : (void)ComputeKdop(c.view, set, opt); }, "kdop");
+          return expect_throw(
+              [&] {
+                op == kKdopExtremes ? (void)ComputeKdopExtremes(c.view, set, opt) : (void)ComputeKdop(c.view, set, opt);
+              },
+              "kdop");
         }
         if (op == kKdopExtremes) {
           const KdopExtremes a = ComputeKdopExtremes(c.view, set, opt), b = ComputeKdopExtremes(c.view, set, ref);
@@ -376,8 +388,11 @@ void RunOp(const Case& c, int op, uint8_t param, uint8_t h6, uint8_t h7, const O
       case kMinSphere: {
         const SphereMethod method = op == kMinSphere ? SphereMethod::kExact : kMethods[param % 6];
         if (expect_error) {
-          return expect_throw([&] { op == kMinSphere ? (void)ComputeMinimumSphere(c.view, opt)
-                                                     : (void)ComputeSphere(c.view, method, opt); }, "sphere");
+          return expect_throw(
+              [&] {
+                op == kMinSphere ? (void)ComputeMinimumSphere(c.view, opt) : (void)ComputeSphere(c.view, method, opt);
+              },
+              "sphere");
         }
         if (op == kMinSphere) {
           const MinimumSphere a = ComputeMinimumSphere(c.view, opt), b = ComputeMinimumSphere(c.view, ref);
@@ -406,9 +421,9 @@ void RunOp(const Case& c, int op, uint8_t param, uint8_t h6, uint8_t h7, const O
         const size_t m = off.size() - 1;
         expect_error |= bad_offsets;
         bool bad_normals = false;
-        const NormalSet set = op == kBatchKdop ? ((param & 1) ? MakeNormals(param, &bad_normals)
-                                                              : NormalSet::Fixed(kFixed[param % 5]))
-                                               : NormalSet::Fixed(6);
+        const NormalSet set =
+            op == kBatchKdop ? ((param & 1) ? MakeNormals(param, &bad_normals) : NormalSet::Fixed(kFixed[param % 5]))
+                             : NormalSet::Fixed(6);
         if (bad_normals) return;
         const size_t k = set.size();
         std::vector<double> lo(m * std::max<size_t>(k, 3)), hi(lo.size()), centers(3 * m), radii(m);
@@ -460,9 +475,7 @@ void RunOp(const Case& c, int op, uint8_t param, uint8_t h6, uint8_t h7, const O
         return;
       }
     }
-  } catch (const InputError& e) {
-    Fail(std::string("unexpected InputError: ") + e.what());
-  }
+  } catch (const InputError& e) { Fail(std::string("unexpected InputError: ") + e.what()); }
 }
 
 }  // namespace
@@ -484,8 +497,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       try {
         NormalSet::Custom(d.data(), d.size());
         Fail("zero custom normal accepted");
-      } catch (const InputError&) {
-      }
+      } catch (const InputError&) {}
       return 0;
     }
   }

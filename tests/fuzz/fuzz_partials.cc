@@ -24,15 +24,12 @@ void Check(const uint8_t* data, size_t size, Use&& use) {
   P p;
   try {
     p = P::FromBytes(data, size);
-  } catch (const InputError&) {
-    return;
-  }
+  } catch (const InputError&) { return; }
   const std::vector<uint8_t> again = p.ToBytes();
   if (again.size() != size || !std::equal(again.begin(), again.end(), data)) std::abort();
   try {
     use(p);
-  } catch (const InputError&) {
-  }
+  } catch (const InputError&) {}
 }
 
 }  // namespace

@@ -9,9 +9,7 @@
 namespace bvkit::ply {
 namespace {
 
-[[noreturn]] void Fail(const std::string& path, const std::string& why) {
-  throw std::runtime_error(path + ": " + why);
-}
+[[noreturn]] void Fail(const std::string& path, const std::string& why) { throw std::runtime_error(path + ": " + why); }
 
 /// Byte size of a PLY scalar type name; 0 for an unknown name.
 size_t TypeSize(const std::string& t) {
@@ -168,7 +166,8 @@ PlyMesh ReadPly(const std::string& path, bool read_faces) {
           if (pos + cs > total) Fail(path, "truncated in element '" + e.name + "'");
           const int64_t n = ReadInt(data + pos, cs, IsSigned(p.count_type));
           pos += cs;
-          if (n < 0 || static_cast<uint64_t>(n) > (total - pos) / is) Fail(path, "truncated in element '" + e.name + "'");
+          if (n < 0 || static_cast<uint64_t>(n) > (total - pos) / is)
+            Fail(path, "truncated in element '" + e.name + "'");
           const bool corners = faces && (p.name == "vertex_indices" || p.name == "vertex_index");
           if (corners) {
             if (n != 3) Fail(path, "a face without 3 corners");

@@ -76,8 +76,7 @@ int InSlabFiltered(const Vec3& n, double lo, double hi, double x, double y, doub
 }
 
 bool SphereValid(const Sphere& s) {
-  return s.radius >= 0.0 && Finite(s.radius) && Finite(s.center.x) && Finite(s.center.y) &&
-         Finite(s.center.z);
+  return s.radius >= 0.0 && Finite(s.radius) && Finite(s.center.x) && Finite(s.center.y) && Finite(s.center.z);
 }
 
 /// An infinite radius about a finite center contains every finite point:
@@ -95,14 +94,11 @@ std::string Fmt(double v) {
 
 }  // namespace
 
-std::string FormatPoint(double x, double y, double z) {
-  return "(" + Fmt(x) + ", " + Fmt(y) + ", " + Fmt(z) + ")";
-}
+std::string FormatPoint(double x, double y, double z) { return "(" + Fmt(x) + ", " + Fmt(y) + ", " + Fmt(z) + ")"; }
 
 bool ExactlyInAabb(const Aabb& box, double x, double y, double z) {
   // Double comparisons are exact; NaN compares false, so a NaN bound fails.
-  return box.lo.x <= x && x <= box.hi.x && box.lo.y <= y && y <= box.hi.y && box.lo.z <= z &&
-         z <= box.hi.z;
+  return box.lo.x <= x && x <= box.hi.x && box.lo.y <= y && y <= box.hi.y && box.lo.z <= z && z <= box.hi.z;
 }
 
 bool ExactlyInKdopRational(const Kdop& kdop, double x, double y, double z) {
@@ -149,8 +145,8 @@ bool ExactlyInSphere(const Sphere& s, double x, double y, double z) {
   const Ld m = 8 * kEps;
   // Only where long double is double can these overflow or underflow.
   constexpr bool kWide = std::numeric_limits<Ld>::max_exponent > 4096;
-  const bool in_range = std::isfinite(d2) && std::isfinite(r2) && (d2 == 0 || d2 >= 0x1p-900L) &&
-                        (r2 == 0 || r2 >= 0x1p-900L);
+  const bool in_range =
+      std::isfinite(d2) && std::isfinite(r2) && (d2 == 0 || d2 >= 0x1p-900L) && (r2 == 0 || r2 >= 0x1p-900L);
   if (!kWide && !in_range) return ExactlyInSphereRational(s, x, y, z);
   if (d2 * (1 + m) <= r2 * (1 - m)) return true;
   if (d2 * (1 - m) > r2 * (1 + m)) return false;
@@ -204,10 +200,10 @@ size_t FirstOutside(const Sphere& sphere, const std::vector<double>& xyz) {
 ::testing::AssertionResult AllExactlyInside(const Aabb& box, const std::vector<double>& xyz) {
   const size_t i = FirstOutside(box, xyz);
   if (i == kAllInside) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << "point " << i << " of " << xyz.size() / 3 << " "
-         << FormatPoint(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]) << " is outside the box lo "
-         << FormatPoint(box.lo.x, box.lo.y, box.lo.z) << " hi " << FormatPoint(box.hi.x, box.hi.y, box.hi.z);
+  return ::testing::AssertionFailure() << "point " << i << " of " << xyz.size() / 3 << " "
+                                       << FormatPoint(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2])
+                                       << " is outside the box lo " << FormatPoint(box.lo.x, box.lo.y, box.lo.z)
+                                       << " hi " << FormatPoint(box.hi.x, box.hi.y, box.hi.z);
 }
 
 ::testing::AssertionResult AllExactlyInside(const Kdop& kdop, const std::vector<double>& xyz) {
@@ -215,14 +211,14 @@ size_t FirstOutside(const Sphere& sphere, const std::vector<double>& xyz) {
   if (i == kAllInside) return ::testing::AssertionSuccess();
   const double x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
   auto failure = ::testing::AssertionFailure();
-  failure << "point " << i << " of " << xyz.size() / 3 << " " << FormatPoint(x, y, z)
-          << " is outside the " << kdop.k() << "-DOP";
+  failure << "point " << i << " of " << xyz.size() / 3 << " " << FormatPoint(x, y, z) << " is outside the " << kdop.k()
+          << "-DOP";
   for (size_t d = 0; d < kdop.normals.size() && d < kdop.lo.size() && d < kdop.hi.size(); ++d) {
     const mpq_class f = ExactDot(kdop.normals[d], x, y, z);
     if (InSlabExact(kdop.lo[d], kdop.hi[d], f)) continue;
     const Vec3& n = kdop.normals[d];
-    failure << "; slab " << d << " n = " << FormatPoint(n.x, n.y, n.z) << ": lo " << Fmt(kdop.lo[d])
-            << ", n.p ~ " << Fmt(f.get_d()) << ", hi " << Fmt(kdop.hi[d]);
+    failure << "; slab " << d << " n = " << FormatPoint(n.x, n.y, n.z) << ": lo " << Fmt(kdop.lo[d]) << ", n.p ~ "
+            << Fmt(f.get_d()) << ", hi " << Fmt(kdop.hi[d]);
     break;
   }
   return failure;
@@ -235,11 +231,11 @@ size_t FirstOutside(const Sphere& sphere, const std::vector<double>& xyz) {
   const long double dx = (long double)x - sphere.center.x, dy = (long double)y - sphere.center.y,
                     dz = (long double)z - sphere.center.z;
   const double dist = static_cast<double>(std::sqrt(dx * dx + dy * dy + dz * dz));
-  return ::testing::AssertionFailure()
-         << "point " << i << " of " << xyz.size() / 3 << " " << FormatPoint(x, y, z)
-         << " is outside the sphere c " << FormatPoint(sphere.center.x, sphere.center.y, sphere.center.z)
-         << " r " << Fmt(sphere.radius) << " (distance ~ " << Fmt(dist) << ", excess ~ "
-         << Fmt(dist - sphere.radius) << ")";
+  return ::testing::AssertionFailure() << "point " << i << " of " << xyz.size() / 3 << " " << FormatPoint(x, y, z)
+                                       << " is outside the sphere c "
+                                       << FormatPoint(sphere.center.x, sphere.center.y, sphere.center.z) << " r "
+                                       << Fmt(sphere.radius) << " (distance ~ " << Fmt(dist) << ", excess ~ "
+                                       << Fmt(dist - sphere.radius) << ")";
 }
 
 }  // namespace bvkit::testing

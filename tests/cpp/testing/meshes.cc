@@ -27,8 +27,7 @@ std::string MeshesDir() {
 }
 
 const std::vector<std::string>& MeshNames() {
-  static const std::vector<std::string> names = {"frog",  "chair",    "tiger", "bunny",
-                                                 "horse", "golfball", "hand"};
+  static const std::vector<std::string> names = {"frog", "chair", "tiger", "bunny", "horse", "golfball", "hand"};
   return names;
 }
 

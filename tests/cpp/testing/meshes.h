@@ -54,13 +54,12 @@ const Mesh& LoadMesh(const std::string& name);
 /// says where it looked and how to point elsewhere; fails instead under CI,
 /// where the meshes must be present. A macro so that GTEST_SKIP() and FAIL()
 /// return from the test body itself.
-#define BVKIT_SKIP_OR_FAIL_IF_NO_MESHES()                                                   \
-  do {                                                                                      \
-    if (!::bvkit::testing::MeshesDirExists()) {                                             \
-      const std::string bvkit_msg_ = "mesh folder not found: " +                            \
-                                     ::bvkit::testing::MeshesDir() +                        \
-                                     " (set BVKIT_MESHES to the folder with the .ply files)"; \
-      if (::bvkit::testing::InCi()) FAIL() << bvkit_msg_ << "; CI requires the meshes";      \
-      GTEST_SKIP() << bvkit_msg_;                                                           \
-    }                                                                                       \
+#define BVKIT_SKIP_OR_FAIL_IF_NO_MESHES()                                                        \
+  do {                                                                                           \
+    if (!::bvkit::testing::MeshesDirExists()) {                                                  \
+      const std::string bvkit_msg_ = "mesh folder not found: " + ::bvkit::testing::MeshesDir() + \
+                                     " (set BVKIT_MESHES to the folder with the .ply files)";    \
+      if (::bvkit::testing::InCi()) FAIL() << bvkit_msg_ << "; CI requires the meshes";          \
+      GTEST_SKIP() << bvkit_msg_;                                                                \
+    }                                                                                            \
   } while (0)

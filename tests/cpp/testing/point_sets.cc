@@ -128,7 +128,7 @@ PointSet CoplanarTilted(size_t n) {
 
 PointSet CocircularExact() {
   PointSet s{"cocircular_exact", {}};
-  const int pts[12][2] = {{5, 0}, {-5, 0}, {0, 5},  {0, -5}, {3, 4},   {3, -4},
+  const int pts[12][2] = {{5, 0},  {-5, 0},  {0, 5}, {0, -5}, {3, 4},  {3, -4},
                           {-3, 4}, {-3, -4}, {4, 3}, {4, -3}, {-4, 3}, {-4, -3}};
   for (const auto& p : pts) Push(s.xyz, p[0], p[1], 0.0);
   ShufflePoints(s.xyz, 16);
@@ -242,12 +242,23 @@ PointSet NearDuplicateClusters(size_t n) {
 
 std::vector<PointSet> AdversarialSets(size_t n) {
   const int m = n >= 100 ? 8 : 3;  // 512 points in the standard suite, 27 in the small one
-  return {AllEqual(n),          SinglePoint(),          TwoPoints(),
-          TwoDistinctRepeated(n), CollinearExact(n),    CollinearRounded(n),
-          CoplanarExact(n),     CoplanarTilted(n),      CocircularExact(),
-          CocircularRounded(n), CosphericalExact(n),    CosphericalRounded(n),
-          Lattice(m),           Offset1e6(n),           ScaledBall(n, 1e-30, "tiny_1e-30"),
-          ScaledBall(n, 1e30, "huge_1e30"), NearDuplicateClusters(n)};
+  return {AllEqual(n),
+          SinglePoint(),
+          TwoPoints(),
+          TwoDistinctRepeated(n),
+          CollinearExact(n),
+          CollinearRounded(n),
+          CoplanarExact(n),
+          CoplanarTilted(n),
+          CocircularExact(),
+          CocircularRounded(n),
+          CosphericalExact(n),
+          CosphericalRounded(n),
+          Lattice(m),
+          Offset1e6(n),
+          ScaledBall(n, 1e-30, "tiny_1e-30"),
+          ScaledBall(n, 1e30, "huge_1e30"),
+          NearDuplicateClusters(n)};
 }
 
 std::vector<PointSet> RandomSets(size_t n) {
@@ -255,8 +266,7 @@ std::vector<PointSet> RandomSets(size_t n) {
   const size_t sizes[3] = {n, n + 1, n + 27};
   for (int i = 0; i < 3; ++i) {
     const uint64_t seed = 100 + 10 * i;
-    for (PointSet s : {UniformCube(sizes[i], seed), UniformBall(sizes[i], seed + 1),
-                       Gaussian(sizes[i], seed + 2)}) {
+    for (PointSet s : {UniformCube(sizes[i], seed), UniformBall(sizes[i], seed + 1), Gaussian(sizes[i], seed + 2)}) {
       s.name += "_" + std::to_string(sizes[i]);
       out.push_back(std::move(s));
     }
@@ -296,16 +306,13 @@ std::vector<int64_t> ShuffledSubsetI64(size_t n, size_t m, uint64_t seed) {
 // --- Layouts.
 
 std::vector<Layout> AllLayouts() {
-  return {Layout::kPacked32,    Layout::kPacked64,    Layout::kStride16F32, Layout::kStride24F32,
-          Layout::kStride32F32, Layout::kStride48F32, Layout::kStride32F64, Layout::kStride48F64,
-          Layout::kSoa32,       Layout::kSoa64,       Layout::kUnaligned32, Layout::kUnaligned64,
-          Layout::kReversed32,  Layout::kReversed64,  Layout::kIndexU32F32, Layout::kIndexI64F32,
-          Layout::kIndexU32F64, Layout::kIndexI64F64};
+  return {Layout::kPacked32,    Layout::kPacked64,    Layout::kStride16F32, Layout::kStride24F32, Layout::kStride32F32,
+          Layout::kStride48F32, Layout::kStride32F64, Layout::kStride48F64, Layout::kSoa32,       Layout::kSoa64,
+          Layout::kUnaligned32, Layout::kUnaligned64, Layout::kReversed32,  Layout::kReversed64,  Layout::kIndexU32F32,
+          Layout::kIndexI64F32, Layout::kIndexU32F64, Layout::kIndexI64F64};
 }
 
-std::vector<Layout> MeshLayouts() {
-  return {Layout::kPacked32, Layout::kPacked64, Layout::kIndexU32F32};
-}
+std::vector<Layout> MeshLayouts() { return {Layout::kPacked32, Layout::kPacked64, Layout::kIndexU32F32}; }
 
 const char* LayoutName(Layout layout) {
   switch (layout) {
@@ -335,13 +342,17 @@ namespace {
 
 bool IsFloat32(Layout l) {
   switch (l) {
-    case Layout::kPacked32: case Layout::kStride16F32: case Layout::kStride24F32:
-    case Layout::kStride32F32: case Layout::kStride48F32: case Layout::kSoa32:
-    case Layout::kUnaligned32: case Layout::kReversed32: case Layout::kIndexU32F32:
-    case Layout::kIndexI64F32:
-      return true;
-    default:
-      return false;
+    case Layout::kPacked32:
+    case Layout::kStride16F32:
+    case Layout::kStride24F32:
+    case Layout::kStride32F32:
+    case Layout::kStride48F32:
+    case Layout::kSoa32:
+    case Layout::kUnaligned32:
+    case Layout::kReversed32:
+    case Layout::kIndexU32F32:
+    case Layout::kIndexI64F32: return true;
+    default: return false;
   }
 }
 
@@ -350,10 +361,14 @@ ptrdiff_t StrideOf(Layout l, size_t scalar) {
   switch (l) {
     case Layout::kStride16F32: return 16;
     case Layout::kStride24F32: return 24;
-    case Layout::kStride32F32: case Layout::kStride32F64: return 32;
-    case Layout::kStride48F32: case Layout::kStride48F64: return 48;
-    case Layout::kSoa32: case Layout::kSoa64: return 0;
-    case Layout::kReversed32: case Layout::kReversed64: return -3 * static_cast<ptrdiff_t>(scalar);
+    case Layout::kStride32F32:
+    case Layout::kStride32F64: return 32;
+    case Layout::kStride48F32:
+    case Layout::kStride48F64: return 48;
+    case Layout::kSoa32:
+    case Layout::kSoa64: return 0;
+    case Layout::kReversed32:
+    case Layout::kReversed64: return -3 * static_cast<ptrdiff_t>(scalar);
     default: return 3 * static_cast<ptrdiff_t>(scalar);
   }
 }
