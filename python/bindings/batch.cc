@@ -21,71 +21,17 @@ namespace bvkit::python {
 
 namespace {
 
-/// (m + 1,) int64 object boundaries, read in place.
-using OffsetsArray = nb::ndarray<const int64_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
-/// (N,) int64 or uint32 positions into points, read in place (dtype checked below).
-using IndicesArray = nb::ndarray<nb::ro, nb::ndim<1>, nb::device::cpu>;
-
-/// A float64 buffer that becomes a numpy array without a copy.
-class OwnedDoubles {
- public:
-  explicit OwnedDoubles(size_t size) : data_(new double[size > 0 ? size : 1]) {}
-  double* data() { return data_.get(); }
-  /// Hands the buffer to numpy (shape: ndim entries); this object is empty afterwards.
-  DoubleArray Release(size_t ndim, const size_t* shape) {
-    double* data = data_.release();
-    nb::capsule owner(data, [](void* p) noexcept { delete[] static_cast<double*>(p); });
-    return DoubleArray(data, ndim, shape, owner);
-  }
-
- private:
-  std::unique_ptr<double[]> data_;
-};
-
-/// The view of the batch: points, restricted to `indices` when given.
-PointsView BatchView(const PointsArray& points, const std::optional<IndicesArray>& indices) {
-  PointsView view = PointsFromArray(points);
-  if (!indices) return view;
-  const IndicesArray& idx = *indices;
-  if (idx.shape(0) > 1 && idx.stride(0) != 1) { throw nb::value_error("indices must be a contiguous array"); }
-  if (idx.dtype() == nb::dtype<int64_t>()) {
-    return view.WithIndices(static_cast<const int64_t*>(idx.data()), idx.shape(0));
-  }
-  if (idx.dtype() == nb::dtype<uint32_t>()) {
-    return view.WithIndices(static_cast<const uint32_t*>(idx.data()), idx.shape(0));
-  }
-  throw nb::type_error("indices must be an int64 or uint32 array");
-}
-
-/// Number of objects, m = len(offsets) - 1. The library accepts any offsets
-/// for m == 0 (it has nothing to compute); this keeps the documented rule
-/// "offsets ends at the number of points" for that case too.
-size_t ObjectCount(const OffsetsArray& offsets, const PointsView& view) {
-  if (offsets.shape(0) == 0) { throw nb::value_error("offsets must have at least one entry (m + 1 for m objects)"); }
-  const size_t m = offsets.shape(0) - 1;
-  if (m == 0) {
-    const int64_t end = offsets.data()[0];
-    const int64_t n = static_cast<int64_t>(view.size());
-    if (end != n) {
-      throw InputError("offsets must end at the number of points (" + std::to_string(n) +
-                       "), got offsets[0] = " + std::to_string(end));
-    }
-  }
-  return m;
-}
-
 nb::tuple AabbBatchOf(const PointsArray& points, const OffsetsArray& offsets,
                       const std::optional<IndicesArray>& indices, const std::string& target, int threads) {
   const PointsView view = BatchView(points, indices);
   const size_t m = ObjectCount(offsets, view);
   const Options options = MakeOptions(target, threads);
-  OwnedDoubles lo(3 * m), hi(3 * m);
+  std::vector<double> lo(3 * m), hi(3 * m);
   {
     nb::gil_scoped_release release;
     ComputeAabbBatch(view, offsets.data(), m, lo.data(), hi.data(), options);
   }
-  const size_t shape[2] = {m, 3};
-  return nb::make_tuple(lo.Release(2, shape), hi.Release(2, shape));
+  return nb::make_tuple(OwnedArray(std::move(lo), {m, 3}), OwnedArray(std::move(hi), {m, 3}));
 }
 
 nb::tuple KdopBatchOf(const PointsArray& points, const OffsetsArray& offsets,
@@ -96,13 +42,12 @@ nb::tuple KdopBatchOf(const PointsArray& points, const OffsetsArray& offsets,
   const NormalSet set = MakeNormalSet(k, normals);
   const Options options = MakeOptions(target, threads);
   const size_t d = set.size();
-  OwnedDoubles lo(d * m), hi(d * m);
+  std::vector<double> lo(d * m), hi(d * m);
   {
     nb::gil_scoped_release release;
     ComputeKdopBatch(view, offsets.data(), m, set, lo.data(), hi.data(), options);
   }
-  const size_t shape[2] = {m, d};
-  return nb::make_tuple(lo.Release(2, shape), hi.Release(2, shape));
+  return nb::make_tuple(OwnedArray(std::move(lo), {m, d}), OwnedArray(std::move(hi), {m, d}));
 }
 
 nb::tuple SphereBatchOf(const PointsArray& points, const OffsetsArray& offsets,
@@ -112,14 +57,12 @@ nb::tuple SphereBatchOf(const PointsArray& points, const OffsetsArray& offsets,
   const size_t m = ObjectCount(offsets, view);
   const SphereMethod method = ParseSphereMethod(method_name);
   const Options options = MakeOptions(target, threads);
-  OwnedDoubles centers(3 * m), radii(m);
+  std::vector<double> centers(3 * m), radii(m);
   {
     nb::gil_scoped_release release;
     ComputeSphereBatch(view, offsets.data(), m, method, centers.data(), radii.data(), options);
   }
-  const size_t center_shape[2] = {m, 3};
-  const size_t radius_shape[1] = {m};
-  return nb::make_tuple(centers.Release(2, center_shape), radii.Release(1, radius_shape));
+  return nb::make_tuple(OwnedArray(std::move(centers), {m, 3}), OwnedArray(std::move(radii), {m}));
 }
 
 DoubleArray KdopNormalsOf(int k, const std::optional<NormalsArray>& normals) {

@@ -19,6 +19,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <initializer_list>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -38,11 +40,39 @@ using PointsArray = nb::ndarray<nb::ro, nb::ndim<2>, nb::device::cpu>;
 using DoubleArray = nb::ndarray<nb::numpy, double>;
 using Int64Array = nb::ndarray<nb::numpy, int64_t>;
 
+/// A numpy array of `shape` that owns `values`: the vector moves into a
+/// capsule, so the result is never copied. (The fast paths hand back read-only
+/// arrays over their own buffer instead: FrozenArray.)
+template <typename T>
+nb::ndarray<nb::numpy, T> OwnedArray(std::vector<T> values, size_t ndim, const size_t* shape) {
+  if (values.empty()) values.reserve(1);  // a valid data pointer even for size 0
+  auto owned = std::make_unique<std::vector<T>>(std::move(values));
+  T* data = owned->data();
+  nb::capsule owner(owned.get(), [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
+  owned.release();
+  return nb::ndarray<nb::numpy, T>(data, ndim, shape, owner);
+}
+template <typename T>
+nb::ndarray<nb::numpy, T> OwnedArray(std::vector<T> values, std::initializer_list<size_t> shape) {
+  return OwnedArray(std::move(values), shape.size(), shape.begin());
+}
+
 /// A view of `array` (shape (n, 3), float32 or float64, any strides) without a
 /// copy: coordinate c of row i lives at data + i * stride(0) + c * stride(1)
 /// elements. Throws ValueError on a wrong shape, TypeError on another dtype.
 /// The array must outlive the view (it does: it is the caller's argument).
 PointsView PointsFromArray(const PointsArray& array);
+
+/// A batch's (m + 1,) int64 object boundaries, read in place.
+using OffsetsArray = nb::ndarray<const int64_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+/// A batch's (N,) int64 or uint32 positions into its points, read in place.
+using IndicesArray = nb::ndarray<nb::ro, nb::ndim<1>, nb::device::cpu>;
+/// The view of a batch: points, restricted to `indices` when given.
+PointsView BatchView(const PointsArray& points, const std::optional<IndicesArray>& indices);
+/// A batch's object count m = len(offsets) - 1, with the rule "offsets ends at
+/// the number of points" checked for m == 0 too (the library has nothing to
+/// compute then, so it accepts any offsets).
+size_t ObjectCount(const OffsetsArray& offsets, const PointsView& view);
 
 /// Directions given by the caller: (m, 3) float64 (the Python layer converts).
 using NormalsArray = nb::ndarray<const double, nb::shape<-1, 3>, nb::device::cpu>;

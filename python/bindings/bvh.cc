@@ -19,16 +19,6 @@ namespace {
 using FacesArray = nb::ndarray<nb::ro, nb::ndim<2>, nb::device::cpu, nb::c_contig>;
 using NormalsArray = nb::ndarray<const double, nb::shape<-1, 3>, nb::device::cpu>;
 
-template <typename T>
-nb::ndarray<nb::numpy, T> Owned(std::vector<T> values, std::initializer_list<size_t> shape) {
-  if (values.empty()) values.reserve(1);
-  auto owned = std::make_unique<std::vector<T>>(std::move(values));
-  T* data = owned->data();
-  nb::capsule owner(owned.get(), [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
-  owned.release();
-  return nb::ndarray<nb::numpy, T>(data, shape.size(), shape.begin(), owner);
-}
-
 BvhOptions MakeBvhOptions(const std::string& bv, const std::optional<NormalsArray>& normals, const std::string& split,
                           size_t leaf_size, const std::string& target, int threads) {
   BvhOptions o;
@@ -97,11 +87,11 @@ nb::dict Nodes(const Bvh& t) {
   std::vector<uint32_t> depth = t.Depths();
   std::vector<int64_t> depth64(depth.begin(), depth.end());
   nb::dict d;
-  d["first"] = Owned(std::move(first), {n});
-  d["count"] = Owned(std::move(count), {n});
-  d["left"] = Owned(std::move(left), {n});
-  d["right"] = Owned(std::move(right), {n});
-  d["depth"] = Owned(std::move(depth64), {n});
+  d["first"] = OwnedArray(std::move(first), {n});
+  d["count"] = OwnedArray(std::move(count), {n});
+  d["left"] = OwnedArray(std::move(left), {n});
+  d["right"] = OwnedArray(std::move(right), {n});
+  d["depth"] = OwnedArray(std::move(depth64), {n});
   return d;
 }
 
@@ -109,17 +99,17 @@ nb::dict Volumes(const Bvh& t) {
   nb::dict d;
   const size_t n = t.nodes().size();
   if (t.slab_count() > 0) {
-    d["lo"] = Owned(t.slab_lo(), {n, t.slab_count()});
-    d["hi"] = Owned(t.slab_hi(), {n, t.slab_count()});
+    d["lo"] = OwnedArray(t.slab_lo(), {n, t.slab_count()});
+    d["hi"] = OwnedArray(t.slab_hi(), {n, t.slab_count()});
     std::vector<double> normals;
     for (const Vec3& u : t.slab_normals()) normals.insert(normals.end(), {u.x, u.y, u.z});
-    d["normals"] = Owned(std::move(normals), {t.slab_count(), 3});
+    d["normals"] = OwnedArray(std::move(normals), {t.slab_count(), 3});
   } else if (!t.spheres().empty()) {
     std::vector<double> center, radius;
     for (const Sphere& s : t.spheres())
       center.insert(center.end(), {s.center.x, s.center.y, s.center.z}), radius.push_back(s.radius);
-    d["center"] = Owned(std::move(center), {n, 3});
-    d["radius"] = Owned(std::move(radius), {n});
+    d["center"] = OwnedArray(std::move(center), {n, 3});
+    d["radius"] = OwnedArray(std::move(radius), {n});
   } else {
     std::vector<double> center, axes, half, lo, hi;
     for (const Obb& b : t.obbs()) {
@@ -129,11 +119,11 @@ nb::dict Volumes(const Bvh& t) {
       lo.insert(lo.end(), b.lo.begin(), b.lo.end());
       hi.insert(hi.end(), b.hi.begin(), b.hi.end());
     }
-    d["center"] = Owned(std::move(center), {n, 3});
-    d["axes"] = Owned(std::move(axes), {n, 3, 3});
-    d["half_extents"] = Owned(std::move(half), {n, 3});
-    d["lo"] = Owned(std::move(lo), {n, 3});
-    d["hi"] = Owned(std::move(hi), {n, 3});
+    d["center"] = OwnedArray(std::move(center), {n, 3});
+    d["axes"] = OwnedArray(std::move(axes), {n, 3, 3});
+    d["half_extents"] = OwnedArray(std::move(half), {n, 3});
+    d["lo"] = OwnedArray(std::move(lo), {n, 3});
+    d["hi"] = OwnedArray(std::move(hi), {n, 3});
   }
   return d;
 }
@@ -166,8 +156,8 @@ void RegisterBvh(nb::module_& m) {
       .def("refit", &Refit, nb::arg("vertices"), nb::arg("target"), nb::arg("threads"))
       .def("nodes", &Nodes)
       .def("volumes", &Volumes)
-      .def("primitives", [](const Bvh& t) { return Owned(t.primitives(), {t.primitives().size()}); })
-      .def("faces", [](const Bvh& t) { return Owned(t.faces(), {t.faces().size() / 3, 3}); })
+      .def("primitives", [](const Bvh& t) { return OwnedArray(t.primitives(), {t.primitives().size()}); })
+      .def("faces", [](const Bvh& t) { return OwnedArray(t.faces(), {t.faces().size() / 3, 3}); })
       .def("origin", [](const Bvh& t) { return ToArray(t.origin()); })
       .def("to_bytes", &ToBytes)
       .def_static("from_bytes", &FromBytes, nb::arg("data"))

@@ -22,13 +22,9 @@ using Faces32 = nb::ndarray<const uint32_t, nb::shape<-1, 3>, nb::device::cpu, n
 using Xyz64 = nb::ndarray<const double, nb::shape<-1, 3>, nb::device::cpu, nb::c_contig>;
 
 Int64Array PairsArray(const std::vector<TrianglePair>& pairs) {
-  auto owned = std::make_unique<std::vector<int64_t>>(2 * pairs.size() + 1);
-  for (size_t i = 0; i < pairs.size(); ++i) (*owned)[2 * i] = pairs[i].a, (*owned)[2 * i + 1] = pairs[i].b;
-  int64_t* data = owned->data();
-  nb::capsule owner(owned.get(), [](void* p) noexcept { delete static_cast<std::vector<int64_t>*>(p); });
-  owned.release();
-  const size_t shape[2] = {pairs.size(), 2};
-  return Int64Array(data, 2, shape, owner);
+  std::vector<int64_t> values(2 * pairs.size());
+  for (size_t i = 0; i < pairs.size(); ++i) values[2 * i] = pairs[i].a, values[2 * i + 1] = pairs[i].b;
+  return OwnedArray(std::move(values), {pairs.size(), 2});
 }
 
 /// The motion from a flattened 4x4 (16 values) or R (9) with t (3).

@@ -16,17 +16,6 @@ namespace bvkit::python {
 
 namespace {
 
-/// (m + 1,) int64 object boundaries, read in place.
-using OffsetsArray = nb::ndarray<const int64_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
-/// (N,) int64 or uint32 positions into points, read in place (dtype checked below).
-using IndicesArray = nb::ndarray<nb::ro, nb::ndim<1>, nb::device::cpu>;
-
-DoubleArray Owned(std::vector<double>&& values, std::initializer_list<size_t> shape) {
-  auto* data = new std::vector<double>(std::move(values));
-  nb::capsule owner(data, [](void* p) noexcept { delete static_cast<std::vector<double>*>(p); });
-  return DoubleArray(data->data(), shape.size(), shape.begin(), owner);
-}
-
 /// (center, axes (3, 3) rows, half_extents, lo, hi), read-only float64 arrays.
 nb::tuple ObbResult(const PointsView& view, ObbMethod method, const Options& options) {
   Obb obb;
@@ -66,30 +55,10 @@ nb::object ObbTry(nb::handle points, nb::handle method_name, nb::handle target, 
   return ObbResult(plain.view(), *method, *options);
 }
 
-/// As batch.cc's BatchView: points, restricted to `indices` when given.
-PointsView BatchView(const PointsArray& points, const std::optional<IndicesArray>& indices) {
-  PointsView view = PointsFromArray(points);
-  if (!indices) return view;
-  const IndicesArray& idx = *indices;
-  if (idx.shape(0) > 1 && idx.stride(0) != 1) throw nb::value_error("indices must be a contiguous array");
-  if (idx.dtype() == nb::dtype<int64_t>()) {
-    return view.WithIndices(static_cast<const int64_t*>(idx.data()), idx.shape(0));
-  }
-  if (idx.dtype() == nb::dtype<uint32_t>()) {
-    return view.WithIndices(static_cast<const uint32_t*>(idx.data()), idx.shape(0));
-  }
-  throw nb::type_error("indices must be an int64 or uint32 array");
-}
-
 nb::tuple ObbBatchOf(const PointsArray& points, const OffsetsArray& offsets, const std::optional<IndicesArray>& indices,
                      const std::string& method_name, const std::string& target, int threads) {
   const PointsView view = BatchView(points, indices);
-  if (offsets.shape(0) == 0) throw nb::value_error("offsets must have at least one entry (m + 1 for m objects)");
-  const size_t m = offsets.shape(0) - 1;
-  if (m == 0 && offsets.data()[0] != static_cast<int64_t>(view.size())) {
-    throw InputError("offsets must end at the number of points (" + std::to_string(view.size()) +
-                     "), got offsets[0] = " + std::to_string(offsets.data()[0]));
-  }
+  const size_t m = ObjectCount(offsets, view);
   const ObbMethod method = ParseObbMethod(method_name);
   const Options options = MakeOptions(target, threads);
   std::vector<double> centers(3 * m), axes(9 * m), half(3 * m);
@@ -97,8 +66,8 @@ nb::tuple ObbBatchOf(const PointsArray& points, const OffsetsArray& offsets, con
     nb::gil_scoped_release release;
     ComputeObbBatch(view, offsets.data(), m, method, centers.data(), axes.data(), half.data(), options);
   }
-  return nb::make_tuple(Owned(std::move(centers), {m, 3}), Owned(std::move(axes), {m, 3, 3}),
-                        Owned(std::move(half), {m, 3}));
+  return nb::make_tuple(OwnedArray(std::move(centers), {m, 3}), OwnedArray(std::move(axes), {m, 3, 3}),
+                        OwnedArray(std::move(half), {m, 3}));
 }
 
 }  // namespace

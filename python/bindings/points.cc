@@ -23,17 +23,6 @@ std::string ShapeText(const PointsArray& array) {
   return text + ")";
 }
 
-/// A numpy array of `shape` that owns `values` (moved into a capsule).
-template <typename T>
-nb::ndarray<nb::numpy, T> OwnedArray(std::vector<T> values, size_t ndim, const size_t* shape) {
-  if (values.empty()) values.reserve(1);  // a valid data pointer even for size 0
-  auto owned = std::make_unique<std::vector<T>>(std::move(values));
-  T* data = owned->data();
-  nb::capsule owner(owned.get(), [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
-  owned.release();
-  return nb::ndarray<nb::numpy, T>(data, ndim, shape, owner);
-}
-
 /// numpy objects the fast paths use, looked up once when _core is imported
 /// (RegisterPoints) and kept for the life of the process.
 struct NumpyHandles {
@@ -180,6 +169,34 @@ std::optional<Options> PlainOptions(nb::handle target, nb::handle threads) {
     options.threads = static_cast<int>(count);
   }
   return options;
+}
+
+PointsView BatchView(const PointsArray& points, const std::optional<IndicesArray>& indices) {
+  PointsView view = PointsFromArray(points);
+  if (!indices) return view;
+  const IndicesArray& idx = *indices;
+  if (idx.shape(0) > 1 && idx.stride(0) != 1) { throw nb::value_error("indices must be a contiguous array"); }
+  if (idx.dtype() == nb::dtype<int64_t>()) {
+    return view.WithIndices(static_cast<const int64_t*>(idx.data()), idx.shape(0));
+  }
+  if (idx.dtype() == nb::dtype<uint32_t>()) {
+    return view.WithIndices(static_cast<const uint32_t*>(idx.data()), idx.shape(0));
+  }
+  throw nb::type_error("indices must be an int64 or uint32 array");
+}
+
+size_t ObjectCount(const OffsetsArray& offsets, const PointsView& view) {
+  if (offsets.shape(0) == 0) { throw nb::value_error("offsets must have at least one entry (m + 1 for m objects)"); }
+  const size_t m = offsets.shape(0) - 1;
+  if (m == 0) {
+    const int64_t end = offsets.data()[0];
+    const int64_t n = static_cast<int64_t>(view.size());
+    if (end != n) {
+      throw InputError("offsets must end at the number of points (" + std::to_string(n) +
+                       "), got offsets[0] = " + std::to_string(end));
+    }
+  }
+  return m;
 }
 
 DoubleArray ToArray(const Vec3& v) {
