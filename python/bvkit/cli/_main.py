@@ -112,14 +112,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--reps",
         type=_positive,
-        default=20,
-        help="timed repetitions per measurement (default 20, as the paper)",
+        help="timed repetitions per measurement (default 20, as the paper; --bvh: 5)",
     )
     p.add_argument("--warmup", type=int, default=1, help="untimed calls first (default 1)")
     p.add_argument(
         "--peers",
         action="store_true",
         help="also time numpy, trimesh and cyminiball (if installed)",
+    )
+    p.add_argument(
+        "--bvh",
+        nargs="?",
+        const="all",
+        metavar="KINDS",
+        help="instead: hierarchy build and refit times of every volume type (or KINDS, "
+        "comma-separated), median and SAH splits, beside Coal, python-fcl and trueform "
+        "where installed; --meshes then also takes 'all' or names/files, --threads "
+        "defaults to 1",
     )
     p.add_argument("--format", choices=("markdown", "json", "csv"), default="markdown")
     p.add_argument("--out", metavar="FILE", help="write to FILE instead of stdout")
@@ -245,6 +254,11 @@ def _bench(args) -> int:
     import bvkit
     from bvkit.cli import _bench, _load
 
+    if args.bvh is not None:
+        from bvkit.cli import _bench_bvh
+
+        return _bench_bvh.main(args, _write)
+
     available = bvkit.targets()
     chosen = args.targets or available[1:]
     for t in chosen:
@@ -268,7 +282,7 @@ def _bench(args) -> int:
     shapes, source = _bench.load_shapes(args.meshes)
     bar = _bench.progress_bar(_bench.plan(shapes, targets, threads, args.peers))
     try:
-        doc = _bench.run(shapes, targets, threads, args.reps, args.warmup, args.peers, bar)
+        doc = _bench.run(shapes, targets, threads, args.reps or 20, args.warmup, args.peers, bar)
     finally:
         if bar is not None:
             bar.close()
