@@ -1,7 +1,7 @@
 """Regenerates the measurements section of docs/bvh.md (issue 21's "What it must show").
 
     python bench/bvh_tables.py [--build build/cpp] [--out build/bvh_tables] [--reps 5]
-                               [--reuse] [--no-docs]
+                               [--reuse] [--no-docs] [--trueform]
 
 Runs, in two streams side by side (--serial: one after the other), writing each
 program's CSV into --out:
@@ -14,6 +14,12 @@ program's CSV into --out:
   replaces the text between the markers in docs/bvh.md with the tables, the
   machine and its load. --reuse takes the CSVs already in --out (only the docs
   are rewritten). Times are medians of process CPU time unless a table says wall.
+
+The trueform anchor (issue 21: bvkit's AABB SAH build no slower than trueform's)
+has its own markers in docs/bvh.md: every full run times it too (the code of
+``bvkit bench --bvh``: trueform's build in a worker process pinned to one CPU,
+interleaved with bvkit's; then unpinned against bvkit on all threads), and
+--trueform reruns only it and rewrites only its section.
 """
 
 from __future__ import annotations
@@ -31,6 +37,7 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DOC = os.path.join(ROOT, "docs", "bvh.md")
 BEGIN, END = "<!-- bvh_tables.py: begin -->", "<!-- bvh_tables.py: end -->"
+TF_BEGIN, TF_END = "<!-- bvh_tables.py trueform: begin -->", "<!-- bvh_tables.py trueform: end -->"
 MESHES = ["frog", "chair", "tiger", "bunny", "horse", "golfball", "hand"]
 ICO = "icosphere_1.3M"
 ALL_BV = [
@@ -520,6 +527,14 @@ def machine(log):
     return "\n".join(lines)
 
 
+def replace_section(doc, begin, end, text):
+    if begin not in doc:
+        sys.exit(f"{DOC} has no {begin} marker")
+    head, rest = doc.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    return head + begin + "\n\n" + text + "\n\n" + end + tail
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--build", default=os.path.join(ROOT, "build", "cpp"))
@@ -537,13 +552,34 @@ def main():
     ap.add_argument(
         "--rounds", type=int, default=4, help="alternations of the Python/C++ comparison"
     )
+    ap.add_argument(
+        "--trueform",
+        action="store_true",
+        help="rerun only the trueform anchor and rewrite only its section of docs/bvh.md",
+    )
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     log_path = os.path.join(args.out, "log.txt")
     log = []
-    if args.reuse or args.only:
+    if args.reuse or args.only or args.trueform:
         if os.path.exists(log_path):
             log = open(log_path).read().splitlines()
+    from bvh_tables_trueform import trueform_step, trueform_tables
+
+    if args.trueform:
+        log = [x for x in log if not x.startswith("trueform")]
+        trueform_step(args.out, args.reps, log)
+        with open(log_path, "w") as f:
+            f.write("\n".join(log) + "\n")
+        text = trueform_tables(args.out, log)
+        if args.no_docs:
+            print(text)
+            return
+        doc = replace_section(open(DOC).read(), TF_BEGIN, TF_END, text)
+        with open(DOC, "w") as f:
+            f.write(doc)
+        print(f"wrote {DOC} (the trueform section)")
+        return
     if args.only:
         bench = os.path.join(args.build, "bench")
         reps = ["--reps", str(args.reps)]
@@ -607,6 +643,7 @@ def main():
                     python_vs_cpp(args.build, args.out, args.reps, log)
                 except ImportError as e:
                     print(f"# Python comparison skipped: {e}")
+                trueform_step(args.out, args.reps, log)
 
         if args.serial:
             run_stream(stream_a + stream_b, True)
@@ -621,15 +658,13 @@ def main():
             f.write("\n".join(log) + "\n")
     text = machine(log) + "\n\n" + tables(args.out)
     if args.no_docs:
-        print(text)
+        print(text + "\n\n" + trueform_tables(args.out, log))
         return
-    doc = open(DOC).read()
-    if BEGIN not in doc:
-        sys.exit(f"{DOC} has no {BEGIN} marker")
-    head, rest = doc.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
+    doc = replace_section(open(DOC).read(), BEGIN, END, text)
+    if TF_BEGIN in doc:
+        doc = replace_section(doc, TF_BEGIN, TF_END, trueform_tables(args.out, log))
     with open(DOC, "w") as f:
-        f.write(head + BEGIN + "\n\n" + text + "\n\n" + END + tail)
+        f.write(doc)
     print(f"wrote {DOC}")
 
 

@@ -75,7 +75,8 @@ class Mesh:
         self.name, self.vertices, self.faces, self.file = name, vertices, faces, file
 
 
-def _from_file(path) -> Mesh:
+def load_mesh(path) -> Mesh:
+    """One mesh file (CliError when it is unreadable or has no triangles)."""
     inp = _load.load(str(path))
     if inp.triangles is None:
         raise _load.CliError(f"{path}: no triangles (a hierarchy needs a mesh)")
@@ -99,13 +100,13 @@ def load_meshes(spec) -> tuple:
             quick = [p for p in files if p.stem in QUICK_MESHES]
             files = quick or files
             what = "the quick subset" if quick else "every mesh"
-            return [_from_file(p) for p in files], f"{what} of {folder} (--meshes all: every one)"
-        return [_from_file(p) for p in files], f"every mesh of {folder}"
+            return [load_mesh(p) for p in files], f"{what} of {folder} (--meshes all: every one)"
+        return [load_mesh(p) for p in files], f"every mesh of {folder}"
     if os.path.isdir(spec):
         files = [p for p in _load.mesh_files(spec) if p.suffix != ".npy"]
         if not files:
             raise _load.CliError(f"{spec}: no mesh files in it")
-        return [_from_file(p) for p in files], f"{len(files)} meshes from {spec}"
+        return [load_mesh(p) for p in files], f"{len(files)} meshes from {spec}"
     meshes = []
     for part in [p for p in spec.split(",") if p]:
         path = Path(part)
@@ -116,7 +117,7 @@ def load_meshes(spec) -> tuple:
         if not path.exists():
             where = f" (nor a mesh of $BVKIT_MESHES={folder})" if folder else ""
             raise _load.CliError(f"--meshes: {part}: no such file{where}")
-        meshes.append(_from_file(path))
+        meshes.append(load_mesh(path))
     return meshes, ", ".join(m.file for m in meshes)
 
 
@@ -213,6 +214,7 @@ def _ratios(rows) -> list:
 def run(meshes, bvs, splits, threads_list, reps, warmup=1, skip=(), progress=None) -> dict:
     """Times every case of every mesh; returns the JSON document (schema bvkit.bench.bvh/1)."""
     start = time.perf_counter()
+    meshes = sorted(meshes, key=lambda m: len(m.faces))  # by size, as the paper's tables
     rows, notes, loads = [], [], [_load_avg()]
     for mesh in meshes:
         n_t = len(mesh.faces)
@@ -362,8 +364,8 @@ def ratios_table(doc) -> str:
             r["time"],
             _f(r["peer_build_ms"]),
             _f(r["bvkit_build_ms"]),
-            _f(r["build_ratio"], 2),
-            _f(r["refit_ratio"], 2),
+            "—" if r["build_ratio"] is None else f"{r['build_ratio']:.2f}",
+            "—" if r["refit_ratio"] is None else f"{r['refit_ratio']:.2f}",
         ]
         for r in doc["ratios"]
     ]
