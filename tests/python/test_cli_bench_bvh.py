@@ -135,6 +135,7 @@ def test_csv_and_threads(folder, capsys):
         (["--bvh", "kdop7"], "--bvh: unknown volume 'kdop7'"),
         (["--bvh", "--meshes", "no_such_mesh"], "--meshes: no_such_mesh: no such file"),
         (["--bvh", "--threads", "x"], "--threads takes positive integers"),
+        (["--bvh", "--targets", "scalar"], "--targets does not apply to --bvh"),
     ],
 )
 def test_bad_options(argv, message, capsys):

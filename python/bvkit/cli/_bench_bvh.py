@@ -460,6 +460,8 @@ def as_csv(doc) -> str:
 def main(args, write) -> int:
     """The ``bench --bvh`` command: args from _main's bench parser, write(text, out)."""
     bvs = volumes(args.bvh)
+    if args.targets:
+        raise _load.CliError("--targets does not apply to --bvh (trees build on the best target)")
     threads = [1]
     if args.threads:
         try:
