@@ -92,7 +92,18 @@ def test_missing_peers_skip_with_a_message(folder, capsys, monkeypatch, tmp_path
         "PYTHONPATH", os.pathsep.join(filter(None, [str(tmp_path), os.environ.get("PYTHONPATH")]))
     )
     status, out, _ = _run(
-        ["bench", "--bvh", "aabb,kdop26", "--meshes", str(folder), "--reps", "1"], capsys
+        [
+            "bench",
+            "--bvh",
+            "aabb,kdop26",
+            "--meshes",
+            str(folder),
+            "--reps",
+            "1",
+            "--threads",
+            "1,2",
+        ],
+        capsys,
     )
     assert status == 0
     assert "# coal not installed: pip install coal (skipped)" in out
@@ -100,6 +111,8 @@ def test_missing_peers_skip_with_a_message(folder, capsys, monkeypatch, tmp_path
     assert "# trueform not available (simulated absence): pip install trueform (skipped)" in out
     assert "Peers (" not in out and "| pebble | coal" not in out
     assert "| aabb | sah | 1 |" in out and "| kdop26 | median | 1 |" in out
+    two = [line for line in out.splitlines() if line.startswith("| aabb | sah | 2 |")]
+    assert len(two) == 3 and "wall)" in two[0]  # build (wall beside CPU), refit, bytes
 
 
 def test_csv_and_threads(folder, capsys):

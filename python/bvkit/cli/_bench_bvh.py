@@ -310,6 +310,9 @@ def _matrix(doc, field, title, digits=1, spread=None) -> str:
                     r = by.get((m, bv, split, threads))
                     v = None if r is None else r[field]
                     cell = _f(v, digits)
+                    wall = field.replace("_cpu_", "_wall_")
+                    if threads > 1 and r is not None and wall != field:
+                        cell += f" ({_f(r[wall], digits)} wall)"  # what threads change
                     if spread and r is not None and r[spread] is not None and v is not None:
                         cell += f" ±{r[spread]:.2f}"
                     cells.append(cell)
