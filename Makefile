@@ -200,12 +200,15 @@ test-wheel-all: wheel-all
 # only where it finds them. The BVH peers (docs/bvh.md, bench/bvh_tables.py,
 # bench/bvh_peer_builds.cc) are benchmark-only: Embree 3 and FCL 0.7 from Debian
 # for the C++ comparison, python-fcl and Coal (whose wheel also carries its C++
-# headers and library) from PyPI. A peer that does not install is reported and
-# skipped, never fatal.
+# headers and library) from PyPI; trueform 0.10.7 (PyPI) for `bvkit bench --collide`.
+# trueform's licence is non-commercial: it is installed for benchmarking only,
+# imported only by the benchmark code (python/bvkit/cli/_bench_collide.py), and
+# nothing of it is copied into bvkit; it is no dependency or extra of the package.
+# A peer that does not install is reported and skipped, never fatal.
 PEER_APT_PACKAGES := libusb-1.0-0 libcgal-dev libeigen3-dev
 PEER_PIP          := open3d
 BVH_PEER_APT      := libembree-dev libfcl-dev
-BVH_PEER_PIP      := python-fcl coal
+BVH_PEER_PIP      := python-fcl coal trueform==0.10.7
 
 ## peers: Open3D (and the system library it loads) into the venv; CGAL and Eigen for
 ## bench/obb_cgal; then the BVH peers (bvh-peers).
@@ -216,7 +219,8 @@ peers: venv bvh-peers
 	fi
 	$(PY) -m pip install -q $(PEER_PIP)
 
-## bvh-peers: Embree and FCL (Debian) and python-fcl and Coal (PyPI) for the BVH benchmarks; each optional.
+## bvh-peers: Embree and FCL (Debian) and python-fcl, Coal and trueform (PyPI) for the BVH and
+## collision benchmarks; each optional.
 bvh-peers: venv
 	@missing=$$(for p in $(BVH_PEER_APT); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || echo $$p; done); \
 	if [ -n "$$missing" ]; then \

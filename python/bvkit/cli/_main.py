@@ -96,7 +96,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--meshes",
         metavar="DIR",
-        help="folder of meshes (default $BVKIT_MESHES, else procedural shapes)",
+        help="folder of meshes (default $BVKIT_MESHES, else procedural shapes); with "
+        "--collide: mesh files or folders, comma-separated (default hand.ply there)",
+    )
+    p.add_argument(
+        "--collide",
+        action="store_true",
+        help="mesh-mesh collision instead (docs/collide.md): each mesh against its shifted "
+        "copy, bvkit beside python-fcl, Coal and trueform where installed",
     )
     p.add_argument(
         "--targets",
@@ -112,8 +119,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--reps",
         type=_positive,
-        default=20,
-        help="timed repetitions per measurement (default 20, as the paper)",
+        help="timed repetitions per measurement (default 20, as the paper; "
+        "--collide: interleaved rounds, default 5)",
     )
     p.add_argument("--warmup", type=int, default=1, help="untimed calls first (default 1)")
     p.add_argument(
@@ -161,6 +168,21 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--bvh", metavar="KIND", help="draw one level of a hierarchy of KIND (e.g. kdop26) instead"
+    )
+    p.add_argument(
+        "--collide",
+        nargs="?",
+        const="",
+        metavar="B",
+        help="draw FILE and mesh B (default: a copy of FILE) with their intersecting triangles "
+        "in colour instead (one --bv: the trees' volume, default kdop18)",
+    )
+    p.add_argument(
+        "--shift",
+        type=float,
+        metavar="F",
+        help="--collide: move B by F times FILE's largest extent along x "
+        "(default 0.1 for the copy, 0 for another mesh)",
     )
     p.add_argument(
         "--level", type=int, default=3, metavar="N", help="the level --bvh draws (default 3)"
@@ -245,6 +267,10 @@ def _bench(args) -> int:
     import bvkit
     from bvkit.cli import _bench, _load
 
+    if args.collide:
+        return _bench_collide(args)
+    args.reps = args.reps or 20
+
     available = bvkit.targets()
     chosen = args.targets or available[1:]
     for t in chosen:
@@ -285,6 +311,23 @@ def _bench(args) -> int:
     return 0
 
 
+def _bench_collide(args) -> int:
+    from bvkit.cli import _bench_collide, _load
+
+    if args.format == "csv":
+        raise _load.CliError("bench --collide writes markdown or json, not csv")
+    paths = _bench_collide.mesh_paths(_list(args.meshes) if args.meshes else None)
+    doc = _bench_collide.run(paths, reps=args.reps or 5)
+    if args.format == "json":
+        import json
+
+        text = json.dumps(doc, indent=1)
+    else:
+        text = _bench_collide.markdown(doc)
+    _write(text, args.out)
+    return 0
+
+
 def _render(args) -> int:
     from bvkit.cli import _bench, _kinds, _load, _render
 
@@ -293,6 +336,8 @@ def _render(args) -> int:
         elev, azim = (float(v) for v in args.view.split(","))
     except ValueError:
         raise _load.CliError(f"--view takes ELEV,AZIM in degrees, got {args.view!r}") from None
+    if args.collide is not None:
+        return _render_collide(args, elev, azim)
     if args.bvh:
         return _render_bvh(args, elev, azim)
     kinds = [_kinds.parse(s) for s in (args.bv or ["aabb", "kdop14", "kdop26", "epos26"])]
@@ -322,6 +367,40 @@ def _render(args) -> int:
     print(
         f"wrote {args.out} ({width} x {height} px, {len(inputs)} x {len(kinds)} panels, "
         f"{time.perf_counter() - start:.1f} s)"
+    )
+    return 0
+
+
+def _render_collide(args, elev, azim) -> int:
+    from bvkit.cli import _collide_render, _load
+
+    if len(args.files) != 1:
+        raise _load.CliError("--collide draws one FILE against B: give exactly one FILE")
+    if args.bvh:
+        raise _load.CliError("--collide and --bvh draw different pictures: give one of them")
+    if args.bv and len(args.bv) > 1:
+        raise _load.CliError("--collide takes one --bv (the trees' volume)")
+    bv = args.bv[0] if args.bv else "kdop18"  # a tree's volume: bvkit.bvh checks the name
+    a = _load.load(args.files[0])
+    b = _load.load(args.collide) if args.collide else None
+    shift = args.shift if args.shift is not None else (0.1 if b is None else 0.0)
+    start = time.perf_counter()
+    width, height, pairs, hit_a, hit_b = _collide_render.render_collision(
+        a,
+        b,
+        args.out,
+        shift=shift,
+        bv=bv,
+        threads=args.threads,
+        panel_px=2 * args.panel,
+        max_faces=2 * args.faces,
+        up=args.up,
+        elev=elev,
+        azim=azim,
+    )
+    print(
+        f"wrote {args.out} ({width} x {height} px, {pairs} intersecting pairs, "
+        f"{hit_a} + {hit_b} triangles in colour, {time.perf_counter() - start:.1f} s)"
     )
     return 0
 
