@@ -246,3 +246,50 @@ def test_render_collide_errors(blob, tmp_path, capsys):
     assert cli.main(["render", str(blob), "--collide", "--bv", "nonsense", "-o", out]) == 1
     err = capsys.readouterr().err
     assert "exactly one FILE" in err and "one --bv" in err and "nonsense" in err
+
+
+def _collide_table_script():
+    """bench/collide_table.py as a module (it is a script, not part of the package)."""
+    import importlib.util
+
+    from bv_checks import REPO
+
+    spec = importlib.util.spec_from_file_location("collide_table", REPO / "bench/collide_table.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_collide_table_reads_collide_bench_output(tmp_path):
+    script = _collide_table_script()
+    lines = [
+        "",
+        "m: 10 triangles, shift 0.5 along x",
+        "volume case ms (min-max) pairs nodes leaves tri",
+    ]
+    for i, volume in enumerate(script.VOLUMES):
+        for case, ms in (("shifted", 1.0), ("translate", 2.0 + i), ("rotate", 3.0 + 2 * i)):
+            lines.append(
+                f"{volume:14s} {case:9s} {ms:9.3f} {ms:8.3f}-{ms + 1:<8.3f} 7 {100 + i} 9 {50 + i}"
+            )
+        lines.append(
+            f"{volume:14s} first hit 0.0400 ms; wall 1 thread 1.0 ms, 2 threads 0.6 ms (1.67x)"
+        )
+    results = script.parse("\n".join(lines))
+    assert results["m"]["triangles"] == 10
+    assert results["m"][("kdop26", "rotate")] == {
+        "ms": 9.0,
+        "lo": 9.0,
+        "hi": 10.0,
+        "pairs": 7,
+        "nodes": 103,
+        "leaves": 9,
+        "tri": 53,
+    }
+    text = script.table(results, ["m"], 1.5)
+    assert "| kdop26 | 5.0 ms, 103 | 9.0 ms, 103 | 1.80 |" in text
+    assert "m 7 (7 rotated)" in text and "load average of 1.5" in text
+    doc = tmp_path / "page.md"
+    doc.write_text(f"before\n{script.BEGIN}\nold\n{script.END}\nafter\n")
+    script.write(str(doc), "new table")
+    assert doc.read_text() == f"before\n{script.BEGIN}\nnew table\n{script.END}\nafter\n"
