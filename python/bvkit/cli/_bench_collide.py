@@ -251,11 +251,15 @@ PEERS = (
 )
 
 
-def decide(va, vb, f, pairs, cap=CHECK_CAP) -> dict:
+def decide(va, vb, f, pairs, cap=CHECK_CAP, cache=None) -> dict:
     """The exact answer for each of (at most cap, sorted) pairs: {"checked", "intersect",
-    "disjoint", "unchecked"}."""
+    "disjoint", "unchecked"}. cache: a dict of pair -> verdict shared by one case's peers."""
+    cache = {} if cache is None else cache
     chosen = sorted(pairs)[:cap]
-    hits = sum(_exact_pairs.triangles_intersect(va[f[i]], vb[f[j]]) for i, j in chosen)
+    for i, j in chosen:
+        if (i, j) not in cache:
+            cache[(i, j)] = _exact_pairs.triangles_intersect(va[f[i]], vb[f[j]])
+    hits = sum(cache[pair] for pair in chosen)
     return {
         "checked": len(chosen),
         "intersect": int(hits),
@@ -317,7 +321,7 @@ def _case_result(case, v, f, motion, rows, cap) -> dict:
         )
         for mode in ("all", "first")
     }
-    entries = []
+    entries, verdicts = [], {}
     for row in rows:
         entry = {"system": row.label, "mode": row.mode, **_summary(row.times)}
         base = best[row.mode]
@@ -332,9 +336,9 @@ def _case_result(case, v, f, motion, rows, cap) -> dict:
                 entry["only_peer"] = len(only_peer)
                 entry["only_bvkit"] = len(only_bvkit)
                 if only_peer:
-                    entry["only_peer_exact"] = decide(v, vb, f, only_peer, cap)
+                    entry["only_peer_exact"] = decide(v, vb, f, only_peer, cap, verdicts)
                 if only_bvkit:
-                    entry["only_bvkit_exact"] = decide(v, vb, f, only_bvkit, cap)
+                    entry["only_bvkit_exact"] = decide(v, vb, f, only_bvkit, cap, verdicts)
         entries.append(entry)
     return {
         "case": case,
