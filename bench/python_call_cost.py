@@ -19,8 +19,9 @@ the figure the goal of issue 20 is stated in. A second
 table breaks the Python side down (input normalisation, the nan_policy pass,
 option checks, building the result object).
 
-Every figure is the median over rounds of timeit-style loops (each sample a
-loop of calls taking a few milliseconds, process CPU time), the cases
+Every figure is the median over rounds of samples (each sample a
+loop of calls taking a few milliseconds, its median call on the wall clock,
+in Python and in C++ alike), the cases
 interleaved within each round; the spread is the interquartile range of the
 samples. With ``--baseline DIR`` (a copy of an older installed ``bvkit``
 package, e.g. ``build/before/bvkit``) the rounds alternate between that
@@ -43,7 +44,6 @@ import statistics
 import subprocess
 import sys
 import time
-import timeit
 
 SIZES = (8, 1000)
 DTYPES = ("float32", "float64")
@@ -118,14 +118,34 @@ def _cloud(n: int, dtype: str):
 
 
 def _loop(stmt: str, env: dict):
-    """A timeit.Timer on process CPU time and the loop count for ~SAMPLE_SECONDS a sample."""
-    timer = timeit.Timer(stmt, globals=env, timer=time.process_time)
+    """A per-call timer of `stmt` and the call count for ~SAMPLE_SECONDS a sample.
+
+    Each call is timed alone (perf_counter_ns around it) and a sample is the
+    median call, less the median of the same timing around no statement: the
+    same statistic as the C++ column (the median of time_volume's single
+    calls, on its steady clock), and on a loaded machine robust to the
+    preempted calls that a loop's mean would add to one side only.
+    """
+    source = (
+        "def _sample(_n, _clock):\n"
+        "    _t = [0] * _n\n"
+        "    for _i in range(_n):\n"
+        "        _a = _clock()\n"
+        f"        {stmt}\n"
+        "        _t[_i] = _clock() - _a\n"
+        "    return _t\n"
+    )
+    space = dict(env)
+    exec(source, space)
+    sample = space["_sample"]
     number = 1
-    while True:
-        if timer.timeit(number) >= SAMPLE_SECONDS / 4 or number >= 1 << 20:
-            break
+    while sum(sample(number, time.perf_counter_ns)) < SAMPLE_SECONDS * 1e9 and number < 1 << 16:
         number *= 4
-    return timer, number
+    return sample, number
+
+
+def _median_us(sample, number) -> float:
+    return statistics.median(sample(number, time.perf_counter_ns)) / 1e3
 
 
 def worker(samples: int) -> dict:
@@ -183,7 +203,9 @@ def worker(samples: int) -> dict:
         else:
             loops[key] = _loop(stmt, local)
     results = {key: [] for key, _, _ in cases}
+    nothing = _loop("pass", env)
     for _ in range(samples):
+        empty = _median_us(*nothing)  # the timer's own cost, taken off every Python sample
         for key, _, local in cases:
             loop = loops[key]
             if loop[0] == "cpp":  # C++'s own loop: the same call back to back
@@ -195,8 +217,8 @@ def worker(samples: int) -> dict:
                 ]
                 results[key].append(float(np.median(seconds)) * 1e6)
             else:
-                timer, number = loop
-                results[key].append(timer.timeit(number) / number * 1e6)
+                sample, number = loop
+                results[key].append(_median_us(sample, number) - empty)
     return {json.dumps(key): values for key, values in results.items()}
 
 
