@@ -341,8 +341,8 @@ def main() -> None:
         print(f"round {r + 1}/{args.rounds} done", file=sys.stderr)
     lines = [
         f"Rounds: {args.rounds} x {args.samples} samples per case; median (interquartile "
-        f"range) of µs per call; process CPU time; {os.cpu_count()} CPUs, load average "
-        f"{os.getloadavg()[0]:.2f} at the end.",
+        f"range) of µs per call (each sample the median call, wall clock); "
+        f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at the end.",
         "",
     ]
     stats = {
