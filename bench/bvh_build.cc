@@ -153,6 +153,7 @@ int main(int argc, char** argv) {
           bvkit::Bvh tree;
           std::vector<double> cpu;
           const double build = MedianSeconds(r, [&] {
+            tree = bvkit::Bvh();  // the previous tree freed before the clock starts, as Python's loop does
             const double c0 = CpuSeconds();
             tree = bvkit::Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), o);
             cpu.push_back(CpuSeconds() - c0);
