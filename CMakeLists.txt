@@ -108,6 +108,7 @@ add_library(bvkit
   src/bvh/bvh_topology.cc
   src/bvh/bvh_slabs.cc
   src/bvh/bvh_fitted.cc
+  src/bvh/bvh_obb_fit.cc
   src/bvh/bvh_bytes.cc
   $<TARGET_OBJECTS:bvkit_base>
   $<TARGET_OBJECTS:bvkit_parallel>

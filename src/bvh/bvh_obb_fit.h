@@ -7,11 +7,12 @@
 // triangles. Nodes of fewer than kObbSearchCorners corners therefore take the
 // smallest of three boxes measured on their corners: along the parent's axes
 // (a child of a well-fitted node usually fits its frame), along the principal
-// axes of the node's corners, and along the coordinate axes. (The frame of a
-// node's largest triangle, tried as a fourth, shrank the leaves' summed
-// volume by 0.3 % for 20 % more time.) The slabs are
-// bounded outward by the dot product's error bound, so the box contains every
-// corner exactly, as every bvkit OBB does.
+// axes of the node's corners, and along the coordinate axes. The principal
+// axes come from moments (count, sums, sums of outer products about the
+// tree's origin) added up bottom-up, so a node's covariance costs O(1) once
+// its children's moments are known. The slabs are bounded outward by the dot
+// product's error bound, so the box contains every corner exactly, as every
+// bvkit OBB does.
 #pragma once
 
 #include <array>
@@ -25,19 +26,45 @@ namespace bvkit::bvh_internal {
 
 /// Nodes with at least this many corners (3 per triangle, 1 per point) get
 /// ComputeObb of their distinct vertices; smaller ones FitSmallObb. Tuning: docs/bvh.md.
-inline constexpr size_t kObbSearchCorners = 3 * 256;
+inline constexpr size_t kObbSearchCorners = 3 * 4096;
 
 /// Coordinates beyond this magnitude (products and sums could overflow) make
 /// every node take ComputeObb.
 inline constexpr double kObbSmallFitLimit = 0x1p1000;
 
-/// The box of `count` corners (vertex indices into v) along the best of: the
-/// principal axes of the corners (covariance about their mean), `parent`'s
+/// Sums over a set of points of q = (p - origin) * scale (scale a power of
+/// two): the count, the sums of q and of q_i q_j (i <= j: xx xy xz yy yz zz).
+struct ObbMoments {
+  double n = 0.0;
+  double s[3] = {0.0, 0.0, 0.0};
+  double ss[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  /// A parent's moments: left.Add(right) in that order.
+  void Add(const ObbMoments& o) {
+    n += o.n;
+    for (int i = 0; i < 3; ++i) s[i] += o.s[i];
+    for (int i = 0; i < 6; ++i) ss[i] += o.ss[i];
+  }
+};
+
+/// The power of two that the moments scale by: 2^-e with 2^e >= the largest
+/// |p - origin| of the tree's box (so squares and sums cannot overflow).
+double ObbMomentScale(const Aabb& box, const Vec3& origin);
+
+/// The moments of count points (SoA coordinates), summed in order.
+ObbMoments PointMoments(const double* x, const double* y, const double* z, size_t count, const Vec3& origin,
+                        double scale);
+
+/// The principal axes of the moments' covariance (largest eigenvalue first,
+/// right-handed, orthonormal to rounding); the identity without spread.
+std::array<Vec3, 3> MomentFrame(const ObbMoments& m);
+
+/// The box of `count` points (SoA coordinates: a node's corners in tree
+/// order) along the best of: `own` (the node's principal axes), `parent`'s
 /// axes when given, and the coordinate axes; the smallest slab volume wins
-/// (the first on ties, in that order), then the axis rule and the frame
-/// form of include/bvkit/obb.h. A function of the corners in the given order
-/// and of `parent`, nothing else. count >= 1; coordinates finite and below
+/// (the first on ties, in that order), then the axis rule and the frame form
+/// of include/bvkit/obb.h. count >= 1; coordinates finite and below
 /// kObbSmallFitLimit.
-Obb FitSmallObb(const PointsView& v, const uint32_t* corners, size_t count, const std::array<Vec3, 3>* parent);
+Obb FitSmallObb(const double* x, const double* y, const double* z, size_t count, const std::array<Vec3, 3>& own,
+                const std::array<Vec3, 3>* parent);
 
 }  // namespace bvkit::bvh_internal

@@ -10,6 +10,7 @@
 #include <limits>
 #include <vector>
 
+#include "bvh/bvh_obb_fit.h"
 #include "bvkit/bvh.h"
 #include "core/engine.h"
 #include "base/kdop_raw.h"
@@ -22,6 +23,8 @@ struct BvhWorkspace {
   std::vector<double> proj64, raw64;   ///< the same in double (float64 input, or the wide mode)
   std::vector<double> finished_lo, finished_hi;  ///< per-node double bounds before float rounding
   std::vector<uint32_t> index_scratch;           ///< sphere/OBB trees: a node's vertex list
+  std::vector<double> corners;                   ///< OBB trees: corner x, then y, then z, in tree order
+  std::vector<bvh_internal::ObbMoments> moments;  ///< OBB trees: per node
 };
 
 struct Bvh::State {

@@ -201,14 +201,36 @@ TEST(BvhBuild, MedianFillsEveryLeafButOne) {
 }
 
 /// The OBB nodes below kObbSearchCorners corners: each is FitSmallObb of its
-/// corners with its parent's axes, computed again node by node (the tree
-/// computes them subtree by subtree, in parallel), and its slab box is no
-/// larger than the exact AABB of its vertices (the axis frame competes) nor,
-/// up to the slabs' padding, than its box along the parent's axes.
+/// corners with the principal axes of its moments (the sums over its corners
+/// of (p - origin) * scale and their outer products, a parent's the sum of its
+/// children's, left first) and its parent's axes, computed again node by node
+/// here (the tree computes them subtree by subtree, in parallel), and its
+/// slab box is no larger than the exact AABB of its vertices (the axis frame
+/// competes) nor, up to the slabs' padding, than its box along the parent's axes.
 void ExpectSmallObbNodes(const Bvh& t, const PointsView& v) {
   std::vector<size_t> parent(t.nodes().size(), 0);
   for (size_t i = 0; i < t.nodes().size(); ++i) {
     if (!t.nodes()[i].leaf()) parent[i + 1] = parent[t.nodes()[i].right] = i;
+  }
+  const Vec3 origin = t.origin();
+  const double scale = bvh_internal::ObbMomentScale(ComputeAabb(v), origin);
+  // Moments by their definition: leaves summed over their corners in order.
+  std::vector<bvh_internal::ObbMoments> m(t.nodes().size());
+  for (size_t i = t.nodes().size(); i-- > 0;) {
+    const BvhNode& n = t.nodes()[i];
+    if (!n.leaf()) {
+      m[i] = m[i + 1];
+      m[i].Add(m[n.right]);
+      continue;
+    }
+    for (uint32_t k : NodeVertices(t, i)) {
+      double q[3];
+      for (int c = 0; c < 3; ++c) q[c] = (v.Coord(k, c) - origin[c]) * scale;
+      m[i].n += 1;
+      for (int c = 0; c < 3; ++c) m[i].s[c] += q[c];
+      const double ss[6] = {q[0] * q[0], q[0] * q[1], q[0] * q[2], q[1] * q[1], q[1] * q[2], q[2] * q[2]};
+      for (int c = 0; c < 6; ++c) m[i].ss[c] += ss[c];
+    }
   }
   size_t small = 0;
   for (size_t i = 0; i < t.nodes().size(); ++i) {
@@ -216,7 +238,9 @@ void ExpectSmallObbNodes(const Bvh& t, const PointsView& v) {
     if (3 * n.count >= bvh_internal::kObbSearchCorners) continue;
     ++small;
     const Obb& got = t.obbs()[i];
-    const Obb want = bvh_internal::FitSmallObb(v, t.faces().data() + 3 * n.first, 3 * n.count,
+    std::vector<double> x, y, z;
+    for (uint32_t k : NodeVertices(t, i)) x.push_back(v.Coord(k, 0)), y.push_back(v.Coord(k, 1)), z.push_back(v.Coord(k, 2));
+    const Obb want = bvh_internal::FitSmallObb(x.data(), y.data(), z.data(), x.size(), bvh_internal::MomentFrame(m[i]),
                                                i == 0 ? nullptr : &t.obbs()[parent[i]].axes);
     ASSERT_EQ(got, want) << "node " << i;
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
@@ -249,7 +273,7 @@ TEST(BvhBuild, SphereAndObbTreesContainTheirVertices) {
     ExpectValidStructure(t, &mesh.faces);
     for (size_t i = 0; i < t.nodes().size(); ++i) ASSERT_TRUE(NodeContains(t, i, v));
     // Each sphere node's volume, and each OBB node's of at least
-    // kObbSearchCorners corners (the root here: 960), is the library's single
+    // kObbSearchCorners corners (none here: the root has 960), is the library's single
     // volume of its distinct vertices in the order of their first corner.
     for (size_t i : {size_t{0}, t.nodes().size() / 2, t.nodes().size() - 1}) {
       std::vector<uint32_t> list;
