@@ -78,6 +78,8 @@ struct SplitInput {
 
 /// Builds the nodes and the permutation (state.nodes, state.primitives).
 void BuildTopology(const SplitInput& input, BvhSplit split, size_t leaf_size, int threads, Bvh::State& state);
+/// BuildTopology for split="median" (bvh_median.cc).
+void BuildMedianTopology(const SplitInput& input, size_t leaf_size, int threads, Bvh::State& state);
 
 /// Node volumes from `vertices` (validated: finite, vertex_count rows).
 /// `box`: the exact box of all vertices (decides the wide mode, as NeedsWidePass).

@@ -2,8 +2,10 @@
 // depth-first node array.
 //
 // Binned SAH (the AABB surface area of each side's primitive boxes, 32 bins
-// per axis, as Wald 2007) or the median along the widest centroid extent,
-// placed at a multiple of the leaf size so that every leaf but one is full.
+// per axis, as Wald 2007); split="median" is bvh_median.cc, whose split
+// MedianSplit here also makes where SAH gives up (the median along the widest
+// centroid extent, placed at a multiple of the leaf size so that every leaf
+// but one is full).
 // Every decision is a function of the node's primitives (ties broken by
 // primitive index), and std::nth_element / std::partition are deterministic
 // for a given input order, so the tree is the same for any thread count:
@@ -81,13 +83,8 @@ struct BinMap {
   }
 };
 
-/// A primitive as the splits move it: its centroid beside its index (and,
-/// for SAH, its box), so that selection, binning and partitioning read
+/// A primitive as the SAH splits move it: its centroid beside its index and its box, so that selection, binning and partitioning read
 /// contiguous memory instead of following the index on every access.
-struct MedianItem {
-  float c[3];
-  uint32_t id;
-};
 struct SahItem {
   float c[3];
   uint32_t id;
@@ -342,7 +339,7 @@ void BuildWith(const SplitInput& input, BvhSplit split, size_t leaf_size, int th
 
 void BuildTopology(const SplitInput& input, BvhSplit split, size_t leaf_size, int threads, Bvh::State& state) {
   if (split == BvhSplit::kSah) return BuildWith<SahItem>(input, split, leaf_size, threads, state);
-  BuildWith<MedianItem>(input, split, leaf_size, threads, state);
+  BuildMedianTopology(input, leaf_size, threads, state);
 }
 
 }  // namespace bvkit::bvh_internal

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -261,6 +262,70 @@ void ExpectSmallObbNodes(const Bvh& t, const PointsView& v) {
     if (i > 0) EXPECT_LE(slabs, along_parent * (1 + 1e-9) + 1e-12) << "node " << i;
   }
   EXPECT_GT(small, 0u);
+}
+
+/// The median split by its definition, brute force: every inner node's left
+/// child holds the smallest of its primitives by (centroid[axis], index) along
+/// the widest centroid extent (the first axis on ties), as many as the leaf
+/// size times half the leaves rounded up. Centroids as the build forms them:
+/// the midpoint of the primitive's box rounded to float (the build's scaling
+/// by a power of two changes no comparison).
+void ExpectMedianSplits(const Bvh& t, const std::vector<std::array<float, 3>>& centroid) {
+  const size_t leaf = t.leaf_size();
+  for (size_t i = 0; i < t.nodes().size(); ++i) {
+    const BvhNode& n = t.nodes()[i];
+    if (n.leaf()) continue;
+    std::vector<uint32_t> ids(t.primitives().begin() + n.first, t.primitives().begin() + n.first + n.count);
+    int axis = -1;
+    float widest = 0.0f;
+    for (int c = 0; c < 3; ++c) {
+      float lo = INFINITY, hi = -INFINITY;
+      for (uint32_t id : ids) lo = std::min(lo, centroid[id][c]), hi = std::max(hi, centroid[id][c]);
+      if (hi - lo > widest) widest = hi - lo, axis = c;
+    }
+    const size_t leaves = (n.count + leaf - 1) / leaf;
+    const size_t left = (leaves + 1) / 2 * leaf;
+    ASSERT_EQ(t.nodes()[i + 1].count, left) << "node " << i;
+    if (axis < 0) continue;  // all centroids equal: any split
+    std::vector<uint32_t> sorted = ids;
+    std::sort(sorted.begin(), sorted.end(), [&](uint32_t x, uint32_t y) {
+      return centroid[x][axis] < centroid[y][axis] || (centroid[x][axis] == centroid[y][axis] && x < y);
+    });
+    std::vector<uint32_t> want(sorted.begin(), sorted.begin() + left), got(ids.begin(), ids.begin() + left);
+    std::sort(want.begin(), want.end());
+    std::sort(got.begin(), got.end());
+    ASSERT_EQ(got, want) << "node " << i;
+  }
+}
+
+TEST(BvhBuild, MedianSplitTakesTheSmallestByCentroidThenIndex) {
+  const TriangleMesh mesh = testing::Icosphere(3, 0.2, 7);
+  std::vector<std::array<float, 3>> tri(mesh.face_count());
+  for (size_t j = 0; j < mesh.face_count(); ++j) {
+    for (int c = 0; c < 3; ++c) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (int k = 0; k < 3; ++k) lo = std::min(lo, mesh.xyz[3 * mesh.faces[3 * j + k] + c]), hi = std::max(hi, mesh.xyz[3 * mesh.faces[3 * j + k] + c]);
+      tri[j][c] = 0.5f * static_cast<float>(lo) + 0.5f * static_cast<float>(hi);
+    }
+  }
+  // Points on a coarse grid: many equal centroids, so the index decides.
+  std::vector<double> grid;
+  std::vector<std::array<float, 3>> at;
+  std::mt19937 rng(3);
+  for (int i = 0; i < 3000; ++i) {
+    const double p[3] = {double(rng() % 5), double(rng() % 3) * 0.5, double(rng() % 7) * 0.25};
+    grid.insert(grid.end(), p, p + 3);
+    at.push_back({float(p[0]), float(p[1]), float(p[2])});
+  }
+  for (size_t leaf : {1, 3, 4}) {
+    for (int threads : {1, 2}) {
+      SCOPED_TRACE("leaf " + std::to_string(leaf) + " threads " + std::to_string(threads));
+      ExpectMedianSplits(Bvh::BuildTriangles(View(mesh.xyz), mesh.faces.data(), mesh.face_count(),
+                                             Opts("aabb", "median", leaf, threads)),
+                         tri);
+      ExpectMedianSplits(Bvh::BuildPoints(View(grid), Opts("aabb", "median", leaf, threads)), at);
+    }
+  }
 }
 
 TEST(BvhBuild, SphereAndObbTreesContainTheirVertices) {
