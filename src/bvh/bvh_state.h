@@ -88,19 +88,21 @@ void ComputeFittedVolumes(Bvh::State& state, const PointsView& vertices, const O
 
 /// The largest float <= x (x finite or infinite, not NaN): the float bound
 /// that still contains everything x bounds. Steps one float down by the bits
-/// (libm's nextafter was a visible cost over every node and slab).
+/// (libm's nextafter was a visible cost over every node and slab), with
+/// selects rather than branches (whether the conversion rounded up is a coin
+/// toss per slab, and mispredicted branches were most of the tree's finish).
 inline float RoundDown(double x) {
-  float f = static_cast<float>(x);
-  if (static_cast<double>(f) <= x) return f;
+  const float f = static_cast<float>(x);
   uint32_t b;
   std::memcpy(&b, &f, 4);
-  if (f == 0.0f) {
-    b = 0x80000001u;  // -denorm_min
-  } else {
-    b += (b >> 31) ? 1 : -1;  // away from zero for negatives, toward zero for positives (inf -> FLT_MAX)
-  }
-  std::memcpy(&f, &b, 4);
-  return f;
+  // Away from zero for negatives, toward zero for positives (inf -> FLT_MAX);
+  // from +-0 to -denorm_min.
+  const uint32_t away = b + ((b >> 31) << 1) - 1;
+  const uint32_t stepped = (b << 1) == 0 ? 0x80000001u : away;
+  const uint32_t r = static_cast<double>(f) > x ? stepped : b;
+  float out;
+  std::memcpy(&out, &r, 4);
+  return out;
 }
 inline float RoundUp(double x) { return -RoundDown(-x); }
 

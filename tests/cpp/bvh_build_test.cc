@@ -14,6 +14,7 @@
 #include "core/engine.h"
 #include "base/kdop_raw.h"
 #include "bvh/bvh_obb_fit.h"
+#include "bvh/bvh_state.h"
 #include "core/target_select.h"
 #include "testing/bvh_meshes.h"
 #include "testing/exact.h"
@@ -541,6 +542,28 @@ TEST(BvhBytes, RoundTripAndRejectsTruncatedCorruptedAndForeignData) {
   const std::string foreign = "ply\nformat binary_little_endian 1.0\n";
   EXPECT_THROW(Bvh::FromBytes(reinterpret_cast<const uint8_t*>(foreign.data()), foreign.size()), InputError);
   EXPECT_THROW(Bvh::FromBytes(nullptr, 0), InputError);
+}
+
+TEST(BvhRounding, RoundDownIsTheLargestFloatNotAboveX) {
+  // Against libm's nextafterf from the nearest float; zeros, subnormals,
+  // FLT_MAX and beyond, infinities, and random doubles of every magnitude.
+  std::vector<double> xs = {0.0, -0.0, 0x1p-149, -0x1p-149, 0x1p-150, -0x1p-150, 1e-300, -1e-300, 1.0, -1.0,
+                            double(std::numeric_limits<float>::max()), -double(std::numeric_limits<float>::max()),
+                            1e39, -1e39, INFINITY, -INFINITY};
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> mant(-2.0, 2.0);
+  std::uniform_int_distribution<int> ex(-160, 140);
+  for (int i = 0; i < 200000; ++i) xs.push_back(std::ldexp(mant(rng), ex(rng)));
+  for (double x : xs) {
+    float want = static_cast<float>(x);
+    while (static_cast<double>(want) > x) want = std::nextafterf(want, -INFINITY);
+    const float got = bvh_internal::RoundDown(x);
+    ASSERT_TRUE(got == want && std::signbit(got) == std::signbit(want) || (got == 0 && want == 0)) << x;
+    ASSERT_LE(static_cast<double>(got), x) << x;
+    const float up = bvh_internal::RoundUp(x);
+    ASSERT_GE(static_cast<double>(up), x) << x;
+    ASSERT_EQ(up, -bvh_internal::RoundDown(-x)) << x;
+  }
 }
 
 TEST(BvhBuild, BadInputThrowsInputError) {
