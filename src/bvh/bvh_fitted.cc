@@ -103,42 +103,56 @@ void ComputeFittedVolumes(Bvh::State& s, const PointsView& vertices, const Optio
     if (!s.nodes[i].leaf()) parent[i + 1] = static_cast<uint32_t>(i), parent[s.nodes[i].right] = static_cast<uint32_t>(i);
   }
   const uint32_t* order = s.triangles ? s.faces.data() : s.primitives.data();
-  // The corners' coordinates in tree order, so that every node's are three
-  // contiguous runs; then per small subtree the moments bottom-up and the
-  // boxes top-down (a node's parent before it).
+  // Per small subtree: each leaf's distinct corners (in the order of their
+  // first corner) gathered into x, y, z runs in tree order, so that every
+  // node's points are one contiguous range (its leaves' lists one after the
+  // other: a vertex shared by two leaves appears twice, which changes no
+  // slab); then the moments bottom-up and the boxes top-down (a node's
+  // parent before it).
   const size_t corners = per_primitive * s.primitives.size();
   std::vector<double>& xyz = s.workspace.corners;
   xyz.resize(3 * corners);
   double* cx = xyz.data();
   double* cy = cx + corners;
   double* cz = cy + corners;
-  constexpr size_t kGrain = 16384;
-  ForRange(options.threads, UseThreads(options.threads, corners, 8 * kGrain), (corners + kGrain - 1) / kGrain, 1,
-           [&](size_t c) {
-             for (size_t k = c * kGrain, end = std::min(corners, (c + 1) * kGrain); k < end; ++k) {
-               cx[k] = vertices.Coord(order[k], 0), cy[k] = vertices.Coord(order[k], 1);
-               cz[k] = vertices.Coord(order[k], 2);
-             }
-           });
+  std::vector<uint32_t> range(2 * nodes);  // node i's points: [range[2 i], range[2 i + 1])
   const double scale = ObbMomentScale(box, s.origin);
   std::vector<ObbMoments>& moments = s.workspace.moments;
   moments.resize(nodes);
   ForRange(options.threads, UseThreads(options.threads, nodes, 4096), roots.size(), 1, [&](size_t r) {
     const size_t root = roots[r], end = s.SubtreeEnd(root);
+    thread_local std::vector<uint32_t> seen;
+    thread_local uint32_t stamp = 0;
+    if (seen.size() < s.vertex_count) seen.assign(s.vertex_count, 0), stamp = 0;
+    size_t at = per_primitive * s.nodes[root].first;
+    for (size_t i = root; i < end; ++i) {
+      const BvhNode& n = s.nodes[i];
+      if (!n.leaf()) continue;
+      if (++stamp == 0) std::fill(seen.begin(), seen.end(), 0), stamp = 1;  // wrapped: start over
+      range[2 * i] = static_cast<uint32_t>(at);
+      for (size_t k = per_primitive * n.first, e = per_primitive * (n.first + n.count); k < e; ++k) {
+        const uint32_t v = order[k];
+        if (seen[v] == stamp) continue;
+        seen[v] = stamp;
+        cx[at] = vertices.Coord(v, 0), cy[at] = vertices.Coord(v, 1), cz[at] = vertices.Coord(v, 2);
+        ++at;
+      }
+      range[2 * i + 1] = static_cast<uint32_t>(at);
+    }
     for (size_t i = end; i-- > root;) {
       const BvhNode& n = s.nodes[i];
-      const size_t at = per_primitive * n.first;
+      const size_t b = range[2 * i];
       if (n.leaf()) {
-        moments[i] = PointMoments(cx + at, cy + at, cz + at, per_primitive * n.count, s.origin, scale);
+        moments[i] = PointMoments(cx + b, cy + b, cz + b, range[2 * i + 1] - b, s.origin, scale);
       } else {
+        range[2 * i] = range[2 * (i + 1)], range[2 * i + 1] = range[2 * n.right + 1];
         moments[i] = moments[i + 1];
         moments[i].Add(moments[n.right]);
       }
     }
     for (size_t i = root; i < end; ++i) {
-      const BvhNode& n = s.nodes[i];
-      const size_t at = per_primitive * n.first;
-      s.obbs[i] = FitSmallObb(cx + at, cy + at, cz + at, per_primitive * n.count, MomentFrame(moments[i]),
+      const size_t b = range[2 * i];
+      s.obbs[i] = FitSmallObb(cx + b, cy + b, cz + b, range[2 * i + 1] - b, MomentFrame(moments[i]),
                               i == 0 ? nullptr : &s.obbs[parent[i]].axes);
     }
   });

@@ -203,12 +203,14 @@ TEST(BvhBuild, MedianFillsEveryLeafButOne) {
 }
 
 /// The OBB nodes below kObbSearchCorners corners: each is FitSmallObb of its
-/// corners with the principal axes of its moments (the sums over its corners
-/// of (p - origin) * scale and their outer products, a parent's the sum of its
-/// children's, left first) and its parent's axes, computed again node by node
-/// here (the tree computes them subtree by subtree, in parallel), and its
-/// slab box is no larger than the exact AABB of its vertices (the axis frame
-/// competes) nor, up to the slabs' padding, than its box along the parent's axes.
+/// points (its leaves' distinct corners, each leaf's in the order of their
+/// first corner, the leaves in tree order) with the principal axes of its
+/// moments (the sums over a leaf's points of (p - origin) * scale and their
+/// outer products, a parent's the sum of its children's, left first) and its
+/// parent's axes, computed again node by node here (the tree computes them
+/// subtree by subtree, in parallel), and its slab box is no larger than the
+/// exact AABB of its vertices (the axis frame competes) nor, up to the slabs'
+/// padding, than its box along the parent's axes.
 void ExpectSmallObbNodes(const Bvh& t, const PointsView& v) {
   std::vector<size_t> parent(t.nodes().size(), 0);
   for (size_t i = 0; i < t.nodes().size(); ++i) {
@@ -216,7 +218,25 @@ void ExpectSmallObbNodes(const Bvh& t, const PointsView& v) {
   }
   const Vec3 origin = t.origin();
   const double scale = bvh_internal::ObbMomentScale(ComputeAabb(v), origin);
-  // Moments by their definition: leaves summed over their corners in order.
+  auto leaf_points = [&](size_t i) {
+    std::vector<uint32_t> list;
+    for (uint32_t k : NodeVertices(t, i)) {
+      if (std::find(list.begin(), list.end(), k) == list.end()) list.push_back(k);
+    }
+    return list;
+  };
+  auto points = [&](size_t i) {
+    std::vector<uint32_t> list;
+    size_t end = i;
+    while (!t.nodes()[end].leaf()) end = t.nodes()[end].right;
+    for (size_t j = i; j <= end; ++j) {
+      if (!t.nodes()[j].leaf()) continue;
+      const std::vector<uint32_t> l = leaf_points(j);
+      list.insert(list.end(), l.begin(), l.end());
+    }
+    return list;
+  };
+  // Moments by their definition: leaves summed over their points in order.
   std::vector<bvh_internal::ObbMoments> m(t.nodes().size());
   for (size_t i = t.nodes().size(); i-- > 0;) {
     const BvhNode& n = t.nodes()[i];
@@ -225,7 +245,7 @@ void ExpectSmallObbNodes(const Bvh& t, const PointsView& v) {
       m[i].Add(m[n.right]);
       continue;
     }
-    for (uint32_t k : NodeVertices(t, i)) {
+    for (uint32_t k : leaf_points(i)) {
       double q[3];
       for (int c = 0; c < 3; ++c) q[c] = (v.Coord(k, c) - origin[c]) * scale;
       m[i].n += 1;
@@ -241,7 +261,7 @@ void ExpectSmallObbNodes(const Bvh& t, const PointsView& v) {
     ++small;
     const Obb& got = t.obbs()[i];
     std::vector<double> x, y, z;
-    for (uint32_t k : NodeVertices(t, i)) x.push_back(v.Coord(k, 0)), y.push_back(v.Coord(k, 1)), z.push_back(v.Coord(k, 2));
+    for (uint32_t k : points(i)) x.push_back(v.Coord(k, 0)), y.push_back(v.Coord(k, 1)), z.push_back(v.Coord(k, 2));
     const Obb want = bvh_internal::FitSmallObb(x.data(), y.data(), z.data(), x.size(), bvh_internal::MomentFrame(m[i]),
                                                i == 0 ? nullptr : &t.obbs()[parent[i]].axes);
     ASSERT_EQ(got, want) << "node " << i;
