@@ -1,5 +1,6 @@
 // Bvh: structure, exact containment, node volumes equal to a from-scratch
 // computation, determinism over threads and targets, refit, bytes, bad input.
+#include <gmpxx.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include "base/kdop_raw.h"
 #include "bvh/bvh_obb_fit.h"
 #include "bvh/bvh_state.h"
+#include "core/obb_rounding.h"
 #include "core/target_select.h"
 #include "testing/bvh_meshes.h"
 #include "testing/exact.h"
@@ -349,6 +351,75 @@ TEST(BvhBuild, MedianSplitTakesTheSmallestByCentroidThenIndex) {
   }
 }
 
+/// The frame form, exactly (as obb_test.cc): t solves G t = A (p - c)
+/// (Cramer's rule in rationals, G = A A^T from the stored axes) and
+/// |t_i| <= h_i; a double filter with a wide margin skips clear points.
+::testing::AssertionResult FrameContainsExactly(const Obb& obb, const std::vector<Vec3>& pts) {
+  mpq_class a[3][3], g[3][3];
+  for (int i = 0; i < 3; ++i) {
+    for (int c = 0; c < 3; ++c) a[i][c] = mpq_class(obb.axes[i][c]);
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) g[i][j] = a[i][0] * a[j][0] + a[i][1] * a[j][1] + a[i][2] * a[j][2];
+  }
+  auto det3 = [](const mpq_class m[3][3]) -> mpq_class {
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  };
+  const mpq_class det = det3(g);
+  if (det <= 0) return ::testing::AssertionFailure() << "Gram matrix not positive";
+  const mpq_class c[3] = {mpq_class(obb.center.x), mpq_class(obb.center.y), mpq_class(obb.center.z)};
+  for (size_t k = 0; k < pts.size(); ++k) {
+    const Vec3& p = pts[k];
+    bool clear = true;
+    for (int i = 0; i < 3 && clear; ++i) {
+      const double t = Dot(obb.axes[i], p - obb.center);
+      const double scale = std::fabs(p.x) + std::fabs(p.y) + std::fabs(p.z) + std::fabs(obb.center.x) +
+                           std::fabs(obb.center.y) + std::fabs(obb.center.z) + obb.half_extents[i];
+      clear = std::fabs(t) <= obb.half_extents[i] - 1e-9 * scale;
+    }
+    if (clear) continue;
+    mpq_class s[3];
+    for (int i = 0; i < 3; ++i) {
+      s[i] = 0;
+      for (int q = 0; q < 3; ++q) s[i] += a[i][q] * (mpq_class(p[q]) - c[q]);
+    }
+    for (int i = 0; i < 3; ++i) {
+      mpq_class m[3][3];
+      for (int r = 0; r < 3; ++r) {
+        for (int q = 0; q < 3; ++q) m[r][q] = q == i ? s[r] : g[r][q];
+      }
+      const mpq_class t = det3(m) / det;
+      const mpq_class h(obb.half_extents[i]);
+      if (t > h || t < -h) return ::testing::AssertionFailure() << "point " << k << " outside along axis " << i;
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(BvhBuild, ObbNodesFrameFormContainsTheirVerticesExactly) {
+  // Every node's center and half-extents (the small nodes' a priori bounds,
+  // the large nodes' ComputeObb), near the origin and far from it with a
+  // small extent (where the roundings are largest relative to the box).
+  const TriangleMesh mesh = testing::Icosphere(3, 0.3, 5);
+  for (const double offset : {0.0, 1e6}) {
+    std::vector<double> xyz = mesh.xyz;
+    for (size_t i = 0; i < xyz.size(); ++i) xyz[i] = offset == 0 ? xyz[i] : offset + 1e-3 * xyz[i];
+    for (const char* bv : {"obb:dito26", "obb:pca"}) {
+      SCOPED_TRACE(std::string(bv) + " offset " + std::to_string(offset));
+      const Bvh t = Bvh::BuildTriangles(View(xyz), mesh.faces.data(), mesh.face_count(), Opts(bv, "median", 4));
+      const PointsView v = View(xyz);
+      for (size_t i = 0; i < t.nodes().size(); ++i) {
+        std::vector<Vec3> pts;
+        for (uint32_t k : NodeVertices(t, i)) pts.emplace_back(v.Coord(k, 0), v.Coord(k, 1), v.Coord(k, 2));
+        ASSERT_TRUE(FrameContainsExactly(t.obbs()[i], pts)) << "node " << i;
+        const double size = offset == 0 ? 2.0 : 2e-3;  // the padding stays tiny: no half-extent beyond the mesh
+        for (int c = 0; c < 3; ++c) ASSERT_LT(t.obbs()[i].half_extents[c], size) << "node " << i;
+      }
+    }
+  }
+}
+
 TEST(BvhBuild, SphereAndObbTreesContainTheirVertices) {
   const TriangleMesh mesh = testing::Icosphere(2, 0.3, 11);  // 320 triangles
   const PointsView v = View(mesh.xyz);
@@ -562,6 +633,31 @@ TEST(BvhBytes, RoundTripAndRejectsTruncatedCorruptedAndForeignData) {
   const std::string foreign = "ply\nformat binary_little_endian 1.0\n";
   EXPECT_THROW(Bvh::FromBytes(reinterpret_cast<const uint8_t*>(foreign.data()), foreign.size()), InputError);
   EXPECT_THROW(Bvh::FromBytes(nullptr, 0), InputError);
+}
+
+TEST(BvhRounding, DirectedStepsAndProductsMatchLibm) {
+  // NextUp/NextDown by the bits against std::nextafter; MulUp's Dekker
+  // product against the FMA residual, including where it falls back to fma.
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> mant(-2.0, 2.0);
+  std::uniform_int_distribution<int> ex(-1074, 1023);
+  std::vector<double> xs = {0.0, -0.0, 0x1p-1074, -0x1p-1074, 1.0, -1.0, std::numeric_limits<double>::max(),
+                            -std::numeric_limits<double>::max(), INFINITY, -INFINITY, 0x1p995, 0x1p1020};
+  for (int i = 0; i < 200000; ++i) xs.push_back(std::ldexp(mant(rng), ex(rng)));
+  for (double x : xs) {
+    ASSERT_EQ(internal::NextUp(x), std::nextafter(x, INFINITY)) << x;
+    ASSERT_EQ(internal::NextDown(x), std::nextafter(x, -INFINITY)) << x;
+  }
+  std::uniform_int_distribution<int> half(-540, 520);
+  for (int i = 0; i < 200000; ++i) {
+    const double a = std::ldexp(mant(rng), i % 64 == 0 ? ex(rng) : half(rng));
+    const double b = std::ldexp(mant(rng), i % 64 == 1 ? ex(rng) : half(rng));
+    const double p = a * b;
+    if (!std::isfinite(p)) continue;
+    const double want = std::fabs(p) < internal::kResidualFloor ? ((a == 0 || b == 0) ? p : std::nextafter(p, INFINITY))
+                                                                : (std::fma(a, b, -p) > 0 ? std::nextafter(p, INFINITY) : p);
+    ASSERT_EQ(internal::MulUp(a, b), want) << a << " * " << b;
+  }
 }
 
 TEST(BvhRounding, RoundDownIsTheLargestFloatNotAboveX) {
