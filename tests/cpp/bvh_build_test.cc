@@ -420,6 +420,33 @@ TEST(BvhBuild, ObbNodesFrameFormContainsTheirVerticesExactly) {
   }
 }
 
+TEST(BvhBuild, LargeObbNodesAreTheSingleVolumeOfTheirVertices) {
+  // 20,480 triangles: the top nodes have at least kObbSearchCorners corners
+  // and take ComputeObb of their distinct vertices (in the order of their
+  // first corner); every node's slabs and frame form contain its vertices.
+  const TriangleMesh mesh = testing::Icosphere(5, 0.3, 5);
+  const PointsView v = View(mesh.xyz);
+  const Bvh t = Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), Opts("obb:dito26", "median", 4, 2));
+  size_t large = 0;
+  for (size_t i = 0; i < t.nodes().size(); ++i) {
+    ASSERT_TRUE(NodeContains(t, i, v)) << "node " << i;
+    std::vector<Vec3> pts;
+    for (uint32_t k : NodeVertices(t, i)) pts.emplace_back(v.Coord(k, 0), v.Coord(k, 1), v.Coord(k, 2));
+    if (i % 7 == 0 || 3 * t.nodes()[i].count >= bvh_internal::kObbSearchCorners) {
+      ASSERT_TRUE(FrameContainsExactly(t.obbs()[i], pts)) << "node " << i;
+    }
+    if (3 * t.nodes()[i].count < bvh_internal::kObbSearchCorners) continue;
+    ++large;
+    std::vector<uint32_t> list;
+    std::vector<char> seen(mesh.vertex_count(), 0);
+    for (uint32_t k : NodeVertices(t, i)) {
+      if (!seen[k]) seen[k] = 1, list.push_back(k);
+    }
+    EXPECT_EQ(t.obbs()[i], ComputeObb(v.WithIndices(list.data(), list.size()), ObbMethod::kDito26)) << "node " << i;
+  }
+  EXPECT_GE(large, 3u);
+}
+
 TEST(BvhBuild, SphereAndObbTreesContainTheirVertices) {
   const TriangleMesh mesh = testing::Icosphere(2, 0.3, 11);  // 320 triangles
   const PointsView v = View(mesh.xyz);
