@@ -25,7 +25,7 @@
 namespace bvkit::bvh_internal {
 
 /// Nodes with at least this many corners (3 per triangle, 1 per point) get
-/// ComputeObb of their distinct vertices; smaller ones FitSmallObb. Tuning: docs/bvh.md.
+/// ComputeObb of their distinct vertices; smaller ones FitSmallObb. Tuning: docs/tuning.md.
 inline constexpr size_t kObbSearchCorners = 3 * 4096;
 
 /// Coordinates beyond this magnitude (products and sums could overflow) make
