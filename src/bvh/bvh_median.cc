@@ -17,6 +17,8 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include "bvh/bvh_parallel.h"
@@ -40,7 +42,11 @@ inline uint32_t OrderKey(float f) {
 /// ids[0..n) sorted by (key[id], id): LSD radix sort of (key << 32 | id),
 /// 11 + 11 + 10 bits, stable.
 void SortByKey(const float* key, size_t n, uint32_t* ids) {
-  std::vector<uint64_t> a(n), b(n);
+  // Uninitialised (every entry is written before it is read): zeroing them
+  // was a visible share of a median build.
+  std::unique_ptr<uint64_t[]> a_store(new uint64_t[n]), b_store(new uint64_t[n]);
+  uint64_t* a = a_store.get();
+  uint64_t* b = b_store.get();
   constexpr int kDigits = 3;
   constexpr int kShift[kDigits] = {32, 43, 54};
   constexpr uint32_t kMask[kDigits] = {0x7FF, 0x7FF, 0x3FF};
@@ -61,7 +67,7 @@ void SortByKey(const float* key, size_t n, uint32_t* ids) {
       const uint64_t v = a[i];
       b[c[(v >> kShift[d]) & kMask[d]]++] = v;
     }
-    a.swap(b);
+    std::swap(a, b);
   }
   for (size_t i = 0; i < n; ++i) ids[i] = static_cast<uint32_t>(a[i]);
 }
@@ -164,14 +170,14 @@ class MedianBuilder {
 
 void BuildMedianTopology(const SplitInput& input, size_t leaf_size, int threads, Bvh::State& state) {
   const size_t n = input.count;
-  std::vector<uint32_t> lists(6 * n);
-  std::vector<uint8_t> side(n);
+  std::unique_ptr<uint32_t[]> lists(new uint32_t[6 * n]);  // written before read, like side
+  std::unique_ptr<uint8_t[]> side(new uint8_t[n]);
   state.primitives.resize(n);
   const bool parallel = UseThreads(threads, n, 4 * kSerialRangeBelow);
-  ForRange(threads, parallel, 3, 1, [&](size_t c) { SortByKey(input.centroid[c].data(), n, lists.data() + c * n); });
+  ForRange(threads, parallel, 3, 1, [&](size_t c) { SortByKey(input.centroid[c].data(), n, lists.get() + c * n); });
   state.nodes.clear();
   state.nodes.reserve(2 * n / leaf_size + 2);
-  MedianBuilder builder(input, leaf_size, n, lists.data(), side.data(), state.primitives.data());
+  MedianBuilder builder(input, leaf_size, n, lists.get(), side.get(), state.primitives.data());
   if (!parallel) {
     builder.Subtree(0, static_cast<uint32_t>(n), 0, state.nodes, nullptr);
   } else {
