@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "base/kdop_raw.h"
+#include "bvh/bvh_obb_fit.h"
 #include "bvkit/bvh.h"
 #include "core/engine.h"
 
@@ -18,10 +19,12 @@ namespace bvkit {
 
 /// The refit workspace: kept so that a refit allocates nothing once warm.
 struct BvhWorkspace {
-  std::vector<float> proj32, raw32;              ///< per-vertex projections and per-node raw rows (float input)
-  std::vector<double> proj64, raw64;             ///< the same in double (float64 input, or the wide mode)
-  std::vector<double> finished_lo, finished_hi;  ///< per-node double bounds before float rounding
-  std::vector<uint32_t> index_scratch;           ///< sphere/OBB trees: a node's vertex list
+  std::vector<float> proj32, raw32;               ///< per-vertex projections and per-node raw rows (float input)
+  std::vector<double> proj64, raw64;              ///< the same in double (float64 input, or the wide mode)
+  std::vector<double> finished_lo, finished_hi;   ///< per-node double bounds before float rounding
+  std::vector<uint32_t> index_scratch;            ///< sphere/OBB trees: a node's vertex list
+  std::vector<double> corners;                    ///< OBB trees: corner x, then y, then z, in tree order
+  std::vector<bvh_internal::ObbMoments> moments;  ///< OBB trees: per node
 };
 
 struct Bvh::State {
@@ -75,6 +78,8 @@ struct SplitInput {
 
 /// Builds the nodes and the permutation (state.nodes, state.primitives).
 void BuildTopology(const SplitInput& input, BvhSplit split, size_t leaf_size, int threads, Bvh::State& state);
+/// BuildTopology for split="median" (bvh_median.cc).
+void BuildMedianTopology(const SplitInput& input, size_t leaf_size, int threads, Bvh::State& state);
 
 /// Node volumes from `vertices` (validated: finite, vertex_count rows).
 /// `box`: the exact box of all vertices (decides the wide mode, as NeedsWidePass).
@@ -83,19 +88,21 @@ void ComputeFittedVolumes(Bvh::State& state, const PointsView& vertices, const O
 
 /// The largest float <= x (x finite or infinite, not NaN): the float bound
 /// that still contains everything x bounds. Steps one float down by the bits
-/// (libm's nextafter was a visible cost over every node and slab).
+/// (libm's nextafter was a visible cost over every node and slab), with
+/// selects rather than branches (whether the conversion rounded up is a coin
+/// toss per slab, and mispredicted branches were most of the tree's finish).
 inline float RoundDown(double x) {
-  float f = static_cast<float>(x);
-  if (static_cast<double>(f) <= x) return f;
+  const float f = static_cast<float>(x);
   uint32_t b;
   std::memcpy(&b, &f, 4);
-  if (f == 0.0f) {
-    b = 0x80000001u;  // -denorm_min
-  } else {
-    b += (b >> 31) ? 1 : -1;  // away from zero for negatives, toward zero for positives (inf -> FLT_MAX)
-  }
-  std::memcpy(&f, &b, 4);
-  return f;
+  // Away from zero for negatives, toward zero for positives (inf -> FLT_MAX);
+  // from +-0 to -denorm_min.
+  const uint32_t away = b + ((b >> 31) << 1) - 1;
+  const uint32_t stepped = (b << 1) == 0 ? 0x80000001u : away;
+  const uint32_t r = static_cast<double>(f) > x ? stepped : b;
+  float out;
+  std::memcpy(&out, &r, 4);
+  return out;
 }
 inline float RoundUp(double x) { return -RoundDown(-x); }
 

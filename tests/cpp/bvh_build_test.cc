@@ -1,8 +1,10 @@
 // Bvh: structure, exact containment, node volumes equal to a from-scratch
 // computation, determinism over threads and targets, refit, bytes, bad input.
+#include <gmpxx.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -11,8 +13,10 @@
 
 #include "base/kdop_raw.h"
 #include "bvh/bvh_obb_fit.h"
+#include "bvh/bvh_state.h"
 #include "bvkit/bvkit.h"
 #include "core/engine.h"
+#include "core/obb_rounding.h"
 #include "core/target_select.h"
 #include "testing/bvh_meshes.h"
 #include "testing/exact.h"
@@ -202,14 +206,56 @@ TEST(BvhBuild, MedianFillsEveryLeafButOne) {
 }
 
 /// The OBB nodes below kObbSearchCorners corners: each is FitSmallObb of its
-/// corners with its parent's axes, computed again node by node (the tree
-/// computes them subtree by subtree, in parallel), and its slab box is no
-/// larger than the exact AABB of its vertices (the axis frame competes) nor,
-/// up to the slabs' padding, than its box along the parent's axes.
+/// points (its leaves' distinct corners, each leaf's in the order of their
+/// first corner, the leaves in tree order) with the principal axes of its
+/// moments (the sums over a leaf's points of (p - origin) * scale and their
+/// outer products, a parent's the sum of its children's, left first) and its
+/// parent's axes, computed again node by node here (the tree computes them
+/// subtree by subtree, in parallel), and its slab box is no larger than the
+/// exact AABB of its vertices (the axis frame competes) nor, up to the slabs'
+/// padding, than its box along the parent's axes.
 void ExpectSmallObbNodes(const Bvh& t, const PointsView& v) {
   std::vector<size_t> parent(t.nodes().size(), 0);
   for (size_t i = 0; i < t.nodes().size(); ++i) {
     if (!t.nodes()[i].leaf()) parent[i + 1] = parent[t.nodes()[i].right] = i;
+  }
+  const Vec3 origin = t.origin();
+  const double scale = bvh_internal::ObbMomentScale(ComputeAabb(v), origin);
+  auto leaf_points = [&](size_t i) {
+    std::vector<uint32_t> list;
+    for (uint32_t k : NodeVertices(t, i)) {
+      if (std::find(list.begin(), list.end(), k) == list.end()) list.push_back(k);
+    }
+    return list;
+  };
+  auto points = [&](size_t i) {
+    std::vector<uint32_t> list;
+    size_t end = i;
+    while (!t.nodes()[end].leaf()) end = t.nodes()[end].right;
+    for (size_t j = i; j <= end; ++j) {
+      if (!t.nodes()[j].leaf()) continue;
+      const std::vector<uint32_t> l = leaf_points(j);
+      list.insert(list.end(), l.begin(), l.end());
+    }
+    return list;
+  };
+  // Moments by their definition: leaves summed over their points in order.
+  std::vector<bvh_internal::ObbMoments> m(t.nodes().size());
+  for (size_t i = t.nodes().size(); i-- > 0;) {
+    const BvhNode& n = t.nodes()[i];
+    if (!n.leaf()) {
+      m[i] = m[i + 1];
+      m[i].Add(m[n.right]);
+      continue;
+    }
+    for (uint32_t k : leaf_points(i)) {
+      double q[3];
+      for (int c = 0; c < 3; ++c) q[c] = (v.Coord(k, c) - origin[c]) * scale;
+      m[i].n += 1;
+      for (int c = 0; c < 3; ++c) m[i].s[c] += q[c];
+      const double ss[6] = {q[0] * q[0], q[0] * q[1], q[0] * q[2], q[1] * q[1], q[1] * q[2], q[2] * q[2]};
+      for (int c = 0; c < 6; ++c) m[i].ss[c] += ss[c];
+    }
   }
   size_t small = 0;
   for (size_t i = 0; i < t.nodes().size(); ++i) {
@@ -217,7 +263,9 @@ void ExpectSmallObbNodes(const Bvh& t, const PointsView& v) {
     if (3 * n.count >= bvh_internal::kObbSearchCorners) continue;
     ++small;
     const Obb& got = t.obbs()[i];
-    const Obb want = bvh_internal::FitSmallObb(v, t.faces().data() + 3 * n.first, 3 * n.count,
+    std::vector<double> x, y, z;
+    for (uint32_t k : points(i)) x.push_back(v.Coord(k, 0)), y.push_back(v.Coord(k, 1)), z.push_back(v.Coord(k, 2));
+    const Obb want = bvh_internal::FitSmallObb(x.data(), y.data(), z.data(), x.size(), bvh_internal::MomentFrame(m[i]),
                                                i == 0 ? nullptr : &t.obbs()[parent[i]].axes);
     ASSERT_EQ(got, want) << "node " << i;
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
@@ -240,6 +288,168 @@ void ExpectSmallObbNodes(const Bvh& t, const PointsView& v) {
   EXPECT_GT(small, 0u);
 }
 
+/// The median split by its definition, brute force: every inner node's left
+/// child holds the smallest of its primitives by (centroid[axis], index) along
+/// the widest centroid extent (the first axis on ties), as many as the leaf
+/// size times half the leaves rounded up. Centroids as the build forms them:
+/// the midpoint of the primitive's box rounded to float (the build's scaling
+/// by a power of two changes no comparison).
+void ExpectMedianSplits(const Bvh& t, const std::vector<std::array<float, 3>>& centroid) {
+  const size_t leaf = t.leaf_size();
+  for (size_t i = 0; i < t.nodes().size(); ++i) {
+    const BvhNode& n = t.nodes()[i];
+    if (n.leaf()) continue;
+    std::vector<uint32_t> ids(t.primitives().begin() + n.first, t.primitives().begin() + n.first + n.count);
+    int axis = -1;
+    float widest = 0.0f;
+    for (int c = 0; c < 3; ++c) {
+      float lo = INFINITY, hi = -INFINITY;
+      for (uint32_t id : ids) lo = std::min(lo, centroid[id][c]), hi = std::max(hi, centroid[id][c]);
+      if (hi - lo > widest) widest = hi - lo, axis = c;
+    }
+    const size_t leaves = (n.count + leaf - 1) / leaf;
+    const size_t left = (leaves + 1) / 2 * leaf;
+    ASSERT_EQ(t.nodes()[i + 1].count, left) << "node " << i;
+    if (axis < 0) continue;  // all centroids equal: any split
+    std::vector<uint32_t> sorted = ids;
+    std::sort(sorted.begin(), sorted.end(), [&](uint32_t x, uint32_t y) {
+      return centroid[x][axis] < centroid[y][axis] || (centroid[x][axis] == centroid[y][axis] && x < y);
+    });
+    std::vector<uint32_t> want(sorted.begin(), sorted.begin() + left), got(ids.begin(), ids.begin() + left);
+    std::sort(want.begin(), want.end());
+    std::sort(got.begin(), got.end());
+    ASSERT_EQ(got, want) << "node " << i;
+  }
+}
+
+TEST(BvhBuild, MedianSplitTakesTheSmallestByCentroidThenIndex) {
+  const TriangleMesh mesh = testing::Icosphere(3, 0.2, 7);
+  std::vector<std::array<float, 3>> tri(mesh.face_count());
+  for (size_t j = 0; j < mesh.face_count(); ++j) {
+    for (int c = 0; c < 3; ++c) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (int k = 0; k < 3; ++k)
+        lo = std::min(lo, mesh.xyz[3 * mesh.faces[3 * j + k] + c]),
+        hi = std::max(hi, mesh.xyz[3 * mesh.faces[3 * j + k] + c]);
+      tri[j][c] = 0.5f * static_cast<float>(lo) + 0.5f * static_cast<float>(hi);
+    }
+  }
+  // Points on a coarse grid: many equal centroids, so the index decides.
+  std::vector<double> grid;
+  std::vector<std::array<float, 3>> at;
+  std::mt19937 rng(3);
+  for (int i = 0; i < 3000; ++i) {
+    const double p[3] = {double(rng() % 5), double(rng() % 3) * 0.5, double(rng() % 7) * 0.25};
+    grid.insert(grid.end(), p, p + 3);
+    at.push_back({float(p[0]), float(p[1]), float(p[2])});
+  }
+  for (size_t leaf : {1, 3, 4}) {
+    for (int threads : {1, 2}) {
+      SCOPED_TRACE("leaf " + std::to_string(leaf) + " threads " + std::to_string(threads));
+      ExpectMedianSplits(Bvh::BuildTriangles(View(mesh.xyz), mesh.faces.data(), mesh.face_count(),
+                                             Opts("aabb", "median", leaf, threads)),
+                         tri);
+      ExpectMedianSplits(Bvh::BuildPoints(View(grid), Opts("aabb", "median", leaf, threads)), at);
+    }
+  }
+}
+
+/// The frame form, exactly (as obb_test.cc): t solves G t = A (p - c)
+/// (Cramer's rule in rationals, G = A A^T from the stored axes) and
+/// |t_i| <= h_i; a double filter with a wide margin skips clear points.
+::testing::AssertionResult FrameContainsExactly(const Obb& obb, const std::vector<Vec3>& pts) {
+  mpq_class a[3][3], g[3][3];
+  for (int i = 0; i < 3; ++i) {
+    for (int c = 0; c < 3; ++c) a[i][c] = mpq_class(obb.axes[i][c]);
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) g[i][j] = a[i][0] * a[j][0] + a[i][1] * a[j][1] + a[i][2] * a[j][2];
+  }
+  auto det3 = [](const mpq_class m[3][3]) -> mpq_class {
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  };
+  const mpq_class det = det3(g);
+  if (det <= 0) return ::testing::AssertionFailure() << "Gram matrix not positive";
+  const mpq_class c[3] = {mpq_class(obb.center.x), mpq_class(obb.center.y), mpq_class(obb.center.z)};
+  for (size_t k = 0; k < pts.size(); ++k) {
+    const Vec3& p = pts[k];
+    bool clear = true;
+    for (int i = 0; i < 3 && clear; ++i) {
+      const double t = Dot(obb.axes[i], p - obb.center);
+      const double scale = std::fabs(p.x) + std::fabs(p.y) + std::fabs(p.z) + std::fabs(obb.center.x) +
+                           std::fabs(obb.center.y) + std::fabs(obb.center.z) + obb.half_extents[i];
+      clear = std::fabs(t) <= obb.half_extents[i] - 1e-9 * scale;
+    }
+    if (clear) continue;
+    mpq_class s[3];
+    for (int i = 0; i < 3; ++i) {
+      s[i] = 0;
+      for (int q = 0; q < 3; ++q) s[i] += a[i][q] * (mpq_class(p[q]) - c[q]);
+    }
+    for (int i = 0; i < 3; ++i) {
+      mpq_class m[3][3];
+      for (int r = 0; r < 3; ++r) {
+        for (int q = 0; q < 3; ++q) m[r][q] = q == i ? s[r] : g[r][q];
+      }
+      const mpq_class t = det3(m) / det;
+      const mpq_class h(obb.half_extents[i]);
+      if (t > h || t < -h) return ::testing::AssertionFailure() << "point " << k << " outside along axis " << i;
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(BvhBuild, ObbNodesFrameFormContainsTheirVerticesExactly) {
+  // Every node's center and half-extents (the small nodes' a priori bounds,
+  // the large nodes' ComputeObb), near the origin and far from it with a
+  // small extent (where the roundings are largest relative to the box).
+  const TriangleMesh mesh = testing::Icosphere(3, 0.3, 5);
+  for (const double offset : {0.0, 1e6}) {
+    std::vector<double> xyz = mesh.xyz;
+    for (size_t i = 0; i < xyz.size(); ++i) xyz[i] = offset == 0 ? xyz[i] : offset + 1e-3 * xyz[i];
+    for (const char* bv : {"obb:dito26", "obb:pca"}) {
+      SCOPED_TRACE(std::string(bv) + " offset " + std::to_string(offset));
+      const Bvh t = Bvh::BuildTriangles(View(xyz), mesh.faces.data(), mesh.face_count(), Opts(bv, "median", 4));
+      const PointsView v = View(xyz);
+      for (size_t i = 0; i < t.nodes().size(); ++i) {
+        std::vector<Vec3> pts;
+        for (uint32_t k : NodeVertices(t, i)) pts.emplace_back(v.Coord(k, 0), v.Coord(k, 1), v.Coord(k, 2));
+        ASSERT_TRUE(FrameContainsExactly(t.obbs()[i], pts)) << "node " << i;
+        const double size = offset == 0 ? 2.0 : 2e-3;  // the padding stays tiny: no half-extent beyond the mesh
+        for (int c = 0; c < 3; ++c) ASSERT_LT(t.obbs()[i].half_extents[c], size) << "node " << i;
+      }
+    }
+  }
+}
+
+TEST(BvhBuild, LargeObbNodesAreTheSingleVolumeOfTheirVertices) {
+  // 20,480 triangles: the top nodes have at least kObbSearchCorners corners
+  // and take ComputeObb of their distinct vertices (in the order of their
+  // first corner); every node's slabs and frame form contain its vertices.
+  const TriangleMesh mesh = testing::Icosphere(5, 0.3, 5);
+  const PointsView v = View(mesh.xyz);
+  const Bvh t = Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), Opts("obb:dito26", "median", 4, 2));
+  size_t large = 0;
+  for (size_t i = 0; i < t.nodes().size(); ++i) {
+    ASSERT_TRUE(NodeContains(t, i, v)) << "node " << i;
+    std::vector<Vec3> pts;
+    for (uint32_t k : NodeVertices(t, i)) pts.emplace_back(v.Coord(k, 0), v.Coord(k, 1), v.Coord(k, 2));
+    if (i % 7 == 0 || 3 * t.nodes()[i].count >= bvh_internal::kObbSearchCorners) {
+      ASSERT_TRUE(FrameContainsExactly(t.obbs()[i], pts)) << "node " << i;
+    }
+    if (3 * t.nodes()[i].count < bvh_internal::kObbSearchCorners) continue;
+    ++large;
+    std::vector<uint32_t> list;
+    std::vector<char> seen(mesh.vertex_count(), 0);
+    for (uint32_t k : NodeVertices(t, i)) {
+      if (!seen[k]) seen[k] = 1, list.push_back(k);
+    }
+    EXPECT_EQ(t.obbs()[i], ComputeObb(v.WithIndices(list.data(), list.size()), ObbMethod::kDito26)) << "node " << i;
+  }
+  EXPECT_GE(large, 3u);
+}
+
 TEST(BvhBuild, SphereAndObbTreesContainTheirVertices) {
   const TriangleMesh mesh = testing::Icosphere(2, 0.3, 11);  // 320 triangles
   const PointsView v = View(mesh.xyz);
@@ -250,7 +460,7 @@ TEST(BvhBuild, SphereAndObbTreesContainTheirVertices) {
     ExpectValidStructure(t, &mesh.faces);
     for (size_t i = 0; i < t.nodes().size(); ++i) ASSERT_TRUE(NodeContains(t, i, v));
     // Each sphere node's volume, and each OBB node's of at least
-    // kObbSearchCorners corners (the root here: 960), is the library's single
+    // kObbSearchCorners corners (none here: the root has 960), is the library's single
     // volume of its distinct vertices in the order of their first corner.
     for (size_t i : {size_t{0}, t.nodes().size() / 2, t.nodes().size() - 1}) {
       std::vector<uint32_t> list;
@@ -454,6 +664,77 @@ TEST(BvhBytes, RoundTripAndRejectsTruncatedCorruptedAndForeignData) {
   const std::string foreign = "ply\nformat binary_little_endian 1.0\n";
   EXPECT_THROW(Bvh::FromBytes(reinterpret_cast<const uint8_t*>(foreign.data()), foreign.size()), InputError);
   EXPECT_THROW(Bvh::FromBytes(nullptr, 0), InputError);
+}
+
+TEST(BvhRounding, DirectedStepsAndProductsMatchLibm) {
+  // NextUp/NextDown by the bits against std::nextafter; MulUp's Dekker
+  // product against the FMA residual, including where it falls back to fma.
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> mant(-2.0, 2.0);
+  std::uniform_int_distribution<int> ex(-1074, 1023);
+  std::vector<double> xs = {0.0,
+                            -0.0,
+                            0x1p-1074,
+                            -0x1p-1074,
+                            1.0,
+                            -1.0,
+                            std::numeric_limits<double>::max(),
+                            -std::numeric_limits<double>::max(),
+                            INFINITY,
+                            -INFINITY,
+                            0x1p995,
+                            0x1p1020};
+  for (int i = 0; i < 200000; ++i) xs.push_back(std::ldexp(mant(rng), ex(rng)));
+  for (double x : xs) {
+    ASSERT_EQ(internal::NextUp(x), std::nextafter(x, INFINITY)) << x;
+    ASSERT_EQ(internal::NextDown(x), std::nextafter(x, -INFINITY)) << x;
+  }
+  std::uniform_int_distribution<int> half(-540, 520);
+  for (int i = 0; i < 200000; ++i) {
+    const double a = std::ldexp(mant(rng), i % 64 == 0 ? ex(rng) : half(rng));
+    const double b = std::ldexp(mant(rng), i % 64 == 1 ? ex(rng) : half(rng));
+    const double p = a * b;
+    if (!std::isfinite(p)) continue;
+    const double want = std::fabs(p) < internal::kResidualFloor
+                            ? ((a == 0 || b == 0) ? p : std::nextafter(p, INFINITY))
+                            : (std::fma(a, b, -p) > 0 ? std::nextafter(p, INFINITY) : p);
+    ASSERT_EQ(internal::MulUp(a, b), want) << a << " * " << b;
+  }
+}
+
+TEST(BvhRounding, RoundDownIsTheLargestFloatNotAboveX) {
+  // Against libm's nextafterf from the nearest float; zeros, subnormals,
+  // FLT_MAX and beyond, infinities, and random doubles of every magnitude.
+  std::vector<double> xs = {0.0,
+                            -0.0,
+                            0x1p-149,
+                            -0x1p-149,
+                            0x1p-150,
+                            -0x1p-150,
+                            1e-300,
+                            -1e-300,
+                            1.0,
+                            -1.0,
+                            double(std::numeric_limits<float>::max()),
+                            -double(std::numeric_limits<float>::max()),
+                            1e39,
+                            -1e39,
+                            INFINITY,
+                            -INFINITY};
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> mant(-2.0, 2.0);
+  std::uniform_int_distribution<int> ex(-160, 140);
+  for (int i = 0; i < 200000; ++i) xs.push_back(std::ldexp(mant(rng), ex(rng)));
+  for (double x : xs) {
+    float want = static_cast<float>(x);
+    while (static_cast<double>(want) > x) want = std::nextafterf(want, -INFINITY);
+    const float got = bvh_internal::RoundDown(x);
+    ASSERT_TRUE(got == want && std::signbit(got) == std::signbit(want) || (got == 0 && want == 0)) << x;
+    ASSERT_LE(static_cast<double>(got), x) << x;
+    const float up = bvh_internal::RoundUp(x);
+    ASSERT_GE(static_cast<double>(up), x) << x;
+    ASSERT_EQ(up, -bvh_internal::RoundDown(-x)) << x;
+  }
 }
 
 TEST(BvhBuild, BadInputThrowsInputError) {
