@@ -116,16 +116,31 @@ void RunMesh(const std::string& name, const std::vector<std::string>& volumes) {
                   1e3 * t.hi, pairs, (unsigned long long)st.node_tests, (unsigned long long)st.leaf_pairs,
                   (unsigned long long)st.triangle_tests);
     }
-    if (const char* profile = std::getenv("COLLIDE_PROFILE")) {  // repeat the translate case for a profiler
-      for (int r = 0; r < std::atoi(profile); ++r) bvkit::Collide(ta, va, ta, va, &translate, one);
+    if (const char* profile = std::getenv("COLLIDE_PROFILE")) {
+      // Repeat one case for a profiler: COLLIDE_PROFILE_CASE names it (default translate; "first" is CollideAny).
+      const char* which = std::getenv("COLLIDE_PROFILE_CASE");
+      const std::string w = which ? which : "translate";
+      for (int r = 0; r < std::atoi(profile); ++r) {
+        if (w == "first") {
+          bvkit::CollideAny(ta, va, ts, vs, nullptr, one);
+        } else {
+          for (const Case& c : cases) {
+            if (w == c.label) bvkit::Collide(ta, va, *c.tree, c.v, c.m, one);
+          }
+        }
+      }
     }
-    const Timing first = Time(5, false, [&] { bvkit::CollideAny(ta, va, ts, vs, nullptr, one); });
+    CollideStats first_stats;
+    const Timing first = Time(5, false, [&] { bvkit::CollideAny(ta, va, ts, vs, nullptr, one, &first_stats); });
     bvkit::Options two;
     two.threads = 2;
     const Timing w1 = Time(5, true, [&] { bvkit::Collide(ta, va, ts, vs, nullptr, one); });
     const Timing w2 = Time(5, true, [&] { bvkit::Collide(ta, va, ts, vs, nullptr, two); });
-    std::printf("%-14s first hit %.4f ms; wall 1 thread %.3f ms, 2 threads %.3f ms (%.2fx)\n", bv, 1e3 * first.median,
-                1e3 * w1.median, 1e3 * w2.median, w1.median / w2.median);
+    std::printf("%-14s first hit %.4f ms (%.4f-%.4f, %llu node tests, %llu triangle tests); wall 1 thread %.3f ms, "
+                "2 threads %.3f ms (%.2fx)\n",
+                bv, 1e3 * first.median, 1e3 * first.lo, 1e3 * first.hi, (unsigned long long)first_stats.node_tests,
+                (unsigned long long)first_stats.triangle_tests, 1e3 * w1.median, 1e3 * w2.median,
+                w1.median / w2.median);
   }
 }
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <deque>
 #include <string>
 #include <vector>
@@ -21,6 +22,65 @@
 namespace bvkit {
 namespace internal {
 
+namespace {
+
+/// GatherLeaf for one coordinate type, with or without an index list and a
+/// motion: the per-vertex branches of PointsView hoisted out of the loop.
+template <class T, bool kIndexed, bool kMoved>
+void GatherTyped(const MeshSide& side, const uint32_t* faces, size_t count, LeafTriangles& out) {
+  const PointsView& v = side.vertices;
+  const char* base[3] = {static_cast<const char*>(v.base[0]), static_cast<const char*>(v.base[1]),
+                         static_cast<const char*>(v.base[2])};
+  const ptrdiff_t stride = v.stride;
+  for (size_t p = 0; p < count; ++p) {
+    Vec3* c = &out.corners[3 * p];
+    bool finite = true;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t idx = faces[3 * p + k];
+      const size_t buf = kIndexed ? v.BufferIndex(idx) : idx;
+      const ptrdiff_t off = static_cast<ptrdiff_t>(buf) * stride;
+      T xyz[3];
+      for (int d = 0; d < 3; ++d) std::memcpy(&xyz[d], base[d] + off, sizeof(T));  // any alignment
+      Vec3 x{static_cast<double>(xyz[0]), static_cast<double>(xyz[1]), static_cast<double>(xyz[2])};
+      if (kMoved) x = Apply(*side.move, x);
+      finite = finite && std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z);
+      c[k] = x;
+      out.verts[3 * p + k] = idx;
+    }
+    if (!finite) {
+      for (int k = 0; k < 3; ++k) {
+        const Vec3& x = c[k];
+        if (!(std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z))) {
+          throw InputError(std::string(side.name) + ": vertex " + std::to_string(faces[3 * p + k]) +
+                           (kMoved ? " is not finite under the transform" : " is not finite"));
+        }
+      }
+    }
+    double* b = &out.boxes[6 * p];
+    for (int d = 0; d < 3; ++d) {
+      // Plain comparisons: the corners are finite (std::fmin is a libm call here).
+      const double x = c[0][d], y = c[1][d], z = c[2][d];
+      const double lo = x < y ? x : y, hi = x < y ? y : x;
+      b[d] = z < lo ? z : lo;
+      b[3 + d] = z > hi ? z : hi;
+    }
+    out.planes[p] = MakeTrianglePlane(c);
+  }
+}
+
+template <class T>
+void GatherType(const MeshSide& side, const uint32_t* faces, size_t count, LeafTriangles& out) {
+  const bool indexed = side.vertices.indexed(), moved = side.move != nullptr;
+  if (indexed) {
+    moved ? GatherTyped<T, true, true>(side, faces, count, out) : GatherTyped<T, true, false>(side, faces, count, out);
+  } else {
+    moved ? GatherTyped<T, false, true>(side, faces, count, out)
+          : GatherTyped<T, false, false>(side, faces, count, out);
+  }
+}
+
+}  // namespace
+
 void GatherLeaf(const MeshSide& side, uint32_t node, LeafTriangles& out) {
   const Bvh& t = *side.tree;
   const BvhNode& n = t.nodes()[node];
@@ -31,32 +91,15 @@ void GatherLeaf(const MeshSide& side, uint32_t node, LeafTriangles& out) {
   out.boxes.resize(6 * count);
   out.ids.resize(count);
   out.verts.resize(3 * count);
+  out.planes.resize(count);
   const uint32_t* faces = t.faces().data() + 3 * size_t(n.first);
-  const PointsView& v = side.vertices;
-  for (size_t p = 0; p < count; ++p) {
-    Vec3* c = &out.corners[3 * p];
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t idx = faces[3 * p + k];
-      const size_t buf = v.BufferIndex(idx);
-      Vec3 x(v.Coord(buf, 0), v.Coord(buf, 1), v.Coord(buf, 2));
-      if (side.move != nullptr) x = Apply(*side.move, x);
-      if (!(std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z))) {
-        throw InputError(std::string(side.name) + ": vertex " + std::to_string(idx) +
-                         (side.move ? " is not finite under the transform" : " is not finite"));
-      }
-      c[k] = x;
-      out.verts[3 * p + k] = idx;
-    }
-    double* b = &out.boxes[6 * p];
-    for (int d = 0; d < 3; ++d) {
-      // Plain comparisons: the corners are finite (std::fmin is a libm call here).
-      const double x = c[0][d], y = c[1][d], z = c[2][d];
-      const double lo = x < y ? x : y, hi = x < y ? y : x;
-      b[d] = z < lo ? z : lo;
-      b[3 + d] = z > hi ? z : hi;
-    }
-    out.ids[p] = t.primitives()[n.first + p];
+  if (side.vertices.type == ScalarType::kFloat32) {
+    GatherType<float>(side, faces, count, out);
+  } else {
+    GatherType<double>(side, faces, count, out);
   }
+  const uint32_t* prims = t.primitives().data() + n.first;
+  for (size_t p = 0; p < count; ++p) out.ids[p] = prims[p];
 }
 
 namespace {

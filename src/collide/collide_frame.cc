@@ -40,6 +40,37 @@ bool Solve(const Vec3& d, const Vec3& p, const Vec3& q, const Vec3& r, double la
   return bound <= 0x1p-40;
 }
 
+void AddCone(const Cone& c, int dir, double t, int k_other, SlabPlan::Cones& out) {
+  out.dir.push_back(dir);
+  out.t.push_back(t);
+  for (int e = 0; e < 3; ++e) {
+    // (neg ? -lo : hi) for the upper end, (neg ? -hi : lo) for the lower.
+    out.ih.push_back(c.neg[e] ? c.idx[e] : k_other + c.idx[e]);
+    out.il.push_back(c.neg[e] ? k_other + c.idx[e] : c.idx[e]);
+    out.w.push_back(c.neg[e] ? -c.lam[e] : c.lam[e]);
+  }
+}
+
+void MakeSlabPlan(CollideFrame& f, size_t ka, size_t kb) {
+  SlabPlan& p = f.plan;
+  p.ka = ka, p.kb = kb;
+  p.identity = ka == kb;
+  for (size_t j = 0; j < ka; ++j) {
+    const int i = f.a_match[j];
+    p.identity = p.identity && i == int(j);
+    if (i >= 0) {
+      p.match_a.push_back(int(j));
+      p.match_b.push_back(i);
+      p.match_t.push_back(f.a_dir_t[j]);
+    } else {
+      AddCone(f.a_dir_cone[j], int(j), f.a_dir_t[j], int(kb), p.a);
+    }
+  }
+  for (size_t i = 0; i < kb; ++i) {
+    if (!f.b_matched[i]) AddCone(f.b_dir_cone[i], int(i), f.b_dir_t[i], int(ka), p.b);
+  }
+}
+
 }  // namespace
 
 Cone Decompose(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3]) {
@@ -194,6 +225,7 @@ CollideFrame MakeCollideFrame(const Bvh& a, const Bvh& b, const RigidMotion* b_t
   if (f.fa.slabs && f.fb.slabs) {
     for (const Vec3& d : f.a_dir_in_b) f.a_dir_cone.push_back(Decompose(d, b.slab_normals(), f.fb.axis));
     for (const Vec3& w : f.b_dir_in_a) f.b_dir_cone.push_back(Decompose(w, a.slab_normals(), f.fa.axis));
+    MakeSlabPlan(f, a.slab_count(), b.slab_count());
   }
   return f;
 }

@@ -38,6 +38,28 @@ struct TreeFacts {
   bool finite = true;
 };
 
+/// The slab-slab node test of two slab trees, flattened for branch-free
+/// loops: a's directions with an exact match in b, a's other directions
+/// (b's interval from its cone), and b's directions without a match (a's
+/// interval from its cone). A cone term reads the node's slab values as one
+/// array v (v[c] = lo[c], v[k + c] = hi[c]): the cone's upper end is
+/// sum w v[ih] and its lower end sum w v[il], w = +-lam (ConeInterval's sums).
+struct SlabPlan {
+  size_t ka = 0, kb = 0;  ///< slab counts of a and b
+  bool identity = false;  ///< every a slab j matches b's slab j (same normals, R = I)
+  std::vector<int> match_a, match_b;  ///< a's slab match_a[e] against b's slab match_b[e]
+  std::vector<double> match_t;        ///< ... shifted by n_j . t
+  struct Cones {
+    std::vector<int> dir;           ///< the slab (of the tree the direction is from) tested
+    std::vector<int> ih, il;        ///< 3 per direction, into the other node's v
+    std::vector<double> w;          ///< 3 per direction
+    std::vector<double> t;          ///< the shift n . t (a's cones) or fl(R u_i) . t (b's cones)
+    size_t size() const { return dir.size(); }
+  };
+  Cones a;  ///< a's unmatched directions n_j, b's node bounded along R^T n_j
+  Cones b;  ///< b's unmatched directions u_i, a's node bounded along fl(R u_i)
+};
+
 struct CollideFrame {
   RigidMotion motion;
   bool moved = false;        ///< b's vertices go through Apply (a motion was given)
@@ -58,6 +80,7 @@ struct CollideFrame {
   std::vector<double> b_dir_t;
   std::vector<uint8_t> b_matched;
   std::vector<Cone> b_dir_cone;  ///< fl(R u_i) in a's slab normals (both slab trees)
+  SlabPlan plan;                 ///< both slab trees: the node test's loops
 };
 
 /// R^T w, evaluated in double.

@@ -12,22 +12,22 @@
 #include <cmath>
 #include <cstddef>
 #include <type_traits>
+#include <vector>
 
 #include "bvkit/bvh.h"
 #include "collide/collide_frame.h"
 
 namespace bvkit::internal {
 
-/// An AABB/k-DOP node of a (a's frame): its slabs and its box (center, half).
-/// Intervals along the other tree's slab directions, filled on first use:
-/// a node stays current while the descent splits the other tree under it.
+/// An AABB/k-DOP node's intervals along the other tree's unmatched slab
+/// directions (SlabPlan's cones), filled on first use: a node stays current
+/// while the descent splits the other tree under it.
 struct IntervalCache {
-  static constexpr size_t kMax = 64;
-  IntervalCache() {}  // the arrays stay uninitialised: `have` says what is valid
-  uint64_t have = 0;
-  double l[kMax], h[kMax];
+  bool filled = false;
+  std::vector<double> l, h;
 };
 
+/// An AABB/k-DOP node of a (a's frame): its slabs and its box (center, half).
 struct SlabA {
   const float* lo;
   const float* hi;
@@ -84,16 +84,26 @@ struct SlabAGetter {
     return (double(u[axis[0]]) - l[axis[0]]) + (double(u[axis[1]]) - l[axis[1]]) + (double(u[axis[2]]) - l[axis[2]]);
   }
   SlabA operator()(size_t i) const {
+    SlabA v{nullptr, nullptr, {}, {}, nullptr};
+    Load(i, v);
+    return v;
+  }
+  /// operator() in place, the box written only when needed (the traversal's
+  /// hot path: no temporary to copy).
+  void Load(size_t i, SlabA& v) const {
     const float* l = lo + i * k;
     const float* u = hi + i * k;
-    SlabA v{l, u, {}, {}, nullptr};
-    if (!box) return v;
+    v.lo = l, v.hi = u;
+    if (!box) return;
     for (int c = 0; c < 3; ++c) {
       const double a = l[axis[c]], b = u[axis[c]];
       v.c[c] = 0.5 * (a + b);
       v.h[c] = 0.5 * (b - a);
     }
-    return v;
+  }
+  void Prefetch(size_t i) const {
+    __builtin_prefetch(lo + i * k);
+    __builtin_prefetch(hi + i * k);
   }
 };
 struct SlabBGetter {
@@ -109,17 +119,25 @@ struct SlabBGetter {
     return (double(u[axis[0]]) - l[axis[0]]) + (double(u[axis[1]]) - l[axis[1]]) + (double(u[axis[2]]) - l[axis[2]]);
   }
   SlabB operator()(size_t i) const {
+    SlabB v{nullptr, nullptr, {}, {}, {}, nullptr};
+    Load(i, v);
+    return v;
+  }
+  void Load(size_t i, SlabB& v) const {
     const float* l = lo + i * k;
     const float* u = hi + i * k;
-    SlabB v{l, u, {}, {}, {}, nullptr};
-    if (!box) return v;
+    v.lo = l, v.hi = u;
+    if (!box) return;
     for (int c = 0; c < 3; ++c) {
       const double a = l[axis[c]], b = u[axis[c]];
       v.cb[c] = 0.5 * (a + b);
       v.hb[c] = 0.5 * (b - a);
     }
     v.c = Apply(*m, v.cb);
-    return v;
+  }
+  void Prefetch(size_t i) const {
+    __builtin_prefetch(lo + i * k);
+    __builtin_prefetch(hi + i * k);
   }
 };
 struct BallGetter {
@@ -130,6 +148,8 @@ struct BallGetter {
     const Sphere& s = spheres[i];
     return {m ? Apply(*m, s.center) : s.center, s.radius};
   }
+  void Load(size_t i, Ball& v) const { v = (*this)(i); }
+  void Prefetch(size_t i) const { __builtin_prefetch(spheres + i); }
 };
 struct BoxGetter {
   const Obb* obbs;
@@ -151,6 +171,8 @@ struct BoxGetter {
     }
     return b;
   }
+  void Load(size_t i, Box& v) const { v = (*this)(i); }
+  void Prefetch(size_t i) const { __builtin_prefetch(obbs + i); }
 };
 
 // Projections: the volume's shadow on w lies in [mid - ext, mid + ext].
@@ -195,47 +217,6 @@ struct Faces {
     const Vec3* n = a_normals->data();
     for (size_t j = 0; j < ka; ++j) {
       if (AxisSeparates(f, n[j], x.lo[j], x.hi[j], y)) return true;
-    }
-    return false;
-  }
-  bool Separate(const CollideFrame& f, const SlabA& x, const SlabB& y) const {
-    // Locals: the cache stores below could otherwise alias the frame's arrays.
-    const int* match = f.a_match.data();
-    const double* shift = f.a_dir_t.data();
-    const float* xl = x.lo;
-    const float* xh = x.hi;
-    const float* yl = y.lo;
-    const float* yh = y.hi;
-    const double tau = f.tau;
-    for (size_t j = 0; j < ka; ++j) {
-      const int i = match[j];
-      double l, h;
-      if (i >= 0) {
-        l = double(yl[i]) + shift[j];
-        h = double(yh[i]) + shift[j];
-      } else if (j < IntervalCache::kMax && (y.cache->have >> j & 1)) {
-        l = y.cache->l[j], h = y.cache->h[j];
-      } else {
-        ConeInterval(f.a_dir_cone[j], yl, yh, l, h);  // b's support along R^T n_j
-        l += shift[j], h += shift[j];
-        if (j < IntervalCache::kMax) y.cache->l[j] = l, y.cache->h[j] = h, y.cache->have |= uint64_t{1} << j;
-      }
-      if (Apart(xl[j], xh[j], l, h, tau)) return true;
-    }
-    return false;
-  }
-  bool Separate(const CollideFrame& f, const SlabB& x, const SlabA& y) const {
-    for (size_t i = 0; i < kb; ++i) {
-      if (f.b_matched[i]) continue;
-      double l, h;
-      if (i < IntervalCache::kMax && (y.cache->have >> i & 1)) {
-        l = y.cache->l[i], h = y.cache->h[i];
-      } else {
-        ConeInterval(f.b_dir_cone[i], y.lo, y.hi, l, h);  // a's support along R u_i
-        if (i < IntervalCache::kMax) y.cache->l[i] = l, y.cache->h[i] = h, y.cache->have |= uint64_t{1} << i;
-      }
-      const double s = f.b_dir_t[i];
-      if (Apart(double(x.lo[i]) + s, double(x.hi[i]) + s, l, h, f.tau)) return true;
     }
     return false;
   }
@@ -291,7 +272,87 @@ bool SeparatedAlong(const CollideFrame& f, const Vec3& w, const X& x, const Y& y
   return Apart(mx - ex, mx + ex, my - ey, my + ey, f.tau);
 }
 
+/// A node's intervals along the cone directions (ConeInterval's sums, in
+/// the same order, so the same bits), plus each cone's shift when `shifted`.
+inline void FillCones(const SlabPlan::Cones& c, const float* lo, const float* hi, size_t k, bool shifted,
+                      IntervalCache& out) {
+  double v[2 * 64];
+  std::vector<double> big;
+  double* vals = v;
+  if (2 * k > 2 * 64) big.resize(2 * k), vals = big.data();
+  for (size_t e = 0; e < k; ++e) vals[e] = lo[e], vals[k + e] = hi[e];
+  const int* ih = c.ih.data();
+  const int* il = c.il.data();
+  const double* w = c.w.data();
+  const size_t n = c.size();
+  out.l.resize(n), out.h.resize(n);
+  for (size_t e = 0; e < n; ++e) {
+    double l = 0, h = 0;
+    for (int t = 0; t < 3; ++t) {
+      h += w[3 * e + t] * vals[ih[3 * e + t]];
+      l += w[3 * e + t] * vals[il[3 * e + t]];
+    }
+    if (shifted) l += c.t[e], h += c.t[e];
+    out.l[e] = l, out.h[e] = h;
+  }
+  out.filled = true;
+}
+
+/// Two slab nodes: every axis is evaluated without branching on the data
+/// (which axis separates is unpredictable), a's slabs and their matches
+/// first, then the cones, each group's intervals computed only when reached.
+inline bool SlabsDisjoint(const CollideFrame& f, const SlabA& x, const SlabB& y) {
+  const SlabPlan& p = f.plan;
+  const double tau = f.tau;
+  const float* xl = x.lo;
+  const float* xh = x.hi;
+  const float* yl = y.lo;
+  const float* yh = y.hi;
+  int apart = 0;
+  if (p.identity) {
+    const double* t = p.match_t.data();
+    const size_t k = p.match_t.size();
+    for (size_t j = 0; j < k; ++j) {
+      const double l = double(yl[j]) + t[j], h = double(yh[j]) + t[j];
+      apart |= int(xl[j] > h + tau) | int(l > xh[j] + tau);
+    }
+    return apart != 0;
+  }
+  const size_t nm = p.match_t.size();
+  for (size_t e = 0; e < nm; ++e) {
+    const int j = p.match_a[e], i = p.match_b[e];
+    const double l = double(yl[i]) + p.match_t[e], h = double(yh[i]) + p.match_t[e];
+    apart |= int(xl[j] > h + tau) | int(l > xh[j] + tau);
+  }
+  if (apart) return true;
+  if (p.a.size() > 0) {
+    IntervalCache& c = *y.cache;  // b's node along R^T n_j
+    if (!c.filled) FillCones(p.a, yl, yh, f.plan.kb, true, c);
+    const int* dir = p.a.dir.data();
+    for (size_t e = 0; e < p.a.size(); ++e) {
+      const int j = dir[e];
+      apart |= int(xl[j] > c.h[e] + tau) | int(c.l[e] > xh[j] + tau);
+    }
+    if (apart) return true;
+  }
+  if (p.b.size() > 0) {
+    IntervalCache& c = *x.cache;  // a's node along fl(R u_i)
+    if (!c.filled) FillCones(p.b, xl, xh, f.plan.ka, false, c);
+    const int* dir = p.b.dir.data();
+    const double* t = p.b.t.data();
+    for (size_t e = 0; e < p.b.size(); ++e) {
+      const int i = dir[e];
+      const double l = double(yl[i]) + t[e], h = double(yh[i]) + t[e];
+      apart |= int(l > c.h[e] + tau) | int(c.l[e] > h + tau);
+    }
+  }
+  return apart != 0;
+}
+
 /// Whether a's volume x and b's moved volume y are certainly disjoint.
+inline bool Disjoint(const CollideFrame& f, const Faces&, const SlabA& x, const SlabB& y) {
+  return SlabsDisjoint(f, x, y);
+}
 template <class X, class Y>
 bool Disjoint(const CollideFrame& f, const Faces& faces, const X& x, const Y& y) {
   if (faces.Separate(f, x, y) || faces.Separate(f, y, x)) return true;

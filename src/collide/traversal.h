@@ -39,6 +39,7 @@ struct LeafTriangles {
   std::vector<double> boxes;   ///< lo xyz, hi xyz per triangle
   std::vector<uint32_t> ids;   ///< original triangle index
   std::vector<uint32_t> verts; ///< 3 vertex indices per triangle
+  std::vector<TrianglePlane> planes;  ///< per triangle, for the exact test
 };
 
 void GatherLeaf(const MeshSide& side, uint32_t node, LeafTriangles& out);
@@ -65,6 +66,19 @@ inline bool BoxesTouch(const double* p, const double* q) {
   return p[0] <= q[3] && q[0] <= p[3] && p[1] <= q[4] && q[1] <= p[4] && p[2] <= q[5] && q[2] <= p[5];
 }
 
+/// The largest side of the box around two closed boxes: at least every
+/// |coordinate difference| between points of the two (rounding is monotone).
+inline double CommonExtent(const double* p, const double* q) {
+  double e = 0;
+  for (int c = 0; c < 3; ++c) {
+    const double lo = p[c] < q[c] ? p[c] : q[c];
+    const double hi = p[3 + c] > q[3 + c] ? p[3 + c] : q[3 + c];
+    const double d = hi - lo;
+    e = d > e ? d : e;
+  }
+  return e;
+}
+
 template <class GA, class GB>
 class Traversal {
  public:
@@ -87,16 +101,19 @@ class Traversal {
     }
     ++out.stats.node_tests;
     if (q_.frame->prune) {
-      if (i != cur_a_) va_ = ga_(i), cur_a_ = i, SetCache(va_, cache_a_);
-      if (j != cur_b_) vb_ = gb_(j), cur_b_ = j, SetCache(vb_, cache_b_);
+      if (i != cur_a_) ga_.Load(i, va_), cur_a_ = i, SetCache(va_, cache_a_);
+      if (j != cur_b_) gb_.Load(j, vb_), cur_b_ = j, SetCache(vb_, cache_b_);
       if (Disjoint(*q_.frame, faces_, va_, vb_)) return;
     }
     if (x.leaf() && y.leaf()) {
       LeafPair(i, j, out);
     } else if (y.leaf() || (!x.leaf() && SplitA(i, j))) {
-      push(i + 1, j), push(x.right, j);
+      // The far child's volume is fetched while the near one is tested.
+      ga_.Prefetch(x.right), __builtin_prefetch(na_ + x.right);
+      push(x.right, j), push(i + 1, j);
     } else {
-      push(i, j + 1), push(i, y.right);
+      gb_.Prefetch(y.right), __builtin_prefetch(nb_ + y.right);
+      push(i, y.right), push(i, j + 1);
     }
   }
 
@@ -125,7 +142,10 @@ class Traversal {
         if (!BoxesTouch(bp, &lb_.boxes[6 * r])) continue;
         if (q_.self && SharesVertex(&la_.verts[3 * p], &lb_.verts[3 * r])) continue;
         ++out.stats.triangle_tests;
-        if (!TrianglesIntersect(&la_.corners[3 * p], &lb_.corners[3 * r])) continue;
+        if (!TrianglesIntersect(&la_.corners[3 * p], la_.planes[p], &lb_.corners[3 * r], lb_.planes[r],
+                                CommonExtent(bp, &lb_.boxes[6 * r]))) {
+          continue;
+        }
         uint32_t u = la_.ids[p], v = lb_.ids[r];
         if (q_.self && v < u) std::swap(u, v);
         out.pairs.push_back({u, v});
@@ -144,7 +164,7 @@ class Traversal {
   template <class V>
   static void SetCache(V& v, IntervalCache& c) {
     if constexpr (std::is_same_v<V, SlabA> || std::is_same_v<V, SlabB>) {
-      c.have = 0;
+      c.filled = false;
       v.cache = &c;
     }
   }

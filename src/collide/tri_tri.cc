@@ -264,25 +264,79 @@ bool CrossingTrianglesIntersect(const Vec3 p_in[3], const Vec3 q_in[3], const in
   return Orient3d(p[0], p[1], q[0], q[1]) <= 0 && Orient3d(p[0], p[2], q[2], q[0]) <= 0;
 }
 
-}  // namespace
-
-bool TrianglesIntersect(const Vec3 p[3], const Vec3 q[3]) {
-  const Orient3dPlane p_plane(p[0], p[1], p[2]);
-  const int sq[3] = {p_plane.Sign(q[0]), p_plane.Sign(q[1]), p_plane.Sign(q[2])};
+/// The decision once q's signs against p's plane are known; signs_p fills
+/// p's against q's plane (asked only when needed).
+template <class SignsP>
+bool IntersectGivenSigns(const Vec3 p[3], const Vec3 q[3], const int sq[3], SignsP&& signs_p) {
   if (sq[0] == sq[1] && sq[1] == sq[2]) {
     if (sq[0] != 0) return false;
     // p is degenerate, or q lies in p's plane.
     return HullsIntersect(Classify(p), p, Classify(q), q);
   }
   // p is non-degenerate (a degenerate p has every point on its "plane").
-  const Orient3dPlane q_plane(q[0], q[1], q[2]);
-  const int sp[3] = {q_plane.Sign(p[0]), q_plane.Sign(p[1]), q_plane.Sign(p[2])};
+  int sp[3];
+  signs_p(sp);
   if (sp[0] == sp[1] && sp[1] == sp[2]) {
     if (sp[0] != 0) return false;
     // All of p on q's plane while q crosses p's: q is degenerate.
     return HullsIntersect(Classify(q), q, Hull{2, p[0], p[1]}, p);
   }
   return CrossingTrianglesIntersect(p, q, sp, sq);
+}
+
+/// Orient3d(t0, t1, t2, d) by the precomputed plane, decided by `bound`
+/// where it can be, else by Orient3d itself.
+int PlaneSign(const Vec3 t[3], const TrianglePlane& pl, double bound, const Vec3& d) {
+  const double wx = d.x - t[0].x, wy = d.y - t[0].y, wz = d.z - t[0].z;
+  const double det = wx * pl.m[0] + wy * pl.m[1] + wz * pl.m[2];
+  if (det > bound) return 1;
+  if (-det > bound) return -1;
+  return Orient3d(t[0], t[1], t[2], d);
+}
+
+/// The filter bound for Orient3d(t0, t1, t2, d) with every |d - t0| coordinate
+/// at most `extent` (docs/collide.md): kFactor extent pm_sum, plus the underflow term.
+double PlaneBound(const TrianglePlane& pl, double extent) {
+  return Orient3dPlane::kFactor * (extent * pl.pm_sum) + (3.0 * extent + 2.0) * Orient3dPlane::kUnderflowSlack;
+}
+
+}  // namespace
+
+bool TrianglesIntersect(const Vec3 p[3], const Vec3 q[3]) {
+  const Orient3dPlane p_plane(p[0], p[1], p[2]);
+  const int sq[3] = {p_plane.Sign(q[0]), p_plane.Sign(q[1]), p_plane.Sign(q[2])};
+  return IntersectGivenSigns(p, q, sq, [&](int sp[3]) {
+    const Orient3dPlane q_plane(q[0], q[1], q[2]);
+    for (int i = 0; i < 3; ++i) sp[i] = q_plane.Sign(p[i]);
+  });
+}
+
+TrianglePlane MakeTrianglePlane(const Vec3 t[3]) {
+  // Orient3dPlane's formulas, so the determinant is computed the same way.
+  const Vec3& a = t[0];
+  const Vec3& b = t[1];
+  const Vec3& c = t[2];
+  const double ux = b.x - a.x, uy = b.y - a.y, uz = b.z - a.z;
+  const double vx = c.x - a.x, vy = c.y - a.y, vz = c.z - a.z;
+  TrianglePlane pl;
+  pl.m[0] = uy * vz - uz * vy;
+  pl.m[1] = uz * vx - ux * vz;
+  pl.m[2] = ux * vy - uy * vx;
+  const double p0 = std::fabs(uy * vz) + std::fabs(uz * vy);
+  const double p1 = std::fabs(uz * vx) + std::fabs(ux * vz);
+  const double p2 = std::fabs(ux * vy) + std::fabs(uy * vx);
+  pl.pm_sum = (p0 + p1) + p2;
+  return pl;
+}
+
+bool TrianglesIntersect(const Vec3 p[3], const TrianglePlane& pp, const Vec3 q[3], const TrianglePlane& pq,
+                        double extent) {
+  const double bp = PlaneBound(pp, extent);
+  const int sq[3] = {PlaneSign(p, pp, bp, q[0]), PlaneSign(p, pp, bp, q[1]), PlaneSign(p, pp, bp, q[2])};
+  return IntersectGivenSigns(p, q, sq, [&](int sp[3]) {
+    const double bq = PlaneBound(pq, extent);
+    for (int i = 0; i < 3; ++i) sp[i] = PlaneSign(q, pq, bq, p[i]);
+  });
 }
 
 }  // namespace bvkit::internal

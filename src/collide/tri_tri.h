@@ -18,4 +18,21 @@ namespace bvkit::internal {
 /// Orient3d or Orient2d (predicates.h). Finite coordinates only.
 bool TrianglesIntersect(const Vec3 p[3], const Vec3 q[3]);
 
+/// A triangle's plane, computed once for many tests: the normal
+/// (t1 - t0) x (t2 - t0) as Orient3dPlane computes it, and the sum of the
+/// magnitudes of its six products (what the filter's permanent is made of).
+struct TrianglePlane {
+  double m[3];
+  double pm_sum;
+};
+TrianglePlane MakeTrianglePlane(const Vec3 t[3]);
+
+/// TrianglesIntersect(p, q), the same answer, with both planes precomputed
+/// and one filter bound per direction instead of one per vertex: `extent`
+/// must be at least every |coordinate difference| between two of the six
+/// vertices (the largest side of their common box; docs/collide.md derives
+/// the bound). Where that bound cannot decide a sign, Orient3d does.
+bool TrianglesIntersect(const Vec3 p[3], const TrianglePlane& pp, const Vec3 q[3], const TrianglePlane& pq,
+                        double extent);
+
 }  // namespace bvkit::internal

@@ -54,8 +54,30 @@ std::string Describe(const Tri& p, const Tri& q) {
   return s;
 }
 
+/// The largest coordinate range over the six vertices: the smallest extent
+/// the plane-based TrianglesIntersect may be given (the tightest filter bound).
+double ExtentOf(const Vec3 a[3], const Vec3 b[3]) {
+  double e = 0;
+  for (int c = 0; c < 3; ++c) {
+    double lo = a[0][c], hi = a[0][c];
+    for (int i = 0; i < 3; ++i) {
+      lo = std::min({lo, a[i][c], b[i][c]});
+      hi = std::max({hi, a[i][c], b[i][c]});
+    }
+    e = std::max(e, hi - lo);
+  }
+  return e;
+}
+
+/// TrianglesIntersect with precomputed planes and the tightest extent.
+bool PlaneTrianglesIntersect(const Vec3 a[3], const Vec3 b[3]) {
+  return internal::TrianglesIntersect(a, internal::MakeTrianglePlane(a), b, internal::MakeTrianglePlane(b),
+                                      ExtentOf(a, b));
+}
+
 /// TrianglesIntersect on every ordering: both argument orders, every
-/// permutation of each triangle's vertices (36 x 2 calls), which must all agree.
+/// permutation of each triangle's vertices (36 x 2 calls), which must all agree;
+/// the same for the plane-based entry (its filter bound is the one under test).
 ::testing::AssertionResult AgreesWithOracle(const Tri& p, const Tri& q, bool* answer = nullptr) {
   const bool expected = RationalTrianglesIntersect(p.v, q.v);
   if (answer) *answer = expected;
@@ -69,6 +91,12 @@ std::string Describe(const Tri& p, const Tri& q) {
         if (got != expected) {
           return ::testing::AssertionFailure() << "TrianglesIntersect says " << got << ", exact " << expected
                                                << " for " << Describe(p, q) << (swap ? " (swapped)" : "");
+        }
+        const bool planes = swap ? PlaneTrianglesIntersect(b, a) : PlaneTrianglesIntersect(a, b);
+        if (planes != expected) {
+          return ::testing::AssertionFailure() << "TrianglesIntersect with planes says " << planes << ", exact "
+                                               << expected << " for " << Describe(p, q)
+                                               << (swap ? " (swapped)" : "");
         }
       }
     }
@@ -362,6 +390,42 @@ TEST(TriTri, NearlyCoplanarPairsUlpsApart) {
     }
   }
   EXPECT_GT(changes, 0);  // some nudges do flip the answer
+}
+
+TEST(TriTri, PlaneFilterDecidesClearPairsAndFallsBackOnTouchingOnes) {
+  // Clear pairs are decided by the per-pair bound alone; exactly touching or
+  // coplanar ones (a zero determinant) always reach the exact path.
+  const Tri p{{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)}};
+  const Tri crossing{{Vec3(0.2, 0.2, -1), Vec3(0.3, 0.2, 1), Vec3(0.2, 0.3, 1)}};
+  const Tri above{{Vec3(0.2, 0.2, 0.5), Vec3(0.3, 0.2, 1), Vec3(0.2, 0.3, 1)}};
+  const Tri touching{{Vec3(0.2, 0.2, 0), Vec3(0.3, 0.2, 1), Vec3(0.2, 0.3, 1)}};
+  const Tri coplanar{{Vec3(0.5, 0.5, 0), Vec3(2, 0.5, 0), Vec3(0.5, 2, 0)}};
+  for (const Tri* q : {&crossing, &above}) {
+    const uint64_t before = internal::ThreadPredicateFallbacks().expansion;
+    EXPECT_EQ(PlaneTrianglesIntersect(p.v, q->v), q == &crossing);
+    EXPECT_EQ(internal::ThreadPredicateFallbacks().expansion, before);
+  }
+  for (const Tri* q : {&touching, &coplanar}) {
+    const uint64_t before = internal::ThreadPredicateFallbacks().expansion;
+    EXPECT_TRUE(PlaneTrianglesIntersect(p.v, q->v));
+    EXPECT_GT(internal::ThreadPredicateFallbacks().expansion, before);
+  }
+  // Near-touching: the lone vertex 1..4 ulps off the plane, at coordinates
+  // up to 2^20 (the bound scales with the extent): decided exactly.
+  Rng rng(31);
+  for (int i = 0; i < 200; ++i) {
+    const double scale = std::ldexp(1.0, int(rng.Uniform(-20, 20)));
+    Tri a, b;
+    // a tilted, b's first vertex on a's plane up to rounding (inside a, or
+    // beyond one of its edges), then nudged by 0..4 ulps along z.
+    for (int k = 0; k < 3; ++k) a.v[k] = RandomPoint(rng, -1, 1) * scale;
+    const double s1 = rng.Uniform(-0.2, 0.7), t1 = rng.Uniform(-0.2, 0.7);
+    b.v[0] = a.v[0] + (a.v[1] - a.v[0]) * s1 + (a.v[2] - a.v[0]) * t1;
+    b.v[1] = b.v[0] + RandomPoint(rng, -1, 1) * scale;
+    b.v[2] = b.v[0] + RandomPoint(rng, -1, 1) * scale;
+    for (int u = 0; u < int(i % 5); ++u) b.v[0].z = std::nextafter(b.v[0].z, i % 2 ? 4 * scale : -4 * scale);
+    ASSERT_TRUE(AgreesWithOracle(a, b)) << i;
+  }
 }
 
 TEST(TriTri, MagnitudesSpanningTheWholeDoubleRange) {
