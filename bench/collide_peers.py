@@ -1,9 +1,12 @@
-"""bvkit.collide against python-fcl (OBBRSS) on a mesh and its shifted copy.
+"""bvkit.collide against python-fcl (OBBRSS) and trueform on a mesh and its shifted copy.
 
 Interleaved rounds, median of 7, one thread, process CPU time of the call
 (python-fcl's includes making its contact objects); the pair sets are compared.
-Usage: python bench/collide_peers.py [mesh.ply]  (default: hand.ply under
-BVKIT_MESHES). Needs trimesh and python-fcl (pip install python-fcl).
+Also the first hit: bvkit's collide(first=True) against trueform's any-hit
+intersects (its trees built beforehand). Usage: python bench/collide_peers.py
+[mesh.ply]  (default: hand.ply under BVKIT_MESHES). Needs trimesh; python-fcl
+(pip install python-fcl) and trueform (pip install trueform: benchmark use
+only, its licence is non-commercial) are timed where installed.
 """
 
 from __future__ import annotations
@@ -59,6 +62,26 @@ def main():
         rows.append(("python-fcl OBBRSS", run_fcl, lambda r: {(c.b1, c.b2) for c in r.contacts}))
     except ImportError:
         print("python-fcl not installed: bvkit only")
+    firsts = []
+    try:
+        import trueform as tf
+
+        ta = tf.Mesh(f.astype(np.int32), v)
+        tb = tf.Mesh(f.astype(np.int32), v)
+        tb.transformation = np.array(
+            [[1, 0, 0, shift], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]], dtype=np.float64
+        )
+        ta.build_tree(), tb.build_tree()
+        rows.append(
+            (
+                "trueform float64",
+                lambda: tf.gather_intersecting_ids(ta, tb),
+                lambda r: {tuple(p) for p in np.asarray(r).tolist()},
+            )
+        )
+        firsts.append(("trueform intersects", lambda: tf.intersects(ta, tb)))
+    except ImportError:
+        print("trueform not installed")
     for bv in ("kdop18", "kdop26", "obb:dito26"):
         a, b = bvkit.bvh(v, f, bv=bv, threads=1), bvkit.bvh(v, f, bv=bv, threads=1)
         rows.append(
@@ -70,6 +93,14 @@ def main():
                 lambda r: {tuple(p) for p in r.tolist()},
             )
         )
+        firsts.append(
+            (
+                f"bvkit {bv} first",
+                lambda a=a, b=b: bvkit.collide(
+                    a, b, transform=(np.eye(3), (shift, 0, 0)), first=True, threads=1
+                ),
+            )
+        )
     results = {name: [] for name, _, _ in rows}
     sets = {}
     for _ in range(7):  # interleaved rounds; the call alone is timed, the pair set made after
@@ -77,6 +108,12 @@ def main():
             ms, _, _, out = cpu_ms(fn, reps=1)
             results[name].append(ms)
             sets[name] = as_set(out)
+    first_ms = {name: [] for name, _ in firsts}
+    for _ in range(7):  # interleaved; each value the median of 20 calls (one call is ~0.1 ms)
+        for name, fn in firsts:
+            assert fn()
+            ms, _, _, _ = cpu_ms(fn, reps=20)
+            first_ms[name].append(ms)
     base = sets[rows[-1][0]]
     for name, _, _ in rows:
         t = results[name]
@@ -86,6 +123,9 @@ def main():
             f"{len(sets[name])} pairs"
             f"  (+{extra} / -{missing} vs bvkit)"
         )
+    for name, _ in firsts:
+        t = first_ms[name]
+        print(f"{name:26s} {np.median(t):8.4f} ms ({min(t):.4f}-{max(t):.4f})")
 
 
 if __name__ == "__main__":

@@ -274,33 +274,73 @@ bool SeparatedAlong(const CollideFrame& f, const Vec3& w, const X& x, const Y& y
 
 /// A node's intervals along the cone directions (ConeInterval's sums, in
 /// the same order, so the same bits), plus each cone's shift when `shifted`.
+/// out's arrays hold c.size() values (sized by the traversal).
 inline void FillCones(const SlabPlan::Cones& c, const float* lo, const float* hi, size_t k, bool shifted,
                       IntervalCache& out) {
-  double v[2 * 64];
+  double small[2 * 32];
   std::vector<double> big;
-  double* vals = v;
-  if (2 * k > 2 * 64) big.resize(2 * k), vals = big.data();
-  for (size_t e = 0; e < k; ++e) vals[e] = lo[e], vals[k + e] = hi[e];
+  double* vals = small;
+  if (k > 32) big.resize(2 * k), vals = big.data();
+  for (size_t e = 0; e < k; ++e) vals[e] = lo[e];
+  for (size_t e = 0; e < k; ++e) vals[k + e] = hi[e];
   const int* ih = c.ih.data();
   const int* il = c.il.data();
   const double* w = c.w.data();
+  const double* t = c.t.data();
+  double* ol = out.l.data();
+  double* oh = out.h.data();
   const size_t n = c.size();
-  out.l.resize(n), out.h.resize(n);
   for (size_t e = 0; e < n; ++e) {
-    double l = 0, h = 0;
-    for (int t = 0; t < 3; ++t) {
-      h += w[3 * e + t] * vals[ih[3 * e + t]];
-      l += w[3 * e + t] * vals[il[3 * e + t]];
-    }
-    if (shifted) l += c.t[e], h += c.t[e];
-    out.l[e] = l, out.h[e] = h;
+    const double* we = w + 3 * e;
+    const int* he = ih + 3 * e;
+    const int* le = il + 3 * e;
+    double h = ((0.0 + we[0] * vals[he[0]]) + we[1] * vals[he[1]]) + we[2] * vals[he[2]];
+    double l = ((0.0 + we[0] * vals[le[0]]) + we[1] * vals[le[1]]) + we[2] * vals[le[2]];
+    if (shifted) l += t[e], h += t[e];
+    ol[e] = l, oh[e] = h;
   }
   out.filled = true;
 }
 
+/// Whether one of a's directions separates (b's node bounded by its cones).
+inline int ACones(const CollideFrame& f, const SlabA& x, const SlabB& y) {
+  const SlabPlan& p = f.plan;
+  IntervalCache& c = *y.cache;  // b's node along R^T n_j
+  if (!c.filled) FillCones(p.a, y.lo, y.hi, p.kb, true, c);
+  const int* dir = p.a.dir.data();
+  const double* cl = c.l.data();
+  const double* ch = c.h.data();
+  const double tau = f.tau;
+  int apart = 0;
+  for (size_t e = 0; e < p.a.size(); ++e) {
+    const int j = dir[e];
+    apart |= int(x.lo[j] > ch[e] + tau) | int(cl[e] > x.hi[j] + tau);
+  }
+  return apart;
+}
+/// Whether one of b's unmatched directions separates (a's node by its cones).
+inline int BCones(const CollideFrame& f, const SlabA& x, const SlabB& y) {
+  const SlabPlan& p = f.plan;
+  IntervalCache& c = *x.cache;  // a's node along fl(R u_i)
+  if (!c.filled) FillCones(p.b, x.lo, x.hi, p.ka, false, c);
+  const int* dir = p.b.dir.data();
+  const double* t = p.b.t.data();
+  const double* cl = c.l.data();
+  const double* ch = c.h.data();
+  const double tau = f.tau;
+  int apart = 0;
+  for (size_t e = 0; e < p.b.size(); ++e) {
+    const int i = dir[e];
+    const double l = double(y.lo[i]) + t[e], h = double(y.hi[i]) + t[e];
+    apart |= int(l > ch[e] + tau) | int(cl[e] > h + tau);
+  }
+  return apart;
+}
+
 /// Two slab nodes: every axis is evaluated without branching on the data
 /// (which axis separates is unpredictable), a's slabs and their matches
-/// first, then the cones, each group's intervals computed only when reached.
+/// first, then the cones, the group whose intervals are at hand before the
+/// one that must compute them.
 inline bool SlabsDisjoint(const CollideFrame& f, const SlabA& x, const SlabB& y) {
   const SlabPlan& p = f.plan;
   const double tau = f.tau;
@@ -325,28 +365,11 @@ inline bool SlabsDisjoint(const CollideFrame& f, const SlabA& x, const SlabB& y)
     apart |= int(xl[j] > h + tau) | int(l > xh[j] + tau);
   }
   if (apart) return true;
-  if (p.a.size() > 0) {
-    IntervalCache& c = *y.cache;  // b's node along R^T n_j
-    if (!c.filled) FillCones(p.a, yl, yh, f.plan.kb, true, c);
-    const int* dir = p.a.dir.data();
-    for (size_t e = 0; e < p.a.size(); ++e) {
-      const int j = dir[e];
-      apart |= int(xl[j] > c.h[e] + tau) | int(c.l[e] > xh[j] + tau);
-    }
-    if (apart) return true;
+  const bool has_a = p.a.size() > 0, has_b = p.b.size() > 0;
+  if (has_a && has_b && !y.cache->filled && x.cache->filled) {
+    return BCones(f, x, y) || ACones(f, x, y);
   }
-  if (p.b.size() > 0) {
-    IntervalCache& c = *x.cache;  // a's node along fl(R u_i)
-    if (!c.filled) FillCones(p.b, xl, xh, f.plan.ka, false, c);
-    const int* dir = p.b.dir.data();
-    const double* t = p.b.t.data();
-    for (size_t e = 0; e < p.b.size(); ++e) {
-      const int i = dir[e];
-      const double l = double(yl[i]) + t[e], h = double(yh[i]) + t[e];
-      apart |= int(l > c.h[e] + tau) | int(c.l[e] > h + tau);
-    }
-  }
-  return apart != 0;
+  return (has_a && ACones(f, x, y)) || (has_b && BCones(f, x, y));
 }
 
 /// Whether a's volume x and b's moved volume y are certainly disjoint.

@@ -83,7 +83,11 @@ template <class GA, class GB>
 class Traversal {
  public:
   Traversal(const QueryShared& q, const GA& ga, const GB& gb, const Faces& faces)
-      : q_(q), ga_(ga), gb_(gb), faces_(faces), na_(q.a.tree->nodes().data()), nb_(q.b.tree->nodes().data()) {}
+      : q_(q), ga_(ga), gb_(gb), faces_(faces), na_(q.a.tree->nodes().data()), nb_(q.b.tree->nodes().data()) {
+    // Slab trees: a's node gets intervals along b's cones, b's along a's.
+    cache_a_.l.resize(q.frame->plan.b.size()), cache_a_.h.resize(q.frame->plan.b.size());
+    cache_b_.l.resize(q.frame->plan.a.size()), cache_b_.h.resize(q.frame->plan.a.size());
+  }
 
   /// Handles the pair (i, j): prunes it, tests a leaf pair, or pushes the
   /// child pairs through push(i', j').
@@ -119,13 +123,18 @@ class Traversal {
 
   /// Depth-first from (i, j).
   void Run(uint32_t i, uint32_t j, TaskResult& out) {
-    stack_.clear();
-    stack_.push_back({i, j});
-    auto push = [this](uint32_t u, uint32_t v) { stack_.push_back({u, v}); };
-    while (!stack_.empty()) {
+    // An index into a vector sized ahead and grown by doubling: the push
+    // stays inline (vector::push_back was not inlined here).
+    if (stack_.size() < 64) stack_.resize(64);
+    size_t top = 0;
+    stack_[top++] = {i, j};
+    auto push = [this, &top](uint32_t u, uint32_t v) {
+      if (top == stack_.size()) stack_.resize(2 * top);
+      stack_[top++] = {u, v};
+    };
+    while (top > 0) {
       if (q_.first && q_.found->load(std::memory_order_relaxed)) return;
-      const NodePair p = stack_.back();
-      stack_.pop_back();
+      const NodePair p = stack_[--top];
       Process(p.a, p.b, out, push);
     }
   }
