@@ -64,7 +64,6 @@ void GatherTyped(const MeshSide& side, const uint32_t* faces, size_t count, Leaf
       b[d] = z < lo ? z : lo;
       b[3 + d] = z > hi ? z : hi;
     }
-    out.planes[p] = MakeTrianglePlane(c);
   }
 }
 
@@ -92,6 +91,7 @@ void GatherLeaf(const MeshSide& side, uint32_t node, LeafTriangles& out) {
   out.ids.resize(count);
   out.verts.resize(3 * count);
   out.planes.resize(count);
+  out.plane_made.assign(count, 0);  // made when a pair first needs it (most leaves' boxes miss)
   const uint32_t* faces = t.faces().data() + 3 * size_t(n.first);
   if (side.vertices.type == ScalarType::kFloat32) {
     GatherType<float>(side, faces, count, out);

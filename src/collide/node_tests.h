@@ -176,23 +176,26 @@ struct BoxGetter {
 };
 
 // Projections: the volume's shadow on w lies in [mid - ext, mid + ext].
-inline void Proj(const CollideFrame&, const SlabA& v, const Vec3& w, double& mid, double& ext) {
+// Always inlined: a few flops each, called twice per axis in the node tests
+// (GCC 12 stopped inlining Proj(Ball) when this header grew: spheres 15% slower).
+#define BVKIT_PROJ_INLINE inline __attribute__((always_inline))
+BVKIT_PROJ_INLINE void Proj(const CollideFrame&, const SlabA& v, const Vec3& w, double& mid, double& ext) {
   mid = Dot(w, v.c);
   ext = AbsDot(w, v.h);
 }
-inline void Proj(const CollideFrame& f, const SlabB& v, const Vec3& w, double& mid, double& ext) {
+BVKIT_PROJ_INLINE void Proj(const CollideFrame& f, const SlabB& v, const Vec3& w, double& mid, double& ext) {
   mid = Dot(w, v.c);
   ext = AbsDot(TransposeApply(f.motion, w), v.hb);  // the support of R B along w is B's along R^T w
 }
-inline void Proj(const CollideFrame&, const QueryKdop& v, const Vec3& w, double& mid, double& ext) {
+BVKIT_PROJ_INLINE void Proj(const CollideFrame&, const QueryKdop& v, const Vec3& w, double& mid, double& ext) {
   mid = Dot(w, v.c);
   ext = AbsDot(w, v.h);
 }
-inline void Proj(const CollideFrame&, const Ball& v, const Vec3& w, double& mid, double& ext) {
+BVKIT_PROJ_INLINE void Proj(const CollideFrame&, const Ball& v, const Vec3& w, double& mid, double& ext) {
   mid = Dot(w, v.c);
   ext = v.r * Length(w);
 }
-inline void Proj(const CollideFrame&, const Box& v, const Vec3& w, double& mid, double& ext) {
+BVKIT_PROJ_INLINE void Proj(const CollideFrame&, const Box& v, const Vec3& w, double& mid, double& ext) {
   mid = Dot(w, v.c);
   ext = v.h[0] * std::fabs(Dot(w, v.ax[0])) + v.h[1] * std::fabs(Dot(w, v.ax[1])) +
         v.h[2] * std::fabs(Dot(w, v.ax[2]));

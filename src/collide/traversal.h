@@ -39,7 +39,12 @@ struct LeafTriangles {
   std::vector<double> boxes;   ///< lo xyz, hi xyz per triangle
   std::vector<uint32_t> ids;   ///< original triangle index
   std::vector<uint32_t> verts; ///< 3 vertex indices per triangle
-  std::vector<TrianglePlane> planes;  ///< per triangle, for the exact test
+  std::vector<TrianglePlane> planes;  ///< per triangle, for the exact test (made on first use)
+  std::vector<uint8_t> plane_made;    ///< whether planes[p] is made
+  const TrianglePlane& Plane(size_t p) {
+    if (!plane_made[p]) planes[p] = MakeTrianglePlane(&corners[3 * p]), plane_made[p] = 1;
+    return planes[p];
+  }
 };
 
 void GatherLeaf(const MeshSide& side, uint32_t node, LeafTriangles& out);
@@ -151,7 +156,7 @@ class Traversal {
         if (!BoxesTouch(bp, &lb_.boxes[6 * r])) continue;
         if (q_.self && SharesVertex(&la_.verts[3 * p], &lb_.verts[3 * r])) continue;
         ++out.stats.triangle_tests;
-        if (!TrianglesIntersect(&la_.corners[3 * p], la_.planes[p], &lb_.corners[3 * r], lb_.planes[r],
+        if (!TrianglesIntersect(&la_.corners[3 * p], la_.Plane(p), &lb_.corners[3 * r], lb_.Plane(r),
                                 CommonExtent(bp, &lb_.boxes[6 * r]))) {
           continue;
         }
