@@ -82,7 +82,7 @@ def main():
         firsts.append(("trueform intersects", lambda: tf.intersects(ta, tb)))
     except ImportError:
         print("trueform not installed")
-    for bv in ("kdop18", "kdop26", "obb:dito26"):
+    for bv in ("aabb", "kdop18", "kdop26", "obb:dito26"):
         a, b = bvkit.bvh(v, f, bv=bv, threads=1), bvkit.bvh(v, f, bv=bv, threads=1)
         rows.append(
             (

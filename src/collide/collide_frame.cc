@@ -223,8 +223,14 @@ CollideFrame MakeCollideFrame(const Bvh& a, const Bvh& b, const RigidMotion* b_t
     }
   }
   if (f.fa.slabs && f.fb.slabs) {
-    for (const Vec3& d : f.a_dir_in_b) f.a_dir_cone.push_back(Decompose(d, b.slab_normals(), f.fb.axis));
-    for (const Vec3& w : f.b_dir_in_a) f.b_dir_cone.push_back(Decompose(w, a.slab_normals(), f.fa.axis));
+    // Only the unmatched directions need a cone (Decompose is most of a
+    // first-hit query's setup: 56 small solves a direction).
+    for (size_t j = 0; j < f.a_dir_in_b.size(); ++j) {
+      f.a_dir_cone.push_back(f.a_match[j] >= 0 ? Cone{} : Decompose(f.a_dir_in_b[j], b.slab_normals(), f.fb.axis));
+    }
+    for (size_t i = 0; i < f.b_dir_in_a.size(); ++i) {
+      f.b_dir_cone.push_back(f.b_matched[i] ? Cone{} : Decompose(f.b_dir_in_a[i], a.slab_normals(), f.fa.axis));
+    }
     MakeSlabPlan(f, a.slab_count(), b.slab_count());
   }
   return f;
