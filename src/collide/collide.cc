@@ -156,9 +156,9 @@ void DispatchB(const QueryShared& q, const CollideFrame& f, const GA& ga, const 
                          {f.fb.axis[0], f.fb.axis[1], f.fb.axis[2]}, &f.motion, !f.fa.slabs};
     RunTyped(q, ga, gb, faces, threads, out);
   } else if (f.fb.kind == BvhVolume::Kind::kSphere) {
-    RunTyped(q, ga, BallGetter{b.spheres().data(), &f.motion}, faces, threads, out);
+    RunTyped(q, ga, BallGetter{b.spheres().data(), &f.motion, f.fb.magnitude}, faces, threads, out);
   } else {
-    RunTyped(q, ga, BoxGetter{b.obbs().data(), &f.motion}, faces, threads, out);
+    RunTyped(q, ga, BoxGetter{b.obbs().data(), &f.motion, f.fb.magnitude}, faces, threads, out);
   }
 }
 
@@ -171,9 +171,9 @@ TaskResult Query(const QueryShared& q, const CollideFrame& f, int threads) {
                          {f.fa.axis[0], f.fa.axis[1], f.fa.axis[2]}, !f.fb.slabs};
     DispatchB(q, f, ga, faces, threads, out);
   } else if (f.fa.kind == BvhVolume::Kind::kSphere) {
-    DispatchB(q, f, BallGetter{a.spheres().data(), nullptr}, faces, threads, out);
+    DispatchB(q, f, BallGetter{a.spheres().data(), nullptr, f.fa.magnitude}, faces, threads, out);
   } else {
-    DispatchB(q, f, BoxGetter{a.obbs().data(), nullptr}, faces, threads, out);
+    DispatchB(q, f, BoxGetter{a.obbs().data(), nullptr, f.fa.magnitude}, faces, threads, out);
   }
   return out;
 }

@@ -145,20 +145,16 @@ TreeFacts MakeTreeFacts(const Bvh& tree, const char* name) {
       mag = std::max({mag, std::fabs(lo), std::fabs(hi)});
     }
     (void)k;
-  } else if (f.kind == BvhVolume::Kind::kSphere) {
-    // Spheres do not nest, so every node is looked at.
-    for (const Sphere& s : tree.spheres()) {
-      const double m = MaxAbs(s.center) + std::fabs(s.radius);
-      finite = finite && std::isfinite(m);
-      mag = std::max(mag, m);
-    }
   } else {
-    for (const Obb& o : tree.obbs()) {
-      const double m = MaxAbs(o.center) + std::fabs(o.half_extents.x) + std::fabs(o.half_extents.y) +
-                       std::fabs(o.half_extents.z);
-      finite = finite && std::isfinite(m);
-      mag = std::max(mag, m);
-    }
+    // Spheres and OBBs do not nest, and scanning every node was most of a
+    // first-hit query (3.3 ms for hand's OBB tree): the bound comes from the
+    // root, and the getters mark any node above it, which is then never
+    // pruned against (node_tests.h, Bounded).
+    double m = 0;
+    if (f.kind == BvhVolume::Kind::kSphere && !tree.spheres().empty()) m = VolumeMagnitude(tree.spheres()[0]);
+    if (f.kind == BvhVolume::Kind::kObb && !tree.obbs().empty()) m = VolumeMagnitude(tree.obbs()[0]);
+    finite = std::isfinite(m);
+    mag = 4.0 * m;
   }
   f.magnitude = mag;
   f.finite = finite;

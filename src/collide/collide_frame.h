@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -29,12 +30,26 @@ struct Cone {
 /// holds +x, +y, +z at axis[]).
 Cone Decompose(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3]);
 
+/// The bound on |coordinate| of a sphere or OBB node's points used by
+/// TreeFacts::magnitude (computed the same way where nodes are checked).
+inline double VolumeMagnitude(const Sphere& s) {
+  return std::fmax(std::fmax(std::fabs(s.center.x), std::fabs(s.center.y)), std::fabs(s.center.z)) +
+         std::fabs(s.radius);
+}
+inline double VolumeMagnitude(const Obb& o) {
+  return std::fmax(std::fmax(std::fabs(o.center.x), std::fabs(o.center.y)), std::fabs(o.center.z)) +
+         std::fabs(o.half_extents.x) + std::fabs(o.half_extents.y) + std::fabs(o.half_extents.z);
+}
+
 /// Per-tree facts the node tests need.
 struct TreeFacts {
   BvhVolume::Kind kind = BvhVolume::Kind::kAabb;
   bool slabs = false;    ///< AABB or k-DOP
   int axis[3] = {0, 1, 2};  ///< slab trees: the slabs along +x, +y, +z (the node's box)
-  double magnitude = 0;  ///< bound on |coordinate| of every point of every node volume
+  /// Bound on |coordinate| of every point of every node volume the node tests
+  /// prune with: slab trees, the root box; sphere and OBB trees, 4 times the
+  /// root's VolumeMagnitude, and a node above it is never pruned against.
+  double magnitude = 0;
   bool finite = true;
 };
 

@@ -46,6 +46,7 @@ struct SlabB {
 struct Ball {
   Vec3 c;
   double r;
+  bool bounded = true;  ///< within the tree's magnitude bound (else never pruned)
 };
 /// An OBB in a's frame (b's moved: center R c + t, axes R a_i, slab
 /// intervals shifted by (R a_i) . t).
@@ -54,6 +55,7 @@ struct Box {
   Vec3 ax[3];
   double h[3];
   double lo[3], hi[3];
+  bool bounded = true;  ///< within the tree's magnitude bound (else never pruned)
 };
 
 /// A query k-DOP (bvkit::Overlap): its slabs along its own unit normals,
@@ -143,10 +145,11 @@ struct SlabBGetter {
 struct BallGetter {
   const Sphere* spheres;
   const RigidMotion* m;  ///< nullptr on a's side
+  double limit;          ///< the tree's TreeFacts::magnitude
   double Size(size_t i) const { return 2 * std::sqrt(3.0) * spheres[i].radius; }  // comparable to a box's extent sum
   Ball operator()(size_t i) const {
     const Sphere& s = spheres[i];
-    return {m ? Apply(*m, s.center) : s.center, s.radius};
+    return {m ? Apply(*m, s.center) : s.center, s.radius, VolumeMagnitude(s) <= limit};
   }
   void Load(size_t i, Ball& v) const { v = (*this)(i); }
   void Prefetch(size_t i) const { __builtin_prefetch(spheres + i); }
@@ -154,6 +157,7 @@ struct BallGetter {
 struct BoxGetter {
   const Obb* obbs;
   const RigidMotion* m;  ///< nullptr on a's side
+  double limit;          ///< the tree's TreeFacts::magnitude
   double Size(size_t i) const {
     const Vec3& h = obbs[i].half_extents;
     return 2 * (h.x + h.y + h.z);
@@ -161,6 +165,7 @@ struct BoxGetter {
   Box operator()(size_t i) const {
     const Obb& o = obbs[i];
     Box b;
+    b.bounded = VolumeMagnitude(o) <= limit;
     b.c = m ? Apply(*m, o.center) : o.center;
     for (int k = 0; k < 3; ++k) {
       b.ax[k] = m ? RotateOnly(*m, o.axes[k]) : o.axes[k];
@@ -379,8 +384,20 @@ inline bool SlabsDisjoint(const CollideFrame& f, const SlabA& x, const SlabB& y)
 inline bool Disjoint(const CollideFrame& f, const Faces&, const SlabA& x, const SlabB& y) {
   return SlabsDisjoint(f, x, y);
 }
+/// Whether a sphere or OBB node lies within its tree's magnitude bound (the
+/// slack tau is derived for volumes within it; slab nodes always are).
+template <class V>
+bool Bounded(const V&) {
+  return true;
+}
+inline bool Bounded(const Ball& v) { return v.bounded; }
+inline bool Bounded(const Box& v) { return v.bounded; }
+
+/// The other pairs: face axes both ways, then the line of centers or the
+/// edge-edge axes where they apply.
 template <class X, class Y>
 bool Disjoint(const CollideFrame& f, const Faces& faces, const X& x, const Y& y) {
+  if (!Bounded(x) || !Bounded(y)) return false;
   if (faces.Separate(f, x, y) || faces.Separate(f, y, x)) return true;
   if constexpr (std::is_same_v<X, Ball> || std::is_same_v<Y, Ball>) {
     // The line of centers: for two balls this is the exact distance test.

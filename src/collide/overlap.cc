@@ -131,9 +131,9 @@ std::vector<uint32_t> Run(const Bvh& tree, const PointsView& vertices, const Q& 
     visit(SlabAGetter{tree.slab_lo().data(), tree.slab_hi().data(), tree.slab_count(),
                       {f.fa.axis[0], f.fa.axis[1], f.fa.axis[2]}, true});
   } else if (f.fa.kind == BvhVolume::Kind::kSphere) {
-    visit(BallGetter{tree.spheres().data(), nullptr});
+    visit(BallGetter{tree.spheres().data(), nullptr, f.fa.magnitude});
   } else {
-    visit(BoxGetter{tree.obbs().data(), nullptr});
+    visit(BoxGetter{tree.obbs().data(), nullptr, f.fa.magnitude});
   }
   std::sort(out.begin(), out.end());
   return out;

@@ -22,6 +22,8 @@
 #include "bvkit/kdop.h"
 #include "bvkit/obb.h"
 #include "bvkit/errors.h"
+#include "collide/collide_frame.h"
+#include "collide/node_tests.h"
 #include "collide/reference_collide.h"
 #include "testing/bvh_meshes.h"
 #include "testing/point_sets.h"
@@ -335,6 +337,43 @@ TEST(Collide, SelfCollideEqualsTheFilteredReference) {
       o.threads = threads;
       EXPECT_EQ(SelfCollide(t, View(m), o), expected);
     }
+  }
+}
+
+TEST(Collide, SphereAndObbNodesBeyondTheRootBoundAreNeverPruned) {
+  // The magnitude bound of sphere and OBB trees is 4 times the root's: it
+  // holds every node of these meshes (so it costs no pruning), and a node
+  // above it is never pruned against (the slack tau does not cover it).
+  const TriangleMesh a = testing::Icosphere(2, 0.3, 3);
+  const TriangleMesh far = Moved(testing::Icosphere(2, 0.3, 4), 1.0, 5.0, 0, 0);
+  const TriangleMesh& frog = testing::LoadTriangleMesh("frog");
+  for (const char* bv : {"sphere:epos26", "sphere:ritter", "obb:dito26", "obb:pca"}) {
+    SCOPED_TRACE(bv);
+    for (const TriangleMesh* m : {&a, &frog}) {
+      const Bvh t = Tree(*m, bv);
+      const double bound = internal::MakeTreeFacts(t, "t").magnitude;
+      for (const Sphere& s : t.spheres()) EXPECT_LE(internal::VolumeMagnitude(s), bound);
+      for (const Obb& o : t.obbs()) EXPECT_LE(internal::VolumeMagnitude(o), bound);
+    }
+    const Bvh ta = Tree(a, bv), tb = Tree(far, bv);
+    const internal::CollideFrame f = internal::MakeCollideFrame(ta, tb, nullptr);
+    const internal::Faces faces{&ta.slab_normals(), 0, 0};
+    if (std::string(bv).rfind("sphere", 0) == 0) {
+      const internal::BallGetter ga{ta.spheres().data(), nullptr, f.fa.magnitude};
+      const internal::BallGetter gb{tb.spheres().data(), &f.motion, f.fb.magnitude};
+      const internal::BallGetter tight{tb.spheres().data(), &f.motion, 0.0};
+      EXPECT_TRUE(internal::Disjoint(f, faces, ga(0), gb(0)));
+      EXPECT_FALSE(internal::Disjoint(f, faces, ga(0), tight(0)));
+    } else {
+      const internal::BoxGetter ga{ta.obbs().data(), nullptr, f.fa.magnitude};
+      const internal::BoxGetter gb{tb.obbs().data(), &f.motion, f.fb.magnitude};
+      const internal::BoxGetter tight{tb.obbs().data(), &f.motion, 0.0};
+      EXPECT_TRUE(internal::Disjoint(f, faces, ga(0), gb(0)));
+      EXPECT_FALSE(internal::Disjoint(f, faces, ga(0), tight(0)));
+    }
+    CollideStats st;
+    EXPECT_TRUE(Pairs(a, bv, far, bv, nullptr, 1, &st).empty());
+    EXPECT_EQ(st.node_tests, 1u);  // the roots are pruned at once
   }
 }
 
