@@ -228,7 +228,8 @@ struct Faces {
     }
     return false;
   }
-  /// The interval a k-DOP (lo, hi) covers along a cone's direction.
+  /// The interval a k-DOP (lo, hi) covers along a cone's direction: the
+  /// reference form of FillCones' sums (collide_test compares the bits).
   static void ConeInterval(const Cone& c, const float* lo, const float* hi, double& l, double& h) {
     l = 0, h = 0;
     for (int k = 0; k < 3; ++k) {

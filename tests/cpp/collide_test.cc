@@ -377,6 +377,51 @@ TEST(Collide, SphereAndObbNodesBeyondTheRootBoundAreNeverPruned) {
   }
 }
 
+TEST(Collide, ConeIntervalsOfTheSlabPlanAreConeIntervalBitForBit) {
+  // The flattened plan (SlabPlan, FillCones) computes the same sums as the
+  // per-direction ConeInterval it replaced, so it prunes the same pairs.
+  const TriangleMesh a = testing::Icosphere(2, 0.3, 3);
+  testing::Rng rng(11);
+  const RigidMotion m = RandomMotion(rng, 0.3);
+  for (const char* bva : {"kdop14", "kdop26", "kdop98"}) {
+    for (const char* bvb : {"aabb", "kdop18", "kdop98"}) {
+      SCOPED_TRACE(std::string(bva) + " vs " + bvb);
+      const Bvh ta = Tree(a, bva), tb = Tree(a, bvb);
+      const internal::CollideFrame f = internal::MakeCollideFrame(ta, tb, &m);
+      const internal::SlabPlan& p = f.plan;
+      ASSERT_EQ(p.a.size(), ta.slab_count());  // a rotation matches nothing
+      ASSERT_EQ(p.b.size(), tb.slab_count());
+      for (size_t node = 0; node < tb.nodes().size(); node += 7) {
+        internal::IntervalCache c;
+        c.l.resize(p.a.size()), c.h.resize(p.a.size());
+        const float* lo = tb.slab_lo().data() + node * p.kb;
+        const float* hi = tb.slab_hi().data() + node * p.kb;
+        internal::FillCones(p.a, lo, hi, p.kb, true, c);
+        for (size_t e = 0; e < p.a.size(); ++e) {
+          const int j = p.a.dir[e];
+          double l, h;
+          internal::Faces::ConeInterval(f.a_dir_cone[j], lo, hi, l, h);
+          EXPECT_EQ(c.l[e], l + f.a_dir_t[j]);
+          EXPECT_EQ(c.h[e], h + f.a_dir_t[j]);
+        }
+      }
+      for (size_t node = 0; node < ta.nodes().size(); node += 7) {
+        internal::IntervalCache c;
+        c.l.resize(p.b.size()), c.h.resize(p.b.size());
+        const float* lo = ta.slab_lo().data() + node * p.ka;
+        const float* hi = ta.slab_hi().data() + node * p.ka;
+        internal::FillCones(p.b, lo, hi, p.ka, false, c);
+        for (size_t e = 0; e < p.b.size(); ++e) {
+          double l, h;
+          internal::Faces::ConeInterval(f.b_dir_cone[p.b.dir[e]], lo, hi, l, h);
+          EXPECT_EQ(c.l[e], l);
+          EXPECT_EQ(c.h[e], h);
+        }
+      }
+    }
+  }
+}
+
 TEST(Collide, RejectsBadInput) {
   const TriangleMesh a = testing::Icosphere(1, 0.1, 1);
   const Bvh t = Tree(a, "kdop26");
