@@ -73,7 +73,8 @@ void RunMesh(const std::string& name, const std::vector<std::string>& volumes) {
   const size_t nv = mesh.vertex_count(), nf = mesh.face_count();
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
   for (size_t i = 0; i < nv; ++i) {
-    for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], mesh.xyz[3 * i + c]), hi[c] = std::max(hi[c], mesh.xyz[3 * i + c]);
+    for (int c = 0; c < 3; ++c)
+      lo[c] = std::min(lo[c], mesh.xyz[3 * i + c]), hi[c] = std::max(hi[c], mesh.xyz[3 * i + c]);
   }
   const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
   const double shift[3] = {0.1 * extent, 0, 0};
@@ -84,15 +85,16 @@ void RunMesh(const std::string& name, const std::vector<std::string>& volumes) {
   const RigidMotion translate = RigidMotion::FromRt(ident, shift);
   for (size_t i = 0; i < nv; ++i) {  // R^T v: the motion R brings it back
     for (int r = 0; r < 3; ++r) {
-      rotated[3 * i + r] = rot.r[0][r] * mesh.xyz[3 * i] + rot.r[1][r] * mesh.xyz[3 * i + 1] + rot.r[2][r] * mesh.xyz[3 * i + 2];
+      rotated[3 * i + r] =
+          rot.r[0][r] * mesh.xyz[3 * i] + rot.r[1][r] * mesh.xyz[3 * i + 1] + rot.r[2][r] * mesh.xyz[3 * i + 2];
     }
   }
   const PointsView va = PointsView::Interleaved(mesh.xyz.data(), nv);
   const PointsView vs = PointsView::Interleaved(shifted.data(), nv);
   const PointsView vr = PointsView::Interleaved(rotated.data(), nv);
   std::printf("\n%s: %zu triangles, shift %.4g along x\n", name.c_str(), nf, shift[0]);
-  std::printf("%-14s %-9s %9s %17s %7s %10s %9s %9s\n", "volume", "case", "ms", "(min-max)", "pairs", "nodes",
-              "leaves", "tri");
+  std::printf("%-14s %-9s %9s %17s %7s %10s %9s %9s\n", "volume", "case", "ms", "(min-max)", "pairs", "nodes", "leaves",
+              "tri");
   for (const std::string& bv_name : volumes) {
     const char* bv = bv_name.c_str();
     bvkit::BvhOptions o;
@@ -136,11 +138,11 @@ void RunMesh(const std::string& name, const std::vector<std::string>& volumes) {
     two.threads = 2;
     const Timing w1 = Time(5, true, [&] { bvkit::Collide(ta, va, ts, vs, nullptr, one); });
     const Timing w2 = Time(5, true, [&] { bvkit::Collide(ta, va, ts, vs, nullptr, two); });
-    std::printf("%-14s first hit %.4f ms (%.4f-%.4f, %llu node tests, %llu triangle tests); wall 1 thread %.3f ms, "
-                "2 threads %.3f ms (%.2fx)\n",
-                bv, 1e3 * first.median, 1e3 * first.lo, 1e3 * first.hi, (unsigned long long)first_stats.node_tests,
-                (unsigned long long)first_stats.triangle_tests, 1e3 * w1.median, 1e3 * w2.median,
-                w1.median / w2.median);
+    std::printf(
+        "%-14s first hit %.4f ms (%.4f-%.4f, %llu node tests, %llu triangle tests); wall 1 thread %.3f ms, "
+        "2 threads %.3f ms (%.2fx)\n",
+        bv, 1e3 * first.median, 1e3 * first.lo, 1e3 * first.hi, (unsigned long long)first_stats.node_tests,
+        (unsigned long long)first_stats.triangle_tests, 1e3 * w1.median, 1e3 * w2.median, w1.median / w2.median);
   }
 }
 
@@ -150,7 +152,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> names, volumes;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    const bool volume = arg == "aabb" || arg.rfind("kdop", 0) == 0 || arg.rfind("sphere", 0) == 0 || arg.rfind("obb", 0) == 0;
+    const bool volume =
+        arg == "aabb" || arg.rfind("kdop", 0) == 0 || arg.rfind("sphere", 0) == 0 || arg.rfind("obb", 0) == 0;
     (volume ? volumes : names).push_back(arg);
   }
   if (names.empty()) names.push_back("hand");

@@ -152,8 +152,9 @@ void DispatchB(const QueryShared& q, const CollideFrame& f, const GA& ga, const 
                TaskResult& out) {
   const Bvh& b = *q.b.tree;
   if (f.fb.slabs) {
-    const SlabBGetter gb{b.slab_lo().data(), b.slab_hi().data(), b.slab_count(),
-                         {f.fb.axis[0], f.fb.axis[1], f.fb.axis[2]}, &f.motion, !f.fa.slabs};
+    const SlabBGetter gb{b.slab_lo().data(), b.slab_hi().data(),
+                         b.slab_count(),     {f.fb.axis[0], f.fb.axis[1], f.fb.axis[2]},
+                         &f.motion,          !f.fa.slabs};
     RunTyped(q, ga, gb, faces, threads, out);
   } else if (f.fb.kind == BvhVolume::Kind::kSphere) {
     RunTyped(q, ga, BallGetter{b.spheres().data(), &f.motion, f.fb.magnitude}, faces, threads, out);
@@ -167,8 +168,11 @@ TaskResult Query(const QueryShared& q, const CollideFrame& f, int threads) {
   Faces faces{&a.slab_normals(), a.slab_count(), q.b.tree->slab_count()};
   TaskResult out;
   if (f.fa.slabs) {
-    const SlabAGetter ga{a.slab_lo().data(), a.slab_hi().data(), a.slab_count(),
-                         {f.fa.axis[0], f.fa.axis[1], f.fa.axis[2]}, !f.fb.slabs};
+    const SlabAGetter ga{a.slab_lo().data(),
+                         a.slab_hi().data(),
+                         a.slab_count(),
+                         {f.fa.axis[0], f.fa.axis[1], f.fa.axis[2]},
+                         !f.fb.slabs};
     DispatchB(q, f, ga, faces, threads, out);
   } else if (f.fa.kind == BvhVolume::Kind::kSphere) {
     DispatchB(q, f, BallGetter{a.spheres().data(), nullptr, f.fa.magnitude}, faces, threads, out);
@@ -180,8 +184,8 @@ TaskResult Query(const QueryShared& q, const CollideFrame& f, int threads) {
 
 void CheckVertices(const Bvh& tree, const PointsView& v, const char* name) {
   if (v.size() != tree.vertex_count()) {
-    throw InputError(std::string(name) + ": " + std::to_string(v.size()) + " vertices given, but the tree was built on " +
-                     std::to_string(tree.vertex_count()));
+    throw InputError(std::string(name) + ": " + std::to_string(v.size()) +
+                     " vertices given, but the tree was built on " + std::to_string(tree.vertex_count()));
   }
   if (v.size() > 0) {
     for (int c = 0; c < 3; ++c) {

@@ -3,8 +3,8 @@
 // every node test conservative (docs/collide.md, "Node tests").
 #pragma once
 
-#include <cstddef>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -44,7 +44,7 @@ inline double VolumeMagnitude(const Obb& o) {
 /// Per-tree facts the node tests need.
 struct TreeFacts {
   BvhVolume::Kind kind = BvhVolume::Kind::kAabb;
-  bool slabs = false;    ///< AABB or k-DOP
+  bool slabs = false;       ///< AABB or k-DOP
   int axis[3] = {0, 1, 2};  ///< slab trees: the slabs along +x, +y, +z (the node's box)
   /// Bound on |coordinate| of every point of every node volume the node tests
   /// prune with: slab trees, the root box; sphere and OBB trees, 4 times the
@@ -60,15 +60,15 @@ struct TreeFacts {
 /// array v (v[c] = lo[c], v[k + c] = hi[c]): the cone's upper end is
 /// sum w v[ih] and its lower end sum w v[il], w = +-lam (ConeInterval's sums).
 struct SlabPlan {
-  size_t ka = 0, kb = 0;  ///< slab counts of a and b
-  bool identity = false;  ///< every a slab j matches b's slab j (same normals, R = I)
+  size_t ka = 0, kb = 0;              ///< slab counts of a and b
+  bool identity = false;              ///< every a slab j matches b's slab j (same normals, R = I)
   std::vector<int> match_a, match_b;  ///< a's slab match_a[e] against b's slab match_b[e]
   std::vector<double> match_t;        ///< ... shifted by n_j . t
   struct Cones {
-    std::vector<int> dir;           ///< the slab (of the tree the direction is from) tested
-    std::vector<int> ih, il;        ///< 3 per direction, into the other node's v
-    std::vector<double> w;          ///< 3 per direction
-    std::vector<double> t;          ///< the shift n . t (a's cones) or fl(R u_i) . t (b's cones)
+    std::vector<int> dir;     ///< the slab (of the tree the direction is from) tested
+    std::vector<int> ih, il;  ///< 3 per direction, into the other node's v
+    std::vector<double> w;    ///< 3 per direction
+    std::vector<double> t;    ///< the shift n . t (a's cones) or fl(R u_i) . t (b's cones)
     size_t size() const { return dir.size(); }
   };
   Cones a;  ///< a's unmatched directions n_j, b's node bounded along R^T n_j

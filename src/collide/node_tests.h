@@ -144,8 +144,8 @@ struct SlabBGetter {
 };
 struct BallGetter {
   const Sphere* spheres;
-  const RigidMotion* m;  ///< nullptr on a's side
-  double limit;          ///< the tree's TreeFacts::magnitude
+  const RigidMotion* m;                                                           ///< nullptr on a's side
+  double limit;                                                                   ///< the tree's TreeFacts::magnitude
   double Size(size_t i) const { return 2 * std::sqrt(3.0) * spheres[i].radius; }  // comparable to a box's extent sum
   Ball operator()(size_t i) const {
     const Sphere& s = spheres[i];
@@ -202,8 +202,7 @@ BVKIT_PROJ_INLINE void Proj(const CollideFrame&, const Ball& v, const Vec3& w, d
 }
 BVKIT_PROJ_INLINE void Proj(const CollideFrame&, const Box& v, const Vec3& w, double& mid, double& ext) {
   mid = Dot(w, v.c);
-  ext = v.h[0] * std::fabs(Dot(w, v.ax[0])) + v.h[1] * std::fabs(Dot(w, v.ax[1])) +
-        v.h[2] * std::fabs(Dot(w, v.ax[2]));
+  ext = v.h[0] * std::fabs(Dot(w, v.ax[0])) + v.h[1] * std::fabs(Dot(w, v.ax[1])) + v.h[2] * std::fabs(Dot(w, v.ax[2]));
 }
 
 inline bool Apart(double l1, double h1, double l2, double h2, double tau) { return l1 > h2 + tau || l2 > h1 + tau; }
@@ -375,9 +374,7 @@ inline bool SlabsDisjoint(const CollideFrame& f, const SlabA& x, const SlabB& y)
   }
   if (apart) return true;
   const bool has_a = p.a.size() > 0, has_b = p.b.size() > 0;
-  if (has_a && has_b && !y.cache->filled && x.cache->filled) {
-    return BCones(f, x, y) || ACones(f, x, y);
-  }
+  if (has_a && has_b && !y.cache->filled && x.cache->filled) { return BCones(f, x, y) || ACones(f, x, y); }
   return (has_a && ACones(f, x, y)) || (has_b && BCones(f, x, y));
 }
 

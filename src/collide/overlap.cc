@@ -78,7 +78,8 @@ bool TriangleMeetsBox(const Tri& t, const Aabb& box) {
     if (box.Contains(v)) return true;
   }
   Vec3 c[8];
-  for (int j = 0; j < 8; ++j) c[j] = Vec3(j & 1 ? box.hi.x : box.lo.x, j & 2 ? box.hi.y : box.lo.y, j & 4 ? box.hi.z : box.lo.z);
+  for (int j = 0; j < 8; ++j)
+    c[j] = Vec3(j & 1 ? box.hi.x : box.lo.x, j & 2 ? box.hi.y : box.lo.y, j & 4 ? box.hi.z : box.lo.z);
   static const int kFaces[12][3] = {{0, 1, 3}, {0, 3, 2}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
                                     {2, 3, 7}, {2, 7, 6}, {0, 2, 6}, {0, 6, 4}, {1, 3, 7}, {1, 7, 5}};
   for (const auto& fc : kFaces) {
@@ -120,16 +121,18 @@ std::vector<uint32_t> Run(const Bvh& tree, const PointsView& vertices, const Q& 
       GatherLeaf(side, i, leaf);
       for (size_t p = 0; p < leaf.count; ++p) {
         const Tri t{{leaf.corners[3 * p], leaf.corners[3 * p + 1], leaf.corners[3 * p + 2]}};
-        if (exact(t) || (!exact.kExact && f.prune && TriangleMeets(f, faces, t, q)) ||
-            (!exact.kExact && !f.prune)) {
+        if (exact(t) || (!exact.kExact && f.prune && TriangleMeets(f, faces, t, q)) || (!exact.kExact && !f.prune)) {
           out.push_back(leaf.ids[p]);
         }
       }
     }
   };
   if (f.fa.slabs) {
-    visit(SlabAGetter{tree.slab_lo().data(), tree.slab_hi().data(), tree.slab_count(),
-                      {f.fa.axis[0], f.fa.axis[1], f.fa.axis[2]}, true});
+    visit(SlabAGetter{tree.slab_lo().data(),
+                      tree.slab_hi().data(),
+                      tree.slab_count(),
+                      {f.fa.axis[0], f.fa.axis[1], f.fa.axis[2]},
+                      true});
   } else if (f.fa.kind == BvhVolume::Kind::kSphere) {
     visit(BallGetter{tree.spheres().data(), nullptr, f.fa.magnitude});
   } else {

@@ -35,10 +35,10 @@ struct MeshSide {
 struct LeafTriangles {
   uint32_t node = UINT32_MAX;
   size_t count = 0;
-  std::vector<Vec3> corners;   ///< 3 per triangle
-  std::vector<double> boxes;   ///< lo xyz, hi xyz per triangle
-  std::vector<uint32_t> ids;   ///< original triangle index
-  std::vector<uint32_t> verts; ///< 3 vertex indices per triangle
+  std::vector<Vec3> corners;          ///< 3 per triangle
+  std::vector<double> boxes;          ///< lo xyz, hi xyz per triangle
+  std::vector<uint32_t> ids;          ///< original triangle index
+  std::vector<uint32_t> verts;        ///< 3 vertex indices per triangle
   std::vector<TrianglePlane> planes;  ///< per triangle, for the exact test (made on first use)
   std::vector<uint8_t> plane_made;    ///< whether planes[p] is made
   const TrianglePlane& Plane(size_t p) {

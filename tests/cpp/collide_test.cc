@@ -19,9 +19,9 @@
 #include "bvkit/bvh.h"
 #include "bvkit/collide.h"
 #include "bvkit/compute.h"
+#include "bvkit/errors.h"
 #include "bvkit/kdop.h"
 #include "bvkit/obb.h"
-#include "bvkit/errors.h"
 #include "collide/collide_frame.h"
 #include "collide/node_tests.h"
 #include "collide/reference_collide.h"
@@ -54,8 +54,8 @@ internal::TriangleMeshView RefView(const TriangleMesh& m) {
 }
 
 std::vector<TrianglePair> Pairs(const TriangleMesh& a, const std::string& bva, const TriangleMesh& b,
-                              const std::string& bvb, const RigidMotion* motion, int threads = 1,
-                              CollideStats* stats = nullptr) {
+                                const std::string& bvb, const RigidMotion* motion, int threads = 1,
+                                CollideStats* stats = nullptr) {
   const Bvh ta = Tree(a, bva), tb = Tree(b, bvb);
   Options o;
   o.threads = threads;
@@ -95,14 +95,15 @@ TriangleMesh Grid(int n, Z z) {
   auto id = [n](int i, int j) { return uint32_t(i * (n + 1) + j); };
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
-      m.faces.insert(m.faces.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+      m.faces.insert(m.faces.end(),
+                     {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j), id(i + 1, j + 1), id(i, j + 1)});
     }
   }
   return m;
 }
 
 TEST(Collide, EveryVolumeTypeEqualsTheReferenceUnderRandomMotions) {
-  const TriangleMesh a = testing::Icosphere(3, 0.2, 1);                      // 1280 triangles
+  const TriangleMesh a = testing::Icosphere(3, 0.2, 1);  // 1280 triangles
   const TriangleMesh b = Moved(testing::Icosphere(3, 0.2, 2), 0.9, 0.4, 0.1, 0);
   testing::Rng rng(42);
   std::vector<RigidMotion> motions(4);
@@ -500,8 +501,10 @@ void Bracket(const TriangleMesh& m, const std::vector<Vec3>& n, std::vector<doub
 
 ::testing::AssertionResult Between(const std::vector<uint32_t>& must, const std::vector<uint32_t>& got,
                                    const std::vector<uint32_t>& may) {
-  if (!std::includes(got.begin(), got.end(), must.begin(), must.end())) return ::testing::AssertionFailure() << "a triangle that meets the volume is missing";
-  if (!std::includes(may.begin(), may.end(), got.begin(), got.end())) return ::testing::AssertionFailure() << "a triangle far from the volume is reported";
+  if (!std::includes(got.begin(), got.end(), must.begin(), must.end()))
+    return ::testing::AssertionFailure() << "a triangle that meets the volume is missing";
+  if (!std::includes(may.begin(), may.end(), got.begin(), got.end()))
+    return ::testing::AssertionFailure() << "a triangle far from the volume is reported";
   return ::testing::AssertionSuccess();
 }
 

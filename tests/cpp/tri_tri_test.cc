@@ -89,14 +89,13 @@ bool PlaneTrianglesIntersect(const Vec3 a[3], const Vec3 b[3]) {
       for (int swap = 0; swap < 2; ++swap) {
         const bool got = swap ? TrianglesIntersect(b, a) : TrianglesIntersect(a, b);
         if (got != expected) {
-          return ::testing::AssertionFailure() << "TrianglesIntersect says " << got << ", exact " << expected
-                                               << " for " << Describe(p, q) << (swap ? " (swapped)" : "");
+          return ::testing::AssertionFailure() << "TrianglesIntersect says " << got << ", exact " << expected << " for "
+                                               << Describe(p, q) << (swap ? " (swapped)" : "");
         }
         const bool planes = swap ? PlaneTrianglesIntersect(b, a) : PlaneTrianglesIntersect(a, b);
         if (planes != expected) {
           return ::testing::AssertionFailure() << "TrianglesIntersect with planes says " << planes << ", exact "
-                                               << expected << " for " << Describe(p, q)
-                                               << (swap ? " (swapped)" : "");
+                                               << expected << " for " << Describe(p, q) << (swap ? " (swapped)" : "");
         }
       }
     }
@@ -125,9 +124,7 @@ Vec3 RandomPoint(Rng& rng, double lo, double hi) {
   return {rng.Uniform(lo, hi), rng.Uniform(lo, hi), rng.Uniform(lo, hi)};
 }
 
-Vec3 GridPoint(Rng& rng, int n) {
-  return {double(rng.Below(n)), double(rng.Below(n)), double(rng.Below(n))};
-}
+Vec3 GridPoint(Rng& rng, int n) { return {double(rng.Below(n)), double(rng.Below(n)), double(rng.Below(n))}; }
 
 // --- Predicates ------------------------------------------------------------
 
@@ -138,7 +135,8 @@ TEST(Predicates, MatchRationalsOnRandomAndDegenerateInputs) {
     Vec3 a, b, c, d;
     switch (i % 4) {
       case 0:  // generic
-        a = RandomPoint(rng, -1, 1), b = RandomPoint(rng, -1, 1), c = RandomPoint(rng, -1, 1), d = RandomPoint(rng, -1, 1);
+        a = RandomPoint(rng, -1, 1), b = RandomPoint(rng, -1, 1), c = RandomPoint(rng, -1, 1),
+        d = RandomPoint(rng, -1, 1);
         break;
       case 1:  // small grid: many exact zeros
         a = GridPoint(rng, 3), b = GridPoint(rng, 3), c = GridPoint(rng, 3), d = GridPoint(rng, 3);
@@ -255,7 +253,7 @@ TEST(TriTri, RandomGridPairsFullOfTouchingAndCoplanarCases) {
     Tri p, q;
     for (auto& v : p.v) v = GridPoint(rng, n);
     for (auto& v : q.v) v = GridPoint(rng, n);
-    if (i % 5 == 0) q.v[1] = q.v[0];                     // a segment (or a point)
+    if (i % 5 == 0) q.v[1] = q.v[0];                            // a segment (or a point)
     if (i % 7 == 0) p.v[2] = p.v[0] + (p.v[1] - p.v[0]) * 2.0;  // collinear
     bool answer = false;
     ASSERT_TRUE(AgreesWithOracle(p, q, &answer)) << i;
@@ -304,38 +302,86 @@ std::vector<Case> BuiltCases() {
       {"vertex 1 ulp above face", {{o, x, y}}, {{Vec3(0.25, 0.25, up), Vec3(0, 0, 1), Vec3(1, 1, 1)}}, false},
       {"vertex 1 ulp below face (pierces)", {{o, x, y}}, {{Vec3(0.25, 0.25, -up), Vec3(0, 0, 1), Vec3(1, 1, 1)}}, true},
       {"piercing", {{o, x, y}}, {{Vec3(0.2, 0.2, -1), Vec3(0.3, 0.2, 1), Vec3(0.2, 0.3, 1)}}, true},
-      {"edge through edge (crossing)", {{Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 1)}}, {{Vec3(0, -1, 0), Vec3(0, 1, 0), Vec3(0, 0, -1)}}, true},
-      {"edges skew, 1 ulp apart", {{Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 1)}}, {{Vec3(0, -1, -up), Vec3(0, 1, -up), Vec3(0, 0, -1)}}, false},
+      {"edge through edge (crossing)",
+       {{Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 1)}},
+       {{Vec3(0, -1, 0), Vec3(0, 1, 0), Vec3(0, 0, -1)}},
+       true},
+      {"edges skew, 1 ulp apart",
+       {{Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 1)}},
+       {{Vec3(0, -1, -up), Vec3(0, 1, -up), Vec3(0, 0, -1)}},
+       false},
       {"parallel planes", {{o, x, y}}, {{z, x + z, y + z}}, false},
-      {"coplanar overlapping", {{o, Vec3(2, 0, 0), Vec3(0, 2, 0)}}, {{Vec3(1, 1, 0) * 0.5, Vec3(3, 0.5, 0), Vec3(0.5, 3, 0)}}, true},
-      {"coplanar one inside the other", {{o, Vec3(4, 0, 0), Vec3(0, 4, 0)}}, {{Vec3(1, 1, 0), Vec3(2, 1, 0), Vec3(1, 2, 0)}}, true},
+      {"coplanar overlapping",
+       {{o, Vec3(2, 0, 0), Vec3(0, 2, 0)}},
+       {{Vec3(1, 1, 0) * 0.5, Vec3(3, 0.5, 0), Vec3(0.5, 3, 0)}},
+       true},
+      {"coplanar one inside the other",
+       {{o, Vec3(4, 0, 0), Vec3(0, 4, 0)}},
+       {{Vec3(1, 1, 0), Vec3(2, 1, 0), Vec3(1, 2, 0)}},
+       true},
       {"coplanar sharing an edge", {{o, x, y}}, {{x, y, Vec3(1, 1, 0)}}, true},
-      {"coplanar vertex on edge", {{o, Vec3(2, 0, 0), Vec3(0, 2, 0)}}, {{Vec3(1, 0, 0), Vec3(1, -1, 0), Vec3(2, -1, 0)}}, true},
+      {"coplanar vertex on edge",
+       {{o, Vec3(2, 0, 0), Vec3(0, 2, 0)}},
+       {{Vec3(1, 0, 0), Vec3(1, -1, 0), Vec3(2, -1, 0)}},
+       true},
       {"coplanar vertex to vertex", {{o, x, y}}, {{x, Vec3(2, 0, 0), Vec3(2, -1, 0)}}, true},
       {"coplanar disjoint by 1 ulp", {{o, x, y}}, {{Vec3(ulp_above_1, 0, 0), Vec3(2, 0, 0), Vec3(2, -1, 0)}}, false},
-      {"coplanar disjoint, boxes overlap", {{o, Vec3(2, 0, 0), Vec3(0, 2, 0)}}, {{Vec3(2, 2, 0), Vec3(1.1, 1, 0), Vec3(1, 1.1, 0)}}, false},
-      {"tilted coplanar overlapping", {{Vec3(0, 0, 0), Vec3(3, 0, 3), Vec3(0, 3, 3)}}, {{Vec3(1, 1, 2), Vec3(-1, 0, -1), Vec3(2, 2, 4)}}, true},
+      {"coplanar disjoint, boxes overlap",
+       {{o, Vec3(2, 0, 0), Vec3(0, 2, 0)}},
+       {{Vec3(2, 2, 0), Vec3(1.1, 1, 0), Vec3(1, 1.1, 0)}},
+       false},
+      {"tilted coplanar overlapping",
+       {{Vec3(0, 0, 0), Vec3(3, 0, 3), Vec3(0, 3, 3)}},
+       {{Vec3(1, 1, 2), Vec3(-1, 0, -1), Vec3(2, 2, 4)}},
+       true},
       {"identical", {{o, x, y}}, {{o, x, y}}, true},
       {"segment piercing a face", {{o, x, y}}, {{Vec3(0.2, 0.2, -1), Vec3(0.2, 0.2, 1), Vec3(0.2, 0.2, 1)}}, true},
       {"segment ending on a face", {{o, x, y}}, {{Vec3(0.2, 0.2, 0), Vec3(0.2, 0.2, 1), Vec3(0.2, 0.2, 0.5)}}, true},
-      {"segment stopping 1 ulp short", {{o, x, y}}, {{Vec3(0.2, 0.2, up), Vec3(0.2, 0.2, 1), Vec3(0.2, 0.2, 0.5)}}, false},
+      {"segment stopping 1 ulp short",
+       {{o, x, y}},
+       {{Vec3(0.2, 0.2, up), Vec3(0.2, 0.2, 1), Vec3(0.2, 0.2, 0.5)}},
+       false},
       {"segment in the plane, crossing", {{o, x, y}}, {{Vec3(-1, 0.3, 0), Vec3(2, 0.3, 0), Vec3(0.5, 0.3, 0)}}, true},
-      {"segment in the plane, outside", {{o, x, y}}, {{Vec3(-1, -0.3, 0), Vec3(2, -0.3, 0), Vec3(0.5, -0.3, 0)}}, false},
-      {"segment on the line of an edge, beyond it", {{o, x, y}}, {{Vec3(2, 0, 0), Vec3(3, 0, 0), Vec3(2.5, 0, 0)}}, false},
+      {"segment in the plane, outside",
+       {{o, x, y}},
+       {{Vec3(-1, -0.3, 0), Vec3(2, -0.3, 0), Vec3(0.5, -0.3, 0)}},
+       false},
+      {"segment on the line of an edge, beyond it",
+       {{o, x, y}},
+       {{Vec3(2, 0, 0), Vec3(3, 0, 0), Vec3(2.5, 0, 0)}},
+       false},
       {"segment overlapping an edge", {{o, x, y}}, {{Vec3(0.5, 0, 0), Vec3(3, 0, 0), Vec3(2.5, 0, 0)}}, true},
       {"segment passing beside", {{o, x, y}}, {{Vec3(0.6, 0.6, -1), Vec3(0.6, 0.6, 1), Vec3(0.6, 0.6, 1)}}, false},
       {"point on face", {{o, x, y}}, {{Vec3(0.25, 0.5, 0), Vec3(0.25, 0.5, 0), Vec3(0.25, 0.5, 0)}}, true},
       {"point on an edge", {{o, x, y}}, {{Vec3(0.5, 0.5, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0.5, 0)}}, true},
       {"point off the face", {{o, x, y}}, {{Vec3(0.25, 0.5, up), Vec3(0.25, 0.5, up), Vec3(0.25, 0.5, up)}}, false},
       {"point at a vertex", {{o, x, y}}, {{x, x, x}}, true},
-      {"segments crossing", {{Vec3(-1, 0, 0), Vec3(1, 0, 0), o}}, {{Vec3(0, -1, 0), Vec3(0, 1, 0), Vec3(0, 1, 0)}}, true},
-      {"segments skew", {{Vec3(-1, 0, 0), Vec3(1, 0, 0), o}}, {{Vec3(0, -1, up), Vec3(0, 1, up), Vec3(0, 1, up)}}, false},
-      {"segments collinear overlapping", {{o, Vec3(2, 2, 2), x + y + z}}, {{Vec3(1.5, 1.5, 1.5), Vec3(3, 3, 3), Vec3(3, 3, 3)}}, true},
-      {"segments collinear touching", {{o, Vec3(2, 2, 2), x + y + z}}, {{Vec3(2, 2, 2), Vec3(3, 3, 3), Vec3(3, 3, 3)}}, true},
-      {"segments collinear apart", {{o, Vec3(2, 2, 2), x + y + z}}, {{Vec3(2.5, 2.5, 2.5), Vec3(3, 3, 3), Vec3(3, 3, 3)}}, false},
+      {"segments crossing",
+       {{Vec3(-1, 0, 0), Vec3(1, 0, 0), o}},
+       {{Vec3(0, -1, 0), Vec3(0, 1, 0), Vec3(0, 1, 0)}},
+       true},
+      {"segments skew",
+       {{Vec3(-1, 0, 0), Vec3(1, 0, 0), o}},
+       {{Vec3(0, -1, up), Vec3(0, 1, up), Vec3(0, 1, up)}},
+       false},
+      {"segments collinear overlapping",
+       {{o, Vec3(2, 2, 2), x + y + z}},
+       {{Vec3(1.5, 1.5, 1.5), Vec3(3, 3, 3), Vec3(3, 3, 3)}},
+       true},
+      {"segments collinear touching",
+       {{o, Vec3(2, 2, 2), x + y + z}},
+       {{Vec3(2, 2, 2), Vec3(3, 3, 3), Vec3(3, 3, 3)}},
+       true},
+      {"segments collinear apart",
+       {{o, Vec3(2, 2, 2), x + y + z}},
+       {{Vec3(2.5, 2.5, 2.5), Vec3(3, 3, 3), Vec3(3, 3, 3)}},
+       false},
       {"segments parallel", {{o, x, x}}, {{y, x + y, y}}, false},
       {"point on segment", {{o, Vec3(2, 2, 2), o}}, {{x + y + z, x + y + z, x + y + z}}, true},
-      {"point beside segment", {{o, Vec3(2, 2, 2), o}}, {{Vec3(1, 1, ulp_above_1), Vec3(1, 1, ulp_above_1), Vec3(1, 1, ulp_above_1)}}, false},
+      {"point beside segment",
+       {{o, Vec3(2, 2, 2), o}},
+       {{Vec3(1, 1, ulp_above_1), Vec3(1, 1, ulp_above_1), Vec3(1, 1, ulp_above_1)}},
+       false},
       {"points equal", {{x, x, x}}, {{x, x, x}}, true},
       {"points differ", {{x, x, x}}, {{y, y, y}}, false},
   };
@@ -481,9 +527,7 @@ TEST(RigidMotion, RejectsWhatIsNotARotation) {
   EXPECT_THROW(internal::RigidMotionFromMatrix(projective), InputError);
   try {
     internal::RigidMotionFromRt(reflection, t);
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("reflection"), std::string::npos) << e.what();
-  }
+  } catch (const InputError& e) { EXPECT_NE(std::string(e.what()).find("reflection"), std::string::npos) << e.what(); }
 }
 
 // --- The brute-force reference collide -----------------------------------------
@@ -500,9 +544,7 @@ template <typename F>
 Mesh Grid(int n, F height) {
   Mesh m;
   for (int j = 0; j <= n; ++j) {
-    for (int i = 0; i <= n; ++i) {
-      m.xyz.insert(m.xyz.end(), {double(i), double(j), height(i, j)});
-    }
+    for (int i = 0; i <= n; ++i) { m.xyz.insert(m.xyz.end(), {double(i), double(j), height(i, j)}); }
   }
   auto id = [n](int i, int j) { return uint32_t(j * (n + 1) + i); };
   for (int j = 0; j < n; ++j) {
