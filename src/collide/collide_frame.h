@@ -3,6 +3,7 @@
 // every node test conservative (docs/collide.md, "Node tests").
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -29,13 +30,49 @@ struct Cone {
 /// holds +x, +y, +z at axis[]).
 Cone Decompose(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3]);
 
+/// The bound on |coordinate| of a sphere or OBB node's points used by
+/// TreeFacts::magnitude (computed the same way where nodes are checked).
+inline double VolumeMagnitude(const Sphere& s) {
+  return std::fmax(std::fmax(std::fabs(s.center.x), std::fabs(s.center.y)), std::fabs(s.center.z)) +
+         std::fabs(s.radius);
+}
+inline double VolumeMagnitude(const Obb& o) {
+  return std::fmax(std::fmax(std::fabs(o.center.x), std::fabs(o.center.y)), std::fabs(o.center.z)) +
+         std::fabs(o.half_extents.x) + std::fabs(o.half_extents.y) + std::fabs(o.half_extents.z);
+}
+
 /// Per-tree facts the node tests need.
 struct TreeFacts {
   BvhVolume::Kind kind = BvhVolume::Kind::kAabb;
   bool slabs = false;       ///< AABB or k-DOP
   int axis[3] = {0, 1, 2};  ///< slab trees: the slabs along +x, +y, +z (the node's box)
-  double magnitude = 0;     ///< bound on |coordinate| of every point of every node volume
+  /// Bound on |coordinate| of every point of every node volume the node tests
+  /// prune with: slab trees, the root box; sphere and OBB trees, 4 times the
+  /// root's VolumeMagnitude, and a node above it is never pruned against.
+  double magnitude = 0;
   bool finite = true;
+};
+
+/// The slab-slab node test of two slab trees, flattened for branch-free
+/// loops: a's directions with an exact match in b, a's other directions
+/// (b's interval from its cone), and b's directions without a match (a's
+/// interval from its cone). A cone term reads the node's slab values as one
+/// array v (v[c] = lo[c], v[k + c] = hi[c]): the cone's upper end is
+/// sum w v[ih] and its lower end sum w v[il], w = +-lam (ConeInterval's sums).
+struct SlabPlan {
+  size_t ka = 0, kb = 0;              ///< slab counts of a and b
+  bool identity = false;              ///< every a slab j matches b's slab j (same normals, R = I)
+  std::vector<int> match_a, match_b;  ///< a's slab match_a[e] against b's slab match_b[e]
+  std::vector<double> match_t;        ///< ... shifted by n_j . t
+  struct Cones {
+    std::vector<int> dir;     ///< the slab (of the tree the direction is from) tested
+    std::vector<int> ih, il;  ///< 3 per direction, into the other node's v
+    std::vector<double> w;    ///< 3 per direction
+    std::vector<double> t;    ///< the shift n . t (a's cones) or fl(R u_i) . t (b's cones)
+    size_t size() const { return dir.size(); }
+  };
+  Cones a;  ///< a's unmatched directions n_j, b's node bounded along R^T n_j
+  Cones b;  ///< b's unmatched directions u_i, a's node bounded along fl(R u_i)
 };
 
 struct CollideFrame {
@@ -58,6 +95,7 @@ struct CollideFrame {
   std::vector<double> b_dir_t;
   std::vector<uint8_t> b_matched;
   std::vector<Cone> b_dir_cone;  ///< fl(R u_i) in a's slab normals (both slab trees)
+  SlabPlan plan;                 ///< both slab trees: the node test's loops
 };
 
 /// R^T w, evaluated in double.

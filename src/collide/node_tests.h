@@ -12,22 +12,22 @@
 #include <cmath>
 #include <cstddef>
 #include <type_traits>
+#include <vector>
 
 #include "bvkit/bvh.h"
 #include "collide/collide_frame.h"
 
 namespace bvkit::internal {
 
-/// An AABB/k-DOP node of a (a's frame): its slabs and its box (center, half).
-/// Intervals along the other tree's slab directions, filled on first use:
-/// a node stays current while the descent splits the other tree under it.
+/// An AABB/k-DOP node's intervals along the other tree's unmatched slab
+/// directions (SlabPlan's cones), filled on first use: a node stays current
+/// while the descent splits the other tree under it.
 struct IntervalCache {
-  static constexpr size_t kMax = 64;
-  IntervalCache() {}  // the arrays stay uninitialised: `have` says what is valid
-  uint64_t have = 0;
-  double l[kMax], h[kMax];
+  bool filled = false;
+  std::vector<double> l, h;
 };
 
+/// An AABB/k-DOP node of a (a's frame): its slabs and its box (center, half).
 struct SlabA {
   const float* lo;
   const float* hi;
@@ -46,6 +46,7 @@ struct SlabB {
 struct Ball {
   Vec3 c;
   double r;
+  bool bounded = true;  ///< within the tree's magnitude bound (else never pruned)
 };
 /// An OBB in a's frame (b's moved: center R c + t, axes R a_i, slab
 /// intervals shifted by (R a_i) . t).
@@ -54,6 +55,7 @@ struct Box {
   Vec3 ax[3];
   double h[3];
   double lo[3], hi[3];
+  bool bounded = true;  ///< within the tree's magnitude bound (else never pruned)
 };
 
 /// A query k-DOP (bvkit::Overlap): its slabs along its own unit normals,
@@ -84,16 +86,26 @@ struct SlabAGetter {
     return (double(u[axis[0]]) - l[axis[0]]) + (double(u[axis[1]]) - l[axis[1]]) + (double(u[axis[2]]) - l[axis[2]]);
   }
   SlabA operator()(size_t i) const {
+    SlabA v{nullptr, nullptr, {}, {}, nullptr};
+    Load(i, v);
+    return v;
+  }
+  /// operator() in place, the box written only when needed (the traversal's
+  /// hot path: no temporary to copy).
+  void Load(size_t i, SlabA& v) const {
     const float* l = lo + i * k;
     const float* u = hi + i * k;
-    SlabA v{l, u, {}, {}, nullptr};
-    if (!box) return v;
+    v.lo = l, v.hi = u;
+    if (!box) return;
     for (int c = 0; c < 3; ++c) {
       const double a = l[axis[c]], b = u[axis[c]];
       v.c[c] = 0.5 * (a + b);
       v.h[c] = 0.5 * (b - a);
     }
-    return v;
+  }
+  void Prefetch(size_t i) const {
+    __builtin_prefetch(lo + i * k);
+    __builtin_prefetch(hi + i * k);
   }
 };
 struct SlabBGetter {
@@ -109,31 +121,43 @@ struct SlabBGetter {
     return (double(u[axis[0]]) - l[axis[0]]) + (double(u[axis[1]]) - l[axis[1]]) + (double(u[axis[2]]) - l[axis[2]]);
   }
   SlabB operator()(size_t i) const {
+    SlabB v{nullptr, nullptr, {}, {}, {}, nullptr};
+    Load(i, v);
+    return v;
+  }
+  void Load(size_t i, SlabB& v) const {
     const float* l = lo + i * k;
     const float* u = hi + i * k;
-    SlabB v{l, u, {}, {}, {}, nullptr};
-    if (!box) return v;
+    v.lo = l, v.hi = u;
+    if (!box) return;
     for (int c = 0; c < 3; ++c) {
       const double a = l[axis[c]], b = u[axis[c]];
       v.cb[c] = 0.5 * (a + b);
       v.hb[c] = 0.5 * (b - a);
     }
     v.c = Apply(*m, v.cb);
-    return v;
+  }
+  void Prefetch(size_t i) const {
+    __builtin_prefetch(lo + i * k);
+    __builtin_prefetch(hi + i * k);
   }
 };
 struct BallGetter {
   const Sphere* spheres;
   const RigidMotion* m;                                                           ///< nullptr on a's side
+  double limit;                                                                   ///< the tree's TreeFacts::magnitude
   double Size(size_t i) const { return 2 * std::sqrt(3.0) * spheres[i].radius; }  // comparable to a box's extent sum
   Ball operator()(size_t i) const {
     const Sphere& s = spheres[i];
-    return {m ? Apply(*m, s.center) : s.center, s.radius};
+    return {m ? Apply(*m, s.center) : s.center, s.radius, VolumeMagnitude(s) <= limit};
   }
+  void Load(size_t i, Ball& v) const { v = (*this)(i); }
+  void Prefetch(size_t i) const { __builtin_prefetch(spheres + i); }
 };
 struct BoxGetter {
   const Obb* obbs;
   const RigidMotion* m;  ///< nullptr on a's side
+  double limit;          ///< the tree's TreeFacts::magnitude
   double Size(size_t i) const {
     const Vec3& h = obbs[i].half_extents;
     return 2 * (h.x + h.y + h.z);
@@ -141,6 +165,7 @@ struct BoxGetter {
   Box operator()(size_t i) const {
     const Obb& o = obbs[i];
     Box b;
+    b.bounded = VolumeMagnitude(o) <= limit;
     b.c = m ? Apply(*m, o.center) : o.center;
     for (int k = 0; k < 3; ++k) {
       b.ax[k] = m ? RotateOnly(*m, o.axes[k]) : o.axes[k];
@@ -151,26 +176,31 @@ struct BoxGetter {
     }
     return b;
   }
+  void Load(size_t i, Box& v) const { v = (*this)(i); }
+  void Prefetch(size_t i) const { __builtin_prefetch(obbs + i); }
 };
 
 // Projections: the volume's shadow on w lies in [mid - ext, mid + ext].
-inline void Proj(const CollideFrame&, const SlabA& v, const Vec3& w, double& mid, double& ext) {
+// Always inlined: a few flops each, called twice per axis in the node tests
+// (GCC 12 stopped inlining Proj(Ball) when this header grew: spheres 15% slower).
+#define BVKIT_PROJ_INLINE inline __attribute__((always_inline))
+BVKIT_PROJ_INLINE void Proj(const CollideFrame&, const SlabA& v, const Vec3& w, double& mid, double& ext) {
   mid = Dot(w, v.c);
   ext = AbsDot(w, v.h);
 }
-inline void Proj(const CollideFrame& f, const SlabB& v, const Vec3& w, double& mid, double& ext) {
+BVKIT_PROJ_INLINE void Proj(const CollideFrame& f, const SlabB& v, const Vec3& w, double& mid, double& ext) {
   mid = Dot(w, v.c);
   ext = AbsDot(TransposeApply(f.motion, w), v.hb);  // the support of R B along w is B's along R^T w
 }
-inline void Proj(const CollideFrame&, const QueryKdop& v, const Vec3& w, double& mid, double& ext) {
+BVKIT_PROJ_INLINE void Proj(const CollideFrame&, const QueryKdop& v, const Vec3& w, double& mid, double& ext) {
   mid = Dot(w, v.c);
   ext = AbsDot(w, v.h);
 }
-inline void Proj(const CollideFrame&, const Ball& v, const Vec3& w, double& mid, double& ext) {
+BVKIT_PROJ_INLINE void Proj(const CollideFrame&, const Ball& v, const Vec3& w, double& mid, double& ext) {
   mid = Dot(w, v.c);
   ext = v.r * Length(w);
 }
-inline void Proj(const CollideFrame&, const Box& v, const Vec3& w, double& mid, double& ext) {
+BVKIT_PROJ_INLINE void Proj(const CollideFrame&, const Box& v, const Vec3& w, double& mid, double& ext) {
   mid = Dot(w, v.c);
   ext = v.h[0] * std::fabs(Dot(w, v.ax[0])) + v.h[1] * std::fabs(Dot(w, v.ax[1])) + v.h[2] * std::fabs(Dot(w, v.ax[2]));
 }
@@ -197,48 +227,8 @@ struct Faces {
     }
     return false;
   }
-  bool Separate(const CollideFrame& f, const SlabA& x, const SlabB& y) const {
-    // Locals: the cache stores below could otherwise alias the frame's arrays.
-    const int* match = f.a_match.data();
-    const double* shift = f.a_dir_t.data();
-    const float* xl = x.lo;
-    const float* xh = x.hi;
-    const float* yl = y.lo;
-    const float* yh = y.hi;
-    const double tau = f.tau;
-    for (size_t j = 0; j < ka; ++j) {
-      const int i = match[j];
-      double l, h;
-      if (i >= 0) {
-        l = double(yl[i]) + shift[j];
-        h = double(yh[i]) + shift[j];
-      } else if (j < IntervalCache::kMax && (y.cache->have >> j & 1)) {
-        l = y.cache->l[j], h = y.cache->h[j];
-      } else {
-        ConeInterval(f.a_dir_cone[j], yl, yh, l, h);  // b's support along R^T n_j
-        l += shift[j], h += shift[j];
-        if (j < IntervalCache::kMax) y.cache->l[j] = l, y.cache->h[j] = h, y.cache->have |= uint64_t{1} << j;
-      }
-      if (Apart(xl[j], xh[j], l, h, tau)) return true;
-    }
-    return false;
-  }
-  bool Separate(const CollideFrame& f, const SlabB& x, const SlabA& y) const {
-    for (size_t i = 0; i < kb; ++i) {
-      if (f.b_matched[i]) continue;
-      double l, h;
-      if (i < IntervalCache::kMax && (y.cache->have >> i & 1)) {
-        l = y.cache->l[i], h = y.cache->h[i];
-      } else {
-        ConeInterval(f.b_dir_cone[i], y.lo, y.hi, l, h);  // a's support along R u_i
-        if (i < IntervalCache::kMax) y.cache->l[i] = l, y.cache->h[i] = h, y.cache->have |= uint64_t{1} << i;
-      }
-      const double s = f.b_dir_t[i];
-      if (Apart(double(x.lo[i]) + s, double(x.hi[i]) + s, l, h, f.tau)) return true;
-    }
-    return false;
-  }
-  /// The interval a k-DOP (lo, hi) covers along a cone's direction.
+  /// The interval a k-DOP (lo, hi) covers along a cone's direction: the
+  /// reference form of FillCones' sums (collide_test compares the bits).
   static void ConeInterval(const Cone& c, const float* lo, const float* hi, double& l, double& h) {
     l = 0, h = 0;
     for (int k = 0; k < 3; ++k) {
@@ -290,9 +280,122 @@ bool SeparatedAlong(const CollideFrame& f, const Vec3& w, const X& x, const Y& y
   return Apart(mx - ex, mx + ex, my - ey, my + ey, f.tau);
 }
 
+/// A node's intervals along the cone directions (ConeInterval's sums, in
+/// the same order, so the same bits), plus each cone's shift when `shifted`.
+/// out's arrays hold c.size() values (sized by the traversal).
+inline void FillCones(const SlabPlan::Cones& c, const float* lo, const float* hi, size_t k, bool shifted,
+                      IntervalCache& out) {
+  double small[2 * 32];
+  std::vector<double> big;
+  double* vals = small;
+  if (k > 32) big.resize(2 * k), vals = big.data();
+  for (size_t e = 0; e < k; ++e) vals[e] = lo[e];
+  for (size_t e = 0; e < k; ++e) vals[k + e] = hi[e];
+  const int* ih = c.ih.data();
+  const int* il = c.il.data();
+  const double* w = c.w.data();
+  const double* t = c.t.data();
+  double* ol = out.l.data();
+  double* oh = out.h.data();
+  const size_t n = c.size();
+  for (size_t e = 0; e < n; ++e) {
+    const double* we = w + 3 * e;
+    const int* he = ih + 3 * e;
+    const int* le = il + 3 * e;
+    double h = ((0.0 + we[0] * vals[he[0]]) + we[1] * vals[he[1]]) + we[2] * vals[he[2]];
+    double l = ((0.0 + we[0] * vals[le[0]]) + we[1] * vals[le[1]]) + we[2] * vals[le[2]];
+    if (shifted) l += t[e], h += t[e];
+    ol[e] = l, oh[e] = h;
+  }
+  out.filled = true;
+}
+
+/// Whether one of a's directions separates (b's node bounded by its cones).
+inline int ACones(const CollideFrame& f, const SlabA& x, const SlabB& y) {
+  const SlabPlan& p = f.plan;
+  IntervalCache& c = *y.cache;  // b's node along R^T n_j
+  if (!c.filled) FillCones(p.a, y.lo, y.hi, p.kb, true, c);
+  const int* dir = p.a.dir.data();
+  const double* cl = c.l.data();
+  const double* ch = c.h.data();
+  const double tau = f.tau;
+  int apart = 0;
+  for (size_t e = 0; e < p.a.size(); ++e) {
+    const int j = dir[e];
+    apart |= int(x.lo[j] > ch[e] + tau) | int(cl[e] > x.hi[j] + tau);
+  }
+  return apart;
+}
+/// Whether one of b's unmatched directions separates (a's node by its cones).
+inline int BCones(const CollideFrame& f, const SlabA& x, const SlabB& y) {
+  const SlabPlan& p = f.plan;
+  IntervalCache& c = *x.cache;  // a's node along fl(R u_i)
+  if (!c.filled) FillCones(p.b, x.lo, x.hi, p.ka, false, c);
+  const int* dir = p.b.dir.data();
+  const double* t = p.b.t.data();
+  const double* cl = c.l.data();
+  const double* ch = c.h.data();
+  const double tau = f.tau;
+  int apart = 0;
+  for (size_t e = 0; e < p.b.size(); ++e) {
+    const int i = dir[e];
+    const double l = double(y.lo[i]) + t[e], h = double(y.hi[i]) + t[e];
+    apart |= int(l > ch[e] + tau) | int(cl[e] > h + tau);
+  }
+  return apart;
+}
+
+/// Two slab nodes: every axis is evaluated without branching on the data
+/// (which axis separates is unpredictable), a's slabs and their matches
+/// first, then the cones, the group whose intervals are at hand before the
+/// one that must compute them.
+inline bool SlabsDisjoint(const CollideFrame& f, const SlabA& x, const SlabB& y) {
+  const SlabPlan& p = f.plan;
+  const double tau = f.tau;
+  const float* xl = x.lo;
+  const float* xh = x.hi;
+  const float* yl = y.lo;
+  const float* yh = y.hi;
+  int apart = 0;
+  if (p.identity) {
+    const double* t = p.match_t.data();
+    const size_t k = p.match_t.size();
+    for (size_t j = 0; j < k; ++j) {
+      const double l = double(yl[j]) + t[j], h = double(yh[j]) + t[j];
+      apart |= int(xl[j] > h + tau) | int(l > xh[j] + tau);
+    }
+    return apart != 0;
+  }
+  const size_t nm = p.match_t.size();
+  for (size_t e = 0; e < nm; ++e) {
+    const int j = p.match_a[e], i = p.match_b[e];
+    const double l = double(yl[i]) + p.match_t[e], h = double(yh[i]) + p.match_t[e];
+    apart |= int(xl[j] > h + tau) | int(l > xh[j] + tau);
+  }
+  if (apart) return true;
+  const bool has_a = p.a.size() > 0, has_b = p.b.size() > 0;
+  if (has_a && has_b && !y.cache->filled && x.cache->filled) { return BCones(f, x, y) || ACones(f, x, y); }
+  return (has_a && ACones(f, x, y)) || (has_b && BCones(f, x, y));
+}
+
 /// Whether a's volume x and b's moved volume y are certainly disjoint.
+inline bool Disjoint(const CollideFrame& f, const Faces&, const SlabA& x, const SlabB& y) {
+  return SlabsDisjoint(f, x, y);
+}
+/// Whether a sphere or OBB node lies within its tree's magnitude bound (the
+/// slack tau is derived for volumes within it; slab nodes always are).
+template <class V>
+bool Bounded(const V&) {
+  return true;
+}
+inline bool Bounded(const Ball& v) { return v.bounded; }
+inline bool Bounded(const Box& v) { return v.bounded; }
+
+/// The other pairs: face axes both ways, then the line of centers or the
+/// edge-edge axes where they apply.
 template <class X, class Y>
 bool Disjoint(const CollideFrame& f, const Faces& faces, const X& x, const Y& y) {
+  if (!Bounded(x) || !Bounded(y)) return false;
   if (faces.Separate(f, x, y) || faces.Separate(f, y, x)) return true;
   if constexpr (std::is_same_v<X, Ball> || std::is_same_v<Y, Ball>) {
     // The line of centers: for two balls this is the exact distance test.

@@ -35,10 +35,16 @@ struct MeshSide {
 struct LeafTriangles {
   uint32_t node = UINT32_MAX;
   size_t count = 0;
-  std::vector<Vec3> corners;    ///< 3 per triangle
-  std::vector<double> boxes;    ///< lo xyz, hi xyz per triangle
-  std::vector<uint32_t> ids;    ///< original triangle index
-  std::vector<uint32_t> verts;  ///< 3 vertex indices per triangle
+  std::vector<Vec3> corners;          ///< 3 per triangle
+  std::vector<double> boxes;          ///< lo xyz, hi xyz per triangle
+  std::vector<uint32_t> ids;          ///< original triangle index
+  std::vector<uint32_t> verts;        ///< 3 vertex indices per triangle
+  std::vector<TrianglePlane> planes;  ///< per triangle, for the exact test (made on first use)
+  std::vector<uint8_t> plane_made;    ///< whether planes[p] is made
+  const TrianglePlane& Plane(size_t p) {
+    if (!plane_made[p]) planes[p] = MakeTrianglePlane(&corners[3 * p]), plane_made[p] = 1;
+    return planes[p];
+  }
 };
 
 void GatherLeaf(const MeshSide& side, uint32_t node, LeafTriangles& out);
@@ -65,11 +71,28 @@ inline bool BoxesTouch(const double* p, const double* q) {
   return p[0] <= q[3] && q[0] <= p[3] && p[1] <= q[4] && q[1] <= p[4] && p[2] <= q[5] && q[2] <= p[5];
 }
 
+/// The largest side of the box around two closed boxes: at least every
+/// |coordinate difference| between points of the two (rounding is monotone).
+inline double CommonExtent(const double* p, const double* q) {
+  double e = 0;
+  for (int c = 0; c < 3; ++c) {
+    const double lo = p[c] < q[c] ? p[c] : q[c];
+    const double hi = p[3 + c] > q[3 + c] ? p[3 + c] : q[3 + c];
+    const double d = hi - lo;
+    e = d > e ? d : e;
+  }
+  return e;
+}
+
 template <class GA, class GB>
 class Traversal {
  public:
   Traversal(const QueryShared& q, const GA& ga, const GB& gb, const Faces& faces)
-      : q_(q), ga_(ga), gb_(gb), faces_(faces), na_(q.a.tree->nodes().data()), nb_(q.b.tree->nodes().data()) {}
+      : q_(q), ga_(ga), gb_(gb), faces_(faces), na_(q.a.tree->nodes().data()), nb_(q.b.tree->nodes().data()) {
+    // Slab trees: a's node gets intervals along b's cones, b's along a's.
+    cache_a_.l.resize(q.frame->plan.b.size()), cache_a_.h.resize(q.frame->plan.b.size());
+    cache_b_.l.resize(q.frame->plan.a.size()), cache_b_.h.resize(q.frame->plan.a.size());
+  }
 
   /// Handles the pair (i, j): prunes it, tests a leaf pair, or pushes the
   /// child pairs through push(i', j').
@@ -87,28 +110,36 @@ class Traversal {
     }
     ++out.stats.node_tests;
     if (q_.frame->prune) {
-      if (i != cur_a_) va_ = ga_(i), cur_a_ = i, SetCache(va_, cache_a_);
-      if (j != cur_b_) vb_ = gb_(j), cur_b_ = j, SetCache(vb_, cache_b_);
+      if (i != cur_a_) ga_.Load(i, va_), cur_a_ = i, SetCache(va_, cache_a_);
+      if (j != cur_b_) gb_.Load(j, vb_), cur_b_ = j, SetCache(vb_, cache_b_);
       if (Disjoint(*q_.frame, faces_, va_, vb_)) return;
     }
     if (x.leaf() && y.leaf()) {
       LeafPair(i, j, out);
     } else if (y.leaf() || (!x.leaf() && SplitA(i, j))) {
-      push(i + 1, j), push(x.right, j);
+      // The far child's volume is fetched while the near one is tested.
+      ga_.Prefetch(x.right), __builtin_prefetch(na_ + x.right);
+      push(x.right, j), push(i + 1, j);
     } else {
-      push(i, j + 1), push(i, y.right);
+      gb_.Prefetch(y.right), __builtin_prefetch(nb_ + y.right);
+      push(i, y.right), push(i, j + 1);
     }
   }
 
   /// Depth-first from (i, j).
   void Run(uint32_t i, uint32_t j, TaskResult& out) {
-    stack_.clear();
-    stack_.push_back({i, j});
-    auto push = [this](uint32_t u, uint32_t v) { stack_.push_back({u, v}); };
-    while (!stack_.empty()) {
+    // An index into a vector sized ahead and grown by doubling: the push
+    // stays inline (vector::push_back was not inlined here).
+    if (stack_.size() < 64) stack_.resize(64);
+    size_t top = 0;
+    stack_[top++] = {i, j};
+    auto push = [this, &top](uint32_t u, uint32_t v) {
+      if (top == stack_.size()) stack_.resize(2 * top);
+      stack_[top++] = {u, v};
+    };
+    while (top > 0) {
       if (q_.first && q_.found->load(std::memory_order_relaxed)) return;
-      const NodePair p = stack_.back();
-      stack_.pop_back();
+      const NodePair p = stack_[--top];
       Process(p.a, p.b, out, push);
     }
   }
@@ -125,7 +156,10 @@ class Traversal {
         if (!BoxesTouch(bp, &lb_.boxes[6 * r])) continue;
         if (q_.self && SharesVertex(&la_.verts[3 * p], &lb_.verts[3 * r])) continue;
         ++out.stats.triangle_tests;
-        if (!TrianglesIntersect(&la_.corners[3 * p], &lb_.corners[3 * r])) continue;
+        if (!TrianglesIntersect(&la_.corners[3 * p], la_.Plane(p), &lb_.corners[3 * r], lb_.Plane(r),
+                                CommonExtent(bp, &lb_.boxes[6 * r]))) {
+          continue;
+        }
         uint32_t u = la_.ids[p], v = lb_.ids[r];
         if (q_.self && v < u) std::swap(u, v);
         out.pairs.push_back({u, v});
@@ -144,7 +178,7 @@ class Traversal {
   template <class V>
   static void SetCache(V& v, IntervalCache& c) {
     if constexpr (std::is_same_v<V, SlabA> || std::is_same_v<V, SlabB>) {
-      c.have = 0;
+      c.filled = false;
       v.cache = &c;
     }
   }

@@ -22,6 +22,8 @@
 #include "bvkit/errors.h"
 #include "bvkit/kdop.h"
 #include "bvkit/obb.h"
+#include "collide/collide_frame.h"
+#include "collide/node_tests.h"
 #include "collide/reference_collide.h"
 #include "testing/bvh_meshes.h"
 #include "testing/point_sets.h"
@@ -335,6 +337,88 @@ TEST(Collide, SelfCollideEqualsTheFilteredReference) {
       Options o;
       o.threads = threads;
       EXPECT_EQ(SelfCollide(t, View(m), o), expected);
+    }
+  }
+}
+
+TEST(Collide, SphereAndObbNodesBeyondTheRootBoundAreNeverPruned) {
+  // The magnitude bound of sphere and OBB trees is 4 times the root's: it
+  // holds every node of these meshes (so it costs no pruning), and a node
+  // above it is never pruned against (the slack tau does not cover it).
+  const TriangleMesh a = testing::Icosphere(2, 0.3, 3);
+  const TriangleMesh far = Moved(testing::Icosphere(2, 0.3, 4), 1.0, 5.0, 0, 0);
+  const TriangleMesh& frog = testing::LoadTriangleMesh("frog");
+  for (const char* bv : {"sphere:epos26", "sphere:ritter", "obb:dito26", "obb:pca"}) {
+    SCOPED_TRACE(bv);
+    for (const TriangleMesh* m : {&a, &frog}) {
+      const Bvh t = Tree(*m, bv);
+      const double bound = internal::MakeTreeFacts(t, "t").magnitude;
+      for (const Sphere& s : t.spheres()) EXPECT_LE(internal::VolumeMagnitude(s), bound);
+      for (const Obb& o : t.obbs()) EXPECT_LE(internal::VolumeMagnitude(o), bound);
+    }
+    const Bvh ta = Tree(a, bv), tb = Tree(far, bv);
+    const internal::CollideFrame f = internal::MakeCollideFrame(ta, tb, nullptr);
+    const internal::Faces faces{&ta.slab_normals(), 0, 0};
+    if (std::string(bv).rfind("sphere", 0) == 0) {
+      const internal::BallGetter ga{ta.spheres().data(), nullptr, f.fa.magnitude};
+      const internal::BallGetter gb{tb.spheres().data(), &f.motion, f.fb.magnitude};
+      const internal::BallGetter tight{tb.spheres().data(), &f.motion, 0.0};
+      EXPECT_TRUE(internal::Disjoint(f, faces, ga(0), gb(0)));
+      EXPECT_FALSE(internal::Disjoint(f, faces, ga(0), tight(0)));
+    } else {
+      const internal::BoxGetter ga{ta.obbs().data(), nullptr, f.fa.magnitude};
+      const internal::BoxGetter gb{tb.obbs().data(), &f.motion, f.fb.magnitude};
+      const internal::BoxGetter tight{tb.obbs().data(), &f.motion, 0.0};
+      EXPECT_TRUE(internal::Disjoint(f, faces, ga(0), gb(0)));
+      EXPECT_FALSE(internal::Disjoint(f, faces, ga(0), tight(0)));
+    }
+    CollideStats st;
+    EXPECT_TRUE(Pairs(a, bv, far, bv, nullptr, 1, &st).empty());
+    EXPECT_EQ(st.node_tests, 1u);  // the roots are pruned at once
+  }
+}
+
+TEST(Collide, ConeIntervalsOfTheSlabPlanAreConeIntervalBitForBit) {
+  // The flattened plan (SlabPlan, FillCones) computes the same sums as the
+  // per-direction ConeInterval it replaced, so it prunes the same pairs.
+  const TriangleMesh a = testing::Icosphere(2, 0.3, 3);
+  testing::Rng rng(11);
+  const RigidMotion m = RandomMotion(rng, 0.3);
+  for (const char* bva : {"kdop14", "kdop26", "kdop98"}) {
+    for (const char* bvb : {"aabb", "kdop18", "kdop98"}) {
+      SCOPED_TRACE(std::string(bva) + " vs " + bvb);
+      const Bvh ta = Tree(a, bva), tb = Tree(a, bvb);
+      const internal::CollideFrame f = internal::MakeCollideFrame(ta, tb, &m);
+      const internal::SlabPlan& p = f.plan;
+      ASSERT_EQ(p.a.size(), ta.slab_count());  // a rotation matches nothing
+      ASSERT_EQ(p.b.size(), tb.slab_count());
+      for (size_t node = 0; node < tb.nodes().size(); node += 7) {
+        internal::IntervalCache c;
+        c.l.resize(p.a.size()), c.h.resize(p.a.size());
+        const float* lo = tb.slab_lo().data() + node * p.kb;
+        const float* hi = tb.slab_hi().data() + node * p.kb;
+        internal::FillCones(p.a, lo, hi, p.kb, true, c);
+        for (size_t e = 0; e < p.a.size(); ++e) {
+          const int j = p.a.dir[e];
+          double l, h;
+          internal::Faces::ConeInterval(f.a_dir_cone[j], lo, hi, l, h);
+          EXPECT_EQ(c.l[e], l + f.a_dir_t[j]);
+          EXPECT_EQ(c.h[e], h + f.a_dir_t[j]);
+        }
+      }
+      for (size_t node = 0; node < ta.nodes().size(); node += 7) {
+        internal::IntervalCache c;
+        c.l.resize(p.b.size()), c.h.resize(p.b.size());
+        const float* lo = ta.slab_lo().data() + node * p.ka;
+        const float* hi = ta.slab_hi().data() + node * p.ka;
+        internal::FillCones(p.b, lo, hi, p.ka, false, c);
+        for (size_t e = 0; e < p.b.size(); ++e) {
+          double l, h;
+          internal::Faces::ConeInterval(f.b_dir_cone[p.b.dir[e]], lo, hi, l, h);
+          EXPECT_EQ(c.l[e], l);
+          EXPECT_EQ(c.h[e], h);
+        }
+      }
     }
   }
 }
