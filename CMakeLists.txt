@@ -106,6 +106,7 @@ add_library(bvkit
   src/collide/overlap.cc
   src/bvh/bvh.cc
   src/bvh/bvh_topology.cc
+  src/bvh/bvh_sah.cc
   src/bvh/bvh_slabs.cc
   src/bvh/bvh_fitted.cc
   src/bvh/bvh_bytes.cc

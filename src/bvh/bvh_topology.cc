@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "bvh/bvh_parallel.h"
+#include "bvh/bvh_sah.h"
 #include "bvh/bvh_state.h"
 
 namespace bvkit::bvh_internal {
@@ -341,7 +342,7 @@ void BuildWith(const SplitInput& input, BvhSplit split, size_t leaf_size, int th
 }  // namespace
 
 void BuildTopology(const SplitInput& input, BvhSplit split, size_t leaf_size, int threads, Bvh::State& state) {
-  if (split == BvhSplit::kSah) return BuildWith<SahItem>(input, split, leaf_size, threads, state);
+  if (split == BvhSplit::kSah) return BuildSahTopology(input, leaf_size, threads, state);
   BuildWith<MedianItem>(input, split, leaf_size, threads, state);
 }
 

@@ -1,0 +1,317 @@
+// The binned-SAH topology (split="sah"): top-down splits of the primitive
+// centroids into a flat, depth-first node array.
+//
+// Each primitive is one 32-byte record (its box; its index in the box's
+// unused fourth lane), and the records move between two buffers: a node's
+// partition reads one and writes its children's ranges into the other, so
+// nothing is copied back. The partition also bounds each child's centroids,
+// so no node makes a pass just for its centroid bounds. Centroids are kept
+// doubled (lo + hi, exact scaling by 2), which changes no decision.
+//
+// Every decision is a function of the node's records in their order (the
+// partition is stable, ties go to the lower axis and bin), so the tree is the
+// same for any thread count: threads only decide which task builds which
+// subtree. Bin counts: docs/tuning.md.
+#include "bvh/bvh_sah.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "bvh/bvh_parallel.h"
+
+namespace bvkit::bvh_internal {
+namespace {
+
+/// GCC/Clang vector extension (SSE on x86, NEON on Arm); lane 3 is unused
+/// by the arithmetic (in a record's `lo` it holds the primitive index).
+typedef float V4 __attribute__((vector_size(16)));
+typedef int32_t V4i __attribute__((vector_size(16)));
+
+inline V4 Min(V4 a, V4 b) { return b < a ? b : a; }
+inline V4 Max(V4 a, V4 b) { return a < b ? b : a; }
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr int kMaxBins = 32;
+/// Ranges of fewer primitives are built serially inside one task.
+constexpr size_t kSerialRangeBelow = 4096;
+/// Ranges of more primitives are binned in parallel chunks of this size.
+constexpr size_t kBinChunk = 64 * 1024;
+/// Below this depth SAH splits; deeper (pathological inputs) the median split
+/// guarantees a logarithmic remaining depth.
+constexpr int kMaxSahDepth = 64;
+/// Ranges of at least this many primitives bin into two sets (BinTwoSets).
+constexpr size_t kTwoSetsFrom = 256;
+
+struct alignas(16) Record {
+  V4 lo, hi;  // lo[3]: the index's bits; hi[3] = 0
+  uint32_t id() const { return static_cast<uint32_t>(reinterpret_cast<const V4i&>(lo)[3]); }
+  /// The doubled centroid, lane 3 zero (the index's bits are masked off
+  /// before the add, so no denormal reaches the FPU).
+  V4 Centroid2() const {
+    const V4i xyz = {-1, -1, -1, 0};
+    return reinterpret_cast<V4>(reinterpret_cast<V4i>(lo) & xyz) + hi;
+  }
+};
+
+/// A box: lanes 0-2 (lane 3 of lo is not meaningful).
+struct Bounds {
+  V4 lo = {kInf, kInf, kInf, kInf}, hi = {-kInf, -kInf, -kInf, -kInf};
+  void Add(const Record& r) { lo = Min(lo, r.lo), hi = Max(hi, r.hi); }
+};
+
+/// Half the surface area of a box (lanes 0-2), in float.
+inline float HalfArea(V4 lo, V4 hi) {
+  const V4 d = hi - lo;
+  return d[0] * d[1] + d[1] * d[2] + d[2] * d[0];
+}
+
+/// Centroid -> bin on all three axes at once; binning and partitioning use it.
+struct BinMap {
+  V4 lo = {0, 0, 0, 0}, scale = {0, 0, 0, 0};
+  int bins = 2;
+  V4i Of(V4 c) const {
+    const V4i zero = {0, 0, 0, 0}, last = {bins - 1, bins - 1, bins - 1, 0};
+    V4i k = __builtin_convertvector((c - lo) * scale, V4i);
+    k = k < zero ? zero : k;
+    return k > last ? last : k;
+  }
+};
+
+/// Only the first `bins` entries per axis are initialised and used.
+struct Bins {
+  V4 lo[3][kMaxBins], hi[3][kMaxBins];
+  uint32_t count[3][kMaxBins];
+  explicit Bins(int bins) {
+    for (int a = 0; a < 3; ++a) {
+      for (int k = 0; k < bins; ++k) {
+        lo[a][k] = V4{kInf, kInf, kInf, kInf}, hi[a][k] = V4{-kInf, -kInf, -kInf, -kInf}, count[a][k] = 0;
+      }
+    }
+  }
+  void Merge(const Bins& o, int bins) {
+    for (int a = 0; a < 3; ++a) {
+      for (int k = 0; k < bins; ++k) {
+        lo[a][k] = Min(lo[a][k], o.lo[a][k]), hi[a][k] = Max(hi[a][k], o.hi[a][k]);
+        count[a][k] += o.count[a][k];
+      }
+    }
+  }
+  void Add(const Record* r, size_t n, const BinMap& map) {
+    for (size_t i = 0; i < n; ++i) AddOne(r[i], map.Of(r[i].Centroid2()));
+  }
+  void AddOne(const Record& r, V4i k) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a][k[a]] = Min(lo[a][k[a]], r.lo);
+      hi[a][k[a]] = Max(hi[a][k[a]], r.hi);
+      ++count[a][k[a]];
+    }
+  }
+};
+
+/// Neighbouring primitives tend to fall into the same bins, which chains
+/// every update through memory; two sets (even and odd records) halve the
+/// chains, and are merged afterwards.
+void BinTwoSets(const Record* r, size_t n, const BinMap& map, Bins& out) {
+  Bins odd(map.bins);
+  size_t i = 0;
+  for (; i + 1 < n; i += 2) {
+    const V4i k0 = map.Of(r[i].Centroid2()), k1 = map.Of(r[i + 1].Centroid2());
+    out.AddOne(r[i], k0);
+    odd.AddOne(r[i + 1], k1);
+  }
+  if (i < n) out.AddOne(r[i], map.Of(r[i].Centroid2()));
+  out.Merge(odd, map.bins);
+}
+
+/// Bins for a node of n primitives (Wald 2007 bins small nodes more
+/// coarsely; figures in docs/tuning.md).
+inline int BinsFor(size_t n) {
+  const size_t bins = n < 64 ? 8 : n < 1024 ? 16 : kMaxBins;
+  return static_cast<int>(std::min<size_t>(bins, std::max<size_t>(2, n)));
+}
+
+class SahBuilder {
+ public:
+  SahBuilder(size_t leaf, uint32_t* primitives) : leaf_(leaf), primitives_(primitives) {}
+
+  /// Builds [b, e), whose records lie in src (dst: the other buffer) and
+  /// whose doubled centroids `cb` bounds.
+  void Subtree(uint32_t b, uint32_t e, int depth, Record* src, Record* dst, const Bounds& cb,
+               std::vector<BvhNode>& out, internal::TsanHandoff* handoff) {
+    const size_t self = out.size();
+    out.push_back({b, e - b, 0});
+    if (e - b <= leaf_) {
+      for (uint32_t i = b; i < e; ++i) primitives_[i] = src[i].id();
+      return;
+    }
+    Bounds lb, rb;
+    bool moved = true;
+    uint32_t mid = depth < kMaxSahDepth ? SahSplit(b, e, src, dst, cb, lb, rb, handoff) : b;
+    if (mid == b) mid = FallbackSplit(b, e, src, cb, lb, rb), moved = false;
+    Record* from = moved ? dst : src;
+    Record* to = moved ? src : dst;
+    if (handoff != nullptr && e - b >= kSerialRangeBelow) {
+      std::vector<BvhNode> left, right;
+      left.reserve(2 * (mid - b) / leaf_ + 2);
+      right.reserve(2 * (e - mid) / leaf_ + 2);
+      Invoke2(
+          *handoff, [&] { Subtree(b, mid, depth + 1, from, to, lb, left, handoff); },
+          [&] { Subtree(mid, e, depth + 1, from, to, rb, right, handoff); });
+      Append(left, out);
+      out[self].right = static_cast<uint32_t>(out.size());
+      Append(right, out);
+      return;
+    }
+    Subtree(b, mid, depth + 1, from, to, lb, out, handoff);
+    out[self].right = static_cast<uint32_t>(out.size());
+    Subtree(mid, e, depth + 1, from, to, rb, out, handoff);
+  }
+
+ private:
+  /// A subtree built in its own array (root at 0) moved to the end of `out`.
+  static void Append(const std::vector<BvhNode>& part, std::vector<BvhNode>& out) {
+    const uint32_t base = static_cast<uint32_t>(out.size());
+    for (BvhNode n : part) {
+      if (!n.leaf()) n.right += base;
+      out.push_back(n);
+    }
+  }
+
+  /// The SAH split of src[b, e) written stably into dst[b, e); returns b
+  /// where no split has two non-empty sides. `box` bounds the primitives'
+  /// boxes; the bins span it (doubled), and lb/rb become the sides' boxes.
+  uint32_t SahSplit(uint32_t b, uint32_t e, const Record* src, Record* dst, const Bounds& box, Bounds& lb,
+                    Bounds& rb, internal::TsanHandoff* handoff) {
+    const size_t n = e - b;
+    BinMap map;
+    map.bins = BinsFor(n);
+    bool any = false;
+    for (int a = 0; a < 3; ++a) {
+      const float lo2 = box.lo[a] + box.lo[a], extent = (box.hi[a] + box.hi[a]) - lo2;
+      map.lo[a] = lo2;
+      // Slightly under bins / extent, so that the maximum lands in the last bin.
+      map.scale[a] = extent > 0.0f ? float(map.bins) * (1.0f - 0x1p-20f) / extent : 0.0f;
+      any |= extent > 0.0f;
+    }
+    if (!any) return b;
+    Bins bins(map.bins);
+    if (handoff != nullptr && n > 2 * kBinChunk) {
+      const size_t chunks = (n + kBinChunk - 1) / kBinChunk;
+      std::vector<Bins> parts(chunks, Bins(map.bins));
+      ForChunks(*handoff, chunks, [&](size_t c) {
+        const size_t cb0 = b + c * kBinChunk, ce = std::min<size_t>(e, cb0 + kBinChunk);
+        BinTwoSets(src + cb0, ce - cb0, map, parts[c]);
+      });
+      for (const Bins& part : parts) bins.Merge(part, map.bins);  // exact: sums and min/max
+    } else if (n >= kTwoSetsFrom) {
+      BinTwoSets(src + b, n, map, bins);
+    } else {
+      bins.Add(src + b, n, map);
+    }
+    int best_axis = -1, best_bin = -1;
+    float best_cost = kInf;
+    for (int a = 0; a < 3; ++a) {
+      if (map.scale[a] == 0.0f) continue;
+      float right_area[kMaxBins];
+      uint32_t right_count[kMaxBins];
+      V4 lo = {kInf, kInf, kInf, kInf}, hi = -lo;
+      uint32_t count = 0;
+      for (int k = map.bins - 1; k > 0; --k) {
+        lo = Min(lo, bins.lo[a][k]), hi = Max(hi, bins.hi[a][k]);
+        count += bins.count[a][k];
+        right_area[k] = HalfArea(lo, hi), right_count[k] = count;
+      }
+      lo = V4{kInf, kInf, kInf, kInf}, hi = -lo, count = 0;
+      for (int k = 0; k < map.bins - 1; ++k) {
+        lo = Min(lo, bins.lo[a][k]), hi = Max(hi, bins.hi[a][k]);
+        count += bins.count[a][k];
+        if (count == 0 || right_count[k + 1] == 0) continue;
+        const float cost = HalfArea(lo, hi) * float(count) + right_area[k + 1] * float(right_count[k + 1]);
+        if (cost < best_cost) best_cost = cost, best_axis = a, best_bin = k;
+      }
+    }
+    if (best_axis < 0) return b;
+    uint32_t left = 0;
+    for (int k = 0; k < map.bins; ++k) {
+      Bounds& side = k <= best_bin ? lb : rb;
+      side.lo = Min(side.lo, bins.lo[best_axis][k]), side.hi = Max(side.hi, bins.hi[best_axis][k]);
+      if (k <= best_bin) left += bins.count[best_axis][k];
+    }
+    size_t li = b, ri = b + left;
+    for (uint32_t i = b; i < e; ++i) {  // branch-free and stable
+      const bool side = map.Of(src[i].Centroid2())[best_axis] > best_bin;
+      dst[side ? ri : li] = src[i];
+      li += !side, ri += side;
+    }
+    return b + left;
+  }
+
+  /// In place (pathological depth or all centroids equal): the half with the
+  /// smaller (centroid on the widest axis, index) goes left.
+  uint32_t FallbackSplit(uint32_t b, uint32_t e, Record* src, const Bounds& cb, Bounds& lb, Bounds& rb) const {
+    const uint32_t mid = b + (e - b) / 2;
+    int axis = -1;
+    float widest = 0.0f;
+    for (int a = 0; a < 3; ++a) {
+      const float extent = cb.hi[a] - cb.lo[a];
+      if (extent > widest) widest = extent, axis = a;
+    }
+    if (axis >= 0) {
+      std::nth_element(src + b, src + mid, src + e, [axis](const Record& x, const Record& y) {
+        const float cx = x.Centroid2()[axis], cy = y.Centroid2()[axis];
+        return cx < cy || (cx == cy && x.id() < y.id());
+      });
+    }
+    for (uint32_t i = b; i < mid; ++i) lb.Add(src[i]);
+    for (uint32_t i = mid; i < e; ++i) rb.Add(src[i]);
+    return mid;
+  }
+
+  template <typename Body>
+  static void ForChunks(internal::TsanHandoff& handoff, size_t chunks, Body&& body) {
+    handoff.BeforeFork();
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
+      handoff.TaskBegin();
+      for (size_t c = r.begin(); c < r.end(); ++c) body(c);
+      handoff.TaskEnd();
+    });
+    handoff.AfterJoin();
+  }
+
+  size_t leaf_;
+  uint32_t* primitives_;
+};
+
+}  // namespace
+
+void BuildSahTopology(const SplitInput& input, size_t leaf_size, int threads, Bvh::State& state) {
+  const size_t n = input.count;
+  // Default-initialised (no zeroing pass): every record is written below.
+  std::unique_ptr<Record[]> a(new Record[n]), scratch(new Record[n]);
+  Bounds cb;
+  for (size_t i = 0; i < n; ++i) {
+    Record& r = a[i];
+    r.lo = V4{input.lo[0][i], input.lo[1][i], input.lo[2][i], 0.0f};
+    r.hi = V4{input.hi[0][i], input.hi[1][i], input.hi[2][i], 0.0f};
+    cb.Add(r);
+    reinterpret_cast<V4i&>(r.lo)[3] = static_cast<int32_t>(i);
+  }
+  state.nodes.clear();
+  state.nodes.reserve(2 * n / leaf_size + 2);
+  state.primitives.resize(n);
+  SahBuilder builder(leaf_size, state.primitives.data());
+  const uint32_t end = static_cast<uint32_t>(n);
+  if (!UseThreads(threads, n, 4 * kSerialRangeBelow)) {
+    builder.Subtree(0, end, 0, a.get(), scratch.get(), cb, state.nodes, nullptr);
+  } else {
+    InArena(threads, [&](internal::TsanHandoff& handoff) {
+      builder.Subtree(0, end, 0, a.get(), scratch.get(), cb, state.nodes, &handoff);
+    });
+  }
+  state.nodes.shrink_to_fit();
+}
+
+}  // namespace bvkit::bvh_internal
