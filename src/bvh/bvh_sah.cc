@@ -73,10 +73,10 @@ struct BinMap {
   V4 lo = {0, 0, 0, 0}, scale = {0, 0, 0, 0};
   int bins = 2;
   V4i Of(V4 c) const {
-    const V4i zero = {0, 0, 0, 0}, last = {bins - 1, bins - 1, bins - 1, 0};
-    V4i k = __builtin_convertvector((c - lo) * scale, V4i);
-    k = k < zero ? zero : k;
-    return k > last ? last : k;
+    // Clamped in float (two instructions; the same bins as clamping the
+    // integers), although the bounds already keep every centroid in range.
+    const V4 zero = {0, 0, 0, 0}, last = {float(bins - 1), float(bins - 1), float(bins - 1), 0};
+    return __builtin_convertvector(Min(Max((c - lo) * scale, zero), last), V4i);
   }
 };
 
@@ -103,11 +103,12 @@ struct Bins {
     for (size_t i = 0; i < n; ++i) AddOne(r[i], map.Of(r[i].Centroid2()));
   }
   void AddOne(const Record& r, V4i k) {
-    for (int a = 0; a < 3; ++a) {
-      lo[a][k[a]] = Min(lo[a][k[a]], r.lo);
-      hi[a][k[a]] = Max(hi[a][k[a]], r.hi);
-      ++count[a][k[a]];
-    }
+    const V4 rl = r.lo, rh = r.hi;
+    const int k0 = k[0], k1 = k[1], k2 = k[2];
+    lo[0][k0] = Min(lo[0][k0], rl), hi[0][k0] = Max(hi[0][k0], rh);
+    lo[1][k1] = Min(lo[1][k1], rl), hi[1][k1] = Max(hi[1][k1], rh);
+    lo[2][k2] = Min(lo[2][k2], rl), hi[2][k2] = Max(hi[2][k2], rh);
+    ++count[0][k0], ++count[1][k1], ++count[2][k2];
   }
 };
 
