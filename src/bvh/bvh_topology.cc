@@ -1,9 +1,9 @@
 // The tree's shape: top-down splits of primitive centroids into a flat,
 // depth-first node array.
 //
-// Binned SAH (the AABB surface area of each side's primitive boxes, 32 bins
-// per axis, as Wald 2007) or the median along the widest centroid extent,
-// placed at a multiple of the leaf size so that every leaf but one is full.
+// The median along the widest centroid extent, placed at a multiple of the
+// leaf size so that every leaf but one is full; split="sah" builds in
+// bvh_sah.cc.
 // Every decision is a function of the node's primitives (ties broken by
 // primitive index), and std::nth_element / std::partition are deterministic
 // for a given input order, so the tree is the same for any thread count:
@@ -21,17 +21,11 @@
 namespace bvkit::bvh_internal {
 namespace {
 
-constexpr int kMaxBins = 32;
 /// Ranges of fewer primitives are built serially inside one task.
 constexpr size_t kSerialRangeBelow = 4096;
-/// Ranges of more primitives are binned in parallel chunks of this size.
-constexpr size_t kBinChunk = 64 * 1024;
-/// Below this depth SAH splits; deeper (pathological inputs) the median split
-/// guarantees a logarithmic remaining depth.
-constexpr int kMaxSahDepth = 64;
 
 /// Four floats in one vector register (GCC/Clang vector extension: SSE on
-/// x86, NEON on Arm); lane 3 is unused. Merging boxes is most of binning.
+/// x86, NEON on Arm); lane 3 is unused.
 typedef float V4 __attribute__((vector_size(16)));
 
 inline V4 Min(V4 a, V4 b) { return b < a ? b : a; }
@@ -46,55 +40,15 @@ struct Box {
     return {V4{inf, inf, inf, 0.0f}, V4{-inf, -inf, -inf, 0.0f}};
   }
   void Merge(const Box& o) { lo = Min(lo, o.lo), hi = Max(hi, o.hi); }
-  /// Half the surface area, in double (the cost only compares areas).
-  double HalfArea() const {
-    if (lo[0] > hi[0]) return 0.0;
-    const double dx = double(hi[0]) - lo[0], dy = double(hi[1]) - lo[1], dz = double(hi[2]) - lo[2];
-    return dx * dy + dy * dz + dz * dx;
-  }
 };
 
-/// Only the first `bins` entries are used, and only those are initialised:
-/// initialising all 32 took more time than binning the many small nodes.
-struct Bins {
-  uint32_t count[3][kMaxBins];
-  Box box[3][kMaxBins];
-  explicit Bins(int bins) {
-    for (int a = 0; a < 3; ++a) {
-      for (int b = 0; b < bins; ++b) count[a][b] = 0, box[a][b] = Box::Empty();
-    }
-  }
-  void Merge(const Bins& o, int bins) {
-    for (int a = 0; a < 3; ++a) {
-      for (int b = 0; b < bins; ++b) count[a][b] += o.count[a][b], box[a][b].Merge(o.box[a][b]);
-    }
-  }
-};
-
-/// Maps a centroid coordinate to its bin; the same formula bins and partitions.
-struct BinMap {
-  float lo[3] = {0, 0, 0}, scale[3] = {0, 0, 0};
-  int bins = kMaxBins;
-  int Of(int axis, float c) const {
-    const float t = (c - lo[axis]) * scale[axis];
-    const int b = t > 0.0f ? static_cast<int>(t) : 0;
-    return std::min(b, bins - 1);
-  }
-};
-
-/// A primitive as the splits move it: its centroid beside its index (and,
-/// for SAH, its box), so that selection, binning and partitioning read
-/// contiguous memory instead of following the index on every access.
+/// A primitive as the splits move it: its centroid beside its index, so that
+/// selection and partitioning read contiguous memory instead of following
+/// the index on every access.
 struct MedianItem {
   float c[3];
   uint32_t id;
 };
-struct SahItem {
-  float c[3];
-  uint32_t id;
-  Box box;
-};
-
 /// Medians of ranges of at least this many primitives are found by a
 /// histogram of the centroids (min(n, 1024) bins; two branch-free passes) and
 /// nth_element only inside the bin holding the median; nth_element alone
@@ -157,12 +111,6 @@ class Builder {
       const float extent = cb.hi[c] - cb.lo[c];
       if (extent > widest) widest = extent, axis = c;
     }
-    if constexpr (std::is_same_v<Item, SahItem>) {
-      if (axis >= 0 && depth < kMaxSahDepth) {
-        const uint32_t mid = SahSplit(b, e, cb, handoff);
-        if (mid > b && mid < e) return mid;
-      }
-    }
     return MedianSplit(b, e, axis, cb);
   }
 
@@ -211,99 +159,6 @@ class Builder {
     return mid;
   }
 
-  void BinRange(uint32_t b, uint32_t e, const BinMap& map, Bins& bins) const {
-    // BinMap::Of for the three axes at once, lane by lane the same operations.
-    typedef int V4i __attribute__((vector_size(16)));
-    const V4 lo = {map.lo[0], map.lo[1], map.lo[2], 0.0f};
-    const V4 scale = {map.scale[0], map.scale[1], map.scale[2], 0.0f};
-    const V4i zero = {0, 0, 0, 0}, last = {map.bins - 1, map.bins - 1, map.bins - 1, 0};
-    for (uint32_t i = b; i < e; ++i) {
-      const Item& it = perm_[i];
-      const V4 c = {it.c[0], it.c[1], it.c[2], 0.0f};
-      const V4 t = (c - lo) * scale;
-      V4i k = __builtin_convertvector(t, V4i);
-      k = k < zero ? zero : k;
-      k = k > last ? last : k;
-      for (int a = 0; a < 3; ++a) {
-        ++bins.count[a][k[a]];
-        bins.box[a][k[a]].Merge(it.box);
-      }
-    }
-  }
-
-  uint32_t SahSplit(uint32_t b, uint32_t e, const Box& cb, internal::TsanHandoff* handoff) {
-    const size_t n = e - b;
-    BinMap map;
-    map.bins = static_cast<int>(std::min<size_t>(kMaxBins, std::max<size_t>(2, n)));
-    for (int c = 0; c < 3; ++c) {
-      const float extent = cb.hi[c] - cb.lo[c];
-      map.lo[c] = cb.lo[c];
-      // Slightly under bins / extent, so that the maximum lands in the last bin.
-      map.scale[c] = extent > 0.0f ? float(map.bins) * (1.0f - 0x1p-20f) / extent : 0.0f;
-    }
-    Bins bins(map.bins);
-    if (handoff != nullptr && n > 2 * kBinChunk) {
-      const size_t chunks = (n + kBinChunk - 1) / kBinChunk;
-      std::vector<Bins> parts(chunks, Bins(map.bins));
-      Invoke2ForChunks(*handoff, chunks, [&](size_t c) {
-        const uint32_t cb0 = static_cast<uint32_t>(b + c * kBinChunk);
-        const uint32_t ce = static_cast<uint32_t>(std::min<size_t>(e, b + (c + 1) * kBinChunk));
-        BinRange(cb0, ce, map, parts[c]);
-      });
-      for (const Bins& part : parts) bins.Merge(part, map.bins);  // exact: sums and min/max
-    } else {
-      BinRange(b, e, map, bins);
-    }
-    double best_cost = std::numeric_limits<double>::infinity();
-    int best_axis = -1, best_bin = -1;
-    double right_area[kMaxBins];
-    uint32_t right_count[kMaxBins];
-    for (int a = 0; a < 3; ++a) {
-      if (map.scale[a] == 0.0f) continue;
-      Box acc = Box::Empty();
-      uint32_t count = 0;
-      for (int k = map.bins - 1; k > 0; --k) {
-        acc.Merge(bins.box[a][k]);
-        count += bins.count[a][k];
-        right_area[k] = acc.HalfArea(), right_count[k] = count;
-      }
-      acc = Box::Empty();
-      count = 0;
-      for (int k = 0; k < map.bins - 1; ++k) {
-        acc.Merge(bins.box[a][k]);
-        count += bins.count[a][k];
-        if (count == 0 || right_count[k + 1] == 0) continue;
-        const double cost = acc.HalfArea() * count + right_area[k + 1] * right_count[k + 1];
-        if (cost < best_cost) best_cost = cost, best_axis = a, best_bin = k;
-      }
-    }
-    if (best_axis < 0) return b;
-    // Out of place, branch-free (std::partition mispredicts half its tests);
-    // the counts are known from the bins.
-    uint32_t left = 0;
-    for (int k = 0; k <= best_bin; ++k) left += bins.count[best_axis][k];
-    thread_local std::vector<Item> scratch;
-    if (scratch.size() < n) scratch.resize(n);
-    size_t at[2] = {0, left};
-    for (uint32_t i = b; i < e; ++i) {
-      const int side = map.Of(best_axis, perm_[i].c[best_axis]) > best_bin;
-      scratch[at[side]++] = perm_[i];
-    }
-    std::copy(scratch.begin(), scratch.begin() + static_cast<ptrdiff_t>(n), perm_ + b);
-    return b + left;
-  }
-
-  template <typename Body>
-  void Invoke2ForChunks(internal::TsanHandoff& handoff, size_t chunks, Body&& body) {
-    handoff.BeforeFork();
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
-      handoff.TaskBegin();
-      for (size_t c = r.begin(); c < r.end(); ++c) body(c);
-      handoff.TaskEnd();
-    });
-    handoff.AfterJoin();
-  }
-
   const SplitInput& in_;
   BvhSplit split_;
   size_t leaf_;
@@ -319,10 +174,6 @@ void BuildWith(const SplitInput& input, BvhSplit split, size_t leaf_size, int th
     Item& it = items[i];
     for (int c = 0; c < 3; ++c) it.c[c] = input.centroid[c][i];
     it.id = static_cast<uint32_t>(i);
-    if constexpr (std::is_same_v<Item, SahItem>) {
-      it.box.lo = V4{input.lo[0][i], input.lo[1][i], input.lo[2][i], 0.0f};
-      it.box.hi = V4{input.hi[0][i], input.hi[1][i], input.hi[2][i], 0.0f};
-    }
   }
   state.nodes.clear();
   state.nodes.reserve(2 * n / leaf_size + 2);
