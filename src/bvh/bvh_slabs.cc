@@ -118,7 +118,7 @@ void Project(const PointsView& v, size_t begin, size_t end, const Frame<T>& f, c
 }
 
 /// 16-byte vectors of T (GCC/Clang vector extension: SSE on x86, NEON on
-/// Arm); rows are whole vectors (the width is a multiple of 8 floats or 4
+/// Arm); rows are whole vectors (the width is a multiple of 4 floats, 8 for k-DOPs, or 4
 /// doubles) and 16-byte aligned. Lane-wise b < a ? b : a is std::min.
 typedef float VecF __attribute__((vector_size(16), may_alias));
 typedef double VecD __attribute__((vector_size(16), may_alias));
@@ -269,7 +269,8 @@ void Compute(Bvh::State& s, const PointsView& vertices, const internal::Exec& ex
   const ScalarType type = vertices.type;
   const bool wide = s.volume.kind != BvhVolume::Kind::kAabb && internal::NeedsWidePass(box, type);
   const size_t m = s.volume.kind == BvhVolume::Kind::kAabb ? 0 : s.normals.size();
-  const size_t lanes = sizeof(T) == 4 ? 8 : 4;
+  // Rows of whole 16-byte vectors; k-DOP rows of float in pairs of them (AABB rows: one).
+  const size_t lanes = sizeof(T) == 4 && m > 0 ? 8 : 4;
   Frame<T> f;
   f.directions = m;
   f.width = (m + 3 + lanes - 1) / lanes * lanes;
