@@ -34,6 +34,7 @@ inline V4 Min(V4 a, V4 b) { return b < a ? b : a; }
 inline V4 Max(V4 a, V4 b) { return a < b ? b : a; }
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr float kMaxScale = std::numeric_limits<float>::max();
 constexpr int kMaxBins = 32;
 /// Ranges of fewer primitives are built serially inside one task.
 constexpr size_t kSerialRangeBelow = 4096;
@@ -74,9 +75,10 @@ struct BinMap {
   int bins = 2;
   V4i Of(V4 c) const {
     // Clamped in float (two instructions; the same bins as clamping the
-    // integers), although the bounds already keep every centroid in range.
+    // integers). The operand order sends a NaN to bin 0 (Max returns its
+    // first operand when a comparison fails), so no index can leave the bins.
     const V4 zero = {0, 0, 0, 0}, last = {float(bins - 1), float(bins - 1), float(bins - 1), 0};
-    return __builtin_convertvector(Min(Max((c - lo) * scale, zero), last), V4i);
+    return __builtin_convertvector(Min(last, Max(zero, (c - lo) * scale)), V4i);
   }
 };
 
@@ -194,7 +196,9 @@ class SahBuilder {
       const float lo2 = box.lo[a] + box.lo[a], extent = (box.hi[a] + box.hi[a]) - lo2;
       map.lo[a] = lo2;
       // Slightly under bins / extent, so that the maximum lands in the last bin.
-      map.scale[a] = extent > 0.0f ? float(map.bins) * (1.0f - 0x1p-20f) / extent : 0.0f;
+      // At most FLT_MAX (a subnormal extent would overflow it), so that
+      // (c - lo) * scale is never 0 * inf.
+      map.scale[a] = extent > 0.0f ? std::min(float(map.bins) * (1.0f - 0x1p-20f) / extent, kMaxScale) : 0.0f;
       any |= extent > 0.0f;
     }
     if (!any) return b;

@@ -385,6 +385,21 @@ TEST(BvhBuild, SameBytesWithParallelBinning) {
   }
 }
 
+TEST(BvhBuild, SahSurvivesSubnormalSplitExtents) {
+  // Points spread over 2^128: in the float split coordinates (scaled to
+  // [-2, 2]) the small ones are subnormal, so deep nodes have subnormal
+  // extents, whose bins / extent overflows (once a crash: 0 * inf gave a NaN
+  // bin index).
+  std::vector<double> xyz;
+  for (int i = 0; i < 400; ++i) xyz.insert(xyz.end(), {std::pow(1.25, i), 1.0, -2.0});
+  const PointsView v = View(xyz);
+  for (int threads : {1, 2}) {
+    const Bvh t = Bvh::BuildPoints(v, Opts("aabb", "sah", 1, threads));
+    ExpectValidStructure(t, nullptr);
+    for (size_t i = 0; i < t.nodes().size(); ++i) ASSERT_TRUE(NodeContains(t, i, v)) << threads;
+  }
+}
+
 TEST(BvhRefit, EqualsEachNodeFromScratchAfterARandomDeformation) {
   const TriangleMesh mesh = testing::Icosphere(4, 0.1, 2);  // 5,120 triangles
   std::mt19937 rng(17);
