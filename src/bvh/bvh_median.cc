@@ -2,14 +2,14 @@
 //
 // Each primitive's centroid is sorted once along each axis (LSD radix sort of
 // the float keys, stable, so ties go to the lower index: the order
-// (centroid[axis], index) of bvh_topology.cc's MedianSplit). A node then
+// (centroid[axis], index)). A node then
 // holds its primitives as three ranges, one per axis, each sorted: its
 // centroid bounds are the ranges' first and last keys, the split along the
 // widest axis is the first part of that axis's range, and the other two
 // ranges are partitioned stably by a side flag per primitive. That is two
 // branch-free streaming passes a level in place of selection by comparison
 // (whose branches mispredicted) and a bounds pass per node. The split is the
-// same as MedianSplit's: the smallest primitives by (centroid[axis], index)
+// same as selection would give: the smallest primitives by (centroid[axis], index)
 // at a multiple of the leaf size. Leaves list their primitives in the order
 // of axis 0's range, or of the parent's split axis where both children are
 // leaves (no partition is needed there). Every step is a function of the
