@@ -39,6 +39,9 @@ double WallSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+/// Rotated first-hit calls per timed sample (one call is microseconds).
+constexpr int kFirstBatch = 20;
+
 struct Timing {
   double median, lo, hi;
 };
@@ -83,6 +86,17 @@ void RunMesh(const std::string& name, const std::vector<std::string>& volumes) {
   const RigidMotion rot = RandomRotation(2026, shift);
   const double ident[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   const RigidMotion translate = RigidMotion::FromRt(ident, shift);
+  // The rotation about the mesh's box center, then the shift (t = c + shift - R c).
+  double about[3];
+  for (int r = 0; r < 3; ++r) {
+    const double c = 0.5 * (lo[r] + hi[r]);
+    about[r] = c + shift[r] -
+               (rot.r[r][0] * 0.5 * (lo[0] + hi[0]) + rot.r[r][1] * 0.5 * (lo[1] + hi[1]) +
+                rot.r[r][2] * 0.5 * (lo[2] + hi[2]));
+  }
+  const double rot_r[9] = {rot.r[0][0], rot.r[0][1], rot.r[0][2], rot.r[1][0], rot.r[1][1],
+                           rot.r[1][2], rot.r[2][0], rot.r[2][1], rot.r[2][2]};
+  const RigidMotion centered = RigidMotion::FromRt(rot_r, about);
   for (size_t i = 0; i < nv; ++i) {  // R^T v: the motion R brings it back
     for (int r = 0; r < 3; ++r) {
       rotated[3 * i + r] =
@@ -125,6 +139,8 @@ void RunMesh(const std::string& name, const std::vector<std::string>& volumes) {
       for (int r = 0; r < std::atoi(profile); ++r) {
         if (w == "first") {
           bvkit::CollideAny(ta, va, ts, vs, nullptr, one);
+        } else if (w == "first-rot") {
+          bvkit::CollideAny(ta, va, ta, va, &centered, one);
         } else {
           for (const Case& c : cases) {
             if (w == c.label) bvkit::Collide(ta, va, *c.tree, c.v, c.m, one);
@@ -132,8 +148,12 @@ void RunMesh(const std::string& name, const std::vector<std::string>& volumes) {
         }
       }
     }
-    CollideStats first_stats;
+    CollideStats first_stats, rot_stats;
     const Timing first = Time(5, false, [&] { bvkit::CollideAny(ta, va, ts, vs, nullptr, one, &first_stats); });
+    // bvkit bench --collide's rotated first hit: one tree, b turned about its center and shifted.
+    const Timing first_rot = Time(5, false, [&] {
+      for (int r = 0; r < kFirstBatch; ++r) bvkit::CollideAny(ta, va, ta, va, &centered, one, &rot_stats);
+    });
     bvkit::Options two;
     two.threads = 2;
     const Timing w1 = Time(5, true, [&] { bvkit::Collide(ta, va, ts, vs, nullptr, one); });
@@ -143,6 +163,10 @@ void RunMesh(const std::string& name, const std::vector<std::string>& volumes) {
         "2 threads %.3f ms (%.2fx)\n",
         bv, 1e3 * first.median, 1e3 * first.lo, 1e3 * first.hi, (unsigned long long)first_stats.node_tests,
         (unsigned long long)first_stats.triangle_tests, 1e3 * w1.median, 1e3 * w2.median, w1.median / w2.median);
+    std::printf("%-14s rotated first hit %.4f ms (%.4f-%.4f, %llu node tests, %llu triangle tests)\n", bv,
+                1e3 * first_rot.median / kFirstBatch, 1e3 * first_rot.lo / kFirstBatch,
+                1e3 * first_rot.hi / kFirstBatch, (unsigned long long)rot_stats.node_tests,
+                (unsigned long long)rot_stats.triangle_tests);
   }
 }
 

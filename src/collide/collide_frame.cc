@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <string>
 
 #include "bvkit/errors.h"
@@ -71,9 +73,63 @@ void MakeSlabPlan(CollideFrame& f, size_t ka, size_t kb) {
   }
 }
 
-}  // namespace
+/// The facet triangles of the hull of a slab normal set and its negations:
+/// the cone of the smallest weight sum that holds d is spanned by the facet
+/// the ray d meets (that sum is the hull's gauge at d, the largest g . d over
+/// facets with g = n / h), so a direction costs one dot a facet and a solve
+/// or two, where searching the 56 triples of its 8 nearest normals cost 56
+/// solves (most of a rotated first-hit query).
+struct ConeTable {
+  std::vector<Vec3> normals;
+  std::vector<Vec3> g;      ///< per facet triangle: its plane's n / h (n . x <= h on the hull)
+  std::vector<int> tri;     ///< 3 signed indices per triangle (2 i: +normal i, 2 i + 1: -normal i)
+  std::vector<Vec3> point;  ///< the signed normals
+};
 
-Cone Decompose(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3]) {
+std::shared_ptr<const ConeTable> MakeConeTable(const std::vector<Vec3>& normals) {
+  auto t = std::make_shared<ConeTable>();
+  t->normals = normals;
+  for (const Vec3& n : normals) t->point.push_back(n), t->point.push_back(n * -1.0);
+  const std::vector<Vec3>& p = t->point;
+  const int m = static_cast<int>(p.size());
+  for (int i = 0; i < m; ++i) {
+    for (int j = i + 1; j < m; ++j) {
+      for (int k = j + 1; k < m; ++k) {
+        Vec3 n = Cross(p[j] - p[i], p[k] - p[i]);
+        const double len = Norm1(n);
+        if (!(len > 1e-9)) continue;  // collinear
+        double h = Dot(n, p[i]);
+        if (h < 0) n = n * -1.0, h = -h;
+        if (!(h > 1e-9 * len)) continue;  // a plane through the origin is no facet
+        bool facet = true;
+        for (int e = 0; e < m && facet; ++e) facet = Dot(n, p[e]) <= h + 1e-9 * len * (1.0 + Norm1(p[e]));
+        if (!facet) continue;
+        t->g.push_back(n * (1.0 / h));
+        t->tri.insert(t->tri.end(), {i, j, k});
+      }
+    }
+  }
+  return t;
+}
+
+/// The table of a normal set, made once per distinct set (a few sets in practice).
+std::shared_ptr<const ConeTable> ConeTableFor(const std::vector<Vec3>& normals) {
+  static std::mutex mutex;
+  static std::vector<std::shared_ptr<const ConeTable>> tables;
+  constexpr size_t kMaxTables = 64;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& t : tables) {
+      if (t->normals == normals) return t;
+    }
+  }
+  std::shared_ptr<const ConeTable> made = MakeConeTable(normals);
+  std::lock_guard<std::mutex> lock(mutex);
+  if (tables.size() < kMaxTables) tables.push_back(made);
+  return made;
+}
+
+Cone DecomposeWith(const Vec3& d, const ConeTable& table, const int axis[3]) {
   Cone best;
   for (int c = 0; c < 3; ++c) {
     best.idx[c] = axis[c];
@@ -81,39 +137,30 @@ Cone Decompose(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3
     best.neg[c] = d[c] < 0;
   }
   double best_sum = best.lam[0] + best.lam[1] + best.lam[2];
-  // The signed normals closest to d; the best cone is almost always among them.
-  constexpr int kTop = 8;
-  struct Cand {
-    double dot;
-    int idx;
-    bool neg;
-  };
-  std::vector<Cand> cand;
-  for (size_t i = 0; i < normals.size(); ++i) {
-    const double dot = Dot(d, normals[i]);
-    cand.push_back({dot, int(i), false});
-    cand.push_back({-dot, int(i), true});
-  }
-  const size_t top = std::min<size_t>(kTop, cand.size());
-  std::partial_sort(cand.begin(), cand.begin() + top, cand.end(), [](const Cand& x, const Cand& y) {
-    return x.dot != y.dot ? x.dot > y.dot : (x.idx != y.idx ? x.idx < y.idx : x.neg < y.neg);
-  });
-  auto vec = [&](const Cand& c) { return c.neg ? normals[c.idx] * -1.0 : normals[c.idx]; };
-  for (size_t i = 0; i < top; ++i) {
-    for (size_t j = i + 1; j < top; ++j) {
-      for (size_t k = j + 1; k < top; ++k) {
-        double lam[3];
-        if (!Solve(d, vec(cand[i]), vec(cand[j]), vec(cand[k]), lam)) continue;
-        const double sum = lam[0] + lam[1] + lam[2];
-        if (sum < best_sum) {
-          best_sum = sum;
-          const Cand* cs[3] = {&cand[i], &cand[j], &cand[k]};
-          for (int c = 0; c < 3; ++c) best.idx[c] = cs[c]->idx, best.lam[c] = lam[c], best.neg[c] = cs[c]->neg;
-        }
-      }
+  const size_t nt = table.g.size();
+  double top = 0;
+  for (size_t f = 0; f < nt; ++f) top = std::max(top, Dot(table.g[f], d));
+  // Facets within rounding of the largest: the ray meets one of them (a
+  // quad's two triangles tie, and only the one holding d solves).
+  const double floor = top - 1e-9 * (top + Norm1(d));
+  for (size_t f = 0; f < nt; ++f) {
+    if (Dot(table.g[f], d) < floor) continue;
+    const int* s = &table.tri[3 * f];
+    double lam[3];
+    if (!Solve(d, table.point[s[0]], table.point[s[1]], table.point[s[2]], lam)) continue;
+    const double sum = lam[0] + lam[1] + lam[2];
+    if (sum < best_sum) {
+      best_sum = sum;
+      for (int c = 0; c < 3; ++c) best.idx[c] = s[c] / 2, best.lam[c] = lam[c], best.neg[c] = (s[c] & 1) != 0;
     }
   }
   return best;
+}
+
+}  // namespace
+
+Cone Decompose(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3]) {
+  return DecomposeWith(d, *ConeTableFor(normals), axis);
 }
 
 TreeFacts MakeTreeFacts(const Bvh& tree, const char* name) {
@@ -221,11 +268,14 @@ CollideFrame MakeCollideFrame(const Bvh& a, const Bvh& b, const RigidMotion* b_t
   if (f.fa.slabs && f.fb.slabs) {
     // Only the unmatched directions need a cone (Decompose is most of a
     // first-hit query's setup: 56 small solves a direction).
+    const std::shared_ptr<const ConeTable> ta = ConeTableFor(a.slab_normals());
+    const std::shared_ptr<const ConeTable> tb =
+        b.slab_normals() == a.slab_normals() ? ta : ConeTableFor(b.slab_normals());
     for (size_t j = 0; j < f.a_dir_in_b.size(); ++j) {
-      f.a_dir_cone.push_back(f.a_match[j] >= 0 ? Cone{} : Decompose(f.a_dir_in_b[j], b.slab_normals(), f.fb.axis));
+      f.a_dir_cone.push_back(f.a_match[j] >= 0 ? Cone{} : DecomposeWith(f.a_dir_in_b[j], *tb, f.fb.axis));
     }
     for (size_t i = 0; i < f.b_dir_in_a.size(); ++i) {
-      f.b_dir_cone.push_back(f.b_matched[i] ? Cone{} : Decompose(f.b_dir_in_a[i], a.slab_normals(), f.fa.axis));
+      f.b_dir_cone.push_back(f.b_matched[i] ? Cone{} : DecomposeWith(f.b_dir_in_a[i], *ta, f.fa.axis));
     }
     MakeSlabPlan(f, a.slab_count(), b.slab_count());
   }

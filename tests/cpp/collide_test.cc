@@ -423,6 +423,69 @@ TEST(Collide, ConeIntervalsOfTheSlabPlanAreConeIntervalBitForBit) {
   }
 }
 
+/// The smallest weight sum over every triple of signed normals whose cone
+/// holds d (long double Cramer, weights >= -1e-12): the brute-force optimum
+/// that Decompose's hull facets must reach.
+long double BestConeSum(const Vec3& d, const std::vector<Vec3>& normals) {
+  std::vector<std::array<long double, 3>> p;
+  for (const Vec3& n : normals) {
+    p.push_back({n.x, n.y, n.z});
+    p.push_back({-(long double)n.x, -(long double)n.y, -(long double)n.z});
+  }
+  auto det = [](const std::array<long double, 3>& a, const std::array<long double, 3>& b,
+                const std::array<long double, 3>& c) {
+    return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
+  };
+  const std::array<long double, 3> dd = {d.x, d.y, d.z};
+  long double best = std::fabs((long double)d.x) + std::fabs((long double)d.y) + std::fabs((long double)d.z);
+  for (size_t i = 0; i < p.size(); ++i) {
+    for (size_t j = i + 1; j < p.size(); ++j) {
+      for (size_t k = j + 1; k < p.size(); ++k) {
+        const long double D = det(p[i], p[j], p[k]);
+        if (std::fabs(D) < 1e-6L) continue;
+        const long double l0 = det(dd, p[j], p[k]) / D, l1 = det(p[i], dd, p[k]) / D, l2 = det(p[i], p[j], dd) / D;
+        if (l0 < -1e-12L || l1 < -1e-12L || l2 < -1e-12L) continue;
+        best = std::min(best, l0 + l1 + l2);
+      }
+    }
+  }
+  return best;
+}
+
+TEST(Collide, DecomposeFindsTheSmallestValidCone) {
+  // The cone is conservative (d within 2^-40 of its combination, weights >=
+  // 0) and its weight sum is the optimum over all triples of signed normals.
+  const TriangleMesh a = testing::Icosphere(1, 0.3, 3);
+  testing::Rng rng(23);
+  for (const char* bv : {"aabb", "kdop14", "kdop18", "kdop26", "kdop98"}) {
+    SCOPED_TRACE(bv);
+    const Bvh t = Tree(a, bv);
+    const std::vector<Vec3>& n = t.slab_normals();
+    int axis[3];
+    for (int c = 0; c < 3; ++c) {
+      Vec3 e(0, 0, 0);
+      e[c] = 1;
+      axis[c] = int(std::find(n.begin(), n.end(), e) - n.begin());
+    }
+    std::vector<Vec3> dirs = {{1, 0, 0}, {0, -1, 0}, {1, 1, 0}, {1, -1, 1}, {0.5, 0.5, 1e-17}};
+    dirs.insert(dirs.end(), n.begin(), n.end());
+    const int random = std::string(bv) == "kdop98" ? 12 : 200;
+    for (int r = 0; r < random; ++r) dirs.push_back({rng.Normal(), rng.Normal(), rng.Normal()});
+    for (const Vec3& d : dirs) {
+      const internal::Cone c = internal::Decompose(d, n, axis);
+      Vec3 sum(0, 0, 0);
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_GE(c.lam[k], 0.0);
+        sum = sum + n[c.idx[k]] * (c.neg[k] ? -c.lam[k] : c.lam[k]);
+      }
+      const Vec3 e = d - sum;
+      EXPECT_LE(std::fabs(e.x) + std::fabs(e.y) + std::fabs(e.z), 0x1p-40);
+      const long double got = (long double)c.lam[0] + c.lam[1] + c.lam[2];
+      EXPECT_LE(got, BestConeSum(d, n) * (1 + 1e-9L) + 1e-15L) << d.x << " " << d.y << " " << d.z;
+    }
+  }
+}
+
 TEST(Collide, RejectsBadInput) {
   const TriangleMesh a = testing::Icosphere(1, 0.1, 1);
   const Bvh t = Tree(a, "kdop26");
