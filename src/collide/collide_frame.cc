@@ -5,6 +5,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 
 #include "bvkit/errors.h"
 
@@ -33,9 +34,11 @@ double Norm1(const Vec3& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs
 bool Solve(const Vec3& d, const Vec3& p, const Vec3& q, const Vec3& r, double lam[3]) {
   const double det = Dot(p, Cross(q, r));
   if (!(std::fabs(det) > 1e-3)) return false;
-  lam[0] = std::fmax(0.0, Dot(d, Cross(q, r)) / det);
-  lam[1] = std::fmax(0.0, Dot(p, Cross(d, r)) / det);
-  lam[2] = std::fmax(0.0, Dot(p, Cross(q, d)) / det);
+  // max(0, x) by a comparison (std::fmax is a libm call here; NaN gives 0 either way).
+  auto clamp = [](double x) { return x > 0.0 ? x : 0.0; };
+  lam[0] = clamp(Dot(d, Cross(q, r)) / det);
+  lam[1] = clamp(Dot(p, Cross(d, r)) / det);
+  lam[2] = clamp(Dot(p, Cross(q, d)) / det);
   const Vec3 e = d - (p * lam[0] + q * lam[1] + r * lam[2]);
   // The computed residual plus a bound on its own rounding (4 roundings a term).
   const double bound = Norm1(e) + 0x1p-50 * (Norm1(d) + lam[0] * Norm1(p) + lam[1] * Norm1(q) + lam[2] * Norm1(r));
@@ -57,6 +60,14 @@ void MakeSlabPlan(CollideFrame& f, size_t ka, size_t kb) {
   SlabPlan& p = f.plan;
   p.ka = ka, p.kb = kb;
   p.identity = ka == kb;
+  // Sized once: growing a dozen vectors by doubling was a hundred
+  // allocations, a visible part of a first-hit query.
+  const size_t matched =
+      static_cast<size_t>(std::count_if(f.a_match.begin(), f.a_match.end(), [](int i) { return i >= 0; }));
+  p.match_a.reserve(matched), p.match_b.reserve(matched), p.match_t.reserve(matched);
+  for (auto [c, k] : {std::pair<SlabPlan::Cones*, size_t>{&p.a, ka - matched}, {&p.b, kb - matched}}) {
+    c->dir.reserve(k), c->t.reserve(k), c->ih.reserve(3 * k), c->il.reserve(3 * k), c->w.reserve(3 * k);
+  }
   for (size_t j = 0; j < ka; ++j) {
     const int i = f.a_match[j];
     p.identity = p.identity && i == int(j);
@@ -137,14 +148,22 @@ Cone DecomposeWith(const Vec3& d, const ConeTable& table, const int axis[3]) {
     best.neg[c] = d[c] < 0;
   }
   double best_sum = best.lam[0] + best.lam[1] + best.lam[2];
+  // One pass keeps each facet's g . d (a few hundred facets at most for
+  // the fixed sets; a larger custom set computes them again).
   const size_t nt = table.g.size();
+  constexpr size_t kKept = 256;
+  double dots[kKept];
   double top = 0;
-  for (size_t f = 0; f < nt; ++f) top = std::max(top, Dot(table.g[f], d));
+  for (size_t f = 0; f < nt; ++f) {
+    const double v = Dot(table.g[f], d);
+    if (f < kKept) dots[f] = v;
+    top = v > top ? v : top;
+  }
   // Facets within rounding of the largest: the ray meets one of them (a
   // quad's two triangles tie, and only the one holding d solves).
   const double floor = top - 1e-9 * (top + Norm1(d));
   for (size_t f = 0; f < nt; ++f) {
-    if (Dot(table.g[f], d) < floor) continue;
+    if ((f < kKept ? dots[f] : Dot(table.g[f], d)) < floor) continue;
     const int* s = &table.tri[3 * f];
     double lam[3];
     if (!Solve(d, table.point[s[0]], table.point[s[1]], table.point[s[2]], lam)) continue;
@@ -271,6 +290,7 @@ CollideFrame MakeCollideFrame(const Bvh& a, const Bvh& b, const RigidMotion* b_t
     const std::shared_ptr<const ConeTable> ta = ConeTableFor(a.slab_normals());
     const std::shared_ptr<const ConeTable> tb =
         b.slab_normals() == a.slab_normals() ? ta : ConeTableFor(b.slab_normals());
+    f.a_dir_cone.reserve(f.a_dir_in_b.size()), f.b_dir_cone.reserve(f.b_dir_in_a.size());
     for (size_t j = 0; j < f.a_dir_in_b.size(); ++j) {
       f.a_dir_cone.push_back(f.a_match[j] >= 0 ? Cone{} : DecomposeWith(f.a_dir_in_b[j], *tb, f.fb.axis));
     }

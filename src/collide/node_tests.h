@@ -163,8 +163,14 @@ struct BoxGetter {
     return 2 * (h.x + h.y + h.z);
   }
   Box operator()(size_t i) const {
-    const Obb& o = obbs[i];
     Box b;
+    Load(i, b);
+    return b;
+  }
+  /// Written in place (the traversal's hot path: building a Box and copying
+  /// it reloaded fresh stores, as the slab getters did before Load).
+  void Load(size_t i, Box& b) const {
+    const Obb& o = obbs[i];
     b.bounded = VolumeMagnitude(o) <= limit;
     b.c = m ? Apply(*m, o.center) : o.center;
     for (int k = 0; k < 3; ++k) {
@@ -174,9 +180,7 @@ struct BoxGetter {
       b.lo[k] = o.lo[k] + shift;
       b.hi[k] = o.hi[k] + shift;
     }
-    return b;
   }
-  void Load(size_t i, Box& v) const { v = (*this)(i); }
   void Prefetch(size_t i) const { __builtin_prefetch(obbs + i); }
 };
 
