@@ -96,7 +96,18 @@ void RunMesh(const std::string& name, const std::vector<std::string>& volumes) {
   }
   const double rot_r[9] = {rot.r[0][0], rot.r[0][1], rot.r[0][2], rot.r[1][0], rot.r[1][1],
                            rot.r[1][2], rot.r[2][0], rot.r[2][1], rot.r[2][2]};
-  const RigidMotion centered = RigidMotion::FromRt(rot_r, about);
+  RigidMotion centered = RigidMotion::FromRt(rot_r, about);
+  if (const char* given = std::getenv("COLLIDE_FIRST_MOTION")) {
+    // R row-major and t (12 numbers): e.g. bvkit bench --collide's rotation, which numpy draws.
+    double v[12];
+    const char* p = given;
+    for (double& x : v) {
+      char* end = nullptr;
+      x = std::strtod(p, &end);
+      p = end;
+    }
+    centered = RigidMotion::FromRt(v, v + 9);
+  }
   for (size_t i = 0; i < nv; ++i) {  // R^T v: the motion R brings it back
     for (int r = 0; r < 3; ++r) {
       rotated[3 * i + r] =

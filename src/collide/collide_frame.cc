@@ -287,9 +287,12 @@ CollideFrame MakeCollideFrame(const Bvh& a, const Bvh& b, const RigidMotion* b_t
   if (f.fa.slabs && f.fb.slabs) {
     // Only the unmatched directions need a cone (Decompose is most of a
     // first-hit query's setup: 56 small solves a direction).
-    const std::shared_ptr<const ConeTable> ta = ConeTableFor(a.slab_normals());
+    // The tables only where some direction is unmatched (not for a translation).
+    const bool cones = std::count(f.a_match.begin(), f.a_match.end(), -1) > 0 ||
+                       std::count(f.b_matched.begin(), f.b_matched.end(), 0) > 0;
+    const std::shared_ptr<const ConeTable> ta = cones ? ConeTableFor(a.slab_normals()) : nullptr;
     const std::shared_ptr<const ConeTable> tb =
-        b.slab_normals() == a.slab_normals() ? ta : ConeTableFor(b.slab_normals());
+        !cones || b.slab_normals() == a.slab_normals() ? ta : ConeTableFor(b.slab_normals());
     f.a_dir_cone.reserve(f.a_dir_in_b.size()), f.b_dir_cone.reserve(f.b_dir_in_a.size());
     for (size_t j = 0; j < f.a_dir_in_b.size(); ++j) {
       f.a_dir_cone.push_back(f.a_match[j] >= 0 ? Cone{} : DecomposeWith(f.a_dir_in_b[j], *tb, f.fb.axis));
