@@ -92,9 +92,9 @@ void MakeSlabPlan(CollideFrame& f, size_t ka, size_t kb) {
 /// solves (most of a rotated first-hit query).
 struct ConeTable {
   std::vector<Vec3> normals;
-  std::vector<Vec3> g;      ///< per facet triangle: its plane's n / h (n . x <= h on the hull)
-  std::vector<int> tri;     ///< 3 signed indices per triangle (2 i: +normal i, 2 i + 1: -normal i)
-  std::vector<Vec3> point;  ///< the signed normals
+  std::vector<double> gx, gy, gz;  ///< per facet triangle: its plane's n / h (n . x <= h on the hull), by coordinate
+  std::vector<int> tri;            ///< 3 signed indices per triangle (2 i: +normal i, 2 i + 1: -normal i)
+  std::vector<Vec3> point;         ///< the signed normals
 };
 
 std::shared_ptr<const ConeTable> MakeConeTable(const std::vector<Vec3>& normals) {
@@ -115,7 +115,8 @@ std::shared_ptr<const ConeTable> MakeConeTable(const std::vector<Vec3>& normals)
         bool facet = true;
         for (int e = 0; e < m && facet; ++e) facet = Dot(n, p[e]) <= h + 1e-9 * len * (1.0 + Norm1(p[e]));
         if (!facet) continue;
-        t->g.push_back(n * (1.0 / h));
+        const Vec3 g = n * (1.0 / h);
+        t->gx.push_back(g.x), t->gy.push_back(g.y), t->gz.push_back(g.z);
         t->tri.insert(t->tri.end(), {i, j, k});
       }
     }
@@ -148,30 +149,51 @@ Cone DecomposeWith(const Vec3& d, const ConeTable& table, const int axis[3]) {
     best.neg[c] = d[c] < 0;
   }
   double best_sum = best.lam[0] + best.lam[1] + best.lam[2];
-  // One pass keeps each facet's g . d (a few hundred facets at most for
-  // the fixed sets; a larger custom set computes them again).
-  const size_t nt = table.g.size();
-  constexpr size_t kKept = 256;
-  double dots[kKept];
-  double top = 0;
-  for (size_t f = 0; f < nt; ++f) {
-    const double v = Dot(table.g[f], d);
-    if (f < kKept) dots[f] = v;
-    top = v > top ? v : top;
-  }
-  // Facets within rounding of the largest: the ray meets one of them (a
-  // quad's two triangles tie, and only the one holding d solves).
-  const double floor = top - 1e-9 * (top + Norm1(d));
-  for (size_t f = 0; f < nt; ++f) {
-    if ((f < kKept ? dots[f] : Dot(table.g[f], d)) < floor) continue;
-    const int* s = &table.tri[3 * f];
-    double lam[3];
-    if (!Solve(d, table.point[s[0]], table.point[s[1]], table.point[s[2]], lam)) continue;
-    const double sum = lam[0] + lam[1] + lam[2];
-    if (sum < best_sum) {
-      best_sum = sum;
-      for (int c = 0; c < 3; ++c) best.idx[c] = s[c] / 2, best.lam[c] = lam[c], best.neg[c] = (s[c] & 1) != 0;
+  const size_t nt = table.gx.size();
+  const double* gx = table.gx.data();
+  const double* gy = table.gy.data();
+  const double* gz = table.gz.data();
+  auto dot = [&](size_t f) { return gx[f] * d.x + gy[f] * d.y + gz[f] * d.z; };
+  // The largest g . d and its first facet, over four independent lanes (a
+  // single running maximum was a chain of dependent compares, most of the
+  // cost of a direction).
+  double lane_top[4] = {-1, -1, -1, -1};
+  size_t lane_arg[4] = {0, 0, 0, 0};
+  size_t f = 0;
+  for (; f + 4 <= nt; f += 4) {
+    for (int l = 0; l < 4; ++l) {
+      const double v = dot(f + l);
+      const bool up = v > lane_top[l];
+      lane_top[l] = up ? v : lane_top[l];
+      lane_arg[l] = up ? f + l : lane_arg[l];
     }
+  }
+  for (; f < nt; ++f) {
+    const double v = dot(f);
+    if (v > lane_top[0]) lane_top[0] = v, lane_arg[0] = f;
+  }
+  double top = lane_top[0];
+  size_t arg = lane_arg[0];
+  for (int l = 1; l < 4; ++l) {
+    if (lane_top[l] > top || (lane_top[l] == top && lane_arg[l] < arg)) top = lane_top[l], arg = lane_arg[l];
+  }
+  auto take = [&](size_t facet) {
+    const int* s = &table.tri[3 * facet];
+    double lam[3];
+    if (!Solve(d, table.point[s[0]], table.point[s[1]], table.point[s[2]], lam)) return false;
+    const double sum = lam[0] + lam[1] + lam[2];
+    if (!(sum < best_sum)) return false;
+    best_sum = sum;
+    for (int c = 0; c < 3; ++c) best.idx[c] = s[c] / 2, best.lam[c] = lam[c], best.neg[c] = (s[c] & 1) != 0;
+    return true;
+  };
+  // The facet the ray meets, almost always; where it does not solve (the
+  // other half of a quad, a ray on an edge), every facet tied with it.
+  if (nt == 0 || take(arg)) return best;
+  // Facets within rounding of the largest: the ray meets one of them.
+  const double floor = top - 1e-9 * (top + Norm1(d));
+  for (size_t g = 0; g < nt; ++g) {
+    if (dot(g) >= floor) take(g);
   }
   return best;
 }
