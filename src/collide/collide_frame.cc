@@ -124,8 +124,57 @@ std::shared_ptr<const ConeTable> MakeConeTable(const std::vector<Vec3>& normals)
   return t;
 }
 
+/// A set with more than this many normals is searched per direction (the
+/// triples of the 8 nearest signed normals) instead: the facet table's
+/// brute force grows as the fourth power of the set.
+constexpr size_t kMaxTableNormals = 64;
+
+Cone DecomposeNearest(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3]) {
+  Cone best;
+  for (int c = 0; c < 3; ++c) {
+    best.idx[c] = axis[c];
+    best.lam[c] = std::fabs(d[c]);
+    best.neg[c] = d[c] < 0;
+  }
+  double best_sum = best.lam[0] + best.lam[1] + best.lam[2];
+  constexpr int kTop = 8;
+  struct Cand {
+    double dot;
+    int idx;
+    bool neg;
+  };
+  std::vector<Cand> cand;
+  for (size_t i = 0; i < normals.size(); ++i) {
+    const double dot = Dot(d, normals[i]);
+    cand.push_back({dot, int(i), false});
+    cand.push_back({-dot, int(i), true});
+  }
+  const size_t top = std::min<size_t>(kTop, cand.size());
+  std::partial_sort(cand.begin(), cand.begin() + top, cand.end(), [](const Cand& x, const Cand& y) {
+    return x.dot != y.dot ? x.dot > y.dot : (x.idx != y.idx ? x.idx < y.idx : x.neg < y.neg);
+  });
+  auto vec = [&](const Cand& c) { return c.neg ? normals[c.idx] * -1.0 : normals[c.idx]; };
+  for (size_t i = 0; i < top; ++i) {
+    for (size_t j = i + 1; j < top; ++j) {
+      for (size_t k = j + 1; k < top; ++k) {
+        double lam[3];
+        if (!Solve(d, vec(cand[i]), vec(cand[j]), vec(cand[k]), lam)) continue;
+        const double sum = lam[0] + lam[1] + lam[2];
+        if (sum < best_sum) {
+          best_sum = sum;
+          const Cand* cs[3] = {&cand[i], &cand[j], &cand[k]};
+          for (int c = 0; c < 3; ++c) best.idx[c] = cs[c]->idx, best.lam[c] = lam[c], best.neg[c] = cs[c]->neg;
+        }
+      }
+    }
+  }
+  return best;
+}
+
 /// The table of a normal set, made once per distinct set (a few sets in practice).
+/// nullptr for a set above kMaxTableNormals.
 std::shared_ptr<const ConeTable> ConeTableFor(const std::vector<Vec3>& normals) {
+  if (normals.size() > kMaxTableNormals) return nullptr;
   static std::mutex mutex;
   static std::vector<std::shared_ptr<const ConeTable>> tables;
   constexpr size_t kMaxTables = 64;
@@ -201,7 +250,8 @@ Cone DecomposeWith(const Vec3& d, const ConeTable& table, const int axis[3]) {
 }  // namespace
 
 Cone Decompose(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3]) {
-  return DecomposeWith(d, *ConeTableFor(normals), axis);
+  const std::shared_ptr<const ConeTable> t = ConeTableFor(normals);
+  return t ? DecomposeWith(d, *t, axis) : DecomposeNearest(d, normals, axis);
 }
 
 TreeFacts MakeTreeFacts(const Bvh& tree, const char* name) {
@@ -316,11 +366,14 @@ CollideFrame MakeCollideFrame(const Bvh& a, const Bvh& b, const RigidMotion* b_t
     const std::shared_ptr<const ConeTable> tb =
         !cones || b.slab_normals() == a.slab_normals() ? ta : ConeTableFor(b.slab_normals());
     f.a_dir_cone.reserve(f.a_dir_in_b.size()), f.b_dir_cone.reserve(f.b_dir_in_a.size());
+    auto cone = [](const Vec3& d, const ConeTable* t, const std::vector<Vec3>& n, const int axis[3]) {
+      return t ? DecomposeWith(d, *t, axis) : DecomposeNearest(d, n, axis);
+    };
     for (size_t j = 0; j < f.a_dir_in_b.size(); ++j) {
-      f.a_dir_cone.push_back(f.a_match[j] >= 0 ? Cone{} : DecomposeWith(f.a_dir_in_b[j], *tb, f.fb.axis));
+      f.a_dir_cone.push_back(f.a_match[j] >= 0 ? Cone{} : cone(f.a_dir_in_b[j], tb.get(), b.slab_normals(), f.fb.axis));
     }
     for (size_t i = 0; i < f.b_dir_in_a.size(); ++i) {
-      f.b_dir_cone.push_back(f.b_matched[i] ? Cone{} : DecomposeWith(f.b_dir_in_a[i], *ta, f.fa.axis));
+      f.b_dir_cone.push_back(f.b_matched[i] ? Cone{} : cone(f.b_dir_in_a[i], ta.get(), a.slab_normals(), f.fa.axis));
     }
     MakeSlabPlan(f, a.slab_count(), b.slab_count());
   }

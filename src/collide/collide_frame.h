@@ -28,7 +28,8 @@ struct Cone {
 /// The cone of `normals` (and their negations) with the smallest sum of
 /// weights that holds d, from the facets of their hull (made once per normal
 /// set and kept); the three axes' octant always qualifies (normals holds +x,
-/// +y, +z at axis[]) and is the answer where no facet solves.
+/// +y, +z at axis[]) and is the answer where no facet solves. A set of more
+/// than 64 normals is searched among the triples of d's 8 nearest instead.
 Cone Decompose(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3]);
 
 /// The bound on |coordinate| of a sphere or OBB node's points used by

@@ -486,6 +486,30 @@ TEST(Collide, DecomposeFindsTheSmallestValidCone) {
   }
 }
 
+TEST(Collide, DecomposeOfALargeCustomSetIsValid) {
+  // Above 64 normals the per-direction search is used (no facet table): its
+  // cones must still hold d and never be worse than the axes' octant.
+  testing::Rng rng(29);
+  std::vector<Vec3> n = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  while (n.size() < 70) {
+    const Vec3 v(rng.Normal(), rng.Normal(), rng.Normal());
+    n.push_back(v * (1.0 / Length(v)));
+  }
+  const int axis[3] = {0, 1, 2};
+  for (int r = 0; r < 100; ++r) {
+    const Vec3 d(rng.Normal(), rng.Normal(), rng.Normal());
+    const internal::Cone c = internal::Decompose(d, n, axis);
+    Vec3 sum(0, 0, 0);
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_GE(c.lam[k], 0.0);
+      sum = sum + n[c.idx[k]] * (c.neg[k] ? -c.lam[k] : c.lam[k]);
+    }
+    const Vec3 e = d - sum;
+    EXPECT_LE(std::fabs(e.x) + std::fabs(e.y) + std::fabs(e.z), 0x1p-40);
+    EXPECT_LE(c.lam[0] + c.lam[1] + c.lam[2], std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z));
+  }
+}
+
 TEST(Collide, RejectsBadInput) {
   const TriangleMesh a = testing::Icosphere(1, 0.1, 1);
   const Bvh t = Tree(a, "kdop26");
