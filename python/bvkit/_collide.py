@@ -49,6 +49,14 @@ def _side(x, name):
 
 
 def _float64(value, shape, what):
+    # A float64 C-contiguous array of the shape is used as it is (the common call).
+    if (
+        type(value) is np.ndarray
+        and value.dtype == np.float64
+        and value.shape == shape
+        and value.flags.c_contiguous
+    ):
+        return value
     try:
         array = np.asarray(value)
     except (TypeError, ValueError) as error:

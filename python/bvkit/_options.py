@@ -52,6 +52,9 @@ def target_name(target) -> str:
 def thread_count(threads) -> int:
     if threads is None:
         return 0
+    # The common call first, without the numbers.Integral (ABC) check.
+    if type(threads) is int and 0 < threads <= _INT_MAX:
+        return threads
     if isinstance(threads, bool) or not isinstance(threads, numbers.Integral):
         raise TypeError(f"threads must be a positive int or None, got {threads!r}")
     if threads <= 0:
