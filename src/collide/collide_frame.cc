@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <string>
+#include <utility>
 
 #include "bvkit/errors.h"
 
@@ -31,9 +34,11 @@ double Norm1(const Vec3& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs
 bool Solve(const Vec3& d, const Vec3& p, const Vec3& q, const Vec3& r, double lam[3]) {
   const double det = Dot(p, Cross(q, r));
   if (!(std::fabs(det) > 1e-3)) return false;
-  lam[0] = std::fmax(0.0, Dot(d, Cross(q, r)) / det);
-  lam[1] = std::fmax(0.0, Dot(p, Cross(d, r)) / det);
-  lam[2] = std::fmax(0.0, Dot(p, Cross(q, d)) / det);
+  // max(0, x) by a comparison (std::fmax is a libm call here; NaN gives 0 either way).
+  auto clamp = [](double x) { return x > 0.0 ? x : 0.0; };
+  lam[0] = clamp(Dot(d, Cross(q, r)) / det);
+  lam[1] = clamp(Dot(p, Cross(d, r)) / det);
+  lam[2] = clamp(Dot(p, Cross(q, d)) / det);
   const Vec3 e = d - (p * lam[0] + q * lam[1] + r * lam[2]);
   // The computed residual plus a bound on its own rounding (4 roundings a term).
   const double bound = Norm1(e) + 0x1p-50 * (Norm1(d) + lam[0] * Norm1(p) + lam[1] * Norm1(q) + lam[2] * Norm1(r));
@@ -55,6 +60,14 @@ void MakeSlabPlan(CollideFrame& f, size_t ka, size_t kb) {
   SlabPlan& p = f.plan;
   p.ka = ka, p.kb = kb;
   p.identity = ka == kb;
+  // Sized once: growing a dozen vectors by doubling was a hundred
+  // allocations, a visible part of a first-hit query.
+  const size_t matched =
+      static_cast<size_t>(std::count_if(f.a_match.begin(), f.a_match.end(), [](int i) { return i >= 0; }));
+  p.match_a.reserve(matched), p.match_b.reserve(matched), p.match_t.reserve(matched);
+  for (auto [c, k] : {std::pair<SlabPlan::Cones*, size_t>{&p.a, ka - matched}, {&p.b, kb - matched}}) {
+    c->dir.reserve(k), c->t.reserve(k), c->ih.reserve(3 * k), c->il.reserve(3 * k), c->w.reserve(3 * k);
+  }
   for (size_t j = 0; j < ka; ++j) {
     const int i = f.a_match[j];
     p.identity = p.identity && i == int(j);
@@ -71,9 +84,52 @@ void MakeSlabPlan(CollideFrame& f, size_t ka, size_t kb) {
   }
 }
 
-}  // namespace
+/// The facet triangles of the hull of a slab normal set and its negations:
+/// the cone of the smallest weight sum that holds d is spanned by the facet
+/// the ray d meets (that sum is the hull's gauge at d, the largest g . d over
+/// facets with g = n / h), so a direction costs one dot a facet and a solve
+/// or two, where searching the 56 triples of its 8 nearest normals cost 56
+/// solves (most of a rotated first-hit query).
+struct ConeTable {
+  std::vector<Vec3> normals;
+  std::vector<double> gx, gy, gz;  ///< per facet triangle: its plane's n / h (n . x <= h on the hull), by coordinate
+  std::vector<int> tri;            ///< 3 signed indices per triangle (2 i: +normal i, 2 i + 1: -normal i)
+  std::vector<Vec3> point;         ///< the signed normals
+};
 
-Cone Decompose(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3]) {
+std::shared_ptr<const ConeTable> MakeConeTable(const std::vector<Vec3>& normals) {
+  auto t = std::make_shared<ConeTable>();
+  t->normals = normals;
+  for (const Vec3& n : normals) t->point.push_back(n), t->point.push_back(n * -1.0);
+  const std::vector<Vec3>& p = t->point;
+  const int m = static_cast<int>(p.size());
+  for (int i = 0; i < m; ++i) {
+    for (int j = i + 1; j < m; ++j) {
+      for (int k = j + 1; k < m; ++k) {
+        Vec3 n = Cross(p[j] - p[i], p[k] - p[i]);
+        const double len = Norm1(n);
+        if (!(len > 1e-9)) continue;  // collinear
+        double h = Dot(n, p[i]);
+        if (h < 0) n = n * -1.0, h = -h;
+        if (!(h > 1e-9 * len)) continue;  // a plane through the origin is no facet
+        bool facet = true;
+        for (int e = 0; e < m && facet; ++e) facet = Dot(n, p[e]) <= h + 1e-9 * len * (1.0 + Norm1(p[e]));
+        if (!facet) continue;
+        const Vec3 g = n * (1.0 / h);
+        t->gx.push_back(g.x), t->gy.push_back(g.y), t->gz.push_back(g.z);
+        t->tri.insert(t->tri.end(), {i, j, k});
+      }
+    }
+  }
+  return t;
+}
+
+/// A set with more than this many normals is searched per direction (the
+/// triples of the 8 nearest signed normals) instead: the facet table's
+/// brute force grows as the fourth power of the set.
+constexpr size_t kMaxTableNormals = 64;
+
+Cone DecomposeNearest(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3]) {
   Cone best;
   for (int c = 0; c < 3; ++c) {
     best.idx[c] = axis[c];
@@ -81,7 +137,6 @@ Cone Decompose(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3
     best.neg[c] = d[c] < 0;
   }
   double best_sum = best.lam[0] + best.lam[1] + best.lam[2];
-  // The signed normals closest to d; the best cone is almost always among them.
   constexpr int kTop = 8;
   struct Cand {
     double dot;
@@ -114,6 +169,89 @@ Cone Decompose(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3
     }
   }
   return best;
+}
+
+/// The table of a normal set, made once per distinct set (a few sets in practice).
+/// nullptr for a set above kMaxTableNormals.
+std::shared_ptr<const ConeTable> ConeTableFor(const std::vector<Vec3>& normals) {
+  if (normals.size() > kMaxTableNormals) return nullptr;
+  static std::mutex mutex;
+  static std::vector<std::shared_ptr<const ConeTable>> tables;
+  constexpr size_t kMaxTables = 64;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& t : tables) {
+      if (t->normals == normals) return t;
+    }
+  }
+  std::shared_ptr<const ConeTable> made = MakeConeTable(normals);
+  std::lock_guard<std::mutex> lock(mutex);
+  if (tables.size() < kMaxTables) tables.push_back(made);
+  return made;
+}
+
+Cone DecomposeWith(const Vec3& d, const ConeTable& table, const int axis[3]) {
+  Cone best;
+  for (int c = 0; c < 3; ++c) {
+    best.idx[c] = axis[c];
+    best.lam[c] = std::fabs(d[c]);
+    best.neg[c] = d[c] < 0;
+  }
+  double best_sum = best.lam[0] + best.lam[1] + best.lam[2];
+  const size_t nt = table.gx.size();
+  const double* gx = table.gx.data();
+  const double* gy = table.gy.data();
+  const double* gz = table.gz.data();
+  auto dot = [&](size_t f) { return gx[f] * d.x + gy[f] * d.y + gz[f] * d.z; };
+  // The largest g . d and its first facet, over four independent lanes (a
+  // single running maximum was a chain of dependent compares, most of the
+  // cost of a direction).
+  double lane_top[4] = {-1, -1, -1, -1};
+  size_t lane_arg[4] = {0, 0, 0, 0};
+  size_t f = 0;
+  for (; f + 4 <= nt; f += 4) {
+    for (int l = 0; l < 4; ++l) {
+      const double v = dot(f + l);
+      const bool up = v > lane_top[l];
+      lane_top[l] = up ? v : lane_top[l];
+      lane_arg[l] = up ? f + l : lane_arg[l];
+    }
+  }
+  for (; f < nt; ++f) {
+    const double v = dot(f);
+    if (v > lane_top[0]) lane_top[0] = v, lane_arg[0] = f;
+  }
+  double top = lane_top[0];
+  size_t arg = lane_arg[0];
+  for (int l = 1; l < 4; ++l) {
+    if (lane_top[l] > top || (lane_top[l] == top && lane_arg[l] < arg)) top = lane_top[l], arg = lane_arg[l];
+  }
+  auto take = [&](size_t facet) {
+    const int* s = &table.tri[3 * facet];
+    double lam[3];
+    if (!Solve(d, table.point[s[0]], table.point[s[1]], table.point[s[2]], lam)) return false;
+    const double sum = lam[0] + lam[1] + lam[2];
+    if (!(sum < best_sum)) return false;
+    best_sum = sum;
+    for (int c = 0; c < 3; ++c) best.idx[c] = s[c] / 2, best.lam[c] = lam[c], best.neg[c] = (s[c] & 1) != 0;
+    return true;
+  };
+  // The facet the ray meets, almost always; where it does not solve (the
+  // other half of a quad, a ray on an edge), every facet tied with it.
+  if (nt == 0 || take(arg)) return best;
+  // Facets within rounding of the largest: the ray meets one of them.
+  const double floor = top - 1e-9 * (top + Norm1(d));
+  for (size_t g = 0; g < nt; ++g) {
+    if (dot(g) >= floor) take(g);
+  }
+  return best;
+}
+
+}  // namespace
+
+Cone Decompose(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3]) {
+  const std::shared_ptr<const ConeTable> t = ConeTableFor(normals);
+  return t ? DecomposeWith(d, *t, axis) : DecomposeNearest(d, normals, axis);
 }
 
 TreeFacts MakeTreeFacts(const Bvh& tree, const char* name) {
@@ -221,11 +359,21 @@ CollideFrame MakeCollideFrame(const Bvh& a, const Bvh& b, const RigidMotion* b_t
   if (f.fa.slabs && f.fb.slabs) {
     // Only the unmatched directions need a cone (Decompose is most of a
     // first-hit query's setup: 56 small solves a direction).
+    // The tables only where some direction is unmatched (not for a translation).
+    const bool cones = std::count(f.a_match.begin(), f.a_match.end(), -1) > 0 ||
+                       std::count(f.b_matched.begin(), f.b_matched.end(), 0) > 0;
+    const std::shared_ptr<const ConeTable> ta = cones ? ConeTableFor(a.slab_normals()) : nullptr;
+    const std::shared_ptr<const ConeTable> tb =
+        !cones || b.slab_normals() == a.slab_normals() ? ta : ConeTableFor(b.slab_normals());
+    f.a_dir_cone.reserve(f.a_dir_in_b.size()), f.b_dir_cone.reserve(f.b_dir_in_a.size());
+    auto cone = [](const Vec3& d, const ConeTable* t, const std::vector<Vec3>& n, const int axis[3]) {
+      return t ? DecomposeWith(d, *t, axis) : DecomposeNearest(d, n, axis);
+    };
     for (size_t j = 0; j < f.a_dir_in_b.size(); ++j) {
-      f.a_dir_cone.push_back(f.a_match[j] >= 0 ? Cone{} : Decompose(f.a_dir_in_b[j], b.slab_normals(), f.fb.axis));
+      f.a_dir_cone.push_back(f.a_match[j] >= 0 ? Cone{} : cone(f.a_dir_in_b[j], tb.get(), b.slab_normals(), f.fb.axis));
     }
     for (size_t i = 0; i < f.b_dir_in_a.size(); ++i) {
-      f.b_dir_cone.push_back(f.b_matched[i] ? Cone{} : Decompose(f.b_dir_in_a[i], a.slab_normals(), f.fa.axis));
+      f.b_dir_cone.push_back(f.b_matched[i] ? Cone{} : cone(f.b_dir_in_a[i], ta.get(), a.slab_normals(), f.fa.axis));
     }
     MakeSlabPlan(f, a.slab_count(), b.slab_count());
   }
