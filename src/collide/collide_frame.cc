@@ -124,18 +124,25 @@ std::shared_ptr<const ConeTable> MakeConeTable(const std::vector<Vec3>& normals)
   return t;
 }
 
+/// The cone of the octant's three axis normals, which holds every direction:
+/// where the searches start.
+Cone OctantCone(const Vec3& d, const int axis[3]) {
+  Cone cone;
+  for (int c = 0; c < 3; ++c) {
+    cone.idx[c] = axis[c];
+    cone.lam[c] = std::fabs(d[c]);
+    cone.neg[c] = d[c] < 0;
+  }
+  return cone;
+}
+
 /// A set with more than this many normals is searched per direction (the
 /// triples of the 8 nearest signed normals) instead: the facet table's
 /// brute force grows as the fourth power of the set.
 constexpr size_t kMaxTableNormals = 64;
 
 Cone DecomposeNearest(const Vec3& d, const std::vector<Vec3>& normals, const int axis[3]) {
-  Cone best;
-  for (int c = 0; c < 3; ++c) {
-    best.idx[c] = axis[c];
-    best.lam[c] = std::fabs(d[c]);
-    best.neg[c] = d[c] < 0;
-  }
+  Cone best = OctantCone(d, axis);
   double best_sum = best.lam[0] + best.lam[1] + best.lam[2];
   constexpr int kTop = 8;
   struct Cand {
@@ -191,12 +198,7 @@ std::shared_ptr<const ConeTable> ConeTableFor(const std::vector<Vec3>& normals) 
 }
 
 Cone DecomposeWith(const Vec3& d, const ConeTable& table, const int axis[3]) {
-  Cone best;
-  for (int c = 0; c < 3; ++c) {
-    best.idx[c] = axis[c];
-    best.lam[c] = std::fabs(d[c]);
-    best.neg[c] = d[c] < 0;
-  }
+  Cone best = OctantCone(d, axis);
   double best_sum = best.lam[0] + best.lam[1] + best.lam[2];
   const size_t nt = table.gx.size();
   const double* gx = table.gx.data();

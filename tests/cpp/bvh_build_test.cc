@@ -354,50 +354,11 @@ TEST(BvhBuild, MedianSplitTakesTheSmallestByCentroidThenIndex) {
   }
 }
 
-/// The frame form, exactly (as obb_test.cc): t solves G t = A (p - c)
-/// (Cramer's rule in rationals, G = A A^T from the stored axes) and
-/// |t_i| <= h_i; a double filter with a wide margin skips clear points.
 ::testing::AssertionResult FrameContainsExactly(const Obb& obb, const std::vector<Vec3>& pts) {
-  mpq_class a[3][3], g[3][3];
-  for (int i = 0; i < 3; ++i) {
-    for (int c = 0; c < 3; ++c) a[i][c] = mpq_class(obb.axes[i][c]);
-  }
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) g[i][j] = a[i][0] * a[j][0] + a[i][1] * a[j][1] + a[i][2] * a[j][2];
-  }
-  auto det3 = [](const mpq_class m[3][3]) -> mpq_class {
-    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-  };
-  const mpq_class det = det3(g);
-  if (det <= 0) return ::testing::AssertionFailure() << "Gram matrix not positive";
-  const mpq_class c[3] = {mpq_class(obb.center.x), mpq_class(obb.center.y), mpq_class(obb.center.z)};
-  for (size_t k = 0; k < pts.size(); ++k) {
-    const Vec3& p = pts[k];
-    bool clear = true;
-    for (int i = 0; i < 3 && clear; ++i) {
-      const double t = Dot(obb.axes[i], p - obb.center);
-      const double scale = std::fabs(p.x) + std::fabs(p.y) + std::fabs(p.z) + std::fabs(obb.center.x) +
-                           std::fabs(obb.center.y) + std::fabs(obb.center.z) + obb.half_extents[i];
-      clear = std::fabs(t) <= obb.half_extents[i] - 1e-9 * scale;
-    }
-    if (clear) continue;
-    mpq_class s[3];
-    for (int i = 0; i < 3; ++i) {
-      s[i] = 0;
-      for (int q = 0; q < 3; ++q) s[i] += a[i][q] * (mpq_class(p[q]) - c[q]);
-    }
-    for (int i = 0; i < 3; ++i) {
-      mpq_class m[3][3];
-      for (int r = 0; r < 3; ++r) {
-        for (int q = 0; q < 3; ++q) m[r][q] = q == i ? s[r] : g[r][q];
-      }
-      const mpq_class t = det3(m) / det;
-      const mpq_class h(obb.half_extents[i]);
-      if (t > h || t < -h) return ::testing::AssertionFailure() << "point " << k << " outside along axis " << i;
-    }
-  }
-  return ::testing::AssertionSuccess();
+  std::vector<double> xyz;
+  xyz.reserve(3 * pts.size());
+  for (const Vec3& p : pts) xyz.insert(xyz.end(), {p.x, p.y, p.z});
+  return testing::FrameContainsExactly(obb, xyz);
 }
 
 TEST(BvhBuild, ObbNodesFrameFormContainsTheirVerticesExactly) {

@@ -28,57 +28,6 @@ const ObbMethod kMethods[] = {ObbMethod::kDito14, ObbMethod::kDito26, ObbMethod:
 
 std::string Name(ObbMethod m) { return ObbMethodName(m); }
 
-/// The frame form, exactly: t solves G t = A (p - c) (Cramer's rule in
-/// rationals, G = A A^T from the stored axes) and |t_i| <= h_i.
-::testing::AssertionResult FrameContainsExactly(const Obb& obb, const std::vector<double>& xyz) {
-  mpq_class a[3][3], g[3][3];
-  for (int i = 0; i < 3; ++i) {
-    for (int c = 0; c < 3; ++c) a[i][c] = mpq_class(obb.axes[i][c]);
-  }
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) g[i][j] = a[i][0] * a[j][0] + a[i][1] * a[j][1] + a[i][2] * a[j][2];
-  }
-  auto det3 = [](const mpq_class m[3][3]) -> mpq_class {
-    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-  };
-  const mpq_class det = det3(g);
-  if (det <= 0) return ::testing::AssertionFailure() << "Gram matrix not positive";
-  const mpq_class c[3] = {mpq_class(obb.center.x), mpq_class(obb.center.y), mpq_class(obb.center.z)};
-  const size_t n = xyz.size() / 3;
-  // A double filter first: points well inside need no rationals.
-  for (size_t k = 0; k < n; ++k) {
-    const double* p = &xyz[3 * k];
-    bool clear = true;
-    for (int i = 0; i < 3 && clear; ++i) {
-      const Vec3 d(p[0] - obb.center.x, p[1] - obb.center.y, p[2] - obb.center.z);
-      const double t = Dot(obb.axes[i], d);
-      const double scale = std::fabs(p[0]) + std::fabs(p[1]) + std::fabs(p[2]) + std::fabs(obb.center.x) +
-                           std::fabs(obb.center.y) + std::fabs(obb.center.z) + obb.half_extents[i];
-      clear = std::fabs(t) <= obb.half_extents[i] - 1e-9 * scale;
-    }
-    if (clear && k % 97 != 0) continue;  // and a sample regardless
-    mpq_class s[3];
-    for (int i = 0; i < 3; ++i) {
-      s[i] = 0;
-      for (int q = 0; q < 3; ++q) s[i] += a[i][q] * (mpq_class(p[q]) - c[q]);
-    }
-    for (int i = 0; i < 3; ++i) {
-      mpq_class m[3][3];
-      for (int r = 0; r < 3; ++r) {
-        for (int q = 0; q < 3; ++q) m[r][q] = q == i ? s[r] : g[r][q];
-      }
-      const mpq_class t = det3(m) / det;
-      const mpq_class h(obb.half_extents[i]);
-      if (t > h || t < -h) {
-        return ::testing::AssertionFailure()
-               << "point " << k << " " << FormatPoint(p[0], p[1], p[2]) << " outside the frame along axis " << i;
-      }
-    }
-  }
-  return ::testing::AssertionSuccess();
-}
-
 Kdop SlabsOf(const Obb& obb) {
   Kdop k;
   k.normals.assign(obb.axes.begin(), obb.axes.end());

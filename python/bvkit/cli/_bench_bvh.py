@@ -467,14 +467,7 @@ def main(args, write) -> int:
         raise _load.CliError("--targets does not apply to --bvh (trees build on the best target)")
     threads = [1]
     if args.threads:
-        try:
-            threads = sorted({int(t) for t in args.threads})
-        except ValueError:
-            raise _load.CliError(
-                f"--threads takes positive integers, got {','.join(args.threads)}"
-            ) from None
-        if threads[0] < 1:
-            raise _load.CliError("--threads takes positive integers")
+        threads = _load.thread_list(args.threads)
     if args.warmup < 0:
         raise _load.CliError("--warmup must be >= 0")
     reps = args.reps or DEFAULT_REPS

@@ -34,6 +34,17 @@ class Input:
         return 0 if self.triangles is None else len(self.triangles)
 
 
+def thread_list(values) -> list:
+    """The sorted distinct thread counts of a --threads option (strings)."""
+    try:
+        threads = sorted({int(t) for t in values})
+    except ValueError:
+        raise CliError(f"--threads takes positive integers, got {','.join(values)}") from None
+    if threads[0] < 1:
+        raise CliError("--threads takes positive integers")
+    return threads
+
+
 def _read_npy(path: Path):
     try:
         array = np.load(path, allow_pickle=False)

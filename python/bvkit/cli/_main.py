@@ -292,14 +292,7 @@ def _bench(args) -> int:
     # Seq (the reference functions, timed directly) always comes first
     targets = ["seq"] + [t for t in available if t in chosen]
     if args.threads:
-        try:
-            threads = sorted({int(t) for t in args.threads})
-        except ValueError:
-            raise _load.CliError(
-                f"--threads takes positive integers, got {','.join(args.threads)}"
-            ) from None
-        if threads[0] < 1:
-            raise _load.CliError("--threads takes positive integers")
+        threads = _load.thread_list(args.threads)
     else:
         threads = list(range(1, (os.cpu_count() or 1) + 1))
     if args.warmup < 0:

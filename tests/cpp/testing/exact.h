@@ -16,6 +16,7 @@
 
 #include "bvkit/aabb.h"
 #include "bvkit/kdop.h"
+#include "bvkit/obb.h"
 #include "bvkit/sphere.h"
 
 namespace bvkit::testing {
@@ -46,6 +47,10 @@ size_t FirstOutside(const Sphere& sphere, const std::vector<double>& xyz);
 ::testing::AssertionResult AllExactlyInside(const Aabb& box, const std::vector<double>& xyz);
 ::testing::AssertionResult AllExactlyInside(const Kdop& kdop, const std::vector<double>& xyz);
 ::testing::AssertionResult AllExactlyInside(const Sphere& sphere, const std::vector<double>& xyz);
+
+/// The frame form, exactly: t solves G t = A (p - c) (Cramer's rule in
+/// rationals, G = A A^T from the stored axes) and |t_i| <= h_i.
+::testing::AssertionResult FrameContainsExactly(const Obb& obb, const std::vector<double>& xyz);
 
 /// %.17g formatting of a point, for messages.
 std::string FormatPoint(double x, double y, double z);
