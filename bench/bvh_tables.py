@@ -123,8 +123,9 @@ def python_vs_cpp(build_dir, out, reps, log, rounds=4):
             times = []
             for _ in range(reps):
                 c = time.process_time()
-                bvkit.bvh(v32, f, bv=bv, split=split, threads=1)
+                tree = bvkit.bvh(v32, f, bv=bv, split=split, threads=1)
                 times.append(1e3 * (time.process_time() - c))
+                del tree  # freed after the clock stops, as bvh_build frees its trees
             py.setdefault((bv, split), []).append(statistics.median(times))
     for bv, split in configs:
         c, p = statistics.median(cpp[(bv, split)]), statistics.median(py[(bv, split)])
