@@ -504,7 +504,8 @@ def goal_summary(b1, emb, coal, fcl, pyc):
     return "\n".join(out) + "\n"
 
 
-def machine(log):
+def cpu_and_commit():
+    """(the CPU's model name, the short commit of ROOT) for the tables' machine lines."""
     cpu = "?"
     try:
         with open("/proc/cpuinfo") as f:
@@ -517,6 +518,11 @@ def machine(log):
     commit = subprocess.run(
         ["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True, text=True
     ).stdout.strip()
+    return cpu, commit
+
+
+def machine(log):
+    cpu, commit = cpu_and_commit()
     lines = [
         f"Machine: {cpu}, {os.cpu_count()} logical CPUs, {platform.system()} {platform.release()}; "
         f"commit {commit}; {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}. Load "

@@ -10,10 +10,9 @@ from __future__ import annotations
 
 import os
 import statistics
-import subprocess
 import time
 
-from bvh_tables import MESHES, ROOT, fmt, load_avg, read
+from bvh_tables import MESHES, ROOT, cpu_and_commit, fmt, load_avg, read
 
 
 def trueform_step(out, reps, log):
@@ -111,18 +110,7 @@ def trueform_tables(out, log):
 
 
 def machine_line():
-    cpu = "?"
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    cpu = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    commit = subprocess.run(
-        ["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True, text=True
-    ).stdout.strip()
+    cpu, commit = cpu_and_commit()
     return (
         f"{cpu}, {os.cpu_count()} logical CPUs; commit {commit}; "
         f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}."

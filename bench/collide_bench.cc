@@ -11,6 +11,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -60,15 +61,8 @@ Timing Time(int reps, bool wall, F&& f) {
 
 RigidMotion RandomRotation(uint64_t seed, const double shift[3]) {
   bvkit::testing::Rng rng(seed);
-  double q[4], n = 0;
-  for (double& v : q) v = rng.Normal(), n += v * v;
-  n = std::sqrt(n);
-  for (double& v : q) v /= n;
-  const double w = q[0], x = q[1], y = q[2], z = q[3];
-  const double r[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
-                       2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-                       2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
-  return RigidMotion::FromRt(r, shift);
+  const std::array<double, 9> r = bvkit::testing::RandomRotation(rng);
+  return RigidMotion::FromRt(r.data(), shift);
 }
 
 void RunMesh(const std::string& name, const std::vector<std::string>& volumes) {

@@ -73,16 +73,9 @@ TriangleMesh Moved(TriangleMesh m, double scale, double dx, double dy, double dz
 
 /// A random rotation (unit quaternion from normals) and a translation of at most `shift`.
 RigidMotion RandomMotion(testing::Rng& rng, double shift) {
-  double q[4], n = 0;
-  for (double& v : q) v = rng.Normal(), n += v * v;
-  n = std::sqrt(n);
-  for (double& v : q) v /= n;
-  const double w = q[0], x = q[1], y = q[2], z = q[3];
-  const double r[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
-                       2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-                       2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
+  const std::array<double, 9> r = testing::RandomRotation(rng);
   const double t[3] = {rng.Uniform(-shift, shift), rng.Uniform(-shift, shift), rng.Uniform(-shift, shift)};
-  return RigidMotion::FromRt(r, t);
+  return RigidMotion::FromRt(r.data(), t);
 }
 
 /// An n x n grid of unit squares (two triangles each) at heights z(i, j).

@@ -479,4 +479,15 @@ LaidOut LayOut(const std::vector<double>& xyz, const std::string& set_name, Layo
   return out;
 }
 
+std::array<double, 9> RandomRotation(Rng& rng) {
+  double q[4], n = 0;
+  for (double& v : q) v = rng.Normal(), n += v * v;
+  n = std::sqrt(n);
+  for (double& v : q) v /= n;
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  return {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
+          2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+          2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
+}
+
 }  // namespace bvkit::testing

@@ -11,6 +11,7 @@
 // also holds far-away decoy points no index selects.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -164,5 +165,9 @@ class Rng {
  private:
   uint64_t state_;
 };
+
+/// A uniformly random rotation, row-major (a unit quaternion from four
+/// normals of `rng`).
+std::array<double, 9> RandomRotation(Rng& rng);
 
 }  // namespace bvkit::testing
