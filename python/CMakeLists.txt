@@ -6,7 +6,8 @@
 # SKBUILD_SABI_COMPONENT is Development.SABIModule when scikit-build-core builds
 # the stable-ABI wheel (pyproject.toml: wheel.py-api, Python >= 3.12); nanobind
 # then compiles against the limited API and names the file _core.abi3.so.
-find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module ${SKBUILD_SABI_COMPONENT})
+# NumPy: its C API makes the small result arrays (bindings/points.cc).
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module ${SKBUILD_SABI_COMPONENT} NumPy)
 
 # nanobind ships its CMake package inside the Python package.
 execute_process(
@@ -35,7 +36,7 @@ nanobind_add_module(_core STABLE_ABI NB_STATIC
   bindings/collide.cc)
 # src/ for timing.cc, which times the scalar reference functions directly ("seq").
 target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bindings ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(_core PRIVATE bvkit)
+target_link_libraries(_core PRIVATE bvkit Python::NumPy)
 target_compile_definitions(_core PRIVATE BVKIT_PYTHON_VERSION="${PROJECT_VERSION}")
 if(BVKIT_TBB_RPATH)  # oneTBB from tbb-devel (top-level CMakeLists.txt): its libtbb at run time
   set_target_properties(_core PROPERTIES INSTALL_RPATH "${BVKIT_TBB_RPATH}")

@@ -3,7 +3,7 @@
 #
 #   scripts/build_wheel.sh PYTHON [TOOLS_PYTHON]
 #
-# PYTHON builds the wheel: scikit-build-core and nanobind come from it when it
+# PYTHON builds the wheel: scikit-build-core, nanobind and numpy come from it when it
 # has them (the repository's .venv), else from a build venv made once under
 # build/wheel-env/ (no build isolation: CMake's tree in build/{wheel_tag} and
 # ccache make a rebuild incremental). TOOLS_PYTHON (default .venv/bin/python)
@@ -23,12 +23,13 @@ version=$("$python" -c 'import sys; print("%d.%d" % sys.version_info[:2])')
 if [ -x .venv/bin/python ] && [ "$(.venv/bin/python -c 'import sys; print("%d.%d" % sys.version_info[:2])')" = "$version" ]; then
   python=.venv/bin/python
 fi
-if ! "$python" -c 'import scikit_build_core, nanobind' 2>/dev/null; then
+# numpy's headers too: the bindings make their small result arrays with its C API.
+build_tools='import scikit_build_core, nanobind, numpy'
+if ! "$python" -c "$build_tools" 2>/dev/null; then
   env_dir=build/wheel-env/py$version
-  if [ ! -x "$env_dir/bin/python" ]; then
-    "$python" -m venv "$env_dir"
-    "$env_dir/bin/python" -m pip install -q --upgrade pip scikit-build-core nanobind
-  fi
+  [ -x "$env_dir/bin/python" ] || "$python" -m venv "$env_dir"
+  "$env_dir/bin/python" -c "$build_tools" 2>/dev/null \
+    || "$env_dir/bin/python" -m pip install -q --upgrade pip scikit-build-core nanobind 'numpy>=2.0'
   python=$env_dir/bin/python
 fi
 "$tools" -c 'import auditwheel' 2>/dev/null || "$tools" -m pip install -q auditwheel patchelf

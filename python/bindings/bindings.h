@@ -123,19 +123,18 @@ DoubleArray ToArray(const std::vector<double>& values);
 Int64Array ToIndexArray(const std::vector<size_t>& indices, size_t columns = 0);
 
 /// The single-volume results: read-only float64 numpy arrays holding a copy
-/// of the values, shape (3,), (n,) or (m, 3). They are np.frombuffer views of
-/// a bytes object, so numpy refuses to make them writeable; cheaper to make
-/// than a nanobind-owned array (which numpy.asarray wraps).
+/// of the values, shape (3,), (n,) or (m, 3), over a bytes object (so numpy
+/// refuses to make them writeable), made through numpy's C API.
 nb::object FrozenArray(const Vec3& v);
 nb::object FrozenArray(const double* values, size_t count);
 nb::object FrozenRows(const std::vector<Vec3>& rows);
-/// A view of row i of a FrozenRows array, shape (3,), or of rows [i, end),
-/// shape (end - i, 3): read-only too. Several results from one FrozenRows
-/// array cost one buffer and cheap views instead of an array each.
-nb::object RowView(const nb::object& rows, size_t i);
-nb::object RowsView(const nb::object& rows, size_t i, size_t end);
+/// Several results from one copy: FrozenBlock copies the values into one bytes
+/// object, FrozenView is a read-only array of `shape` over it from value
+/// `offset` on (one buffer and a cheap array each, instead of a buffer each).
+nb::object FrozenBlock(const double* values, size_t count);
+nb::object FrozenView(const nb::object& block, size_t offset, std::initializer_list<size_t> shape);
 /// int64 indices, shape (n,): read-only (FrozenIndices) or writeable (over a
-/// bytearray: IndexArray, for results that callers may modify).
+/// owned: IndexArray, for results that callers may modify).
 nb::object FrozenIndices(const std::vector<size_t>& indices);
 nb::object IndexArray(const std::vector<size_t>& indices);
 

@@ -23,10 +23,15 @@ nb::tuple ObbResult(const PointsView& view, ObbMethod method, const Options& opt
     nb::gil_scoped_release release;
     obb = ComputeObb(view, method, options);
   }
-  // One (7, 3) buffer: center, the three axes, half_extents, lo, hi.
-  const nb::object rows = FrozenRows({obb.center, obb.axes[0], obb.axes[1], obb.axes[2], obb.half_extents,
-                                      Vec3(obb.lo[0], obb.lo[1], obb.lo[2]), Vec3(obb.hi[0], obb.hi[1], obb.hi[2])});
-  return nb::make_tuple(RowView(rows, 0), RowsView(rows, 1, 4), RowView(rows, 4), RowView(rows, 5), RowView(rows, 6));
+  // One copy of the 21 values: center, the three axes, half_extents, lo, hi.
+  const double values[21] = {obb.center.x,  obb.center.y,  obb.center.z,       obb.axes[0].x,      obb.axes[0].y,
+                             obb.axes[0].z, obb.axes[1].x, obb.axes[1].y,      obb.axes[1].z,      obb.axes[2].x,
+                             obb.axes[2].y, obb.axes[2].z, obb.half_extents.x, obb.half_extents.y, obb.half_extents.z,
+                             obb.lo[0],     obb.lo[1],     obb.lo[2],          obb.hi[0],          obb.hi[1],
+                             obb.hi[2]};
+  const nb::object block = FrozenBlock(values, 21);
+  return nb::make_tuple(FrozenView(block, 0, {3}), FrozenView(block, 3, {3, 3}), FrozenView(block, 12, {3}),
+                        FrozenView(block, 15, {3}), FrozenView(block, 18, {3}));
 }
 
 nb::tuple ObbOf(const PointsArray& points, const std::string& method_name, const std::string& target, int threads) {

@@ -10,6 +10,10 @@
 
 #include "bindings.h"
 
+// Only this file uses numpy's C API (its function table is static here).
+#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
+#include <numpy/arrayobject.h>
+
 namespace bvkit::python {
 
 namespace {
@@ -23,52 +27,54 @@ std::string ShapeText(const PointsArray& array) {
   return text + ")";
 }
 
-/// numpy objects the fast paths use, looked up once when _core is imported
-/// (RegisterPoints) and kept for the life of the process.
-struct NumpyHandles {
-  PyObject* ndarray = nullptr;     // the numpy.ndarray type
-  PyObject* frombuffer = nullptr;  // numpy.frombuffer
-  PyObject* int64 = nullptr;       // numpy.dtype("int64")
-  PyObject* reshape = nullptr;     // the str "reshape"
-};
-NumpyHandles g_numpy;
-
-void InitNumpyHandles() {
-  nb::module_ numpy = nb::module_::import_("numpy");
-  g_numpy.ndarray = nb::object(numpy.attr("ndarray")).release().ptr();
-  g_numpy.frombuffer = nb::object(numpy.attr("frombuffer")).release().ptr();
-  g_numpy.int64 = nb::object(numpy.attr("dtype")("int64")).release().ptr();
-  g_numpy.reshape = nb::str("reshape").release().ptr();
+/// A bytes object of `size` bytes copied from `data`: the owner of the
+/// read-only results, so numpy refuses to make a view of it writeable.
+nb::object BytesOf(const void* data, size_t size) {
+  PyObject* bytes = PyBytes_FromStringAndSize(static_cast<const char*>(data), static_cast<Py_ssize_t>(size));
+  if (bytes == nullptr) throw nb::python_error();
+  return nb::steal(bytes);
 }
 
-/// np.frombuffer(buffer) or np.frombuffer(buffer, dtype): a 1-D array over `buffer`.
-nb::object FromBuffer(nb::object buffer, PyObject* dtype = nullptr) {
-  PyObject* args[3] = {nullptr, buffer.ptr(), dtype};
-  const size_t nargs = dtype == nullptr ? 1 : 2;
-  PyObject* array = PyObject_Vectorcall(g_numpy.frombuffer, args + 1, nargs | PY_VECTORCALL_ARGUMENTS_OFFSET, nullptr);
+/// A C-contiguous array of `typenum` and `shape` over `data`, owned by `base`
+/// (read-only unless `writeable`). numpy's C API makes it in about 50 ns,
+/// where a call to np.frombuffer took 250-300 (docs/python-call-cost.md).
+nb::object ArrayOver(void* data, int typenum, std::initializer_list<size_t> shape, nb::handle base, bool writeable) {
+  npy_intp dims[2] = {0, 0};
+  int ndim = 0;
+  for (size_t extent : shape) dims[ndim++] = static_cast<npy_intp>(extent);
+  PyObject* array = PyArray_NewFromDescr(&PyArray_Type, PyArray_DescrFromType(typenum), ndim, dims, nullptr, data,
+                                         writeable ? NPY_ARRAY_WRITEABLE : 0, nullptr);
   if (array == nullptr) throw nb::python_error();
+  if (PyArray_SetBaseObject(reinterpret_cast<PyArrayObject*>(array), base.inc_ref().ptr()) != 0) {
+    Py_DECREF(array);  // SetBaseObject took (and released) its reference to base
+    throw nb::python_error();
+  }
   return nb::steal(array);
 }
 
-/// A bytes (or, writeable, bytearray) object of `size` bytes copied from `data`.
-nb::object BufferOf(const void* data, size_t size, bool writeable) {
-  const char* bytes = static_cast<const char*>(data);
-  const auto length = static_cast<Py_ssize_t>(size);
-  PyObject* buffer =
-      writeable ? PyByteArray_FromStringAndSize(bytes, length) : PyBytes_FromStringAndSize(bytes, length);
-  if (buffer == nullptr) throw nb::python_error();
-  return nb::steal(buffer);
+/// A writeable array of `typenum` and `shape` owning a copy of `size` bytes.
+nb::object OwnedCopy(const void* data, size_t size, int typenum, std::initializer_list<size_t> shape) {
+  npy_intp dims[2] = {0, 0};
+  int ndim = 0;
+  for (size_t extent : shape) dims[ndim++] = static_cast<npy_intp>(extent);
+  PyObject* array = PyArray_SimpleNew(ndim, dims, typenum);
+  if (array == nullptr) throw nb::python_error();
+  if (size > 0) std::memcpy(PyArray_DATA(reinterpret_cast<PyArrayObject*>(array)), data, size);
+  return nb::steal(array);
 }
 
 nb::object IndexArrayOf(const std::vector<size_t>& indices, bool writeable) {
   const std::vector<int64_t> values(indices.begin(), indices.end());
-  return FromBuffer(BufferOf(values.data(), values.size() * sizeof(int64_t), writeable), g_numpy.int64);
+  const size_t size = values.size() * sizeof(int64_t);
+  if (writeable) return OwnedCopy(values.data(), size, NPY_INT64, {values.size()});
+  const nb::object block = BytesOf(values.data(), size);
+  return ArrayOver(PyBytes_AsString(block.ptr()), NPY_INT64, {values.size()}, block, false);
 }
 
 }  // namespace
 
 PlainPoints::PlainPoints(nb::handle object) {
-  if (Py_TYPE(object.ptr()) != reinterpret_cast<PyTypeObject*>(g_numpy.ndarray)) return;
+  if (Py_TYPE(object.ptr()) != &PyArray_Type) return;
   // Strides and format: numpy fills the shape and strides of any layout, and
   // the format names the dtype ("f", "d"; byte-swapped ones carry a prefix).
   if (PyObject_GetBuffer(object.ptr(), &buffer_, PyBUF_RECORDS_RO) != 0) {
@@ -217,8 +223,15 @@ DoubleArray ToArray(const std::vector<double>& values) {
   return OwnedArray(values, 1, shape);
 }
 
+nb::object FrozenBlock(const double* values, size_t count) { return BytesOf(values, count * sizeof(double)); }
+
+nb::object FrozenView(const nb::object& block, size_t offset, std::initializer_list<size_t> shape) {
+  auto* first = reinterpret_cast<double*>(PyBytes_AsString(block.ptr()));
+  return ArrayOver(first + offset, NPY_DOUBLE, shape, block, false);
+}
+
 nb::object FrozenArray(const double* values, size_t count) {
-  return FromBuffer(BufferOf(values, count * sizeof(double), false));
+  return FrozenView(FrozenBlock(values, count), 0, {count});
 }
 
 nb::object FrozenArray(const Vec3& v) {
@@ -230,25 +243,7 @@ nb::object FrozenRows(const std::vector<Vec3>& rows) {
   std::vector<double> values;
   values.reserve(3 * rows.size());
   for (const Vec3& row : rows) values.insert(values.end(), {row.x, row.y, row.z});
-  nb::object flat = FrozenArray(values.data(), values.size());
-  nb::object count = nb::int_(rows.size());
-  nb::object three = nb::int_(3);
-  PyObject* args[3] = {flat.ptr(), count.ptr(), three.ptr()};
-  PyObject* shaped = PyObject_VectorcallMethod(g_numpy.reshape, args, 3, nullptr);
-  if (shaped == nullptr) throw nb::python_error();
-  return nb::steal(shaped);
-}
-
-nb::object RowView(const nb::object& rows, size_t i) {
-  PyObject* row = PySequence_GetItem(rows.ptr(), static_cast<Py_ssize_t>(i));
-  if (row == nullptr) throw nb::python_error();
-  return nb::steal(row);
-}
-
-nb::object RowsView(const nb::object& rows, size_t i, size_t end) {
-  PyObject* slice = PySequence_GetSlice(rows.ptr(), static_cast<Py_ssize_t>(i), static_cast<Py_ssize_t>(end));
-  if (slice == nullptr) throw nb::python_error();
-  return nb::steal(slice);
+  return FrozenView(FrozenBlock(values.data(), values.size()), 0, {rows.size(), 3});
 }
 
 nb::object FrozenIndices(const std::vector<size_t>& indices) { return IndexArrayOf(indices, false); }
@@ -266,7 +261,9 @@ Int64Array ToIndexArray(const std::vector<size_t>& indices, size_t columns) {
 }
 
 void RegisterPoints(nb::module_& m) {
-  InitNumpyHandles();
+  // numpy's C API table, for the arrays above (numpy >= 2 headers, which also
+  // build under the limited API of the abi3 wheel).
+  if (_import_array() < 0) throw nb::python_error();
   // For tests of the zero-copy path: what view an array becomes.
   m.def(
       "describe_points",

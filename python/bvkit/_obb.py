@@ -223,8 +223,11 @@ def obb(points, method="dito26", *, target=None, threads=None, nan_policy="raise
     """
     if nan_policy is RAISE:  # the fast path for plain arguments (as bvkit._single's)
         result = _core.obb_try(points, method, target, threads)
-        if result is not None:
-            return _obb_from_core(result, method)
+        if result is not None:  # _obb_from_core, inlined: a call is a tenth of the overhead
+            box = _new(Obb)
+            box._center, box._axes, box._half, box._lo, box._hi = result
+            box._method = method
+            return box
     array, _ = apply_nan_policy(as_points(points), nan_policy)
     name = _method_name(method)
     return _obb_from_core(_core.obb(array, name, target_name(target), thread_count(threads)), name)
