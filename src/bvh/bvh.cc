@@ -117,18 +117,29 @@ void SetUpVolume(State& s, const BvhOptions& options) {
   if (v.kind == BvhVolume::Kind::kAabb || v.kind == BvhVolume::Kind::kKdop) s.slab_normals = s.normals.unit();
 }
 
-/// Split input from per-primitive corner lists: corners(j, f) calls f(vertex) for each.
+/// Split input from per-primitive corner lists: corners(j, f) calls f(vertex)
+/// for each. Only what `split` reads: boxes for SAH, centroids for the median.
 template <typename Corners>
-SplitInput MakeSplitInput(const PointsView& v, size_t count, const Aabb& box, int threads, Corners&& corners) {
+SplitInput MakeSplitInput(const PointsView& v, size_t count, const Aabb& box, BvhSplit split, int threads,
+                          Corners&& corners) {
   double m = 0.0;
   for (int c = 0; c < 3; ++c) m = std::max({m, std::fabs(box.lo[c]), std::fabs(box.hi[c])});
   const int scale = m > 0.0 ? std::ilogb(m) : 0;  // coordinates * 2^-scale lie within [-2, 2]
   const double factor = std::ldexp(1.0, -std::max(-1000, std::min(1000, scale)));
+  const bool boxes = split == BvhSplit::kSah;
   SplitInput in;
   in.count = count;
-  for (int c = 0; c < 3; ++c) in.lo[c].resize(count), in.hi[c].resize(count), in.centroid[c].resize(count);
-  constexpr size_t kGrain = 8192;
-  const bool parallel = bvh_internal::UseThreads(threads, count, 8 * kGrain);
+  for (int c = 0; c < 3; ++c) {
+    if (boxes) {
+      in.lo[c].resize(count), in.hi[c].resize(count);
+    } else {
+      in.centroid[c].resize(count);
+    }
+  }
+  // Chunks of 64k primitives (256 KiB of each output array), not smaller:
+  // threads that fault in the same huge page (LargeVector) wait for each other.
+  constexpr size_t kGrain = 1 << 16;
+  const bool parallel = bvh_internal::UseThreads(threads, count, 2 * kGrain);
   bvh_internal::ForRange(threads, parallel, (count + kGrain - 1) / kGrain, 1, [&](size_t chunk) {
     const size_t end = std::min(count, (chunk + 1) * kGrain);
     for (size_t j = chunk * kGrain; j < end; ++j) {
@@ -142,11 +153,44 @@ SplitInput MakeSplitInput(const PointsView& v, size_t count, const Aabb& box, in
       for (int c = 0; c < 3; ++c) {
         const float l = static_cast<float>(lo[c] * factor);
         const float h = static_cast<float>(hi[c] * factor);
-        in.lo[c][j] = l, in.hi[c][j] = h, in.centroid[c][j] = 0.5f * l + 0.5f * h;
+        if (boxes) {
+          in.lo[c][j] = l, in.hi[c][j] = h;
+        } else {
+          in.centroid[c][j] = 0.5f * l + 0.5f * h;
+        }
       }
     }
   });
   return in;
+}
+
+/// The faces as uint32 corner indices, checked against the vertex count in
+/// parallel chunks; the error names the first bad entry, as a serial check would.
+template <typename Index>
+internal::LargeVector<uint32_t> CheckedCorners(const Index* faces, size_t face_count, size_t n, int threads) {
+  const size_t total = 3 * face_count;
+  internal::LargeVector<uint32_t> corners(total);
+  constexpr size_t kGrain = 1 << 19;  // 2 MiB of output a chunk (see MakeSplitInput)
+  const size_t chunks = (total + kGrain - 1) / kGrain;
+  std::vector<size_t> first_bad(chunks, total);
+  bvh_internal::ForRange(threads, bvh_internal::UseThreads(threads, total, 2 * kGrain), chunks, 1, [&](size_t c) {
+    const size_t end = std::min(total, (c + 1) * kGrain);
+    for (size_t k = c * kGrain; k < end; ++k) {
+      const int64_t i = static_cast<int64_t>(faces[k]);
+      if (i < 0 || static_cast<uint64_t>(i) >= n) {
+        first_bad[c] = k;
+        return;
+      }
+      corners[k] = static_cast<uint32_t>(i);
+    }
+  });
+  for (const size_t k : first_bad) {
+    if (k == total) continue;
+    const int64_t i = static_cast<int64_t>(faces[k]);
+    throw InputError("faces[" + std::to_string(k / 3) + ", " + std::to_string(k % 3) + "] = " + std::to_string(i) +
+                     (i < 0 ? " is negative" : " is out of range for " + std::to_string(n) + " vertices"));
+  }
+  return corners;
 }
 
 void ComputeVolumes(State& s, const PointsView& vertices, const internal::Exec& exec, const Options& options,
@@ -166,15 +210,7 @@ Bvh BuildTrianglesImpl(const PointsView& vertices, const Index* faces, size_t fa
   if (faces == nullptr) throw InputError("faces is null");
   if (face_count > kMaxPrimitives / 3) throw InputError("more than 2^31 / 3 faces");
   const size_t n = vertices.count;
-  std::vector<uint32_t> corners(3 * face_count);
-  for (size_t k = 0; k < 3 * face_count; ++k) {
-    const int64_t i = static_cast<int64_t>(faces[k]);
-    if (i < 0 || static_cast<uint64_t>(i) >= n) {
-      throw InputError("faces[" + std::to_string(k / 3) + ", " + std::to_string(k % 3) + "] = " + std::to_string(i) +
-                       (i < 0 ? " is negative" : " is out of range for " + std::to_string(n) + " vertices"));
-    }
-    corners[k] = static_cast<uint32_t>(i);
-  }
+  const internal::LargeVector<uint32_t> corners = CheckedCorners(faces, face_count, n, exec.threads);
   const Aabb box = internal::AabbPass(vertices, exec);  // throws on a NaN or infinite vertex
   Bvh tree;
   State& s = const_cast<State&>(tree.state());
@@ -182,15 +218,20 @@ Bvh BuildTrianglesImpl(const PointsView& vertices, const Index* faces, size_t fa
   s.vertex_count = n;
   SetUpVolume(s, options);
   s.origin = OriginOf(box, vertices.type);
-  const SplitInput in = MakeSplitInput(vertices, face_count, box, exec.threads, [&](size_t j, auto&& f) {
+  const SplitInput in = MakeSplitInput(vertices, face_count, box, options.split, exec.threads, [&](size_t j, auto&& f) {
     f(corners[3 * j]), f(corners[3 * j + 1]), f(corners[3 * j + 2]);
   });
   bvh_internal::BuildTopology(in, options.split, options.leaf_size, exec.threads, s);
-  s.faces.resize(3 * face_count);
-  for (size_t p = 0; p < face_count; ++p) {
-    const size_t j = s.primitives[p];
-    for (int c = 0; c < 3; ++c) s.faces[3 * p + c] = corners[3 * j + c];
-  }
+  internal::ResizeLarge(s.faces, 3 * face_count);
+  constexpr size_t kGrain = 1 << 16;
+  bvh_internal::ForRange(exec.threads, bvh_internal::UseThreads(exec.threads, face_count, 2 * kGrain),
+                         (face_count + kGrain - 1) / kGrain, 1, [&](size_t chunk) {
+                           const size_t end = std::min(face_count, (chunk + 1) * kGrain);
+                           for (size_t p = chunk * kGrain; p < end; ++p) {
+                             const size_t j = s.primitives[p];
+                             for (int c = 0; c < 3; ++c) s.faces[3 * p + c] = corners[3 * j + c];
+                           }
+                         });
   ComputeVolumes(s, vertices, exec, options.options, box);
   return tree;
 }
@@ -227,7 +268,8 @@ Bvh Bvh::BuildPoints(const PointsView& points, const BvhOptions& options) {
   s.vertex_count = points.count;
   SetUpVolume(s, options);
   s.origin = OriginOf(box, points.type);
-  const SplitInput in = MakeSplitInput(points, points.count, box, exec.threads, [](size_t j, auto&& f) { f(j); });
+  const SplitInput in =
+      MakeSplitInput(points, points.count, box, options.split, exec.threads, [](size_t j, auto&& f) { f(j); });
   bvh_internal::BuildTopology(in, options.split, options.leaf_size, exec.threads, s);
   ComputeVolumes(s, points, exec, options.options, box);
   return tree;

@@ -29,6 +29,8 @@ namespace {
 
 /// Ranges of fewer primitives are built serially inside one task.
 constexpr size_t kSerialRangeBelow = 4096;
+/// Ranges of at least this many primitives mark and partition in parallel.
+constexpr size_t kParallelSplitFrom = 1 << 17;
 
 /// The float's order as an unsigned key (-0 taken as +0, as the comparison
 /// x < y does).
@@ -40,45 +42,80 @@ inline uint32_t OrderKey(float f) {
 }
 
 /// ids[0..n) sorted by (key[id], id): LSD radix sort of (key << 32 | id),
-/// 11 + 11 + 10 bits, stable.
-void SortByKey(const float* key, size_t n, uint32_t* ids) {
+/// 11 + 11 + 10 bits. Each pass counts and scatters in chunks, in parallel
+/// when `parallel`: every chunk writes from the positions the chunks before
+/// it leave for each digit, so the passes are stable, and as the sorted
+/// values are distinct the result is the same for any chunking.
+void SortByKey(const float* key, size_t n, uint32_t* ids, int threads, bool parallel) {
   // Uninitialised (every entry is written before it is read): zeroing them
   // was a visible share of a median build.
-  std::unique_ptr<uint64_t[]> a_store(new uint64_t[n]), b_store(new uint64_t[n]);
-  uint64_t* a = a_store.get();
-  uint64_t* b = b_store.get();
+  internal::LargeVector<uint64_t> a_store(n), b_store(n);
+  uint64_t* a = a_store.data();
+  uint64_t* b = b_store.data();
   constexpr int kDigits = 3;
   constexpr int kShift[kDigits] = {32, 43, 54};
   constexpr uint32_t kMask[kDigits] = {0x7FF, 0x7FF, 0x3FF};
-  std::vector<uint32_t> count(kDigits * 2048, 0);
-  for (size_t i = 0; i < n; ++i) {
-    const uint64_t v = uint64_t(OrderKey(key[i])) << 32 | uint64_t(i);
-    a[i] = v;
-    for (int d = 0; d < kDigits; ++d) ++count[d * 2048 + ((v >> kShift[d]) & kMask[d])];
-  }
+  constexpr size_t kBuckets = 2048;
+  // One chunk when serial: its counts are then the whole array's, which do
+  // not depend on the order, so one pass counts every digit.
+  const size_t chunk = parallel ? size_t(1) << 17 : std::max<size_t>(n, 1);
+  const size_t chunks = (n + chunk - 1) / chunk;
+  auto each_chunk = [&](auto&& body) {
+    ForRange(threads, parallel, chunks, 1, [&](size_t c) { body(c, c * chunk, std::min(n, (c + 1) * chunk)); });
+  };
+  // next[c * kBuckets + k]: where chunk c writes its next value of digit k.
+  std::vector<size_t> next(chunks * kBuckets);
+  std::vector<size_t> serial_counts(parallel ? 0 : kDigits * kBuckets, 0);
+  each_chunk([&](size_t, size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      const uint64_t v = uint64_t(OrderKey(key[i])) << 32 | uint64_t(i);
+      a[i] = v;
+      if (!parallel) {
+        for (int d = 0; d < kDigits; ++d) ++serial_counts[d * kBuckets + ((v >> kShift[d]) & kMask[d])];
+      }
+    }
+  });
   for (int d = 0; d < kDigits; ++d) {
-    uint32_t* c = count.data() + d * 2048;
-    uint32_t sum = 0;
-    for (int k = 0; k < 2048; ++k) {
-      const uint32_t x = c[k];
-      c[k] = sum, sum += x;
+    const int shift = kShift[d];
+    const uint64_t mask = kMask[d];
+    if (parallel) {
+      each_chunk([&](size_t c, size_t begin, size_t end) {
+        size_t* count = next.data() + c * kBuckets;
+        std::fill(count, count + kBuckets, size_t(0));
+        for (size_t i = begin; i < end; ++i) ++count[(a[i] >> shift) & mask];
+      });
+    } else {
+      std::copy_n(serial_counts.data() + d * kBuckets, kBuckets, next.data());
     }
-    for (size_t i = 0; i < n; ++i) {
-      const uint64_t v = a[i];
-      b[c[(v >> kShift[d]) & kMask[d]]++] = v;
+    size_t sum = 0;
+    for (size_t k = 0; k < kBuckets; ++k) {
+      for (size_t c = 0; c < chunks; ++c) {
+        const size_t x = next[c * kBuckets + k];
+        next[c * kBuckets + k] = sum, sum += x;
+      }
     }
+    each_chunk([&](size_t c, size_t begin, size_t end) {
+      size_t* at = next.data() + c * kBuckets;
+      for (size_t i = begin; i < end; ++i) {
+        const uint64_t v = a[i];
+        b[at[(v >> shift) & mask]++] = v;
+      }
+    });
     std::swap(a, b);
   }
-  for (size_t i = 0; i < n; ++i) ids[i] = static_cast<uint32_t>(a[i]);
+  each_chunk([&](size_t, size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) ids[i] = static_cast<uint32_t>(a[i]);
+  });
 }
 
-/// side[id] = 0 for the ids of split[b, mid), 1 for those of split[mid, e).
-/// (Separate functions with their own copies of the bounds: in the caller
-/// they are captured by reference for the tasks, and every byte store would
-/// reload them.)
-void MarkSides(const uint32_t* split, uint8_t* side, size_t b, size_t mid, size_t e) {
-  for (size_t i = b; i < mid; ++i) side[split[i]] = 0;
-  for (size_t i = mid; i < e; ++i) side[split[i]] = 1;
+/// side[id] = 0 for the ids of split[b, e) left of position `mid`, 1 for the
+/// others. (Separate functions with their own copies of the bounds: in the
+/// caller they are captured by reference for the tasks, and every byte store
+/// would reload them.)
+void MarkSides(const uint32_t* split, uint8_t* side, size_t b, size_t e, size_t mid) {
+  const size_t m = std::min(std::max(mid, b), e);
+  for (size_t i = b; i < m; ++i) side[split[i]] = 0;
+  for (size_t i = m; i < e; ++i) side[split[i]] = 1;
 }
 
 /// from[b, e) split stably by side into to[b, mid) and to[mid, e), branch-free
@@ -96,13 +133,18 @@ void Partition(const uint32_t* from, uint32_t* to, const uint8_t* side, size_t b
 
 class MedianBuilder {
  public:
-  MedianBuilder(const SplitInput& in, size_t leaf, size_t n, uint32_t* lists, uint8_t* side, uint32_t* perm)
-      : in_(in), leaf_(leaf), n_(n), lists_(lists), side_(side), perm_(perm) {}
+  MedianBuilder(const SplitInput& in, size_t leaf, size_t n, uint32_t* lists, uint8_t* side, uint32_t* perm,
+                BvhNode* nodes)
+      : in_(in), leaf_(leaf), n_(n), lists_(lists), side_(side), perm_(perm), nodes_(nodes) {}
 
-  /// The subtree of [b, e), whose sorted ranges are in buffer `parity`.
-  void Subtree(uint32_t b, uint32_t e, int parity, std::vector<BvhNode>& out, internal::TsanHandoff* handoff) {
-    const size_t self = out.size();
-    out.push_back({b, e - b, 0});
+  /// Nodes of a subtree over n primitives: every split puts whole leaves on
+  /// each side, so a subtree has ceil(n / leaf) leaves. Each subtree is then
+  /// written in place at its depth-first position, from any task.
+  size_t NodeCount(size_t n) const { return 2 * ((n + leaf_ - 1) / leaf_) - 1; }
+
+  /// The subtree of [b, e) at node `at`, whose sorted ranges are in buffer `parity`.
+  void Subtree(uint32_t b, uint32_t e, int parity, size_t at, internal::TsanHandoff* handoff) {
+    nodes_[at] = {b, e - b, 0};
     const size_t n = e - b;
     if (n <= leaf_) {
       std::memcpy(perm_ + b, List(parity, 0) + b, n * 4);
@@ -119,72 +161,74 @@ class MedianBuilder {
     const uint32_t mid = static_cast<uint32_t>(b + (leaves + 1) / 2 * leaf_);
     const int a = axis < 0 ? 0 : axis;  // all centroids equal: any split is as good
     const uint32_t* split = List(parity, a);
+    const size_t right_at = at + 1 + NodeCount(mid - b);
+    nodes_[at].right = static_cast<uint32_t>(right_at);
     if (n <= 2 * leaf_) {  // two leaves: no child splits again
       std::memcpy(perm_ + b, split + b, n * 4);
-      out.push_back({b, mid - b, 0});
-      out[self].right = static_cast<uint32_t>(out.size());
-      out.push_back({mid, e - mid, 0});
+      nodes_[at + 1] = {b, mid - b, 0};
+      nodes_[right_at] = {mid, e - mid, 0};
       return;
     }
-    MarkSides(split, side_, b, mid, e);
     const int next = parity ^ 1;
-    std::memcpy(List(next, a) + b, split + b, n * 4);
-    for (int c = 0; c < 3; ++c) {
-      if (c != a) Partition(List(parity, c), List(next, c), side_, b, mid, e);
+    const int c1 = a == 0 ? 1 : 0, c2 = a == 2 ? 1 : 2;  // the other two axes
+    if (handoff != nullptr && n >= kParallelSplitFrom) {
+      // The root's few levels: the marks in chunks, then the two other
+      // axes' partitions and the split axis's copy as tasks.
+      constexpr size_t kChunk = kParallelSplitFrom / 4;
+      ForRangeIn(*handoff, (n + kChunk - 1) / kChunk, 1, [&](size_t c) {
+        const size_t from = b + c * kChunk;
+        MarkSides(split, side_, from, std::min<size_t>(e, from + kChunk), mid);
+      });
+      Invoke2(
+          *handoff, [&] { Partition(List(parity, c1), List(next, c1), side_, b, mid, e); },
+          [&] {
+            Partition(List(parity, c2), List(next, c2), side_, b, mid, e);
+            std::memcpy(List(next, a) + b, split + b, n * 4);
+          });
+    } else {
+      MarkSides(split, side_, b, e, mid);
+      std::memcpy(List(next, a) + b, split + b, n * 4);
+      Partition(List(parity, c1), List(next, c1), side_, b, mid, e);
+      Partition(List(parity, c2), List(next, c2), side_, b, mid, e);
     }
     if (handoff != nullptr && n >= kSerialRangeBelow) {
-      std::vector<BvhNode> lo, hi;
-      lo.reserve(2 * (mid - b) / leaf_ + 2);
-      hi.reserve(2 * (e - mid) / leaf_ + 2);
-      Invoke2(*handoff, [&] { Subtree(b, mid, next, lo, handoff); }, [&] { Subtree(mid, e, next, hi, handoff); });
-      Append(lo, out);
-      out[self].right = static_cast<uint32_t>(out.size());
-      Append(hi, out);
+      Invoke2(
+          *handoff, [&] { Subtree(b, mid, next, at + 1, handoff); }, [&] { Subtree(mid, e, next, right_at, handoff); });
       return;
     }
-    Subtree(b, mid, next, out, handoff);
-    out[self].right = static_cast<uint32_t>(out.size());
-    Subtree(mid, e, next, out, handoff);
+    Subtree(b, mid, next, at + 1, handoff);
+    Subtree(mid, e, next, right_at, handoff);
   }
 
  private:
   uint32_t* List(int parity, int axis) const { return lists_ + (size_t(3 * parity + axis)) * n_; }
-
-  static void Append(const std::vector<BvhNode>& part, std::vector<BvhNode>& out) {
-    const uint32_t base = static_cast<uint32_t>(out.size());
-    for (BvhNode node : part) {
-      if (!node.leaf()) node.right += base;
-      out.push_back(node);
-    }
-  }
 
   const SplitInput& in_;
   size_t leaf_, n_;
   uint32_t* lists_;
   uint8_t* side_;
   uint32_t* perm_;
+  BvhNode* nodes_;
 };
 
 }  // namespace
 
 void BuildMedianTopology(const SplitInput& input, size_t leaf_size, int threads, Bvh::State& state) {
   const size_t n = input.count;
-  std::unique_ptr<uint32_t[]> lists(new uint32_t[6 * n]);  // written before read, like side
-  std::unique_ptr<uint8_t[]> side(new uint8_t[n]);
-  state.primitives.resize(n);
+  internal::LargeVector<uint32_t> lists(6 * n);  // written before read, like side
+  internal::LargeVector<uint8_t> side(n);
+  internal::ResizeLarge(state.primitives, n);
   const bool parallel = UseThreads(threads, n, 4 * kSerialRangeBelow);
-  ForRange(threads, parallel, 3, 1, [&](size_t c) { SortByKey(input.centroid[c].data(), n, lists.get() + c * n); });
+  for (int c = 0; c < 3; ++c) SortByKey(input.centroid[c].data(), n, lists.data() + c * n, threads, parallel);
   state.nodes.clear();
-  state.nodes.reserve(2 * n / leaf_size + 2);
-  MedianBuilder builder(input, leaf_size, n, lists.get(), side.get(), state.primitives.data());
+  internal::ResizeLarge(state.nodes, 2 * ((n + leaf_size - 1) / leaf_size) - 1);  // MedianBuilder::NodeCount
+  MedianBuilder builder(input, leaf_size, n, lists.data(), side.data(), state.primitives.data(), state.nodes.data());
   if (!parallel) {
-    builder.Subtree(0, static_cast<uint32_t>(n), 0, state.nodes, nullptr);
+    builder.Subtree(0, static_cast<uint32_t>(n), 0, 0, nullptr);
   } else {
-    InArena(threads, [&](internal::TsanHandoff& handoff) {
-      builder.Subtree(0, static_cast<uint32_t>(n), 0, state.nodes, &handoff);
-    });
+    InArena(threads,
+            [&](internal::TsanHandoff& handoff) { builder.Subtree(0, static_cast<uint32_t>(n), 0, 0, &handoff); });
   }
-  state.nodes.shrink_to_fit();
 }
 
 }  // namespace bvkit::bvh_internal

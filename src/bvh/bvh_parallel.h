@@ -55,6 +55,19 @@ void Invoke2(internal::TsanHandoff& handoff, A&& a, B&& b) {
   handoff.AfterJoin();
 }
 
+/// body(i) for i in [0, n) as tasks of `grain` indices, inside an arena that
+/// InArena opened (annotated for TSan, as Invoke2).
+template <typename Body>
+void ForRangeIn(internal::TsanHandoff& handoff, size_t n, size_t grain, Body&& body) {
+  handoff.BeforeFork();
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, grain), [&](const tbb::blocked_range<size_t>& r) {
+    handoff.TaskBegin();
+    for (size_t i = r.begin(); i < r.end(); ++i) body(i);
+    handoff.TaskEnd();
+  });
+  handoff.AfterJoin();
+}
+
 /// body(i) for i in [0, n) in blocks of `grain`, in parallel when `parallel`.
 template <typename Body>
 void ForRange(int threads, bool parallel, size_t n, size_t grain, Body&& body) {
@@ -62,13 +75,7 @@ void ForRange(int threads, bool parallel, size_t n, size_t grain, Body&& body) {
     for (size_t i = 0; i < n; ++i) body(i);
     return;
   }
-  InArena(threads, [&](internal::TsanHandoff& handoff) {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, grain), [&](const tbb::blocked_range<size_t>& r) {
-      handoff.TaskBegin();
-      for (size_t i = r.begin(); i < r.end(); ++i) body(i);
-      handoff.TaskEnd();
-    });
-  });
+  InArena(threads, [&](internal::TsanHandoff& handoff) { ForRangeIn(handoff, n, grain, body); });
 }
 
 /// Subtrees of at most this many nodes run serially inside one task.

@@ -140,6 +140,12 @@ class SahBuilder {
  public:
   SahBuilder(size_t leaf, uint32_t* primitives) : leaf_(leaf), primitives_(primitives) {}
 
+  /// Subtrees of at least `count` primitives are built as tasks, each into
+  /// its own array that its parent then copies in: a level of copying per
+  /// level of tasks, so only as many levels as the threads need (the tree
+  /// is the same for any value).
+  void ForkFrom(size_t count) { fork_from_ = std::max(count, kSerialRangeBelow); }
+
   /// Builds [b, e), whose records lie in src (dst: the other buffer) and
   /// whose doubled centroids `cb` bounds.
   void Subtree(uint32_t b, uint32_t e, int depth, Record* src, Record* dst, const Bounds& cb, std::vector<BvhNode>& out,
@@ -156,16 +162,15 @@ class SahBuilder {
     if (mid == b) mid = FallbackSplit(b, e, src, cb, lb, rb), moved = false;
     Record* from = moved ? dst : src;
     Record* to = moved ? src : dst;
-    if (handoff != nullptr && e - b >= kSerialRangeBelow) {
+    if (handoff != nullptr && e - b >= fork_from_) {
       std::vector<BvhNode> left, right;
       left.reserve(2 * (mid - b) / leaf_ + 2);
       right.reserve(2 * (e - mid) / leaf_ + 2);
       Invoke2(
           *handoff, [&] { Subtree(b, mid, depth + 1, from, to, lb, left, handoff); },
           [&] { Subtree(mid, e, depth + 1, from, to, rb, right, handoff); });
-      Append(left, out);
-      out[self].right = static_cast<uint32_t>(out.size());
-      Append(right, out);
+      out[self].right = static_cast<uint32_t>(out.size() + left.size());
+      AppendTwo(left, right, out, *handoff);
       return;
     }
     Subtree(b, mid, depth + 1, from, to, lb, out, handoff);
@@ -174,13 +179,24 @@ class SahBuilder {
   }
 
  private:
-  /// A subtree built in its own array (root at 0) moved to the end of `out`.
-  static void Append(const std::vector<BvhNode>& part, std::vector<BvhNode>& out) {
-    const uint32_t base = static_cast<uint32_t>(out.size());
-    for (BvhNode n : part) {
-      if (!n.leaf()) n.right += base;
-      out.push_back(n);
-    }
+  /// Two subtrees built in their own arrays (roots at 0) moved to the end of
+  /// `out`, one after the other; large ones copied in parallel chunks.
+  static void AppendTwo(const std::vector<BvhNode>& left, const std::vector<BvhNode>& right, std::vector<BvhNode>& out,
+                        internal::TsanHandoff& handoff) {
+    const size_t base = out.size(), total = left.size() + right.size();
+    out.resize(base + total);
+    constexpr size_t kChunk = 1 << 15;
+    auto copy = [&](size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i) {
+        const bool in_left = i < left.size();
+        BvhNode n = in_left ? left[i] : right[i - left.size()];
+        if (!n.leaf()) n.right += static_cast<uint32_t>(in_left ? base : base + left.size());
+        out[base + i] = n;
+      }
+    };
+    if (total < 2 * kChunk) return copy(0, total);
+    ForRangeIn(handoff, (total + kChunk - 1) / kChunk, 1,
+               [&](size_t c) { copy(c * kChunk, std::min(total, (c + 1) * kChunk)); });
   }
 
   /// The SAH split of src[b, e) written stably into dst[b, e); returns b
@@ -203,10 +219,11 @@ class SahBuilder {
     }
     if (!any) return b;
     Bins bins(map.bins);
-    if (handoff != nullptr && n > 2 * kBinChunk) {
-      const size_t chunks = (n + kBinChunk - 1) / kBinChunk;
-      std::vector<Bins> parts(chunks, Bins(map.bins));
-      ForChunks(*handoff, chunks, [&](size_t c) {
+    const bool chunked = handoff != nullptr && n > 2 * kBinChunk;
+    const size_t chunks = chunked ? (n + kBinChunk - 1) / kBinChunk : 0;
+    std::vector<Bins> parts(chunks, Bins(map.bins));
+    if (chunked) {
+      ForRangeIn(*handoff, chunks, 1, [&](size_t c) {
         const size_t cb0 = b + c * kBinChunk, ce = std::min<size_t>(e, cb0 + kBinChunk);
         BinTwoSets(src + cb0, ce - cb0, map, parts[c]);
       });
@@ -245,12 +262,29 @@ class SahBuilder {
       side.lo = Min(side.lo, bins.lo[best_axis][k]), side.hi = Max(side.hi, bins.hi[best_axis][k]);
       if (k <= best_bin) left += bins.count[best_axis][k];
     }
-    size_t li = b, ri = b + left;
-    for (uint32_t i = b; i < e; ++i) {  // branch-free and stable
-      const bool side = map.Of(src[i].Centroid2())[best_axis] > best_bin;
-      dst[side ? ri : li] = src[i];
-      li += !side, ri += side;
+    // Branch-free and stable; chunked, each chunk writes from where the
+    // chunks before it end on either side (its bins counted its left side).
+    auto partition = [&](size_t begin, size_t end, size_t li, size_t ri) {
+      for (size_t i = begin; i < end; ++i) {
+        const bool side = map.Of(src[i].Centroid2())[best_axis] > best_bin;
+        dst[side ? ri : li] = src[i];
+        li += !side, ri += side;
+      }
+    };
+    if (!chunked) {
+      partition(b, e, b, b + left);
+      return b + left;
     }
+    std::vector<size_t> left_before(chunks + 1, 0);
+    for (size_t c = 0; c < chunks; ++c) {
+      size_t count = 0;
+      for (int k = 0; k <= best_bin; ++k) count += parts[c].count[best_axis][k];
+      left_before[c + 1] = left_before[c] + count;
+    }
+    ForRangeIn(*handoff, chunks, 1, [&](size_t c) {
+      const size_t begin = b + c * kBinChunk, end = std::min<size_t>(e, begin + kBinChunk);
+      partition(begin, end, b + left_before[c], b + left + (begin - b - left_before[c]));
+    });
     return b + left;
   }
 
@@ -275,45 +309,47 @@ class SahBuilder {
     return mid;
   }
 
-  template <typename Body>
-  static void ForChunks(internal::TsanHandoff& handoff, size_t chunks, Body&& body) {
-    handoff.BeforeFork();
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
-      handoff.TaskBegin();
-      for (size_t c = r.begin(); c < r.end(); ++c) body(c);
-      handoff.TaskEnd();
-    });
-    handoff.AfterJoin();
-  }
-
   size_t leaf_;
   uint32_t* primitives_;
+  size_t fork_from_ = kSerialRangeBelow;
 };
 
 }  // namespace
 
 void BuildSahTopology(const SplitInput& input, size_t leaf_size, int threads, Bvh::State& state) {
   const size_t n = input.count;
-  // Default-initialised (no zeroing pass): every record is written below.
-  std::unique_ptr<Record[]> a(new Record[n]), scratch(new Record[n]);
-  Bounds cb;
-  for (size_t i = 0; i < n; ++i) {
-    Record& r = a[i];
-    r.lo = V4{input.lo[0][i], input.lo[1][i], input.lo[2][i], 0.0f};
-    r.hi = V4{input.hi[0][i], input.hi[1][i], input.hi[2][i], 0.0f};
-    cb.Add(r);
-    reinterpret_cast<V4i&>(r.lo)[3] = static_cast<int32_t>(i);
-  }
+  // Uninitialised (no zeroing pass): every record is written before it is
+  // read, the first buffer below and the second by the root's partition.
+  internal::LargeVector<Record> a(n), scratch(n);
   state.nodes.clear();
   state.nodes.reserve(2 * n / leaf_size + 2);
-  state.primitives.resize(n);
+  internal::ResizeLarge(state.primitives, n);
   SahBuilder builder(leaf_size, state.primitives.data());
   const uint32_t end = static_cast<uint32_t>(n);
+  // The records and their bounds, per chunk (min and max: any order gives the same bounds).
+  const size_t chunks = (n + kBinChunk - 1) / kBinChunk;
+  std::vector<Bounds> part(chunks);
+  auto fill = [&](size_t c) {
+    for (size_t i = c * kBinChunk; i < std::min(n, (c + 1) * kBinChunk); ++i) {
+      Record& r = a[i];
+      r.lo = V4{input.lo[0][i], input.lo[1][i], input.lo[2][i], 0.0f};
+      r.hi = V4{input.hi[0][i], input.hi[1][i], input.hi[2][i], 0.0f};
+      part[c].Add(r);
+      reinterpret_cast<V4i&>(r.lo)[3] = static_cast<int32_t>(i);
+    }
+  };
+  Bounds cb;
   if (!UseThreads(threads, n, 4 * kSerialRangeBelow)) {
-    builder.Subtree(0, end, 0, a.get(), scratch.get(), cb, state.nodes, nullptr);
+    for (size_t c = 0; c < chunks; ++c) fill(c);
+    for (const Bounds& p : part) cb.lo = Min(cb.lo, p.lo), cb.hi = Max(cb.hi, p.hi);
+    builder.Subtree(0, end, 0, a.data(), scratch.data(), cb, state.nodes, nullptr);
   } else {
     InArena(threads, [&](internal::TsanHandoff& handoff) {
-      builder.Subtree(0, end, 0, a.get(), scratch.get(), cb, state.nodes, &handoff);
+      // About 16 tasks a thread keep the threads busy (docs/tuning.md).
+      builder.ForkFrom(n / (16 * static_cast<size_t>(tbb::this_task_arena::max_concurrency())));
+      ForRangeIn(handoff, chunks, 1, fill);
+      for (const Bounds& p : part) cb.lo = Min(cb.lo, p.lo), cb.hi = Max(cb.hi, p.hi);
+      builder.Subtree(0, end, 0, a.data(), scratch.data(), cb, state.nodes, &handoff);
     });
   }
   state.nodes.shrink_to_fit();

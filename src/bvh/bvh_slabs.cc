@@ -267,7 +267,7 @@ void FinishBlock(Bvh::State& s, const internal::FinishPlan& plan, const T* raw, 
 
 template <typename T>
 void Compute(Bvh::State& s, const PointsView& vertices, const internal::Exec& exec, const Aabb& box,
-             std::vector<T>& proj, std::vector<T>& raw) {
+             internal::LargeVector<T>& proj, internal::LargeVector<T>& raw) {
   const ScalarType type = vertices.type;
   const bool wide = s.volume.kind != BvhVolume::Kind::kAabb && internal::NeedsWidePass(box, type);
   const size_t m = s.volume.kind == BvhVolume::Kind::kAabb ? 0 : s.normals.size();
@@ -285,7 +285,8 @@ void Compute(Bvh::State& s, const PointsView& vertices, const internal::Exec& ex
   const size_t n = vertices.size();
   proj.resize(n * f.width);
   raw.resize(2 * f.width * s.nodes.size());
-  s.lo.resize(s.nodes.size() * s.slab_count), s.hi.resize(s.nodes.size() * s.slab_count);
+  internal::ResizeLarge(s.lo, s.nodes.size() * s.slab_count);
+  internal::ResizeLarge(s.hi, s.nodes.size() * s.slab_count);
   constexpr size_t kGrain = 4096;
   ForRange(exec.threads, UseThreads(exec.threads, n, 16 * kGrain), (n + kGrain - 1) / kGrain, 1, [&](size_t c) {
     Project(vertices, c * kGrain, std::min(n, (c + 1) * kGrain), f, s.volume, s.normals, proj.data());

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "base/kdop_raw.h"
+#include "base/large_vector.h"
 #include "bvh/bvh_obb_fit.h"
 #include "bvkit/bvh.h"
 #include "core/engine.h"
@@ -19,8 +20,8 @@ namespace bvkit {
 
 /// The refit workspace: kept so that a refit allocates nothing once warm.
 struct BvhWorkspace {
-  std::vector<float> proj32, raw32;               ///< per-vertex projections and per-node raw rows (float input)
-  std::vector<double> proj64, raw64;              ///< the same in double (float64 input, or the wide mode)
+  internal::LargeVector<float> proj32, raw32;     ///< per-vertex projections and per-node raw rows (float input)
+  internal::LargeVector<double> proj64, raw64;    ///< the same in double (float64 input, or the wide mode)
   std::vector<double> finished_lo, finished_hi;   ///< per-node double bounds before float rounding
   std::vector<uint32_t> index_scratch;            ///< sphere/OBB trees: a node's vertex list
   std::vector<double> corners;                    ///< OBB trees: corner x, then y, then z, in tree order
@@ -70,10 +71,10 @@ namespace bvh_internal {
 
 /// Primitive boxes and centroids for the splits, in float, scaled by a power
 /// of two so that any finite input fits (split decisions only: the volumes
-/// come from the vertices).
+/// come from the vertices). Boxes for split="sah", centroids for "median".
 struct SplitInput {
   size_t count = 0;
-  std::vector<float> lo[3], hi[3], centroid[3];
+  internal::LargeVector<float> lo[3], hi[3], centroid[3];
 };
 
 /// Builds the nodes and the permutation (state.nodes, state.primitives).

@@ -558,6 +558,39 @@ TEST(BvhBuild, SameBytesWithParallelBinning) {
   }
 }
 
+TEST(BvhBuild, LargeSetsSplitInParallelAsTheDefinitionSays) {
+  // Over 128k primitives: the median's radix sorts run in chunks and the top
+  // nodes mark and partition in parallel; the SAH's top nodes partition in
+  // chunks. Points on a coarse grid, so that the index decides most ties.
+  std::mt19937 rng(11);
+  std::vector<double> grid;
+  std::vector<std::array<float, 3>> at;
+  for (int i = 0; i < 150000; ++i) {
+    const double p[3] = {double(rng() % 61), double(rng() % 37) * 0.5, double(rng() % 53) * 0.25};
+    grid.insert(grid.end(), p, p + 3);
+    at.push_back({float(p[0]), float(p[1]), float(p[2])});
+  }
+  for (const char* split : {"median", "sah"}) {
+    const std::vector<uint8_t> want = Bvh::BuildPoints(View(grid), Opts("aabb", split, 4, 1)).ToBytes();
+    for (int threads : {2, 8}) {
+      SCOPED_TRACE(std::string(split) + " threads " + std::to_string(threads));
+      const Bvh t = Bvh::BuildPoints(View(grid), Opts("aabb", split, 4, threads));
+      EXPECT_EQ(t.ToBytes(), want);
+      if (std::string(split) == "median") ExpectMedianSplits(t, at);
+    }
+  }
+  // Triangles: the faces are checked and permuted in parallel chunks.
+  const TriangleMesh mesh = testing::Icosphere(7, 0.1, 5);  // 327,680 triangles
+  for (const char* split : {"median", "sah"}) {
+    const std::vector<uint8_t> want =
+        Bvh::BuildTriangles(View(mesh.xyz), mesh.faces.data(), mesh.face_count(), Opts("aabb", split, 4, 1)).ToBytes();
+    EXPECT_EQ(
+        Bvh::BuildTriangles(View(mesh.xyz), mesh.faces.data(), mesh.face_count(), Opts("aabb", split, 4, 2)).ToBytes(),
+        want)
+        << split;
+  }
+}
+
 TEST(BvhBuild, SahSurvivesSubnormalSplitExtents) {
   // Points spread over 2^128: in the float split coordinates (scaled to
   // [-2, 2]) the small ones are subnormal, so deep nodes have subnormal
@@ -723,6 +756,22 @@ TEST(BvhBuild, BadInputThrowsInputError) {
   negative[4] = -1;
   EXPECT_THROW(Bvh::BuildTriangles(v, negative.data(), mesh.face_count()), InputError);
   EXPECT_THROW(Bvh::BuildTriangles(v, mesh.faces.data(), 0), InputError);
+  // Faces checked in parallel chunks still name the first bad entry.
+  const TriangleMesh big = testing::Icosphere(7, 0.1, 4);  // 327,680 triangles: two chunks
+  std::vector<int64_t> two_bad(big.faces.begin(), big.faces.end());
+  two_bad[700000] = -3, two_bad[40001] = static_cast<int64_t>(big.vertex_count());
+  for (int threads : {1, 2}) {
+    BvhOptions o;
+    o.options.threads = threads;
+    try {
+      (void)Bvh::BuildTriangles(View(big.xyz), two_bad.data(), big.face_count(), o);
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), "faces[13333, 2] = " + std::to_string(big.vertex_count()) +
+                                           " is out of range for " + std::to_string(big.vertex_count()) + " vertices")
+          << threads;
+    }
+  }
   BvhOptions zero_leaf;
   zero_leaf.leaf_size = 0;
   EXPECT_THROW(Bvh::BuildTriangles(v, mesh.faces.data(), mesh.face_count(), zero_leaf), InputError);
