@@ -161,8 +161,14 @@ void RunMesh(const std::string& name, const std::vector<std::string>& volumes) {
     });
     bvkit::Options two;
     two.threads = 2;
-    const Timing w1 = Time(5, true, [&] { bvkit::Collide(ta, va, ts, vs, nullptr, one); });
-    const Timing w2 = Time(5, true, [&] { bvkit::Collide(ta, va, ts, vs, nullptr, two); });
+    // One and two threads alternating, 21 calls each, so that the neighbours' load falls on both alike.
+    std::vector<double> wall1, wall2;
+    for (int i = 0; i < 21; ++i) {
+      wall1.push_back(Time(1, true, [&] { bvkit::Collide(ta, va, ts, vs, nullptr, one); }).median);
+      wall2.push_back(Time(1, true, [&] { bvkit::Collide(ta, va, ts, vs, nullptr, two); }).median);
+    }
+    std::sort(wall1.begin(), wall1.end()), std::sort(wall2.begin(), wall2.end());
+    const Timing w1{wall1[10], wall1.front(), wall1.back()}, w2{wall2[10], wall2.front(), wall2.back()};
     std::printf(
         "%-14s first hit %.4f ms (%.4f-%.4f, %llu node tests, %llu triangle tests); wall 1 thread %.3f ms, "
         "2 threads %.3f ms (%.2fx)\n",

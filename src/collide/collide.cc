@@ -2,14 +2,16 @@
 // volume types of both trees, and the parallel split of the descent.
 #include "bvkit/collide.h"
 
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
 #include <deque>
+#include <functional>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -104,42 +106,50 @@ void GatherLeaf(const MeshSide& side, uint32_t node, LeafTriangles& out) {
 
 namespace {
 
-/// Pairs handed to the tasks: enough for the threads to balance.
-constexpr size_t kTasksPerThread = 32;
 /// Below this many triangles in both trees together one thread wins (automatic mode).
 constexpr size_t kSerialBelow = 4096;
+/// Pairs of fewer primitives together are not handed to another task.
+constexpr size_t kDonateFrom = 64;
 
 template <class GA, class GB>
 void RunTyped(const QueryShared& q, const GA& ga, const GB& gb, const Faces& faces, int threads, TaskResult& total) {
-  Traversal<GA, GB> root(q, ga, gb, faces);
   const size_t n = q.a.tree->primitive_count() + (q.self ? 0 : q.b.tree->primitive_count());
-  const bool parallel = bvh_internal::UseThreads(threads, n, kSerialBelow);
-  if (!parallel) {
-    root.Run(0, 0, total);
+  if (!bvh_internal::UseThreads(threads, n, kSerialBelow)) {
+    Traversal<GA, GB>(q, ga, gb, faces).Run(0, 0, total);
     return;
   }
-  const int workers = threads > 0 ? threads : tbb::this_task_arena::max_concurrency();
-  // Breadth-first until there are enough independent pairs; leaf pairs met
-  // on the way are tested here.
-  std::deque<NodePair> frontier{{0, 0}};
-  auto push = [&frontier](uint32_t u, uint32_t v) { frontier.push_back({u, v}); };
-  while (!frontier.empty() && frontier.size() < kTasksPerThread * size_t(workers)) {
-    if (q.first && q.found->load()) return;
-    const NodePair p = frontier.front();
-    frontier.pop_front();
-    root.Process(p.a, p.b, total, push);
-  }
-  std::vector<NodePair> tasks(frontier.begin(), frontier.end());
-  std::vector<TaskResult> results(tasks.size());
+  // Depth-first tasks that hand their oldest pending pairs to new tasks
+  // while fewer tasks wait than there are threads: the work goes where the
+  // trees overlap, which no split fixed in advance can know. The pairs are
+  // sorted afterwards, so which task found one does not matter.
+  std::mutex slots_mutex;
+  std::deque<TaskResult> slots;  // one per task; a deque keeps the references valid
+  std::atomic<int> waiting{1};
   bvh_internal::InArena(threads, [&](TsanHandoff& handoff) {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, tasks.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
+    const int queue_limit = std::max(1, tbb::this_task_arena::max_concurrency() / 2);
+    tbb::task_group group;
+    std::function<void(NodePair)> task = [&](NodePair start) {
       handoff.TaskBegin();
-      Traversal<GA, GB> t(q, ga, gb, faces);
-      for (size_t i = r.begin(); i < r.end(); ++i) t.Run(tasks[i].a, tasks[i].b, results[i]);
+      waiting.fetch_sub(1, std::memory_order_relaxed);
+      TaskResult* result;
+      {
+        std::lock_guard<std::mutex> lock(slots_mutex);
+        result = &slots.emplace_back();
+      }
+      Traversal<GA, GB>(q, ga, gb, faces).RunDonating(start.a, start.b, kDonateFrom, *result, [&](NodePair p) {
+        if (waiting.load(std::memory_order_relaxed) >= queue_limit) return false;
+        waiting.fetch_add(1, std::memory_order_relaxed);
+        handoff.BeforeFork();
+        group.run([&task, p] { task(p); });
+        return true;
+      });
       handoff.TaskEnd();
-    });
+    };
+    handoff.BeforeFork();
+    group.run([&task] { task({0, 0}); });
+    group.wait();
   });
-  for (const TaskResult& r : results) {
+  for (const TaskResult& r : slots) {
     total.pairs.insert(total.pairs.end(), r.pairs.begin(), r.pairs.end());
     total.stats.node_tests += r.stats.node_tests;
     total.stats.leaf_pairs += r.stats.leaf_pairs;

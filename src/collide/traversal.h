@@ -144,6 +144,32 @@ class Traversal {
     }
   }
 
+  /// As Run, offering pending pairs to donate(pair), which returns whether
+  /// it took the pair (to another task): the oldest first, as those are the
+  /// nearest the start and so the largest, and only pairs over `min_count`
+  /// primitives together. Whoever runs a pair, each is processed once, so
+  /// the pairs found and the counts are the same.
+  template <class Donate>
+  void RunDonating(uint32_t i, uint32_t j, size_t min_count, TaskResult& out, Donate&& donate) {
+    if (stack_.size() < 64) stack_.resize(64);
+    size_t bottom = 0, top = 0;
+    stack_[top++] = {i, j};
+    auto push = [this, &top](uint32_t u, uint32_t v) {
+      if (top == stack_.size()) stack_.resize(2 * top);
+      stack_[top++] = {u, v};
+    };
+    while (top > bottom) {
+      if (q_.first && q_.found->load(std::memory_order_relaxed)) return;
+      const NodePair p = stack_[--top];
+      Process(p.a, p.b, out, push);
+      while (top - bottom >= 2) {
+        const NodePair& oldest = stack_[bottom];
+        if (size_t(na_[oldest.a].count) + nb_[oldest.b].count < min_count || !donate(oldest)) break;
+        ++bottom;
+      }
+    }
+  }
+
  private:
   void LeafPair(uint32_t i, uint32_t j, TaskResult& out) {
     ++out.stats.leaf_pairs;

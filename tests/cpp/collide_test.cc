@@ -272,12 +272,18 @@ TEST(Collide, ThreadCountsGiveTheSameArrayAndFirstHitAgreesWithEmptiness) {
     const Bvh ta = Tree(a, bv), tb = Tree(b, bv), tf = Tree(far, bv);
     Options one;
     one.threads = 1;
-    const auto serial = Collide(ta, View(a), tb, View(b), &m, one);
+    CollideStats serial_stats;
+    const auto serial = Collide(ta, View(a), tb, View(b), &m, one, &serial_stats);
     EXPECT_EQ(serial, internal::ReferenceCollide(RefView(a), RefView(b), &m));
     for (int threads : {0, 2, 8}) {
       Options o;
       o.threads = threads;
-      EXPECT_EQ(Collide(ta, View(a), tb, View(b), &m, o), serial) << threads;
+      CollideStats stats;
+      EXPECT_EQ(Collide(ta, View(a), tb, View(b), &m, o, &stats), serial) << threads;
+      // Every node pair is processed once, whichever task takes it.
+      EXPECT_EQ(stats.node_tests, serial_stats.node_tests) << threads;
+      EXPECT_EQ(stats.leaf_pairs, serial_stats.leaf_pairs) << threads;
+      EXPECT_EQ(stats.triangle_tests, serial_stats.triangle_tests) << threads;
       EXPECT_TRUE(CollideAny(ta, View(a), tb, View(b), &m, o));
       EXPECT_FALSE(CollideAny(ta, View(a), tf, View(far), nullptr, o));
       EXPECT_TRUE(Collide(ta, View(a), tf, View(far), nullptr, o).empty());
