@@ -56,21 +56,22 @@ void SortByKey(const float* key, size_t n, uint32_t* ids, int threads, bool para
   constexpr int kShift[kDigits] = {32, 43, 54};
   constexpr uint32_t kMask[kDigits] = {0x7FF, 0x7FF, 0x3FF};
   constexpr size_t kBuckets = 2048;
-  // One chunk when serial: its counts are then the whole array's, which do
-  // not depend on the order, so one pass counts every digit.
+  // A single chunk (serial, or under 128k keys): its counts are then the whole
+  // array's, which do not depend on the order, so one pass counts every digit.
   const size_t chunk = parallel ? size_t(1) << 17 : std::max<size_t>(n, 1);
   const size_t chunks = (n + chunk - 1) / chunk;
+  const bool one_chunk = chunks <= 1;
   auto each_chunk = [&](auto&& body) {
     ForRange(threads, parallel, chunks, 1, [&](size_t c) { body(c, c * chunk, std::min(n, (c + 1) * chunk)); });
   };
   // next[c * kBuckets + k]: where chunk c writes its next value of digit k.
   std::vector<size_t> next(chunks * kBuckets);
-  std::vector<size_t> serial_counts(parallel ? 0 : kDigits * kBuckets, 0);
+  std::vector<size_t> serial_counts(one_chunk ? kDigits * kBuckets : 0, 0);
   each_chunk([&](size_t, size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
       const uint64_t v = uint64_t(OrderKey(key[i])) << 32 | uint64_t(i);
       a[i] = v;
-      if (!parallel) {
+      if (one_chunk) {
         for (int d = 0; d < kDigits; ++d) ++serial_counts[d * kBuckets + ((v >> kShift[d]) & kMask[d])];
       }
     }
@@ -78,7 +79,7 @@ void SortByKey(const float* key, size_t n, uint32_t* ids, int threads, bool para
   for (int d = 0; d < kDigits; ++d) {
     const int shift = kShift[d];
     const uint64_t mask = kMask[d];
-    if (parallel) {
+    if (!one_chunk) {
       each_chunk([&](size_t c, size_t begin, size_t end) {
         size_t* count = next.data() + c * kBuckets;
         std::fill(count, count + kBuckets, size_t(0));

@@ -129,6 +129,18 @@ void BinTwoSets(const Record* r, size_t n, const BinMap& map, Bins& out) {
   out.Merge(odd, map.bins);
 }
 
+/// src[begin, end) written stably to dst from li (left of the split) and ri
+/// (right). Its own function with copies of the split: captured by
+/// reference, every record store could alias them and reload them.
+void PartitionRange(const Record* src, Record* dst, size_t begin, size_t end, size_t li, size_t ri, BinMap map,
+                    int axis, int bin) {
+  for (size_t i = begin; i < end; ++i) {  // branch-free
+    const bool side = map.Of(src[i].Centroid2())[axis] > bin;
+    dst[side ? ri : li] = src[i];
+    li += !side, ri += side;
+  }
+}
+
 /// Bins for a node of n primitives (Wald 2007 bins small nodes more
 /// coarsely; figures in docs/tuning.md).
 inline int BinsFor(size_t n) {
@@ -265,11 +277,7 @@ class SahBuilder {
     // Branch-free and stable; chunked, each chunk writes from where the
     // chunks before it end on either side (its bins counted its left side).
     auto partition = [&](size_t begin, size_t end, size_t li, size_t ri) {
-      for (size_t i = begin; i < end; ++i) {
-        const bool side = map.Of(src[i].Centroid2())[best_axis] > best_bin;
-        dst[side ? ri : li] = src[i];
-        li += !side, ri += side;
-      }
+      PartitionRange(src, dst, begin, end, li, ri, map, best_axis, best_bin);
     };
     if (!chunked) {
       partition(b, e, b, b + left);

@@ -119,9 +119,9 @@ void RunTyped(const QueryShared& q, const GA& ga, const GB& gb, const Faces& fac
     return;
   }
   // Depth-first tasks that hand their oldest pending pairs to new tasks
-  // while fewer tasks wait than there are threads: the work goes where the
-  // trees overlap, which no split fixed in advance can know. The pairs are
-  // sorted afterwards, so which task found one does not matter.
+  // while fewer tasks wait than half the threads (at least one): the work
+  // goes where the trees overlap, which no split fixed in advance can know.
+  // The pairs are sorted afterwards, so which task found one does not matter.
   std::mutex slots_mutex;
   std::deque<TaskResult> slots;  // one per task; a deque keeps the references valid
   std::atomic<int> waiting{1};
