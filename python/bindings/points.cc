@@ -35,15 +35,21 @@ nb::object BytesOf(const void* data, size_t size) {
   return nb::steal(bytes);
 }
 
-/// A C-contiguous array of `typenum` and `shape` over `data`, owned by `base`
-/// (read-only unless `writeable`). numpy's C API makes it in about 50 ns,
-/// where a call to np.frombuffer took 250-300 (docs/python-call-cost.md).
-nb::object ArrayOver(void* data, int typenum, std::initializer_list<size_t> shape, nb::handle base, bool writeable) {
-  npy_intp dims[2] = {0, 0};
+/// numpy's dims for a shape of one or two extents; returns the rank.
+int DimsOf(std::initializer_list<size_t> shape, npy_intp (&dims)[2]) {
   int ndim = 0;
   for (size_t extent : shape) dims[ndim++] = static_cast<npy_intp>(extent);
-  PyObject* array = PyArray_NewFromDescr(&PyArray_Type, PyArray_DescrFromType(typenum), ndim, dims, nullptr, data,
-                                         writeable ? NPY_ARRAY_WRITEABLE : 0, nullptr);
+  return ndim;
+}
+
+/// A read-only C-contiguous array of `typenum` and `shape` over `data`, owned
+/// by `base`. numpy's C API makes it in about 50 ns, where a call to
+/// np.frombuffer took 250-300 (docs/python-call-cost.md).
+nb::object FrozenArrayOver(void* data, int typenum, std::initializer_list<size_t> shape, nb::handle base) {
+  npy_intp dims[2] = {0, 0};
+  const int ndim = DimsOf(shape, dims);
+  PyObject* array =
+      PyArray_NewFromDescr(&PyArray_Type, PyArray_DescrFromType(typenum), ndim, dims, nullptr, data, 0, nullptr);
   if (array == nullptr) throw nb::python_error();
   if (PyArray_SetBaseObject(reinterpret_cast<PyArrayObject*>(array), base.inc_ref().ptr()) != 0) {
     Py_DECREF(array);  // SetBaseObject took (and released) its reference to base
@@ -55,9 +61,7 @@ nb::object ArrayOver(void* data, int typenum, std::initializer_list<size_t> shap
 /// A writeable array of `typenum` and `shape` owning a copy of `size` bytes.
 nb::object OwnedCopy(const void* data, size_t size, int typenum, std::initializer_list<size_t> shape) {
   npy_intp dims[2] = {0, 0};
-  int ndim = 0;
-  for (size_t extent : shape) dims[ndim++] = static_cast<npy_intp>(extent);
-  PyObject* array = PyArray_SimpleNew(ndim, dims, typenum);
+  PyObject* array = PyArray_SimpleNew(DimsOf(shape, dims), dims, typenum);
   if (array == nullptr) throw nb::python_error();
   if (size > 0) std::memcpy(PyArray_DATA(reinterpret_cast<PyArrayObject*>(array)), data, size);
   return nb::steal(array);
@@ -68,7 +72,7 @@ nb::object IndexArrayOf(const std::vector<size_t>& indices, bool writeable) {
   const size_t size = values.size() * sizeof(int64_t);
   if (writeable) return OwnedCopy(values.data(), size, NPY_INT64, {values.size()});
   const nb::object block = BytesOf(values.data(), size);
-  return ArrayOver(PyBytes_AsString(block.ptr()), NPY_INT64, {values.size()}, block, false);
+  return FrozenArrayOver(PyBytes_AsString(block.ptr()), NPY_INT64, {values.size()}, block);
 }
 
 }  // namespace
@@ -227,7 +231,7 @@ nb::object FrozenBlock(const double* values, size_t count) { return BytesOf(valu
 
 nb::object FrozenView(const nb::object& block, size_t offset, std::initializer_list<size_t> shape) {
   auto* first = reinterpret_cast<double*>(PyBytes_AsString(block.ptr()));
-  return ArrayOver(first + offset, NPY_DOUBLE, shape, block, false);
+  return FrozenArrayOver(first + offset, NPY_DOUBLE, shape, block);
 }
 
 nb::object FrozenArray(const double* values, size_t count) {
