@@ -140,9 +140,8 @@ SplitInput MakeSplitInput(const PointsView& v, size_t count, const Aabb& box, Bv
   // threads that fault in the same huge page (LargeVector) wait for each other.
   constexpr size_t kGrain = 1 << 16;
   const bool parallel = bvh_internal::UseThreads(threads, count, 2 * kGrain);
-  bvh_internal::ForRange(threads, parallel, (count + kGrain - 1) / kGrain, 1, [&](size_t chunk) {
-    const size_t end = std::min(count, (chunk + 1) * kGrain);
-    for (size_t j = chunk * kGrain; j < end; ++j) {
+  bvh_internal::ForChunks(threads, parallel, count, kGrain, [&](size_t, size_t begin, size_t end) {
+    for (size_t j = begin; j < end; ++j) {
       double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
       corners(j, [&](size_t i) {
         for (int c = 0; c < 3; ++c) {
@@ -173,9 +172,9 @@ internal::LargeVector<uint32_t> CheckedCorners(const Index* faces, size_t face_c
   constexpr size_t kGrain = 1 << 19;  // 2 MiB of output a chunk (see MakeSplitInput)
   const size_t chunks = (total + kGrain - 1) / kGrain;
   std::vector<size_t> first_bad(chunks, total);
-  bvh_internal::ForRange(threads, bvh_internal::UseThreads(threads, total, 2 * kGrain), chunks, 1, [&](size_t c) {
-    const size_t end = std::min(total, (c + 1) * kGrain);
-    for (size_t k = c * kGrain; k < end; ++k) {
+  const bool parallel = bvh_internal::UseThreads(threads, total, 2 * kGrain);
+  bvh_internal::ForChunks(threads, parallel, total, kGrain, [&](size_t c, size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k) {
       const int64_t i = static_cast<int64_t>(faces[k]);
       if (i < 0 || static_cast<uint64_t>(i) >= n) {
         first_bad[c] = k;
@@ -224,14 +223,13 @@ Bvh BuildTrianglesImpl(const PointsView& vertices, const Index* faces, size_t fa
   bvh_internal::BuildTopology(in, options.split, options.leaf_size, exec.threads, s);
   internal::ResizeLarge(s.faces, 3 * face_count);
   constexpr size_t kGrain = 1 << 16;
-  bvh_internal::ForRange(exec.threads, bvh_internal::UseThreads(exec.threads, face_count, 2 * kGrain),
-                         (face_count + kGrain - 1) / kGrain, 1, [&](size_t chunk) {
-                           const size_t end = std::min(face_count, (chunk + 1) * kGrain);
-                           for (size_t p = chunk * kGrain; p < end; ++p) {
-                             const size_t j = s.primitives[p];
-                             for (int c = 0; c < 3; ++c) s.faces[3 * p + c] = corners[3 * j + c];
-                           }
-                         });
+  const bool parallel = bvh_internal::UseThreads(exec.threads, face_count, 2 * kGrain);
+  bvh_internal::ForChunks(exec.threads, parallel, face_count, kGrain, [&](size_t, size_t begin, size_t end) {
+    for (size_t p = begin; p < end; ++p) {
+      const size_t j = s.primitives[p];
+      for (int c = 0; c < 3; ++c) s.faces[3 * p + c] = corners[3 * j + c];
+    }
+  });
   ComputeVolumes(s, vertices, exec, options.options, box);
   return tree;
 }

@@ -61,9 +61,7 @@ void SortByKey(const float* key, size_t n, uint32_t* ids, int threads, bool para
   const size_t chunk = parallel ? size_t(1) << 17 : std::max<size_t>(n, 1);
   const size_t chunks = (n + chunk - 1) / chunk;
   const bool one_chunk = chunks <= 1;
-  auto each_chunk = [&](auto&& body) {
-    ForRange(threads, parallel, chunks, 1, [&](size_t c) { body(c, c * chunk, std::min(n, (c + 1) * chunk)); });
-  };
+  auto each_chunk = [&](auto&& body) { ForChunks(threads, parallel, n, chunk, body); };
   // next[c * kBuckets + k]: where chunk c writes its next value of digit k.
   std::vector<size_t> next(chunks * kBuckets);
   std::vector<size_t> serial_counts(one_chunk ? kDigits * kBuckets : 0, 0);

@@ -8,6 +8,7 @@
 #include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <cstddef>
 
 #include "bvh/bvh_state.h"
@@ -76,6 +77,14 @@ void ForRange(int threads, bool parallel, size_t n, size_t grain, Body&& body) {
     return;
   }
   InArena(threads, [&](internal::TsanHandoff& handoff) { ForRangeIn(handoff, n, grain, body); });
+}
+
+/// body(c, begin, end) for each chunk c = [begin, end) of [0, n) in chunks of
+/// `chunk` items (the last one shorter), in parallel when `parallel`.
+template <typename Body>
+void ForChunks(int threads, bool parallel, size_t n, size_t chunk, Body&& body) {
+  ForRange(threads, parallel, (n + chunk - 1) / chunk, 1,
+           [&](size_t c) { body(c, c * chunk, std::min(n, (c + 1) * chunk)); });
 }
 
 /// Subtrees of at most this many nodes run serially inside one task.

@@ -288,8 +288,8 @@ void Compute(Bvh::State& s, const PointsView& vertices, const internal::Exec& ex
   internal::ResizeLarge(s.lo, s.nodes.size() * s.slab_count);
   internal::ResizeLarge(s.hi, s.nodes.size() * s.slab_count);
   constexpr size_t kGrain = 4096;
-  ForRange(exec.threads, UseThreads(exec.threads, n, 16 * kGrain), (n + kGrain - 1) / kGrain, 1, [&](size_t c) {
-    Project(vertices, c * kGrain, std::min(n, (c + 1) * kGrain), f, s.volume, s.normals, proj.data());
+  ForChunks(exec.threads, UseThreads(exec.threads, n, 16 * kGrain), n, kGrain, [&](size_t, size_t begin, size_t end) {
+    Project(vertices, begin, end, f, s.volume, s.normals, proj.data());
   });
   AllNodeRaws(s, exec.threads, proj.data(), raw.data(), f.width);
   const internal::FinishPlan& plan = wide || type == ScalarType::kFloat64 ? s.plan64 : s.plan32;

@@ -86,6 +86,10 @@ inline double CommonExtent(const double* p, const double* q) {
 
 template <class GA, class GB>
 class Traversal {
+  struct KeepAll {  // Run's donate: offers nothing
+    bool operator()(const NodePair&) const { return false; }
+  };
+
  public:
   Traversal(const QueryShared& q, const GA& ga, const GB& gb, const Faces& faces)
       : q_(q), ga_(ga), gb_(gb), faces_(faces), na_(q.a.tree->nodes().data()), nb_(q.b.tree->nodes().data()) {
@@ -127,22 +131,7 @@ class Traversal {
   }
 
   /// Depth-first from (i, j).
-  void Run(uint32_t i, uint32_t j, TaskResult& out) {
-    // An index into a vector sized ahead and grown by doubling: the push
-    // stays inline (vector::push_back was not inlined here).
-    if (stack_.size() < 64) stack_.resize(64);
-    size_t top = 0;
-    stack_[top++] = {i, j};
-    auto push = [this, &top](uint32_t u, uint32_t v) {
-      if (top == stack_.size()) stack_.resize(2 * top);
-      stack_[top++] = {u, v};
-    };
-    while (top > 0) {
-      if (q_.first && q_.found->load(std::memory_order_relaxed)) return;
-      const NodePair p = stack_[--top];
-      Process(p.a, p.b, out, push);
-    }
-  }
+  void Run(uint32_t i, uint32_t j, TaskResult& out) { RunDonating(i, j, 0, out, KeepAll{}); }
 
   /// As Run, offering pending pairs to donate(pair), which returns whether
   /// it took the pair (to another task): the oldest first, as those are the
@@ -151,6 +140,8 @@ class Traversal {
   /// the pairs found and the counts are the same.
   template <class Donate>
   void RunDonating(uint32_t i, uint32_t j, size_t min_count, TaskResult& out, Donate&& donate) {
+    // An index into a vector sized ahead and grown by doubling: the push
+    // stays inline (vector::push_back was not inlined here).
     if (stack_.size() < 64) stack_.resize(64);
     size_t bottom = 0, top = 0;
     stack_[top++] = {i, j};
@@ -162,10 +153,12 @@ class Traversal {
       if (q_.first && q_.found->load(std::memory_order_relaxed)) return;
       const NodePair p = stack_[--top];
       Process(p.a, p.b, out, push);
-      while (top - bottom >= 2) {
-        const NodePair& oldest = stack_[bottom];
-        if (size_t(na_[oldest.a].count) + nb_[oldest.b].count < min_count || !donate(oldest)) break;
-        ++bottom;
+      if constexpr (!std::is_same_v<std::decay_t<Donate>, KeepAll>) {  // Run offers nothing
+        while (top - bottom >= 2) {
+          const NodePair& oldest = stack_[bottom];
+          if (size_t(na_[oldest.a].count) + nb_[oldest.b].count < min_count || !donate(oldest)) break;
+          ++bottom;
+        }
       }
     }
   }

@@ -451,6 +451,20 @@ long double BestConeSum(const Vec3& d, const std::vector<Vec3>& normals) {
   return best;
 }
 
+/// Whether cone c is conservative for d: weights >= 0 and d within 2^-40
+/// (L1) of their combination of the signed normals.
+::testing::AssertionResult ConeHolds(const internal::Cone& c, const Vec3& d, const std::vector<Vec3>& n) {
+  Vec3 sum(0, 0, 0);
+  for (int k = 0; k < 3; ++k) {
+    if (!(c.lam[k] >= 0.0)) return ::testing::AssertionFailure() << "weight " << k << " is " << c.lam[k];
+    sum = sum + n[c.idx[k]] * (c.neg[k] ? -c.lam[k] : c.lam[k]);
+  }
+  const Vec3 e = d - sum;
+  const double miss = std::fabs(e.x) + std::fabs(e.y) + std::fabs(e.z);
+  if (miss > 0x1p-40) return ::testing::AssertionFailure() << "d missed by " << miss;
+  return ::testing::AssertionSuccess();
+}
+
 TEST(Collide, DecomposeFindsTheSmallestValidCone) {
   // The cone is conservative (d within 2^-40 of its combination, weights >=
   // 0) and its weight sum is the optimum over all triples of signed normals.
@@ -472,13 +486,7 @@ TEST(Collide, DecomposeFindsTheSmallestValidCone) {
     for (int r = 0; r < random; ++r) dirs.push_back({rng.Normal(), rng.Normal(), rng.Normal()});
     for (const Vec3& d : dirs) {
       const internal::Cone c = internal::Decompose(d, n, axis);
-      Vec3 sum(0, 0, 0);
-      for (int k = 0; k < 3; ++k) {
-        ASSERT_GE(c.lam[k], 0.0);
-        sum = sum + n[c.idx[k]] * (c.neg[k] ? -c.lam[k] : c.lam[k]);
-      }
-      const Vec3 e = d - sum;
-      EXPECT_LE(std::fabs(e.x) + std::fabs(e.y) + std::fabs(e.z), 0x1p-40);
+      ASSERT_TRUE(ConeHolds(c, d, n));
       const long double got = (long double)c.lam[0] + c.lam[1] + c.lam[2];
       EXPECT_LE(got, BestConeSum(d, n) * (1 + 1e-9L) + 1e-15L) << d.x << " " << d.y << " " << d.z;
     }
@@ -498,13 +506,7 @@ TEST(Collide, DecomposeOfALargeCustomSetIsValid) {
   for (int r = 0; r < 100; ++r) {
     const Vec3 d(rng.Normal(), rng.Normal(), rng.Normal());
     const internal::Cone c = internal::Decompose(d, n, axis);
-    Vec3 sum(0, 0, 0);
-    for (int k = 0; k < 3; ++k) {
-      ASSERT_GE(c.lam[k], 0.0);
-      sum = sum + n[c.idx[k]] * (c.neg[k] ? -c.lam[k] : c.lam[k]);
-    }
-    const Vec3 e = d - sum;
-    EXPECT_LE(std::fabs(e.x) + std::fabs(e.y) + std::fabs(e.z), 0x1p-40);
+    ASSERT_TRUE(ConeHolds(c, d, n));
     EXPECT_LE(c.lam[0] + c.lam[1] + c.lam[2], std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z));
   }
 }
