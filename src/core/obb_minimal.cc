@@ -15,6 +15,10 @@
 // directions of the frame with a halving step (a pattern search), which
 // gets past the kinks of the volume where turning about one axis stalls
 // (a random tetrahedron's face-flush boxes are up to 1.3x its minimum).
+// The best three results descend once more with crease turns as well: where
+// two faces of the box rest on hull edges the volume has a crease, and
+// only a turn along it (keeping both edges flush) lowers the volume; no
+// fixed direction does (golfball's minimum, 1.1e-4 below the fixed turns').
 //
 // Per face the projection's hull comes from the 3-D hull's silhouette: the
 // vertices of the edges between faces facing the direction and faces facing
@@ -217,6 +221,45 @@ class HullSearch {
   }
   double Volume(const Frame& f) const { return Extent(f[0]) * Extent(f[1]) * Extent(f[2]); }
 
+  /// The turn axes along the volume's creases at frame f: where two faces
+  /// of the box each rest on a hull edge (to `tol` of the box's size), the
+  /// turns that keep both edges flush to first order, about
+  /// (n_i x e_a) x (n_j x e_b). Minima with no face flush lie on such
+  /// creases (O'Rourke 1985), where every fixed turn raises the volume.
+  void CreaseAxes(const Frame& f, double tol, std::vector<Vec3>& out) {
+    out.clear();
+    struct Flush {
+      Vec3 n, e;
+    };
+    std::vector<Flush> flush;
+    for (int i = 0; i < 3; ++i) {
+      double lo = 0, hi = 0;
+      for (size_t v = 0; v < vx_.size(); ++v) {
+        const double t = f[i].x * vx_[v] + f[i].y * vy_[v] + f[i].z * vz_[v];
+        lo = v == 0 ? t : std::min(lo, t), hi = v == 0 ? t : std::max(hi, t);
+      }
+      const double eps = tol * (hi - lo + 1e-300);
+      for (const Edge& e : edges_) {
+        const Vec3 &a = hull_.vertices[e.a], &b = hull_.vertices[e.b];
+        const double ta = Dot(f[i], a), tb = Dot(f[i], b);
+        if ((ta <= lo + eps && tb <= lo + eps) || (ta >= hi - eps && tb >= hi - eps)) {
+          if (flush.size() < 24) flush.push_back({f[i], Unit(b - a)});
+        }
+      }
+    }
+    for (size_t p = 0; p < flush.size(); ++p) {
+      for (size_t q = p + 1; q < flush.size(); ++q) {
+        const Vec3 k = Cross(Cross(flush[p].n, flush[p].e), Cross(flush[q].n, flush[q].e));
+        const double l = Length(k);
+        if (!(l > 1e-9)) continue;
+        const Vec3 u = k * (1.0 / l);
+        bool seen = false;
+        for (const Vec3& o : out) seen = seen || std::fabs(Dot(o, u)) > 1.0 - 1e-12;
+        if (!seen) out.push_back(u);
+      }
+    }
+  }
+
   /// The best frame with first axis u (the minimum-area rectangle of the
   /// projection, from the silhouette's vertices: those of the edges between
   /// faces facing u and faces facing away, or of faces parallel to it).
@@ -295,7 +338,7 @@ Frame Turned(const Frame& f, const Vec3& k, double angle) {
 /// one axis at a time stalls (the volume is only piecewise smooth), the
 /// axes again after each step size that moved. Each accepted move lowers
 /// the volume measured on the hull's vertices.
-Scored Descend(Scored cur, HullSearch& hull) {
+Scored Descend(Scored cur, HullSearch& hull, bool creases) {
   auto axes_sweep = [&] {
     for (int r = 0; r < 16; ++r) {
       bool lower = false;
@@ -312,17 +355,22 @@ Scored Descend(Scored cur, HullSearch& hull) {
   int moves = 0;
   const double dirs[13][3] = {{1, 0, 0}, {0, 1, 0},  {0, 0, 1}, {1, 1, 0},  {1, -1, 0}, {1, 0, 1}, {1, 0, -1},
                               {0, 1, 1}, {0, 1, -1}, {1, 1, 1}, {1, 1, -1}, {1, -1, 1}, {-1, 1, 1}};
+  std::vector<Vec3> crease_axes;
   for (double step = 0x1p-4; step > 0x1p-30 && moves < kMaxMoves; step *= 0.5) {
     bool moved = false;
     for (bool again = true; again && moves < kMaxMoves;) {
       again = false;
-      for (const auto& d : dirs) {
-        const Vec3 k = Unit(cur.frame[0] * d[0] + cur.frame[1] * d[1] + cur.frame[2] * d[2]);
+      auto try_turns = [&](const Vec3& k) {
         for (double sign : {1.0, -1.0}) {
           const Frame f = Turned(cur.frame, k, sign * step);
           const double v = hull.Volume(f);
           if (v < cur.volume) cur = {v, f}, again = moved = true, ++moves;
         }
+      };
+      for (const auto& d : dirs) try_turns(Unit(cur.frame[0] * d[0] + cur.frame[1] * d[1] + cur.frame[2] * d[2]));
+      if (!again && creases) {
+        hull.CreaseAxes(cur.frame, 1e-9, crease_axes);
+        for (const Vec3& k : crease_axes) try_turns(k);
       }
     }
     if (moved) axes_sweep();
@@ -426,9 +474,14 @@ std::vector<Frame> MinimalFrames(std::vector<Vec3> pts) {
   std::vector<Scored> best;
   for (Scored s : search.FaceFlush(starts)) {
     s.volume = search.Volume(s.frame);
-    Keep(best, Descend(s, search), 3);
+    Keep(best, Descend(s, search, false), 3);
   }
-  for (const Scored& s : GridStarts(search, kGridStarts)) Keep(best, Descend(s, search), 3);
+  for (const Scored& s : GridStarts(search, kGridStarts)) Keep(best, Descend(s, search, false), 3);
+  // The best three again, now with the crease turns too (at every start
+  // they made the search up to 2.6x slower).
+  std::vector<Scored> polished;
+  for (const Scored& s : best) Keep(polished, Descend(s, search, true), 3);
+  best = polished;
   for (const Scored& s : best) {
     bool finite = true;
     for (const Vec3& a : s.frame) finite = finite && std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
