@@ -38,6 +38,13 @@ if(TARGET bvkit_testing)
   target_link_libraries(obb_speed PRIVATE bvkit::bvkit bvkit_testing)
 endif()
 
+# A lower bound on a pose-covariant DiTO's time (docs/obb.md, "Pose"); internal headers from src/.
+if(TARGET bvkit_testing)
+  add_executable(obb_pose_cost obb_pose_cost.cc)
+  target_include_directories(obb_pose_cost PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(obb_pose_cost PRIVATE bvkit::bvkit bvkit_testing)
+endif()
+
 # 1 vs 2 vs automatic threads, interleaved pair by pair (docs/parallel.md); needs the mesh reader.
 if(TARGET bvkit_testing)
   add_executable(thread_ratios thread_ratios.cc)

@@ -17,6 +17,7 @@
 #include <CGAL/optimal_bounding_box.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -42,7 +43,9 @@ double Median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
-/// The volume of the points' box along three directions (rows of a[3][3]).
+/// The volume of the points' box along three directions (rows of a[3][3]):
+/// the extents' product over |det a|, the box's volume also for rows that
+/// are unit and orthogonal only up to rounding (docs/obb.md, "The minimal box").
 double BoxVolume(const std::vector<double>& xyz, const double a[3][3]) {
   double volume = 1.0;
   for (int i = 0; i < 3; ++i) {
@@ -53,7 +56,10 @@ double BoxVolume(const std::vector<double>& xyz, const double a[3][3]) {
     }
     volume *= hi - lo;
   }
-  return volume;
+  const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+                     a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                     a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+  return volume / std::fabs(det);
 }
 
 int Run(int argc, char** argv) {
@@ -93,7 +99,7 @@ int Run(int argc, char** argv) {
       volume_ratio.push_back(BoxVolume(xyz, a) / ours_volume);
       time_ratio.push_back(t_cgal.back() / t_ours.back());
     }
-    std::printf("| %s | %zu | %.3f | %.3f | %.1f | %.6f | (%.6f, %.6f) |\n", name.c_str(), n, Median(t_ours),
+    std::printf("| %s | %zu | %.3f | %.3f | %.1f | %.8f | (%.8f, %.8f) |\n", name.c_str(), n, Median(t_ours),
                 Median(t_cgal), Median(time_ratio), Median(volume_ratio),
                 *std::min_element(volume_ratio.begin(), volume_ratio.end()),
                 *std::max_element(volume_ratio.begin(), volume_ratio.end()));

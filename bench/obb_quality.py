@@ -84,6 +84,15 @@ def numpy_pca_box(points: np.ndarray):
     return axes, t.min(axis=0), t.max(axis=0)
 
 
+def frame_volume(points: np.ndarray, axes: np.ndarray) -> float:
+    """The volume of the points' box along the columns of `axes` (a peer's rotation):
+    the extents' product over |det|, which is the box's volume also where the peer's
+    rotation is unit and orthogonal only to ~1e-8 (Open3D's minimal box on hand:
+    det - 1 = -7e-8, which its own volume() does not undo)."""
+    t = points @ axes
+    return float(np.prod(t.max(axis=0) - t.min(axis=0)) / abs(np.linalg.det(axes)))
+
+
 def trimesh_box(points: np.ndarray):
     import trimesh
 
@@ -389,10 +398,10 @@ def minimal_study(repeats: int) -> dict:
         row["minimal_cpu_s"] = statistics.median(r[2] for r in runs)
         row["minimal_wall_s"] = statistics.median(r[1] for r in runs)
         tm, row["trimesh_wall_s"], row["trimesh_cpu_s"] = timed(lambda: trimesh_box(points))
-        row["trimesh"] = float(tm.volume)
+        row["trimesh"] = frame_volume(points, np.asarray(tm.primitive.transform)[:3, :3])
         if have_open3d:
             box, row["open3d_wall_s"], row["open3d_cpu_s"] = timed(lambda: open3d_minimal(points))
-            row["open3d"] = float(box.volume())
+            row["open3d"] = frame_volume(points, np.asarray(box.R))
         out[name] = row
         print(name, json.dumps(row), file=sys.stderr, flush=True)
     return out

@@ -197,12 +197,13 @@ class HullSearch {
     std::sort(directed.begin(), directed.end());
     for (size_t i = 0; i + 1 < directed.size(); ++i) {
       if (directed[i][0] == directed[i + 1][0] && directed[i][1] == directed[i + 1][1]) {
-        edges_.push_back({directed[i][0], directed[i][1], directed[i][2], directed[i + 1][2]});
+        edges_.push_back({directed[i][0], directed[i][1]});
+        edge_faces_.push_back({directed[i][2], directed[i + 1][2]});
         ++i;
       }
     }
     // Columns, so that the per-direction loops vectorise.
-    nx_.resize(nf), ny_.resize(nf), nz_.resize(nf), dots_.resize(nf), side_.resize(nf);
+    nx_.resize(nf), ny_.resize(nf), nz_.resize(nf), side_.resize(nf);
     for (size_t f = 0; f < nf; ++f) nx_[f] = hull.normals[f].x, ny_[f] = hull.normals[f].y, nz_[f] = hull.normals[f].z;
     const size_t nv = hull.vertices.size();
     vx_.resize(nv), vy_.resize(nv), vz_.resize(nv), stamp_.assign(nv, 0);
@@ -264,13 +265,22 @@ class HullSearch {
   /// projection, from the silhouette's vertices: those of the edges between
   /// faces facing u and faces facing away, or of faces parallel to it).
   bool Around(const Vec3& u, Scored& out) {
+    // Per face 1 facing u, 2 facing away, 0 parallel: an edge is on the
+    // silhouette unless its faces face the same way, i.e. their codes share
+    // a bit. Local pointers, so that the loop vectorises.
     const size_t nf = nx_.size();
-    for (size_t g = 0; g < nf; ++g) dots_[g] = u.x * nx_[g] + u.y * ny_[g] + u.z * nz_[g];
-    for (size_t g = 0; g < nf; ++g) side_[g] = dots_[g] > kParallel ? 1 : (dots_[g] < -kParallel ? -1 : 0);
+    const double *nx = nx_.data(), *ny = ny_.data(), *nz = nz_.data();
+    unsigned char* side = side_.data();
+    for (size_t g = 0; g < nf; ++g) {
+      const double d = u.x * nx[g] + u.y * ny[g] + u.z * nz[g];
+      side[g] = static_cast<unsigned char>((d > kParallel) | (d < -kParallel) << 1);
+    }
     ++mark_;
     silhouette_.clear();
-    for (const Edge& e : edges_) {
-      if (side_[e.f] == side_[e.g] && side_[e.f] != 0) continue;
+    const std::array<uint32_t, 2>* faces = edge_faces_.data();
+    for (size_t i = 0; i < edge_faces_.size(); ++i) {
+      if (side[faces[i][0]] & side[faces[i][1]]) continue;
+      const Edge& e = edges_[i];
       for (uint32_t v : {e.a, e.b}) {
         if (stamp_[v] != mark_) stamp_[v] = mark_, silhouette_.push_back(hull_.vertices[v]);
       }
@@ -306,12 +316,13 @@ class HullSearch {
 
  private:
   struct Edge {
-    uint32_t a, b, f, g;
+    uint32_t a, b;  ///< its vertices; edge_faces_ holds its two faces
   };
   const ConvexHull& hull_;
   std::vector<Edge> edges_;
-  std::vector<double> nx_, ny_, nz_, dots_, vx_, vy_, vz_;
-  std::vector<signed char> side_;
+  std::vector<std::array<uint32_t, 2>> edge_faces_;  ///< edges_[i]'s two faces, apart: the scan reads only these
+  std::vector<double> nx_, ny_, nz_, vx_, vy_, vz_;
+  std::vector<unsigned char> side_;
   std::vector<uint32_t> stamp_;
   uint32_t mark_ = 0;
   std::vector<Vec3> silhouette_;

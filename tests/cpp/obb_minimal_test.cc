@@ -278,16 +278,19 @@ TEST(ObbMinimal, NeverLargerThanABruteForceRotationGrid) {
 
 TEST(ObbMinimal, NotLargerThanOpen3dsMinimalBoxOnMeshes) {
   // Open3D 0.20's get_minimal_oriented_bounding_box (Jylanki's exact
-  // enumeration) on the stored float64 vertices, 2026-12-24: the volume of
-  // the points' extents along its axes, in numpy double. Neither box has a
-  // face flush with the hull; golfball's lies on a crease that only the
-  // crease turns of the descent follow (without them: 1.000107x).
+  // enumeration) on the stored float64 vertices, 2026-12-24: the points'
+  // extents along its rotation's columns over |det| (numpy, double). Its
+  // rotation is orthonormal only to ~3e-8 (hand: det - 1 = -7e-8), which
+  // its own volume() does not undo. None of these boxes has a face flush
+  // with the hull; golfball's lies on a crease that only the descent's
+  // crease turns follow (without them: 1.000107x).
   BVKIT_SKIP_OR_FAIL_IF_NO_MESHES();
-  const std::pair<const char*, double> open3d[] = {{"golfball", 0.035875972001385044}, {"frog", 181.26368826255276}};
+  const std::pair<const char*, double> open3d[] = {
+      {"golfball", 0.03587597151066727}, {"frog", 181.2636887511802}, {"hand", 0.0006016603792981114}};
   for (const auto& [name, volume] : open3d) {
     const Mesh& mesh = LoadMesh(name);
     const double minimal = ComputeObb(PackedView(mesh.xyz64), ObbMethod::kMinimal).Volume();
-    EXPECT_LE(minimal, volume * (1 + 1e-8)) << name << ": minimal / Open3D = " << minimal / volume;
+    EXPECT_LE(minimal, volume * (1 + 1e-12)) << name << ": minimal / Open3D = " << minimal / volume;
   }
 }
 
