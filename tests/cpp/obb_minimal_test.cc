@@ -277,8 +277,8 @@ TEST(ObbMinimal, NeverLargerThanABruteForceRotationGrid) {
 }
 
 TEST(ObbMinimal, NotLargerThanOpen3dsMinimalBoxOnMeshes) {
-  // Open3D 0.20's get_minimal_oriented_bounding_box (Jylanki's exact
-  // enumeration) on the stored float64 vertices, 2026-12-24: the points'
+  // Open3D 0.20's get_minimal_oriented_bounding_box (after Jylanki's exact
+  // algorithm) on the stored float64 vertices, 2026-12-24: the points'
   // extents along its rotation's columns over |det| (numpy, double). Its
   // rotation is orthonormal only to ~3e-8 (hand: det - 1 = -7e-8), which
   // its own volume() does not undo. None of these boxes has a face flush
