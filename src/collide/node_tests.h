@@ -72,6 +72,12 @@ inline double AbsDot(const Vec3& a, const Vec3& b) {
   return std::fabs(a.x) * b.x + std::fabs(a.y) * b.y + std::fabs(a.z) * b.z;
 }
 
+/// The center of a slab node's axis box (its axis slabs' midpoints).
+inline Vec3 BoxCenter(const float* l, const float* u, const int* axis) {
+  return Vec3(0.5 * (double(l[axis[0]]) + u[axis[0]]), 0.5 * (double(l[axis[1]]) + u[axis[1]]),
+              0.5 * (double(l[axis[2]]) + u[axis[2]]));
+}
+
 /// Node getters: the volume of node i in a's frame.
 struct SlabAGetter {
   const float* lo;
@@ -107,6 +113,12 @@ struct SlabAGetter {
     __builtin_prefetch(lo + i * k);
     __builtin_prefetch(hi + i * k);
   }
+  /// CollideAny's descent takes the child with the smaller key first: here
+  /// the squared distance of its box's center from c (docs/collide.md).
+  double FirstHitKey(size_t i, const Vec3& c) const {
+    return LengthSquared(BoxCenter(lo + i * k, hi + i * k, axis) - c);
+  }
+  Vec3 Center(size_t i) const { return BoxCenter(lo + i * k, hi + i * k, axis); }
 };
 struct SlabBGetter {
   const float* lo;
@@ -141,6 +153,10 @@ struct SlabBGetter {
     __builtin_prefetch(lo + i * k);
     __builtin_prefetch(hi + i * k);
   }
+  double FirstHitKey(size_t i, const Vec3& c) const {
+    return LengthSquared(Apply(*m, BoxCenter(lo + i * k, hi + i * k, axis)) - c);
+  }
+  Vec3 Center(size_t i) const { return Apply(*m, BoxCenter(lo + i * k, hi + i * k, axis)); }
 };
 struct BallGetter {
   const Sphere* spheres;
@@ -153,6 +169,11 @@ struct BallGetter {
   }
   void Load(size_t i, Ball& v) const { v = (*this)(i); }
   void Prefetch(size_t i) const { __builtin_prefetch(spheres + i); }
+  /// The distance from c to the center less half the size: on hand and six
+  /// other meshes fewer node tests than the plain distance for spheres and
+  /// OBBs, more for slab trees (docs/tuning.md).
+  double FirstHitKey(size_t i, const Vec3& c) const { return Length(Center(i) - c) - 0.5 * Size(i); }
+  Vec3 Center(size_t i) const { return m ? Apply(*m, spheres[i].center) : spheres[i].center; }
 };
 struct BoxGetter {
   const Obb* obbs;
@@ -182,6 +203,8 @@ struct BoxGetter {
     }
   }
   void Prefetch(size_t i) const { __builtin_prefetch(obbs + i); }
+  double FirstHitKey(size_t i, const Vec3& c) const { return Length(Center(i) - c) - 0.5 * Size(i); }
+  Vec3 Center(size_t i) const { return m ? Apply(*m, obbs[i].center) : obbs[i].center; }
 };
 
 // Projections: the volume's shadow on w lies in [mid - ext, mid + ext].

@@ -123,10 +123,18 @@ class Traversal {
     } else if (y.leaf() || (!x.leaf() && SplitA(i, j))) {
       // The far child's volume is fetched while the near one is tested.
       ga_.Prefetch(x.right), __builtin_prefetch(na_ + x.right);
-      push(x.right, j), push(i + 1, j);
+      if (q_.first && ga_.FirstHitKey(x.right, gb_.Center(j)) < ga_.FirstHitKey(i + 1, gb_.Center(j))) {
+        push(i + 1, j), push(x.right, j);  // the right child first
+      } else {
+        push(x.right, j), push(i + 1, j);
+      }
     } else {
       gb_.Prefetch(y.right), __builtin_prefetch(nb_ + y.right);
-      push(i, y.right), push(i, j + 1);
+      if (q_.first && gb_.FirstHitKey(y.right, ga_.Center(i)) < gb_.FirstHitKey(j + 1, ga_.Center(i))) {
+        push(i, j + 1), push(i, y.right);
+      } else {
+        push(i, y.right), push(i, j + 1);
+      }
     }
   }
 
