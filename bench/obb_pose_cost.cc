@@ -14,8 +14,6 @@
 // table gives medians over the rounds, one thread, float32 input.
 //
 //   build/cpp/bench/obb_pose_cost [rounds=41]
-#include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
@@ -24,21 +22,16 @@
 #include "core/algorithms.h"
 #include "core/obb_internal.h"
 #include "testing/meshes.h"
+#include "timing.h"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using bvkit::bench::Median;
 
+/// One call of f, in milliseconds.
 template <class F>
 double Ms(F&& f) {
-  const auto start = Clock::now();
-  f();
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
+  return 1e3 * bvkit::bench::MedianSeconds(1, f);
 }
 
 }  // namespace

@@ -115,9 +115,7 @@ struct SlabAGetter {
   }
   /// CollideAny's descent takes the child with the smaller key first: here
   /// the squared distance of its box's center from c (docs/collide.md).
-  double FirstHitKey(size_t i, const Vec3& c) const {
-    return LengthSquared(BoxCenter(lo + i * k, hi + i * k, axis) - c);
-  }
+  double FirstHitKey(size_t i, const Vec3& c) const { return LengthSquared(Center(i) - c); }
   Vec3 Center(size_t i) const { return BoxCenter(lo + i * k, hi + i * k, axis); }
 };
 struct SlabBGetter {
@@ -153,9 +151,7 @@ struct SlabBGetter {
     __builtin_prefetch(lo + i * k);
     __builtin_prefetch(hi + i * k);
   }
-  double FirstHitKey(size_t i, const Vec3& c) const {
-    return LengthSquared(Apply(*m, BoxCenter(lo + i * k, hi + i * k, axis)) - c);
-  }
+  double FirstHitKey(size_t i, const Vec3& c) const { return LengthSquared(Center(i) - c); }
   Vec3 Center(size_t i) const { return Apply(*m, BoxCenter(lo + i * k, hi + i * k, axis)); }
 };
 struct BallGetter {

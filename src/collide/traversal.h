@@ -123,14 +123,14 @@ class Traversal {
     } else if (y.leaf() || (!x.leaf() && SplitA(i, j))) {
       // The far child's volume is fetched while the near one is tested.
       ga_.Prefetch(x.right), __builtin_prefetch(na_ + x.right);
-      if (q_.first && ga_.FirstHitKey(x.right, gb_.Center(j)) < ga_.FirstHitKey(i + 1, gb_.Center(j))) {
-        push(i + 1, j), push(x.right, j);  // the right child first
+      if (q_.first && RightFirst(ga_, i + 1, x.right, gb_.Center(j))) {
+        push(i + 1, j), push(x.right, j);
       } else {
         push(x.right, j), push(i + 1, j);
       }
     } else {
       gb_.Prefetch(y.right), __builtin_prefetch(nb_ + y.right);
-      if (q_.first && gb_.FirstHitKey(y.right, ga_.Center(i)) < gb_.FirstHitKey(j + 1, ga_.Center(i))) {
+      if (q_.first && RightFirst(gb_, j + 1, y.right, ga_.Center(i))) {
         push(i, j + 1), push(i, y.right);
       } else {
         push(i, y.right), push(i, j + 1);
@@ -196,6 +196,14 @@ class Traversal {
         }
       }
     }
+  }
+
+  /// CollideAny's order: whether the right child goes first, being nearer
+  /// the other node's center c by the getter's FirstHitKey (the left one
+  /// otherwise, as for all pairs).
+  template <class G>
+  static bool RightFirst(const G& g, uint32_t left, uint32_t right, const Vec3& c) {
+    return g.FirstHitKey(right, c) < g.FirstHitKey(left, c);
   }
 
   /// Split the larger volume (its box's extent sum; a sphere's 2 sqrt(3) r):

@@ -211,13 +211,20 @@ class HullSearch {
       vx_[v] = hull.vertices[v].x, vy_[v] = hull.vertices[v].y, vz_[v] = hull.vertices[v].z;
   }
 
+  /// Hull vertex v projected on u.
+  double Along(const Vec3& u, size_t v) const { return u.x * vx_[v] + u.y * vy_[v] + u.z * vz_[v]; }
+  /// The range of the hull vertices along u.
+  void Range(const Vec3& u, double& lo, double& hi) const {
+    lo = hi = Along(u, 0);
+    for (size_t v = 1; v < vx_.size(); ++v) {
+      const double t = Along(u, v);
+      lo = std::min(lo, t), hi = std::max(hi, t);
+    }
+  }
   /// Extent of the hull vertices along u.
   double Extent(const Vec3& u) const {
-    double lo = 0, hi = 0;
-    for (size_t v = 0; v < vx_.size(); ++v) {
-      const double t = u.x * vx_[v] + u.y * vy_[v] + u.z * vz_[v];
-      lo = v == 0 ? t : std::min(lo, t), hi = v == 0 ? t : std::max(hi, t);
-    }
+    double lo, hi;
+    Range(u, lo, hi);
     return hi - lo;
   }
   double Volume(const Frame& f) const { return Extent(f[0]) * Extent(f[1]) * Extent(f[2]); }
@@ -234,17 +241,13 @@ class HullSearch {
     };
     std::vector<Flush> flush;
     for (int i = 0; i < 3; ++i) {
-      double lo = 0, hi = 0;
-      for (size_t v = 0; v < vx_.size(); ++v) {
-        const double t = f[i].x * vx_[v] + f[i].y * vy_[v] + f[i].z * vz_[v];
-        lo = v == 0 ? t : std::min(lo, t), hi = v == 0 ? t : std::max(hi, t);
-      }
+      double lo, hi;
+      Range(f[i], lo, hi);
       const double eps = tol * (hi - lo + 1e-300);
       for (const Edge& e : edges_) {
-        const Vec3 &a = hull_.vertices[e.a], &b = hull_.vertices[e.b];
-        const double ta = Dot(f[i], a), tb = Dot(f[i], b);
+        const double ta = Along(f[i], e.a), tb = Along(f[i], e.b);
         if ((ta <= lo + eps && tb <= lo + eps) || (ta >= hi - eps && tb >= hi - eps)) {
-          if (flush.size() < 24) flush.push_back({f[i], Unit(b - a)});
+          if (flush.size() < 24) flush.push_back({f[i], Unit(hull_.vertices[e.b] - hull_.vertices[e.a])});
         }
       }
     }
