@@ -131,6 +131,24 @@ struct KdopRawColumns {
 void FinishKdopBatch(const FinishPlan& plan, const KdopRawColumns& raws, double* lo, double* hi, size_t row_stride,
                      int64_t hwy_target);
 
+/// The most directions FinishTreeRows takes (kdop98's 49, and custom sets up to this).
+inline constexpr size_t kTreeRowsMaxDirections = 64;
+
+/// A tree's raw k-DOP rows (bvh/bvh_slabs.cc) finished into its stored float
+/// slabs, vectorised across directions: node j's raw minima at
+/// raw[2 width j], its maxima width later, each row the directions then the
+/// box (x, y, z), every node measured from `origin` (plain raws: not the wide
+/// fallback's). Bit for bit FinishKdopInto of each node's KdopRaw with `plan`,
+/// then rounded to float outward (lo down, hi up), for nodes [begin, end)
+/// into rows of plan.directions.size() floats. `scratch` holds at least
+/// 2 ((end - begin) directions + 16) doubles. Only for SIMD targets
+/// (`hwy_target` != 0) and at most kTreeRowsMaxDirections directions; the
+/// caller's rounding mode is restored (the conversion sets its own).
+void FinishTreeRows(const FinishPlan& plan, const double origin[3], const float* raw, size_t width, size_t begin,
+                    size_t end, float* lo, float* hi, double* scratch, int64_t hwy_target);
+void FinishTreeRows(const FinishPlan& plan, const double origin[3], const double* raw, size_t width, size_t begin,
+                    size_t end, float* lo, float* hi, double* scratch, int64_t hwy_target);
+
 /// Ritter's initial sphere from the 6-DOP extremes (reference/ritter_reference.cc).
 Sphere RitterInitialSphere(const PointsView& points, const KdopRaw& raw);
 /// EPOS's initial sphere: the exact sphere of the extremal points.

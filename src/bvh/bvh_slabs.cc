@@ -7,9 +7,10 @@
 // vertices' projections and an inner node's those of its children: min and
 // max do not round, so every node's raw k-DOP is bit for bit what the k-DOP
 // pass over that node's vertices computes at the same origin (KdopPassAt),
-// and FinishKdopBatch (the library's outward rounding, vectorised across
-// nodes) turns it into the same bounds. The stored float32 bounds are those
-// rounded outward once more.
+// and the library's outward rounding (FinishKdopInto; on SIMD targets
+// FinishTreeRows, one direction per lane, or for the wide fallback and very
+// large sets FinishKdopBatch, one node per lane) turns it into the same
+// bounds. The stored float32 bounds are those rounded outward once more.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -183,6 +184,8 @@ void AllNodeRaws(const Bvh::State& s, int threads, const T* proj, T* raw, size_t
 
 /// Nodes finished per FinishKdopBatch call (columns stay in the L1/L2 cache).
 constexpr size_t kFinishBlock = 64;
+/// Nodes finished per FinishTreeRows call (a parallel task).
+constexpr size_t kTreeFinishBlock = 256;
 
 struct FinishScratch {
   std::vector<double> min, max, box, origin, lo, hi;
@@ -294,8 +297,21 @@ void Compute(Bvh::State& s, const PointsView& vertices, const internal::Exec& ex
   AllNodeRaws(s, exec.threads, proj.data(), raw.data(), f.width);
   const internal::FinishPlan& plan = wide || type == ScalarType::kFloat64 ? s.plan64 : s.plan32;
   const size_t nodes = s.nodes.size();
-  const size_t blocks = (nodes + kFinishBlock - 1) / kFinishBlock;
   const int64_t hwy_target = exec.target.scalar ? 0 : exec.target.hwy_target;
+  if (m > 0 && !wide && hwy_target != 0 && m <= internal::kTreeRowsMaxDirections) {
+    // One direction per lane, straight from the raw rows into the float slabs.
+    const double origin[3] = {double(f.ox), double(f.oy), double(f.oz)};
+    const size_t tree_blocks = (nodes + kTreeFinishBlock - 1) / kTreeFinishBlock;
+    ForRange(exec.threads, UseThreads(exec.threads, nodes, 4 * kTreeFinishBlock), tree_blocks, 1, [&](size_t c) {
+      std::vector<double>& scratch = ThreadFinishScratch().min;  // grows once per thread
+      scratch.resize(2 * (kTreeFinishBlock * m + 16));
+      internal::FinishTreeRows(plan, origin, raw.data(), f.width, c * kTreeFinishBlock,
+                               std::min(nodes, (c + 1) * kTreeFinishBlock), s.lo.data(), s.hi.data(), scratch.data(),
+                               hwy_target);
+    });
+    return;
+  }
+  const size_t blocks = (nodes + kFinishBlock - 1) / kFinishBlock;
   ForRange(exec.threads, UseThreads(exec.threads, nodes, 16 * kFinishBlock), blocks, 1, [&](size_t c) {
     FinishBlock(s, plan, raw.data(), f.width, c * kFinishBlock, std::min(nodes, (c + 1) * kFinishBlock), f, wide,
                 hwy_target);

@@ -198,4 +198,13 @@ void FinishKdopBatch(const FinishPlan& plan, const KdopRawColumns& raws, double*
   }
 }
 
+void FinishTreeRows(const FinishPlan& plan, const double origin[3], const float* raw, size_t width, size_t begin,
+                    size_t end, float* lo, float* hi, double* scratch, int64_t hwy_target) {
+  kernels::FinishTreeRows(plan, origin, raw, width, begin, end, lo, hi, scratch, hwy_target);
+}
+void FinishTreeRows(const FinishPlan& plan, const double origin[3], const double* raw, size_t width, size_t begin,
+                    size_t end, float* lo, float* hi, double* scratch, int64_t hwy_target) {
+  kernels::FinishTreeRows(plan, origin, raw, width, begin, end, lo, hi, scratch, hwy_target);
+}
+
 }  // namespace bvkit::internal

@@ -10,6 +10,8 @@
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 
 #include <algorithm>
+#include <cfenv>
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -131,6 +133,147 @@ void FinishColumnsImpl(const internal::FinishPlan& plan, const internal::KdopRaw
   }
 }
 
+/// dst[i] = float(src[i]) for i < n in the current rounding mode (the
+/// caller sets it): a separate function so that no conversion moves across
+/// the mode change.
+HWY_NOINLINE void DemoteInCurrentMode(const double* src, size_t n, float* dst) {
+  const hn::ScalableTag<double> d;
+  const hn::Rebind<float, decltype(d)> df;
+  const size_t N = hn::Lanes(d);
+  size_t i = 0;
+  for (; i + N <= n; i += N) hn::StoreU(hn::DemoteTo(df, hn::LoadU(d, src + i)), df, dst + i);
+  for (; i < n; ++i) dst[i] = static_cast<float>(src[i]);
+}
+
+/// N directions of a raw row, widened to double.
+template <class D, typename T>
+HWY_INLINE hn::Vec<D> LoadRaw(D d, const T* p) {
+  if constexpr (sizeof(T) == 4) {
+    return hn::PromoteTo(d, hn::LoadU(hn::Rebind<float, D>(), p));
+  } else {
+    return hn::LoadU(d, p);
+  }
+}
+
+/// FinishTreeRows: FinishColumnsImpl's operations with one direction per
+/// lane instead of one object, for the nodes of one tree, which share its
+/// origin (so the origin's terms are computed once per direction), into
+/// `scratch`; then converted to float rounding down (lo) and up (hi), which
+/// is RoundDown / RoundUp (bvh_state.h) of each value. Leading axis
+/// directions (the fixed sets') are exact and are copied one by one; the
+/// vectors start after them.
+template <typename T>
+void FinishTreeRowsImpl(const internal::FinishPlan& plan, const double* origin, const T* raw, size_t width,
+                        size_t begin, size_t end, float* out_lo, float* out_hi, double* scratch) {
+  const hn::ScalableTag<double> d;
+  using V = hn::Vec<decltype(d)>;
+  const size_t N = hn::Lanes(d);
+  const size_t m = plan.directions.size();
+  size_t first = 0;  // leading axis directions
+  while (first < m && plan.directions[first].axis) ++first;
+  for (size_t i = first; i < m; ++i) {
+    if (plan.directions[i].axis) first = 0;  // axes elsewhere too: every lane handles both kinds
+  }
+  const size_t vectors = (m - first + N - 1) / N;
+  constexpr size_t kMax = internal::kTreeRowsMaxDirections;
+  constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(double);
+  // Per lane, from direction `first` (padding lanes: axis lanes of zeros, computed and not stored).
+  HWY_ALIGN double inv_s[kMax + kMaxLanes] = {}, slack_per_reach[kMax + kMaxLanes] = {};
+  HWY_ALIGN double u_dot_o[kMax + kMaxLanes] = {}, abs_u_dot_o[kMax + kMaxLanes] = {};
+  HWY_ALIGN double u_dot_o_pad[kMax + kMaxLanes] = {}, axis[kMax + kMaxLanes];
+  std::fill(axis, axis + kMax + kMaxLanes, 1.0);
+  bool any_axis_lane = false;
+  for (size_t i = first; i < m; ++i) {
+    const internal::FinishPlan::Direction& dir = plan.directions[i];
+    const size_t lane = i - first;
+    any_axis_lane |= dir.axis;
+    if (dir.axis) continue;
+    axis[lane] = 0.0;
+    const double px = dir.unit.x * origin[0], py = dir.unit.y * origin[1], pz = dir.unit.z * origin[2];
+    u_dot_o[lane] = (px + py) + pz;
+    abs_u_dot_o[lane] = std::abs(u_dot_o[lane]);
+    u_dot_o_pad[lane] =
+        internal::PadUp(4 * internal::kUnitRoundoff * ((std::abs(px) + std::abs(py)) + std::abs(pz)));
+    inv_s[lane] = dir.inverse_length;
+    slack_per_reach[lane] = dir.slack_per_reach;
+  }
+  const double tiny =
+      plan.type == ScalarType::kFloat32 ? double(std::numeric_limits<float>::denorm_min()) : internal::kTiny;
+  const V zero = hn::Zero(d);
+  const V four_u = hn::Set(d, 4 * internal::kUnitRoundoff);
+  const V max_double = hn::Set(d, std::numeric_limits<double>::max());
+  const V min_double = hn::Set(d, -std::numeric_limits<double>::max());
+  // Rows shorter than the vectors read (a wide target, few directions) are copied first.
+  const bool direct = first + vectors * N <= width;
+  HWY_ALIGN T row_copy[2 * (kMax + kMaxLanes)] = {};
+  const size_t count = (end - begin) * m;
+  double* scratch_lo = scratch;
+  double* scratch_hi = scratch + count + kMaxLanes;
+  for (size_t j = begin; j < end; ++j) {
+    const T* mn_row = raw + 2 * width * j;
+    const T* mx_row = mn_row + width;
+    // Node j's values; a vector's lanes past m land in the next node's values, written after it.
+    double* lo_row = scratch_lo + (j - begin) * m;
+    double* hi_row = scratch_hi + (j - begin) * m;
+    double reach = 0.0;  // as FinishKdopInto: std::max in the same order
+    bool one_point = true;
+    for (int c = 0; c < 3; ++c) {
+      const double box_lo = double(mn_row[m + c]), box_hi = double(mx_row[m + c]);
+      reach = std::max(reach, internal::PadUp(std::abs(box_hi - origin[c])));
+      reach = std::max(reach, internal::PadUp(std::abs(box_lo - origin[c])));
+      one_point = one_point && box_lo == origin[c] && box_hi == origin[c];
+    }
+    for (size_t i = 0; i < first; ++i) lo_row[i] = double(mn_row[i]) + 0.0, hi_row[i] = double(mx_row[i]) + 0.0;
+    const T* mn_lanes = mn_row + first;
+    const T* mx_lanes = mx_row + first;
+    if (!direct) {
+      std::copy(mn_lanes, mn_row + m, row_copy);
+      std::copy(mx_lanes, mx_row + m, row_copy + kMax + kMaxLanes);
+      mn_lanes = row_copy, mx_lanes = row_copy + kMax + kMaxLanes;
+    }
+    const V reach_v = hn::Set(d, reach);
+    const V tiny8 = hn::Set(d, one_point ? 0.0 : 8 * tiny);
+    for (size_t k = 0; k < vectors; ++k) {
+      const size_t i = k * N;
+      const V mn = LoadRaw(d, mn_lanes + i), mx = LoadRaw(d, mx_lanes + i);
+      const V slack = hn::Add(hn::Add(FinPadUp(d, hn::Mul(hn::Load(d, slack_per_reach + i), reach_v)),
+                                      hn::Load(d, u_dot_o_pad + i)),
+                              tiny8);
+      const V inv = hn::Load(d, inv_s + i), udo = hn::Load(d, u_dot_o + i), abs_udo = hn::Load(d, abs_u_dot_o + i);
+      const V mn_s = hn::Mul(mn, inv), mx_s = hn::Mul(mx, inv);
+      const V lo_pad = hn::Mul(four_u, hn::Add(abs_udo, hn::Abs(mn_s)));
+      const V hi_pad = hn::Mul(four_u, hn::Add(abs_udo, hn::Abs(mx_s)));
+      V lo = hn::Add(FinPadDown(d, hn::Sub(hn::Add(udo, mn_s), FinPadUp(d, hn::Add(slack, lo_pad)))), zero);
+      V hi = hn::Add(FinPadUp(d, hn::Add(hn::Add(udo, mx_s), FinPadUp(d, hn::Add(slack, hi_pad)))), zero);
+      lo = StdMin(lo, max_double);
+      hi = StdMax(hi, min_double);
+      if (any_axis_lane) {
+        const auto is_axis = hn::Ne(hn::Load(d, axis + i), zero);
+        lo = hn::IfThenElse(is_axis, hn::Add(mn, zero), lo);
+        hi = hn::IfThenElse(is_axis, hn::Add(mx, zero), hi);
+      }
+      hn::StoreU(lo, d, lo_row + first + i);
+      hn::StoreU(hi, d, hi_row + first + i);
+    }
+  }
+  // The tree's stores, RoundDown(lo + 0.0) and RoundUp(hi + 0.0) (the values already are x + 0.0).
+  const int mode = std::fegetround();
+  std::fesetround(FE_DOWNWARD);
+  DemoteInCurrentMode(scratch_lo, count, out_lo + begin * m);
+  std::fesetround(FE_UPWARD);
+  DemoteInCurrentMode(scratch_hi, count, out_hi + begin * m);
+  std::fesetround(mode);
+}
+
+void FinishTreeRowsF32Impl(const internal::FinishPlan& plan, const double* origin, const float* raw, size_t width,
+                           size_t begin, size_t end, float* lo, float* hi, double* scratch) {
+  FinishTreeRowsImpl(plan, origin, raw, width, begin, end, lo, hi, scratch);
+}
+void FinishTreeRowsF64Impl(const internal::FinishPlan& plan, const double* origin, const double* raw, size_t width,
+                           size_t begin, size_t end, float* lo, float* hi, double* scratch) {
+  FinishTreeRowsImpl(plan, origin, raw, width, begin, end, lo, hi, scratch);
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace kernels
 }  // namespace bvkit
@@ -146,6 +289,18 @@ HWY_EXPORT(FinishColumnsImpl);
 void FinishKdopColumns(const internal::FinishPlan& plan, const internal::KdopRawColumns& raws, double* lo, double* hi,
                        size_t row_stride, int64_t target) {
   BVKIT_DISPATCH(FinishColumnsImpl, target)(plan, raws, lo, hi, row_stride);
+}
+
+HWY_EXPORT(FinishTreeRowsF32Impl);
+HWY_EXPORT(FinishTreeRowsF64Impl);
+
+void FinishTreeRows(const internal::FinishPlan& plan, const double origin[3], const float* raw, size_t width,
+                    size_t begin, size_t end, float* lo, float* hi, double* scratch, int64_t target) {
+  BVKIT_DISPATCH(FinishTreeRowsF32Impl, target)(plan, origin, raw, width, begin, end, lo, hi, scratch);
+}
+void FinishTreeRows(const internal::FinishPlan& plan, const double origin[3], const double* raw, size_t width,
+                    size_t begin, size_t end, float* lo, float* hi, double* scratch, int64_t target) {
+  BVKIT_DISPATCH(FinishTreeRowsF64Impl, target)(plan, origin, raw, width, begin, end, lo, hi, scratch);
 }
 
 }  // namespace bvkit::kernels

@@ -16,4 +16,10 @@ namespace bvkit::kernels {
 void FinishKdopColumns(const internal::FinishPlan& plan, const internal::KdopRawColumns& raws, double* lo, double* hi,
                        size_t row_stride, int64_t target);
 
+/// internal::FinishTreeRows on SIMD target `target` (a HWY_* bit compiled in).
+void FinishTreeRows(const internal::FinishPlan& plan, const double origin[3], const float* raw, size_t width,
+                    size_t begin, size_t end, float* lo, float* hi, double* scratch, int64_t target);
+void FinishTreeRows(const internal::FinishPlan& plan, const double origin[3], const double* raw, size_t width,
+                    size_t begin, size_t end, float* lo, float* hi, double* scratch, int64_t target);
+
 }  // namespace bvkit::kernels

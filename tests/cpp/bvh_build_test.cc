@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cfenv>
+#include <cfloat>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -502,6 +504,25 @@ TEST(BvhBuild, AdversarialVertexSets) {
         for (size_t i = 0; i < t.nodes().size(); ++i) ASSERT_TRUE(NodeContains(t, i, v));
       }
     }
+    // The slab trees' finish (one direction per lane on SIMD targets) gives
+    // the scalar reference's bits on these sets too: zeros, subnormals, one point.
+    std::vector<float> xyz32(xyz.begin(), xyz.end());
+    const bool fits_float = std::all_of(xyz.begin(), xyz.end(), [](double c) { return std::abs(c) <= FLT_MAX; });
+    for (bool f32 : {false, true}) {
+      if (f32 && !fits_float) continue;
+      const PointsView vt = f32 ? View(xyz32) : v;
+      for (const char* bv : {"kdop14", "kdop18", "kdop26"}) {
+        const std::vector<uint8_t> want =
+            Bvh::BuildTriangles(vt, faces.data(), faces.size() / 3, Opts(bv, "sah", 2, 1, "scalar")).ToBytes();
+        for (const std::string& target : internal::AvailableTargetNames()) {
+          SCOPED_TRACE(std::string(bv) + " " + target + (f32 ? " f32" : " f64") + " first point " +
+                       testing::FormatPoint(xyz[0], xyz[1], xyz[2]));
+          EXPECT_EQ(Bvh::BuildTriangles(vt, faces.data(), faces.size() / 3, Opts(bv, "sah", 2, 1, target)).ToBytes(),
+                    want);
+        }
+      }
+    }
+    EXPECT_EQ(std::fegetround(), FE_TONEAREST) << "the finish's rounding modes were not undone";
   }
 }
 
