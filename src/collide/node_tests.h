@@ -414,8 +414,45 @@ bool Bounded(const V&) {
 inline bool Bounded(const Ball& v) { return v.bounded; }
 inline bool Bounded(const Box& v) { return v.bounded; }
 
-/// The other pairs: face axes both ways, then the line of centers or the
-/// edge-edge axes where they apply.
+/// Two OBBs: the 15 axes of Gottschalk, Lin and Manocha (1996) from the nine
+/// dot products R_ij = x_i . y_j of their axes. The face axes are the ones
+/// of the general test below (the same bits); along an edge-edge axis
+/// L = x_i x y_j, whose x-frame coordinates are exact functions of R,
+/// x's support is sum_k hx_k |x_k . L| (= |R| terms) and y's uses
+/// y_k . L = +-R_il, which holds to R's orthonormality defect: at most
+/// 6 w L_b, inside tau (docs/collide.md, "Conservative rounding"). About a
+/// third of the arithmetic of projecting both boxes on a computed L.
+inline bool Disjoint(const CollideFrame& f, const Faces&, const Box& x, const Box& y) {
+  if (!x.bounded || !y.bounded) return false;
+  double r[3][3], ar[3][3];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) r[i][j] = Dot(x.ax[i], y.ax[j]), ar[i][j] = std::fabs(r[i][j]);
+    const double mid = Dot(x.ax[i], y.c);
+    const double ext = y.h[0] * ar[i][0] + y.h[1] * ar[i][1] + y.h[2] * ar[i][2];
+    if (Apart(x.lo[i], x.hi[i], mid - ext, mid + ext, f.tau)) return true;
+  }
+  for (int j = 0; j < 3; ++j) {
+    const double mid = Dot(y.ax[j], x.c);
+    const double ext = x.h[0] * ar[0][j] + x.h[1] * ar[1][j] + x.h[2] * ar[2][j];
+    if (Apart(y.lo[j], y.hi[j], mid - ext, mid + ext, f.tau)) return true;
+  }
+  const Vec3 d = y.c - x.c;
+  const double t[3] = {Dot(x.ax[0], d), Dot(x.ax[1], d), Dot(x.ax[2], d)};
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = i == 2 ? 0 : i + 1, i2 = i == 0 ? 2 : i - 1;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = j == 2 ? 0 : j + 1, j2 = j == 0 ? 2 : j - 1;
+      // L in x's frame: R_i1j e_i2 - R_i2j e_i1.
+      const double centers = std::fabs(t[i2] * r[i1][j] - t[i1] * r[i2][j]);
+      const double ext = (x.h[i1] * ar[i2][j] + x.h[i2] * ar[i1][j]) + (y.h[j1] * ar[i][j2] + y.h[j2] * ar[i][j1]);
+      if (centers > ext + f.tau) return true;
+    }
+  }
+  return false;
+}
+
+/// The other pairs: face axes both ways, then the line of centers where a
+/// sphere takes part.
 template <class X, class Y>
 bool Disjoint(const CollideFrame& f, const Faces& faces, const X& x, const Y& y) {
   if (!Bounded(x) || !Bounded(y)) return false;
@@ -428,14 +465,6 @@ bool Disjoint(const CollideFrame& f, const Faces& faces, const X& x, const Y& y)
     if (m > 0 && std::isfinite(m)) {
       w = w * (1.0 / m);
       if (SeparatedAlong(f, w, x, y)) return true;
-    }
-  }
-  if constexpr (std::is_same_v<X, Box> && std::is_same_v<Y, Box>) {
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) {
-        const Vec3 w = Cross(x.ax[i], y.ax[j]);
-        if (SeparatedAlong(f, w, x, y)) return true;
-      }
     }
   }
   return false;
