@@ -69,20 +69,21 @@ def _float64(value, shape, what):
 
 
 def motion_arrays(transform):
-    """(R or 4x4 flattened, t or None) for the C++ call; None, None for no motion."""
+    """(R or the 4x4, t or None), C-contiguous float64, for the C++ call (which reads
+    them flat); None, None for no motion."""
     if transform is None:
         return None, None
     if isinstance(transform, (tuple, list)) and len(transform) == 2:
         r = _float64(transform[0], (3, 3), "transform's R")
         t = _float64(transform[1], (3,), "transform's t")
-        return r.ravel(), t
+        return r, t
     if (
         isinstance(transform, (str, bytes))
         or not hasattr(transform, "__len__")
         and not hasattr(transform, "__array__")
     ):
         raise TypeError(f"transform must be a 4x4 matrix or (R, t), got {type(transform).__name__}")
-    return _float64(transform, (4, 4), "transform").ravel(), None
+    return _float64(transform, (4, 4), "transform"), None
 
 
 def collide(a, b, *, transform=None, first=False, threads=None):
