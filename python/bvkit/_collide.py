@@ -32,6 +32,10 @@ def _side(x, name):
                 f"{name}: this Bvh does not hold its vertices (it was loaded from bytes); "
                 f"pass ({name}, vertices) instead"
             )
+        # The array it was built on or last refit with: its count is the tree's.
+        if not tree._core.triangles:
+            raise ValueError(f"{name}: a Bvh of points; collision needs a Bvh built with faces")
+        return tree._core, vertices
     elif isinstance(x, tuple) and len(x) == 2 and isinstance(x[0], Bvh):
         tree, vertices = x[0], as_points(x[1], f"{name} vertices")
     else:
@@ -48,11 +52,15 @@ def _side(x, name):
     return tree._core, vertices
 
 
+# numpy's one float64 descriptor (an equal but distinct one takes the long way below).
+_FLOAT64 = np.dtype(np.float64)
+
+
 def _float64(value, shape, what):
     # A float64 C-contiguous array of the shape is used as it is (the common call).
     if (
         type(value) is np.ndarray
-        and value.dtype == np.float64
+        and value.dtype is _FLOAT64
         and value.shape == shape
         and value.flags.c_contiguous
     ):
