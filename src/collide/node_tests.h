@@ -419,9 +419,10 @@ inline bool Bounded(const Box& v) { return v.bounded; }
 /// of the general test below (the same bits); along an edge-edge axis
 /// L = x_i x y_j, whose x-frame coordinates are exact functions of R,
 /// x's support is sum_k hx_k |x_k . L| (= |R| terms) and y's uses
-/// y_k . L = +-R_il, which holds to R's orthonormality defect: at most
-/// 6 w L_b, inside tau (docs/collide.md, "Conservative rounding"). About a
-/// third of the arithmetic of projecting both boxes on a computed L.
+/// y_k . L = x_i . (y_j x y_k) = +-R_il, which holds to the moved axes'
+/// orthonormality defect: off by at most 3 (w + 2^-50) L_b, far inside tau
+/// (docs/collide.md, "Conservative rounding"). About a third of the
+/// arithmetic of projecting both boxes on a computed L.
 inline bool Disjoint(const CollideFrame& f, const Faces&, const Box& x, const Box& y) {
   if (!x.bounded || !y.bounded) return false;
   double r[3][3], ar[3][3];
