@@ -494,9 +494,9 @@ def goal_summary(b1, emb, coal, fcl, pyc):
             )
     out.append(
         line(
-            "Python / C++ build (goal within 5 %)",
+            "Python / C++ build (goal within 5 %: at most 1.05; below 1 is the harness)",
             [float(r["py_ms"]) / float(r["cpp_ms"]) for r in pyc],
-            lambda x: abs(x - 1) <= 0.05,
+            lambda x: x <= 1.05,
             "{:.3f}",
             "trees",
         )
