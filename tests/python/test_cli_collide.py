@@ -289,6 +289,15 @@ def test_collide_table_reads_collide_bench_output(tmp_path):
     text = script.table(results, ["m"], 1.5)
     assert "| kdop26 | 5.0 ms, 103 | 9.0 ms, 103 | 1.80 |" in text
     assert "m 7 (7 rotated)" in text and "load average of 1.5" in text
+    # Several runs: each time is the median over them, the counts the first run's.
+    runs = []
+    for scale in (3.0, 1.0, 2.0):
+        runs.append(script.parse("\n".join(lines).replace(" 9.000 ", f" {9 * scale:.3f} ")))
+    assert [r["m"][("kdop26", "rotate")]["ms"] for r in runs] == [27.0, 9.0, 18.0]
+    merged = script.median_of_runs(runs)
+    assert merged["m"][("kdop26", "rotate")]["ms"] == 18.0
+    assert merged["m"][("kdop26", "rotate")]["nodes"] == 103
+    assert "median of 3 runs" in script.table(merged, ["m"], None, 3)
     doc = tmp_path / "page.md"
     doc.write_text(f"before\n{script.BEGIN}\nold\n{script.END}\nafter\n")
     script.write(str(doc), "new table")
