@@ -192,8 +192,7 @@ void FinishTreeRowsImpl(const internal::FinishPlan& plan, const double* origin, 
     const double px = dir.unit.x * origin[0], py = dir.unit.y * origin[1], pz = dir.unit.z * origin[2];
     u_dot_o[lane] = (px + py) + pz;
     abs_u_dot_o[lane] = std::abs(u_dot_o[lane]);
-    u_dot_o_pad[lane] =
-        internal::PadUp(4 * internal::kUnitRoundoff * ((std::abs(px) + std::abs(py)) + std::abs(pz)));
+    u_dot_o_pad[lane] = internal::PadUp(4 * internal::kUnitRoundoff * ((std::abs(px) + std::abs(py)) + std::abs(pz)));
     inv_s[lane] = dir.inverse_length;
     slack_per_reach[lane] = dir.slack_per_reach;
   }
@@ -236,9 +235,9 @@ void FinishTreeRowsImpl(const internal::FinishPlan& plan, const double* origin, 
     for (size_t k = 0; k < vectors; ++k) {
       const size_t i = k * N;
       const V mn = LoadRaw(d, mn_lanes + i), mx = LoadRaw(d, mx_lanes + i);
-      const V slack = hn::Add(hn::Add(FinPadUp(d, hn::Mul(hn::Load(d, slack_per_reach + i), reach_v)),
-                                      hn::Load(d, u_dot_o_pad + i)),
-                              tiny8);
+      const V slack = hn::Add(
+          hn::Add(FinPadUp(d, hn::Mul(hn::Load(d, slack_per_reach + i), reach_v)), hn::Load(d, u_dot_o_pad + i)),
+          tiny8);
       const V inv = hn::Load(d, inv_s + i), udo = hn::Load(d, u_dot_o + i), abs_udo = hn::Load(d, abs_u_dot_o + i);
       const V mn_s = hn::Mul(mn, inv), mx_s = hn::Mul(mx, inv);
       const V lo_pad = hn::Mul(four_u, hn::Add(abs_udo, hn::Abs(mn_s)));
