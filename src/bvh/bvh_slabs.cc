@@ -188,7 +188,8 @@ constexpr size_t kFinishBlock = 64;
 constexpr size_t kTreeFinishBlock = 256;
 
 struct FinishScratch {
-  std::vector<double> min, max, box, origin, lo, hi;
+  std::vector<double> min, max, box, origin, lo, hi;  ///< FinishBlock's columns
+  std::vector<double> tree;                           ///< FinishTreeRows' doubles
   internal::KdopRaw raw;
 };
 
@@ -303,7 +304,7 @@ void Compute(Bvh::State& s, const PointsView& vertices, const internal::Exec& ex
     const double origin[3] = {double(f.ox), double(f.oy), double(f.oz)};
     const size_t tree_blocks = (nodes + kTreeFinishBlock - 1) / kTreeFinishBlock;
     ForRange(exec.threads, UseThreads(exec.threads, nodes, 4 * kTreeFinishBlock), tree_blocks, 1, [&](size_t c) {
-      std::vector<double>& scratch = ThreadFinishScratch().min;  // grows once per thread
+      std::vector<double>& scratch = ThreadFinishScratch().tree;  // grows once per thread
       scratch.resize(2 * (kTreeFinishBlock * m + 16));
       internal::FinishTreeRows(plan, origin, raw.data(), f.width, c * kTreeFinishBlock,
                                std::min(nodes, (c + 1) * kTreeFinishBlock), s.lo.data(), s.hi.data(), scratch.data(),

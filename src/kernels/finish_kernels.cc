@@ -52,6 +52,23 @@ HWY_INLINE hn::Vec<D> LoadColumn(D d, const double* p, size_t n, double* buf) {
   return hn::Load(d, buf);
 }
 
+/// FinishKdopInto's bounds along one non-axis direction, per lane: the raw
+/// extents mn, mx scaled by inv_s = RN(1 / s) and moved by u_dot_o = u . o,
+/// each widened by the slack and the sums' own rounding, then clamped to the
+/// finite doubles. Both kernels below take this one expression.
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE void NonAxisBounds(D d, V mn, V mx, V slack, V inv_s, V u_dot_o, V abs_u_dot_o, V& lo, V& hi) {
+  const V zero = hn::Zero(d);
+  const V four_u = hn::Set(d, 4 * internal::kUnitRoundoff);
+  const V mn_s = hn::Mul(mn, inv_s), mx_s = hn::Mul(mx, inv_s);
+  const V lo_pad = hn::Mul(four_u, hn::Add(abs_u_dot_o, hn::Abs(mn_s)));
+  const V hi_pad = hn::Mul(four_u, hn::Add(abs_u_dot_o, hn::Abs(mx_s)));
+  lo = hn::Add(FinPadDown(d, hn::Sub(hn::Add(u_dot_o, mn_s), FinPadUp(d, hn::Add(slack, lo_pad)))), zero);
+  hi = hn::Add(FinPadUp(d, hn::Add(hn::Add(u_dot_o, mx_s), FinPadUp(d, hn::Add(slack, hi_pad)))), zero);
+  lo = StdMin(lo, hn::Set(d, std::numeric_limits<double>::max()));
+  hi = StdMax(hi, hn::Set(d, -std::numeric_limits<double>::max()));
+}
+
 void FinishColumnsImpl(const internal::FinishPlan& plan, const internal::KdopRawColumns& raws, double* out_lo,
                        double* out_hi, size_t row_stride) {
   const hn::ScalableTag<double> d;
@@ -66,8 +83,6 @@ void FinishColumnsImpl(const internal::FinishPlan& plan, const internal::KdopRaw
   const V zero = hn::Zero(d);
   const V four_u = hn::Set(d, 4 * internal::kUnitRoundoff);
   const V eight_tiny = hn::Set(d, 8 * tiny);
-  const V max_double = hn::Set(d, std::numeric_limits<double>::max());
-  const V min_double = hn::Set(d, -std::numeric_limits<double>::max());
   const size_t m = plan.directions.size();
   for (size_t j0 = 0; j0 < raws.count; j0 += N) {
     const size_t n = std::min(N, raws.count - j0);
@@ -112,16 +127,7 @@ void FinishColumnsImpl(const internal::FinishPlan& plan, const internal::KdopRaw
         const V u_dot_o_err = hn::Mul(four_u, hn::Add(hn::Add(hn::Abs(px), hn::Abs(py)), hn::Abs(pz)));
         const V slack = hn::Add(
             hn::Add(FinPadUp(d, hn::Mul(hn::Set(d, dir.slack_per_reach), reach)), FinPadUp(d, u_dot_o_err)), tiny8);
-        const V mn_s = hn::Mul(mn, inv_s), mx_s = hn::Mul(mx, inv_s);
-        const V l = hn::Add(u_dot_o, mn_s);
-        const V h = hn::Add(u_dot_o, mx_s);
-        const V abs_udo = hn::Abs(u_dot_o);
-        const V lo_pad = hn::Mul(four_u, hn::Add(abs_udo, hn::Abs(mn_s)));
-        const V hi_pad = hn::Mul(four_u, hn::Add(abs_udo, hn::Abs(mx_s)));
-        lo = hn::Add(FinPadDown(d, hn::Sub(l, FinPadUp(d, hn::Add(slack, lo_pad)))), zero);
-        hi = hn::Add(FinPadUp(d, hn::Add(h, FinPadUp(d, hn::Add(slack, hi_pad)))), zero);
-        lo = StdMin(lo, max_double);
-        hi = StdMax(hi, min_double);
+        NonAxisBounds(d, mn, mx, slack, inv_s, u_dot_o, hn::Abs(u_dot_o), lo, hi);
       }
       hn::Store(lo, d, lane_lo);
       hn::Store(hi, d, lane_hi);
@@ -199,9 +205,6 @@ void FinishTreeRowsImpl(const internal::FinishPlan& plan, const double* origin, 
   const double tiny =
       plan.type == ScalarType::kFloat32 ? double(std::numeric_limits<float>::denorm_min()) : internal::kTiny;
   const V zero = hn::Zero(d);
-  const V four_u = hn::Set(d, 4 * internal::kUnitRoundoff);
-  const V max_double = hn::Set(d, std::numeric_limits<double>::max());
-  const V min_double = hn::Set(d, -std::numeric_limits<double>::max());
   // Rows shorter than the vectors read (a wide target, few directions) are copied first.
   const bool direct = first + vectors * N <= width;
   HWY_ALIGN T row_copy[2 * (kMax + kMaxLanes)] = {};
@@ -238,14 +241,9 @@ void FinishTreeRowsImpl(const internal::FinishPlan& plan, const double* origin, 
       const V slack = hn::Add(
           hn::Add(FinPadUp(d, hn::Mul(hn::Load(d, slack_per_reach + i), reach_v)), hn::Load(d, u_dot_o_pad + i)),
           tiny8);
-      const V inv = hn::Load(d, inv_s + i), udo = hn::Load(d, u_dot_o + i), abs_udo = hn::Load(d, abs_u_dot_o + i);
-      const V mn_s = hn::Mul(mn, inv), mx_s = hn::Mul(mx, inv);
-      const V lo_pad = hn::Mul(four_u, hn::Add(abs_udo, hn::Abs(mn_s)));
-      const V hi_pad = hn::Mul(four_u, hn::Add(abs_udo, hn::Abs(mx_s)));
-      V lo = hn::Add(FinPadDown(d, hn::Sub(hn::Add(udo, mn_s), FinPadUp(d, hn::Add(slack, lo_pad)))), zero);
-      V hi = hn::Add(FinPadUp(d, hn::Add(hn::Add(udo, mx_s), FinPadUp(d, hn::Add(slack, hi_pad)))), zero);
-      lo = StdMin(lo, max_double);
-      hi = StdMax(hi, min_double);
+      V lo, hi;
+      NonAxisBounds(d, mn, mx, slack, hn::Load(d, inv_s + i), hn::Load(d, u_dot_o + i), hn::Load(d, abs_u_dot_o + i),
+                    lo, hi);
       if (any_axis_lane) {
         const auto is_axis = hn::Ne(hn::Load(d, axis + i), zero);
         lo = hn::IfThenElse(is_axis, hn::Add(mn, zero), lo);
