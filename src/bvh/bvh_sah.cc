@@ -233,7 +233,8 @@ class SahBuilder {
     Bins bins(map.bins);
     const bool chunked = handoff != nullptr && n > 2 * kBinChunk;
     const size_t chunks = chunked ? (n + kBinChunk - 1) / kBinChunk : 0;
-    std::vector<Bins> parts(chunks, Bins(map.bins));
+    std::vector<Bins> parts;  // set up only when chunked: a Bins is a few KB to initialise
+    if (chunked) parts.assign(chunks, Bins(map.bins));
     if (chunked) {
       ForRangeIn(*handoff, chunks, 1, [&](size_t c) {
         const size_t cb0 = b + c * kBinChunk, ce = std::min<size_t>(e, cb0 + kBinChunk);
