@@ -51,7 +51,11 @@ def trueform_tables(out, log):
         "process pinned to one CPU (`os.sched_setaffinity` before the import; it then starts no "
         "worker thread), two = unpinned. Interleaved rounds with bvkit's builds, median process "
         "CPU time; on two threads wall time (this VM's second core is shared, so treat those as "
-        "rough). Goal: bvkit's AABB SAH build no slower than trueform's (ratio >= 1).",
+        "rough). Its tree is a balanced exact-median tree (its shipped headers, "
+        "`trueform/spatial/tree.hpp`: the primitives partitioned at the median by quickselect, "
+        "pattern-defeating by default; no surface-area heuristic anywhere in them), the kind "
+        "bvkit's `split=\"median\"` builds. Goal: bvkit's AABB SAH build no slower than "
+        "trueform's (ratio >= 1).",
         "",
     ]
     if not rows:
