@@ -237,11 +237,13 @@ KdopPartial KdopPartial::FromBytes(const void* data, size_t size) {
   const uint64_t k = r.U64();
   const size_t m = r.Count(16);  // at least min and max per direction follow
   if (k != 0) {
-    if (std::find(std::begin(kFixedSetKs), std::end(kFixedSetKs), static_cast<int>(k)) == std::end(kFixedSetKs) ||
-        NormalSet::FixedRef(static_cast<int>(k)).size() != m) {
+    // Compared in 64 bits: narrowed to int first, 2^32 + 26 would read as 26.
+    const int* fixed = std::find_if(std::begin(kFixedSetKs), std::end(kFixedSetKs),
+                                    [k](int f) { return static_cast<uint64_t>(f) == k; });
+    if (fixed == std::end(kFixedSetKs) || NormalSet::FixedRef(*fixed).size() != m) {
       r.Fail("k = " + std::to_string(k) + " with " + std::to_string(m) + " directions is no fixed normal set");
     }
-    out.normals_ = NormalSet::FixedRef(static_cast<int>(k));
+    out.normals_ = NormalSet::FixedRef(*fixed);
   } else {
     if (m == 0) r.Fail("the normal set is empty");
     std::vector<Vec3> unit(m);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "bvkit/bvkit.h"
+#include "core/partial_bytes.h"
 #include "parallel/chunks.h"
 #include "testing/meshes.h"
 #include "testing/point_sets.h"
@@ -361,6 +362,34 @@ TEST(PartialBytes, RoundTripAndRejectTruncatedCorruptedAndForeignBuffers) {
     EXPECT_THROW((void)KdopPartial::FromBytes(junk.data(), junk.size()), InputError);
   }
   EXPECT_THROW((void)AabbPartial::FromBytes(nullptr, 0), InputError);
+}
+
+// A payload edited and wrapped again with a valid header and checksum (what
+// the flipped bytes above cannot reach: the checksum refuses them first).
+std::vector<uint8_t> Rewrapped(const std::vector<uint8_t>& bytes, internal::PartialKind kind,
+                               const std::function<void(std::vector<uint8_t>&)>& edit) {
+  const size_t header = internal::ByteWriter(kind).Finish().size();
+  std::vector<uint8_t> payload(bytes.begin() + static_cast<ptrdiff_t>(header), bytes.end());
+  edit(payload);
+  internal::ByteWriter w(kind);
+  w.Raw(payload.data(), payload.size());
+  return w.Finish();
+}
+
+TEST(PartialBytes, AFixedSetIsNamedByItsWholeK) {
+  // k is stored in 64 bits after the precision byte; 2^32 + 26 is no fixed
+  // set although its low 32 bits read 26 (a buffer the fuzzer found was
+  // accepted and then written back with k = 26).
+  const PointSet set = UniformCube(40);
+  const PointsView v = PackedView(set.xyz);
+  const std::vector<uint8_t> bytes = KdopPartial::Of(v, NormalSet::FixedRef(26), First(v), 0, false).ToBytes();
+  const std::vector<uint8_t> same = Rewrapped(bytes, internal::PartialKind::kKdop, [](std::vector<uint8_t>&) {});
+  EXPECT_EQ(KdopPartial::FromBytes(same.data(), same.size()).ToBytes(), bytes);
+  for (int byte = 4; byte < 8; ++byte) {
+    const std::vector<uint8_t> forged =
+        Rewrapped(bytes, internal::PartialKind::kKdop, [byte](std::vector<uint8_t>& p) { p[1 + byte] = 1; });
+    EXPECT_THROW((void)KdopPartial::FromBytes(forged.data(), forged.size()), InputError) << "k's byte " << byte;
+  }
 }
 
 }  // namespace
