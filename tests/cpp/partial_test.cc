@@ -378,8 +378,8 @@ std::vector<uint8_t> Rewrapped(const std::vector<uint8_t>& bytes, internal::Part
 
 TEST(PartialBytes, AFixedSetIsNamedByItsWholeK) {
   // k is stored in 64 bits after the precision byte; 2^32 + 26 is no fixed
-  // set although its low 32 bits read 26 (a buffer the fuzzer found was
-  // accepted and then written back with k = 26).
+  // set although its low 32 bits read 26 (the fuzzer found such a k,
+  // accepted as the 6-DOP and written back as 6).
   const PointSet set = UniformCube(40);
   const PointsView v = PackedView(set.xyz);
   const std::vector<uint8_t> bytes = KdopPartial::Of(v, NormalSet::FixedRef(26), First(v), 0, false).ToBytes();
