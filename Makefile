@@ -153,15 +153,27 @@ $(FUZZ_PARTIALS_BIN): tests/fuzz/fuzz_partials.cc $(PARTIAL_SOURCES) build
 	clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -ffp-contract=off \
 	  -Iinclude -Isrc $< $(PARTIAL_SOURCES) $(BUILD)/libbvkit.a -lhwy -ltbb -lpthread -o $@
 
+# The hierarchy's file reader, the same way: its source compiled into the target.
+FUZZ_BVH_BIN := build/fuzz/fuzz_bvh
+BVH_READER_SOURCES := src/bvh/bvh_bytes.cc
+FUZZ_BVH_SECONDS ?= 20
+$(FUZZ_BVH_BIN): tests/fuzz/fuzz_bvh.cc $(BVH_READER_SOURCES) build
+	@mkdir -p build/fuzz
+	clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -ffp-contract=off \
+	  -Iinclude -Isrc $< $(BVH_READER_SOURCES) $(BUILD)/libbvkit.a -lhwy -ltbb -lpthread -o $@
+
 ## test-fuzz: libFuzzer for FUZZ_SECONDS over tests/fuzz/corpus (new inputs go to build/fuzz/corpus),
-## then FUZZ_PARTIALS_SECONDS over the partials' readers (tests/fuzz/corpus_partials).
-test-fuzz: $(FUZZ_BIN) $(FUZZ_PARTIALS_BIN)
+## then FUZZ_PARTIALS_SECONDS over the partials' readers (tests/fuzz/corpus_partials) and
+## FUZZ_BVH_SECONDS over the hierarchy's file reader (tests/fuzz/corpus_bvh).
+test-fuzz: $(FUZZ_BIN) $(FUZZ_PARTIALS_BIN) $(FUZZ_BVH_BIN)
 	$(STAMP)
-	@mkdir -p build/fuzz/corpus build/fuzz/corpus_partials
+	@mkdir -p build/fuzz/corpus build/fuzz/corpus_partials build/fuzz/corpus_bvh
 	$(FUZZ_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=60 -rss_limit_mb=4096 \
 	  -print_final_stats=1 -artifact_prefix=build/fuzz/ build/fuzz/corpus tests/fuzz/corpus
 	$(FUZZ_PARTIALS_BIN) -max_total_time=$(FUZZ_PARTIALS_SECONDS) -max_len=8192 -timeout=20 -rss_limit_mb=2048 \
 	  -print_final_stats=1 -artifact_prefix=build/fuzz/partials- build/fuzz/corpus_partials tests/fuzz/corpus_partials
+	$(FUZZ_BVH_BIN) -max_total_time=$(FUZZ_BVH_SECONDS) -max_len=8192 -timeout=20 -rss_limit_mb=2048 \
+	  -print_final_stats=1 -artifact_prefix=build/fuzz/bvh- build/fuzz/corpus_bvh tests/fuzz/corpus_bvh
 
 # Wheels (scripts/build_wheel.sh): built without build isolation in
 # build/{wheel_tag} (the tree `make install` uses for the same Python, so CI's
