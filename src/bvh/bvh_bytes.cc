@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "base/fnv1a.h"
 #include "bvh/bvh_state.h"
 #include "bvkit/bvh.h"
 #include "bvkit/errors.h"
@@ -19,12 +20,6 @@ namespace {
 
 constexpr char kMagic[8] = {'B', 'V', 'K', 'I', 'T', 'B', 'V', 'H'};
 constexpr uint32_t kVersion = 1;
-
-uint64_t Fnv1a(const uint8_t* data, size_t size) {
-  uint64_t h = 0xcbf29ce484222325ull;
-  for (size_t i = 0; i < size; ++i) h = (h ^ data[i]) * 0x100000001b3ull;
-  return h;
-}
 
 class Writer {
  public:
@@ -141,7 +136,7 @@ std::vector<uint8_t> Bvh::ToBytes() const {
   w.PutArray(s.hi);
   w.PutArray(s.spheres);
   w.PutArray(s.obbs);
-  w.Put<uint64_t>(Fnv1a(w.out.data(), w.out.size()));
+  w.Put<uint64_t>(internal::Fnv1a(w.out.data(), w.out.size()));
   return std::move(w.out);
 }
 
@@ -159,7 +154,7 @@ Bvh Bvh::FromBytes(const uint8_t* data, size_t size) {
     throw InputError("bvkit BVH format version " + std::to_string(version) + " is not supported (this bvkit reads " +
                      std::to_string(kVersion) + ")");
   }
-  if (Fnv1a(data, size - 8) != stored) Corrupt("the checksum does not match (truncated or corrupted)");
+  if (internal::Fnv1a(data, size - 8) != stored) Corrupt("the checksum does not match (truncated or corrupted)");
   Bvh tree;
   State& s = *tree.state_;
   const uint8_t kind = r.Get<uint8_t>(), split = r.Get<uint8_t>(), triangles = r.Get<uint8_t>();

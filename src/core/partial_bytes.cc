@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "base/fnv1a.h"
 #include "bvkit/errors.h"
 
 namespace bvkit::internal {
@@ -17,14 +18,6 @@ uint64_t GetLe(const uint8_t* in, int bytes) {
   uint64_t v = 0;
   for (int i = 0; i < bytes; ++i) v |= static_cast<uint64_t>(in[i]) << (8 * i);
   return v;
-}
-
-// FNV-1a, 64 bits: catches any corruption short of a deliberate forgery, which
-// is not what the format defends against (a partial is not a security boundary).
-uint64_t Checksum(const uint8_t* data, size_t n) {
-  uint64_t h = 0xcbf29ce484222325ull;
-  for (size_t i = 0; i < n; ++i) h = (h ^ data[i]) * 0x100000001b3ull;
-  return h;
 }
 
 }  // namespace
@@ -47,7 +40,7 @@ std::vector<uint8_t> ByteWriter::Finish() const {
   PutLe(out.data() + 8, kPartialFormatVersion, 4);
   PutLe(out.data() + 12, static_cast<uint32_t>(kind_), 4);
   PutLe(out.data() + 16, payload_.size(), 8);
-  PutLe(out.data() + 24, Checksum(payload_.data(), payload_.size()), 8);
+  PutLe(out.data() + 24, Fnv1a(payload_.data(), payload_.size()), 8);
   if (!payload_.empty()) std::memcpy(out.data() + kHeaderBytes, payload_.data(), payload_.size());
   return out;
 }
@@ -70,7 +63,7 @@ ByteReader::ByteReader(const void* data, size_t size, PartialKind kind, const ch
   }
   at_ = bytes + kHeaderBytes;
   end_ = at_ + length;
-  if (GetLe(bytes + 24, 8) != Checksum(at_, length)) Fail("corrupted: the checksum does not match");
+  if (GetLe(bytes + 24, 8) != Fnv1a(at_, length)) Fail("corrupted: the checksum does not match");
 }
 
 uint8_t ByteReader::U8() {

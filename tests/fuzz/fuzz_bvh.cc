@@ -13,17 +13,12 @@
 #include <cstring>
 #include <vector>
 
+#include "base/fnv1a.h"
 #include "bvkit/bvkit.h"
 
 namespace {
 
 using bvkit::InputError;
-
-uint64_t Fnv1a(const uint8_t* data, size_t size) {  // the format's checksum (docs/bvh.md)
-  uint64_t h = 0xcbf29ce484222325ull;
-  for (size_t i = 0; i < size; ++i) h = (h ^ data[i]) * 0x100000001b3ull;
-  return h;
-}
 
 template <class F>
 void Tolerate(F&& f) {
@@ -59,7 +54,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
   std::vector<uint8_t> buffer(data + 1, data + size);
   if ((data[0] & 1) && buffer.size() >= 8) {
-    const uint64_t h = Fnv1a(buffer.data(), buffer.size() - 8);
+    const uint64_t h = bvkit::internal::Fnv1a(buffer.data(), buffer.size() - 8);
     std::memcpy(buffer.data() + buffer.size() - 8, &h, 8);
   }
   bvkit::Bvh tree;
