@@ -234,8 +234,8 @@ class SahBuilder {
     const bool chunked = handoff != nullptr && n > 2 * kBinChunk;
     const size_t chunks = chunked ? (n + kBinChunk - 1) / kBinChunk : 0;
     std::vector<Bins> parts;  // set up only when chunked: a Bins is a few KB to initialise
-    if (chunked) parts.assign(chunks, Bins(map.bins));
     if (chunked) {
+      parts.assign(chunks, Bins(map.bins));
       ForRangeIn(*handoff, chunks, 1, [&](size_t c) {
         const size_t cb0 = b + c * kBinChunk, ce = std::min<size_t>(e, cb0 + kBinChunk);
         BinTwoSets(src + cb0, ce - cb0, map, parts[c]);

@@ -57,8 +57,9 @@ HWY_INLINE hn::Vec<D> LoadColumn(D d, const double* p, size_t n, double* buf) {
 /// each widened by the slack and the sums' own rounding, then clamped to the
 /// finite doubles. Both kernels below take this one expression.
 template <class D, class V = hn::Vec<D>>
-HWY_INLINE void NonAxisBounds(D d, V mn, V mx, V slack, V inv_s, V u_dot_o, V abs_u_dot_o, V& lo, V& hi) {
+HWY_INLINE void NonAxisBounds(D d, V mn, V mx, V slack, V inv_s, V u_dot_o, V& lo, V& hi) {
   const V zero = hn::Zero(d);
+  const V abs_u_dot_o = hn::Abs(u_dot_o);
   const V four_u = hn::Set(d, 4 * internal::kUnitRoundoff);
   const V mn_s = hn::Mul(mn, inv_s), mx_s = hn::Mul(mx, inv_s);
   const V lo_pad = hn::Mul(four_u, hn::Add(abs_u_dot_o, hn::Abs(mn_s)));
@@ -127,7 +128,7 @@ void FinishColumnsImpl(const internal::FinishPlan& plan, const internal::KdopRaw
         const V u_dot_o_err = hn::Mul(four_u, hn::Add(hn::Add(hn::Abs(px), hn::Abs(py)), hn::Abs(pz)));
         const V slack = hn::Add(
             hn::Add(FinPadUp(d, hn::Mul(hn::Set(d, dir.slack_per_reach), reach)), FinPadUp(d, u_dot_o_err)), tiny8);
-        NonAxisBounds(d, mn, mx, slack, inv_s, u_dot_o, hn::Abs(u_dot_o), lo, hi);
+        NonAxisBounds(d, mn, mx, slack, inv_s, u_dot_o, lo, hi);
       }
       hn::Store(lo, d, lane_lo);
       hn::Store(hi, d, lane_hi);
@@ -185,7 +186,7 @@ void FinishTreeRowsImpl(const internal::FinishPlan& plan, const double* origin, 
   constexpr size_t kMaxLanes = HWY_MAX_BYTES / sizeof(double);
   // Per lane, from direction `first` (padding lanes: axis lanes of zeros, computed and not stored).
   HWY_ALIGN double inv_s[kMax + kMaxLanes] = {}, slack_per_reach[kMax + kMaxLanes] = {};
-  HWY_ALIGN double u_dot_o[kMax + kMaxLanes] = {}, abs_u_dot_o[kMax + kMaxLanes] = {};
+  HWY_ALIGN double u_dot_o[kMax + kMaxLanes] = {};
   HWY_ALIGN double u_dot_o_pad[kMax + kMaxLanes] = {}, axis[kMax + kMaxLanes];
   std::fill(axis, axis + kMax + kMaxLanes, 1.0);
   bool any_axis_lane = false;
@@ -197,7 +198,6 @@ void FinishTreeRowsImpl(const internal::FinishPlan& plan, const double* origin, 
     axis[lane] = 0.0;
     const double px = dir.unit.x * origin[0], py = dir.unit.y * origin[1], pz = dir.unit.z * origin[2];
     u_dot_o[lane] = (px + py) + pz;
-    abs_u_dot_o[lane] = std::abs(u_dot_o[lane]);
     u_dot_o_pad[lane] = internal::PadUp(4 * internal::kUnitRoundoff * ((std::abs(px) + std::abs(py)) + std::abs(pz)));
     inv_s[lane] = dir.inverse_length;
     slack_per_reach[lane] = dir.slack_per_reach;
@@ -242,8 +242,7 @@ void FinishTreeRowsImpl(const internal::FinishPlan& plan, const double* origin, 
           hn::Add(FinPadUp(d, hn::Mul(hn::Load(d, slack_per_reach + i), reach_v)), hn::Load(d, u_dot_o_pad + i)),
           tiny8);
       V lo, hi;
-      NonAxisBounds(d, mn, mx, slack, hn::Load(d, inv_s + i), hn::Load(d, u_dot_o + i), hn::Load(d, abs_u_dot_o + i),
-                    lo, hi);
+      NonAxisBounds(d, mn, mx, slack, hn::Load(d, inv_s + i), hn::Load(d, u_dot_o + i), lo, hi);
       if (any_axis_lane) {
         const auto is_axis = hn::Ne(hn::Load(d, axis + i), zero);
         lo = hn::IfThenElse(is_axis, hn::Add(mn, zero), lo);
